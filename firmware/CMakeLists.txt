@@ -1,0 +1,68 @@
+# chutesim recovery firmware.
+#  - rec_core: host static library of the portable core (linked by the simulator for SIL
+#    and by the host tests).
+#  - recovery.elf / recovery.hex: the ATmega328P image built with avr-gcc (PIL, flashing),
+#    into ${CMAKE_BINARY_DIR}/firmware/.
+
+set(REC_CORE_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/recovery.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_geo.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.c)
+set(REC_CORE_SOURCES ${REC_CORE_SOURCES} CACHE INTERNAL "firmware core sources")
+
+add_library(rec_core STATIC ${REC_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params_info.c)
+target_include_directories(rec_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+find_library(REC_LIBM m)
+if(REC_LIBM)
+  target_link_libraries(rec_core PUBLIC ${REC_LIBM})
+endif()
+if(CHUTESIM_COVERAGE)
+  target_compile_options(rec_core PRIVATE --coverage -O0)
+  target_link_options(rec_core PUBLIC --coverage)
+endif()
+
+# --- AVR image -----------------------------------------------------------------------
+set(REC_AVR_ELF ${CMAKE_BINARY_DIR}/firmware/recovery.elf CACHE INTERNAL "AVR firmware ELF")
+set(REC_AVR_BUILT OFF CACHE INTERNAL "AVR firmware is built")
+find_program(AVR_GCC avr-gcc)
+find_program(AVR_OBJCOPY avr-objcopy)
+find_program(AVR_SIZE avr-size)
+if(NOT CHUTESIM_AVR)
+  message(STATUS "firmware: CHUTESIM_AVR is OFF, AVR image not built")
+elseif(NOT AVR_GCC OR NOT AVR_OBJCOPY OR NOT AVR_SIZE)
+  message(STATUS "firmware: avr-gcc / avr-objcopy / avr-size not found, AVR image not built "
+                 "(install gcc-avr avr-libc binutils-avr)")
+else()
+  set(REC_AVR_BUILT ON CACHE INTERNAL "AVR firmware is built")
+  set(REC_AVR_SOURCES ${REC_CORE_SOURCES}
+    ${CMAKE_CURRENT_SOURCE_DIR}/avr/hal_avr.c
+    ${CMAKE_CURRENT_SOURCE_DIR}/avr/main.c)
+  set(REC_AVR_FLAGS -mmcu=atmega328p -DF_CPU=16000000UL -Os -std=c11
+    -Wall -Wextra -Werror -Wmissing-prototypes
+    -ffunction-sections -fdata-sections
+    -I${CMAKE_CURRENT_SOURCE_DIR}/core -I${CMAKE_CURRENT_SOURCE_DIR}/hal)
+  # simavr's avr_mcu_section.h (libsimavr-dev) tags the ELF with the MCU and clock
+  find_path(SIMAVR_MCU_SECTION_DIR avr_mcu_section.h
+    PATHS /usr/include/simavr/avr /usr/local/include/simavr/avr NO_DEFAULT_PATH)
+  if(SIMAVR_MCU_SECTION_DIR)
+    list(APPEND REC_AVR_FLAGS -idirafter ${SIMAVR_MCU_SECTION_DIR})
+  endif()
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/firmware)
+  add_custom_command(
+    OUTPUT ${REC_AVR_ELF}
+    COMMAND ${AVR_GCC} ${REC_AVR_FLAGS} -Wl,--gc-sections -Wl,--undefined=_mmcu -o ${REC_AVR_ELF} ${REC_AVR_SOURCES} -lm
+    COMMAND ${AVR_SIZE} ${REC_AVR_ELF}
+    DEPENDS ${REC_AVR_SOURCES}
+      ${CMAKE_CURRENT_SOURCE_DIR}/core/recovery.h ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.h
+      ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params.def ${CMAKE_CURRENT_SOURCE_DIR}/hal/rec_hal.h
+    COMMENT "avr-gcc: firmware/recovery.elf (ATmega328P, 16 MHz)"
+    VERBATIM)
+  add_custom_command(
+    OUTPUT ${CMAKE_BINARY_DIR}/firmware/recovery.hex
+    COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom -R .mmcu ${REC_AVR_ELF} ${CMAKE_BINARY_DIR}/firmware/recovery.hex
+    DEPENDS ${REC_AVR_ELF}
+    COMMENT "avr-objcopy: firmware/recovery.hex"
+    VERBATIM)
+  add_custom_target(recovery_avr ALL DEPENDS ${REC_AVR_ELF} ${CMAKE_BINARY_DIR}/firmware/recovery.hex)
+endif()

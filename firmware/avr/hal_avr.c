@@ -1,0 +1,186 @@
+/* ATmega328P implementation of rec_hal.h (register level, no Arduino core). */
+#include "rec_hal.h"
+
+#include <avr/eeprom.h>
+#include <avr/interrupt.h>
+#include <avr/io.h>
+#include <avr/sleep.h>
+#include <avr/wdt.h>
+
+#define UART_RING 64 /* power of two; 9600 baud = 960 B/s, drained every loop */
+#define T1_TOP 39999U /* 16 MHz / 8 / 40000 = 50 Hz, 0.5 us per tick */
+
+static volatile uint32_t ms_ticks;
+static volatile uint8_t uart_buf[UART_RING];
+static volatile uint8_t uart_head, uart_tail;
+static volatile uint16_t rc_rise_ticks, rc_width_us;
+static volatile uint8_t rc_have_rise, rc_seen;
+static volatile uint32_t rc_last_ms;
+
+/* Timer0 compare A: 1 kHz millisecond clock. */
+ISR(TIMER0_COMPA_vect)
+{
+    ms_ticks++;
+}
+
+/* UART0 receive: push into the ring, drop the byte when full. */
+ISR(USART_RX_vect)
+{
+    uint8_t c = UDR0;
+    uint8_t next = (uint8_t)((uart_head + 1U) & (UART_RING - 1U));
+    if (next != uart_tail) {
+        uart_buf[uart_head] = c;
+        uart_head = next;
+    }
+}
+
+/* INT0 (D2), any edge: pulse width from Timer1 ticks (0.5 us), modulo the 20 ms frame. */
+ISR(INT0_vect)
+{
+    uint16_t t = TCNT1;
+    if (PIND & (1 << PD2)) {
+        rc_rise_ticks = t;
+        rc_have_rise = 1;
+    } else if (rc_have_rise) {
+        uint16_t d = t >= rc_rise_ticks ? (uint16_t)(t - rc_rise_ticks)
+                                        : (uint16_t)(t + (T1_TOP + 1U) - rc_rise_ticks);
+        rc_width_us = (uint16_t)(d >> 1);
+        rc_last_ms = ms_ticks;
+        rc_seen = 1;
+        rc_have_rise = 0;
+    }
+}
+
+void rec_hal_init(uint16_t servo_closed_us)
+{
+    cli();
+    /* outputs: relay D7 (PD7) low, LED D13 (PB5), servo D9 (PB1) */
+    PORTD &= (uint8_t) ~(1 << PD7);
+    DDRD |= (1 << PD7);
+    DDRB |= (1 << PB5) | (1 << PB1);
+    /* D2 input with pull-up off (receiver drives it) */
+    DDRD &= (uint8_t) ~(1 << PD2);
+
+    /* Timer0: CTC, /64, OCR0A = 249 -> 1 kHz */
+    TCCR0A = (1 << WGM01);
+    TCCR0B = (1 << CS01) | (1 << CS00);
+    OCR0A = 249;
+    TIMSK0 = (1 << OCIE0A);
+
+    /* Timer1: fast PWM mode 14 (TOP = ICR1), /8, non-inverting OC1A */
+    TCCR1A = (1 << COM1A1) | (1 << WGM11);
+    TCCR1B = (1 << WGM13) | (1 << WGM12) | (1 << CS11);
+    ICR1 = T1_TOP;
+    OCR1A = (uint16_t)(servo_closed_us * 2U);
+
+    /* ADC: AVcc reference, /128 (125 kHz), A0..A3 digital inputs disabled */
+    ADMUX = (1 << REFS0);
+    ADCSRA = (1 << ADEN) | (1 << ADPS2) | (1 << ADPS1) | (1 << ADPS0);
+    DIDR0 = (1 << ADC0D) | (1 << ADC1D) | (1 << ADC2D) | (1 << ADC3D);
+
+    /* UART0: 9600 8N1, double speed (UBRR = 207, error 0.2 %), receive interrupt */
+    UCSR0A = (1 << U2X0);
+    UBRR0 = 207;
+    UCSR0C = (1 << UCSZ01) | (1 << UCSZ00);
+    UCSR0B = (1 << RXEN0) | (1 << RXCIE0);
+
+    /* INT0 on any edge */
+    EICRA = (1 << ISC00);
+    EIFR = (1 << INTF0);
+    EIMSK = (1 << INT0);
+    sei();
+}
+
+uint32_t rec_hal_millis(void)
+{
+    uint32_t t;
+    uint8_t s = SREG;
+    cli();
+    t = ms_ticks;
+    SREG = s;
+    return t;
+}
+
+uint16_t rec_hal_adc_read(uint8_t ch)
+{
+    ADMUX = (uint8_t)((1 << REFS0) | (ch & 0x07U));
+    ADCSRA |= (1 << ADSC);
+    while (ADCSRA & (1 << ADSC)) {
+        /* 13 ADC clocks = 104 us */
+    }
+    return ADC;
+}
+
+int16_t rec_hal_uart_getc(void)
+{
+    uint8_t c;
+    if (uart_tail == uart_head)
+        return -1;
+    c = uart_buf[uart_tail];
+    uart_tail = (uint8_t)((uart_tail + 1U) & (UART_RING - 1U));
+    return c;
+}
+
+uint16_t rec_hal_rc_pulse_us(uint32_t now_ms)
+{
+    uint16_t w;
+    uint32_t last;
+    uint8_t seen, s = SREG;
+    cli();
+    w = rc_width_us;
+    last = rc_last_ms;
+    seen = rc_seen;
+    SREG = s;
+    if (!seen || (uint32_t)(now_ms - last) > REC_HAL_RC_TIMEOUT_MS)
+        return 0;
+    return w;
+}
+
+void rec_hal_set_relay(uint8_t on)
+{
+    if (on)
+        PORTD |= (1 << PD7);
+    else
+        PORTD &= (uint8_t) ~(1 << PD7);
+}
+
+void rec_hal_set_servo_us(uint16_t us)
+{
+    uint8_t s = SREG;
+    if (us < 500U)
+        us = 500U;
+    if (us > 2500U)
+        us = 2500U;
+    cli(); /* 16-bit register write shares TEMP with the INT0 read of TCNT1 */
+    OCR1A = (uint16_t)(us * 2U);
+    SREG = s;
+}
+
+void rec_hal_set_led(uint8_t on)
+{
+    if (on)
+        PORTB |= (1 << PB5);
+    else
+        PORTB &= (uint8_t) ~(1 << PB5);
+}
+
+void rec_hal_eeprom_read(void *dst, uint16_t addr, uint16_t n)
+{
+    eeprom_read_block(dst, (const void *)(uintptr_t)addr, n);
+}
+
+void rec_hal_watchdog_enable(void)
+{
+    wdt_enable(WDTO_250MS);
+}
+
+void rec_hal_watchdog_kick(void)
+{
+    wdt_reset();
+}
+
+void rec_hal_idle(void)
+{
+    set_sleep_mode(SLEEP_MODE_IDLE);
+    sleep_mode();
+}

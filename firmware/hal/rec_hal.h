@@ -1,0 +1,48 @@
+/* Hardware abstraction of the recovery board (Arduino Nano, ATmega328P @ 16 MHz).
+ * Pin map (CONTRACT.md): A0 battery/4, A1..A3 accelerometer X/Y/Z, D0 GPS RX 9600 baud,
+ * D2 RC pulse (INT0), D7 relay (active high), D9 servo (OC1A, 50 Hz), D13 LED. */
+#ifndef REC_HAL_H
+#define REC_HAL_H
+
+#include <stdint.h>
+
+/* An RC pulse older than this is reported as 0 (no pulse), ms. */
+#define REC_HAL_RC_TIMEOUT_MS 100
+
+/* Sets up Timer0 (1 kHz millisecond tick), ADC, UART0 RX interrupt, Timer1 servo PWM,
+ * INT0 pulse capture, relay and LED outputs (relay off, servo at closed_us), and enables
+ * interrupts. Does not touch the watchdog. */
+void rec_hal_init(uint16_t servo_closed_us);
+
+/* Milliseconds since rec_hal_init (wraps at 2^32). */
+uint32_t rec_hal_millis(void);
+
+/* One 10-bit conversion of channel ch (0..3 = A0..A3), AVcc reference, counts. */
+uint16_t rec_hal_adc_read(uint8_t ch);
+
+/* Next received GPS byte from the UART0 ring buffer, or -1 if it is empty (never blocks). */
+int16_t rec_hal_uart_getc(void);
+
+/* Last RC pulse width on D2, us; 0 if none within REC_HAL_RC_TIMEOUT_MS of now_ms. */
+uint16_t rec_hal_rc_pulse_us(uint32_t now_ms);
+
+/* D7 relay: 1 = energised (motors cut). */
+void rec_hal_set_relay(uint8_t on);
+
+/* D9 servo pulse width, us (clamped 500..2500), applied at the next 20 ms frame. */
+void rec_hal_set_servo_us(uint16_t us);
+
+/* D13 LED: 1 = on. */
+void rec_hal_set_led(uint8_t on);
+
+/* Reads n bytes of EEPROM from addr into dst. */
+void rec_hal_eeprom_read(void *dst, uint16_t addr, uint16_t n);
+
+/* Watchdog: enable (about 250 ms) and kick. */
+void rec_hal_watchdog_enable(void);
+void rec_hal_watchdog_kick(void);
+
+/* Idle until the next interrupt (millisecond tick or UART byte). */
+void rec_hal_idle(void);
+
+#endif
