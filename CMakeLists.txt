@@ -13,12 +13,13 @@ option(CHUTESIM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitiz
 option(CHUTESIM_COVERAGE "Build firmware core with gcov coverage" OFF)
 option(CHUTESIM_AVR "Build the ATmega328P firmware with avr-gcc" ON)
 
-add_compile_options(-Wall -Wextra -Werror -Wmissing-prototypes)
+add_compile_options(-Wall -Wextra -Werror -Wmissing-prototypes -Wno-format-truncation)
 if(CHUTESIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+add_compile_definitions(_DEFAULT_SOURCE)
 enable_testing()
 find_package(PkgConfig REQUIRED)
 

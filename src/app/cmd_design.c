@@ -1,0 +1,164 @@
+/* chutesim design: the paper's Phase I beside corrected figures. */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "cli.h"
+#include "design.h"
+
+static const char *k_usage =
+    "usage: chutesim design [MODEL] [--json] [--set S.K=V]...\n"
+    "  Phase I design of the paper (7.2) by its own method, each figure beside the paper's\n"
+    "  printed value, then the corrected engineering figures and warnings.\n";
+
+static double pct(double a, double b)
+{
+    return 100.0 * (a - b) / b;
+}
+
+static void row(const char *q, double paper, double ours, const char *unit, const char *note)
+{
+    double p = pct(ours, paper);
+    printf("  %-26s %10.4g %10.4g %-6s %+6.2f %%  %s%s\n", q, paper, ours, unit, p,
+           fabs(p) <= 1.0 ? "ok" : "DIFF", note[0] ? "  " : "");
+    if (note[0]) printf("  %-26s %s\n", "", note);
+}
+
+static void add(cJSON *o, const char *k, double v)
+{
+    if (isfinite(v))
+        cJSON_AddNumberToObject(o, k, v);
+    else
+        cJSON_AddNullToObject(o, k);
+}
+
+static cJSON *inertia_json(const cs_inertia *i)
+{
+    cJSON *o = cJSON_CreateObject();
+    add(o, "Ixx_kgm2", i->Ixx_kgm2);
+    add(o, "Iyy_kgm2", i->Iyy_kgm2);
+    add(o, "Izz_kgm2", i->Izz_kgm2);
+    add(o, "cg_z_m", i->cg_z_m);
+    add(o, "Ixx_O_kgm2", i->Ixx_O_kgm2);
+    add(o, "Izz_O_kgm2", i->Izz_O_kgm2);
+    return o;
+}
+
+int cs_cmd_design(int argc, char **argv)
+{
+    cs_cli c;
+    int r = cs_cli_parse(&c, argc, argv, "design", "json,set", k_usage);
+    if (r) return r == 3 ? 0 : r;
+    cs_model m;
+    if (cs_cli_load_model(&c, &m)) return 2;
+    cs_design d;
+    if (cs_design_compute(&m, &d)) {
+        fprintf(stderr, "chutesim design: numerical failure in the 2-DOF integration\n");
+        return 1;
+    }
+    if (c.json) {
+        cJSON *o = cJSON_CreateObject(), *p = cJSON_AddObjectToObject(o, "paper"),
+              *k = cJSON_AddObjectToObject(o, "corrected"), *in = cJSON_AddObjectToObject(o, "inertia");
+        cJSON_AddStringToObject(o, "model", m.name);
+        add(p, "cds0_m2", d.cds0_m2);
+        add(p, "d0_m", d.d0_m);
+        add(p, "line_length_m", d.line_length_m);
+        add(p, "fill_time_s", d.fill_time_s);
+        add(p, "dynamic_pressure_Pa", d.q_Pa);
+        add(p, "opening_force_N", d.paper_opening_force_N);
+        add(p, "line_strength_N", d.paper_line_strength_N);
+        add(p, "impact_force_N", d.paper_impact_force_N);
+        add(p, "opening_force_si_N", d.opening_force_si_N);
+        add(k, "opening_force_N", d.opening_force_N);
+        add(k, "opening_time_s", d.opening_time_s);
+        add(k, "opening_force_no_gravity_N", d.twodof_nograv_force_N);
+        add(k, "pflanz_opening_force_N", d.pflanz_force_N);
+        add(k, "knacke_flat_circular_force_N", d.knacke_cx_force_N);
+        add(k, "mass_ratio", d.mass_ratio);
+        add(k, "pflanz_x1", d.pflanz_x1);
+        add(k, "snatch_force_N", d.snatch_force_N);
+        add(k, "line_strength_N", d.line_strength_req_N);
+        add(k, "line_angle_deg", d.line_angle_deg);
+        add(k, "line_rated_strength_N", d.line_strength_N);
+        add(k, "steady_descent_mps", d.steady_descent_mps);
+        add(k, "impact_energy_J", d.impact_energy_J);
+        add(k, "impact_force_N", d.impact_force_N);
+        add(k, "faa_cat2_limit_J", CS_FAA_CAT2_J);
+        add(k, "faa_cat3_limit_J", CS_FAA_CAT3_J);
+        add(k, "full_inflation_altitude_m", d.full_inflation_altitude_m);
+        add(k, "min_deploy_altitude_m", d.min_deploy_altitude_m);
+        add(k, "d0_with_text_cd_m", d.d0_cd_text_m);
+        cJSON_AddItemToObject(in, "table_7_1", inertia_json(&d.table_7_1));
+        cJSON_AddItemToObject(in, "appendix", inertia_json(&d.appendix));
+        cJSON *w = cJSON_AddArrayToObject(o, "warnings");
+        for (int i = 0; i < d.n_warnings; i++)
+            cJSON_AddItemToArray(w, cJSON_CreateString(d.warnings[i]));
+        char *t = cJSON_Print(o);
+        puts(t);
+        free(t);
+        cJSON_Delete(o);
+        return 0;
+    }
+    printf("chutesim design: %s (%s)\n\n", m.name, m.source);
+    printf("PHASE I BY THE PAPER'S METHOD (paper section 7.2), m = %.2f kg, rho = %.3f kg/m^3\n",
+           cs_model_total_mass(&m), m.design_density_kgpm3);
+    printf("  %-26s %10s %10s %-6s %8s\n", "quantity", "paper", "chutesim", "unit", "diff");
+    row("C_D*S0 (eq. 7.10)", 4.504, d.cds0_m2, "m^2", "");
+    row("nominal diameter D0", 2.68, d.d0_m, "m", "");
+    char note[256];
+    snprintf(note, sizeof note,
+             "D0 = %.2f ft rounded up to %.0f ft, times C_D = %.1f (the paper's odd rule)",
+             d.d0_ft, d.d0_ft_rounded, m.parachute_cd0);
+    row("suspension line length", 7.2, d.line_length_ft, "ft", note);
+    snprintf(note, sizeof note, "paper rounds %.3f s to 1.8 s", d.fill_time_s);
+    row("fill time t_f (eq. 7.12)", 1.8, d.fill_time_s, "s", fabs(pct(d.fill_time_s, 1.8)) > 0.5 ? note : "");
+    row("dynamic pressure (7.15)", 88.2, d.q_Pa, "Pa", "");
+    snprintf(note, sizeof note,
+             "computed in psf and ft^2 as the paper does; in SI directly %.2f N (%.2f %%)",
+             d.opening_force_si_N, pct(d.opening_force_si_N, 43.9));
+    row("F_max (eq. 7.13)", 43.9, d.paper_opening_force_N, "N", note);
+    row("line strength (eq. 7.17)", 16.45, d.paper_line_strength_N, "N", "");
+    row("impact force (dp/dt)", 180, d.paper_impact_force_N, "N", "");
+
+    printf("\nCORRECTED ENGINEERING FIGURES (model canopy D0 = %.2f m, C_D = %.2f)\n",
+           m.parachute_diameter_m, m.parachute_cd0);
+    printf("  opening force, 2-DOF with gravity      %8.1f N  at %.2f s after line stretch, %.1f m/s, %.1f g\n",
+           d.opening_force_N, d.opening_time_s, d.opening_speed_mps, d.opening_accel_g);
+    printf("      deployment: %.1f m, %.1f m/s, flight path %.0f deg; line stretch after %.2f s at %.1f m/s, %.1f m\n",
+           m.scenario_altitude_m, m.scenario_speed_mps, m.scenario_flight_path_deg, d.payout_s,
+           d.line_stretch_speed_mps, d.line_stretch_altitude_m);
+    printf("  opening force, 2-DOF without gravity   %8.1f N  (mass ratio A = %.4f)\n",
+           d.twodof_nograv_force_N, d.mass_ratio);
+    printf("  Pflanz closed form (no gravity)        %8.1f N  (X1 = %.4f, j = %g)\n",
+           d.pflanz_force_N, d.pflanz_x1, m.parachute_inflation_exponent);
+    printf("  Knacke with flat-circular C_x = %.1f    %8.1f N\n", m.design_cx_flat_circular,
+           d.knacke_cx_force_N);
+    printf("  snatch force at line stretch           %8.1f N  (dv = %.1f m/s, k = %.0f N/m, m_eff = %.2f kg)\n",
+           d.snatch_force_N, d.snatch_dv_mps, d.snatch_k_Npm, d.snatch_meff_kg);
+    printf("  line strength required, per line       %8.1f N  (max load %.0f N / (%d cos %.1f deg) x DF %.0f / eff %.2f); rated %.0f N\n",
+           d.line_strength_req_N, d.governing_force_N, m.parachute_line_count, d.line_angle_deg,
+           m.design_design_factor, m.parachute_joint_efficiency, d.line_strength_N);
+    printf("  steady descent at the ground           %8.2f m/s (with the text's C_D %.2f: %.2f m/s)\n",
+           d.steady_descent_mps, m.design_cd_text, d.steady_descent_cd_text_mps);
+    printf("  impact energy 1/2 m v^2                %8.1f J  (FAA cat. 2 <= %.1f J, cat. 3 <= %.1f J, F3389 %.0f J)\n",
+           d.impact_energy_J, CS_FAA_CAT2_J, CS_FAA_CAT3_J, CS_F3389_J);
+    printf("  impact force m v/dt + m g              %8.1f N  (paper %.0f N)\n", d.impact_force_N,
+           d.paper_impact_force_N);
+    printf("  full-inflation altitude                %8.1f m  (%s)\n", d.full_inflation_altitude_m,
+           d.full_inflation_altitude_m > 0 ? "inflated before touchdown" : "NOT inflated before touchdown");
+    printf("  minimum deployment altitude            %8.1f m  (full inflation at the ground; GSL Brent)\n",
+           d.min_deploy_altitude_m);
+    printf("\nSYSTEM INERTIA (Table 7.1 shells, parallel-axis theorem) vs the Matlab appendix\n");
+    printf("  %-22s %10s %10s %10s %10s\n", "", "Ixx kgm^2", "Iyy kgm^2", "Izz kgm^2", "cg_z m");
+    printf("  %-22s %10.4f %10.4f %10.4f %10.4f\n", "Table 7.1 about CG", d.table_7_1.Ixx_kgm2,
+           d.table_7_1.Iyy_kgm2, d.table_7_1.Izz_kgm2, d.table_7_1.cg_z_m);
+    printf("  %-22s %10.4f %10.4f %10.4f %10s\n", "Table 7.1 about O", d.table_7_1.Ixx_O_kgm2,
+           d.table_7_1.Ixx_O_kgm2, d.table_7_1.Izz_O_kgm2, "0 (skirt)");
+    printf("  %-22s %10.4f %10.4f %10.4f %10.4f\n", "appendix (as coded)", d.appendix.Ixx_kgm2,
+           d.appendix.Iyy_kgm2, d.appendix.Izz_kgm2, d.appendix.cg_z_m);
+    printf("  (Rp = %.3f m, line half-angle gamma = %.1f deg from eq. 7.19)\n", d.rp_m, d.gamma_deg);
+    printf("\nWARNINGS\n");
+    for (int i = 0; i < d.n_warnings; i++) printf("  - %s\n", d.warnings[i]);
+    return 0;
+}

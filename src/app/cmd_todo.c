@@ -1,0 +1,31 @@
+/* Commands not built yet: they say so and exit 2 instead of pretending. */
+#include <stdio.h>
+
+#include "cli.h"
+
+static int todo(const char *cmd, const char *issue)
+{
+    fprintf(stderr, "chutesim %s: not implemented yet (%s)\n", cmd, issue);
+    return 2;
+}
+
+int cs_cmd_compare(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return todo("compare", "needs the multibody model");
+}
+
+int cs_cmd_scenarios(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return todo("scenarios", "needs the firmware in the loop");
+}
+
+int cs_cmd_render(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return todo("render", "renderer not linked yet");
+}

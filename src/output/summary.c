@@ -1,0 +1,71 @@
+#include "summary.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "outdir.h"
+
+void cs_summary_init(cs_summary *s)
+{
+    memset(s, 0, sizeof *s);
+#define CS_S_NAN(k) s->k = NAN;
+    CS_SUMMARY_REALS(CS_S_NAN)
+#undef CS_S_NAN
+    snprintf(s->status, sizeof s->status, "ok");
+    snprintf(s->deploy_trigger, sizeof s->deploy_trigger, "none");
+    snprintf(s->firmware, sizeof s->firmware, "none");
+}
+
+static void add_real(cJSON *o, const char *k, double v)
+{
+    if (isfinite(v))
+        cJSON_AddNumberToObject(o, k, v);
+    else
+        cJSON_AddNullToObject(o, k);
+}
+
+const char *cs_faa_category(double e)
+{
+    if (!isfinite(e)) return "n/a";
+    if (e <= 14.9) return "category 2";
+    if (e <= 33.9) return "category 3";
+    return "none (above category 3)";
+}
+
+cJSON *cs_summary_json(const cs_summary *s)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "model", s->model);
+    cJSON_AddStringToObject(o, "dynamics", s->dynamics);
+    cJSON_AddStringToObject(o, "firmware", s->firmware);
+    cJSON_AddNumberToObject(o, "seed", (double)s->seed);
+    cJSON_AddBoolToObject(o, "deployed", s->deployed);
+    cJSON_AddStringToObject(o, "deploy_trigger", s->deploy_trigger);
+#define CS_S_ADD(k) add_real(o, #k, s->k);
+    CS_SUMMARY_REALS(CS_S_ADD)
+#undef CS_S_ADD
+    cJSON_AddBoolToObject(o, "landed", s->landed);
+    cJSON_AddStringToObject(o, "faa_category", s->faa_category[0] ? s->faa_category
+                                                                   : cs_faa_category(s->impact_energy_J));
+    cJSON_AddStringToObject(o, "status", s->status);
+    if (s->message[0]) cJSON_AddStringToObject(o, "message", s->message);
+    return o;
+}
+
+int cs_json_write(const char *path, const cJSON *doc)
+{
+    char tmp[1200];
+    FILE *f = cs_file_open(path, tmp, sizeof tmp);
+    if (!f) return -1;
+    char *txt = cJSON_Print(doc);
+    if (!txt) {
+        fclose(f);
+        remove(tmp);
+        return -1;
+    }
+    fputs(txt, f);
+    fputc('\n', f);
+    free(txt);
+    return cs_file_commit(f, tmp, path);
+}

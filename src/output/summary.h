@@ -1,0 +1,34 @@
+/* The run summary (contract keys of summary.json). NaN reals are written as null. */
+#ifndef CS_SUMMARY_H
+#define CS_SUMMARY_H
+#include <cjson/cJSON.h>
+#include <stddef.h>
+
+#define CS_SUMMARY_REALS(X)                                                                    \
+    X(failure_time_s) X(deploy_time_s) X(deploy_altitude_m) X(line_stretch_time_s)            \
+    X(full_inflation_time_s) X(full_inflation_altitude_m) X(peak_opening_force_N)             \
+    X(peak_opening_time_s) X(speed_at_peak_mps) X(peak_line_tension_N) X(peak_payload_accel_g) \
+    X(steady_descent_mps) X(landing_speed_mps) X(impact_energy_J) X(time_to_ground_s)         \
+    X(drift_m) X(max_swing_deg) X(sim_time_s) X(wall_time_s) X(real_time_factor)             \
+    X(mass_ratio) X(shock_factor) X(fill_time_s) X(snatch_force_N)
+
+typedef struct {
+    char model[64], dynamics[16], firmware[8], deploy_trigger[16], status[16], faa_category[32];
+    char message[512];   /* diagnostic when status is "diverged" */
+    long seed;
+    int deployed;        /* 1, 0 */
+    int landed;
+#define CS_S_FIELD(k) double k;
+    CS_SUMMARY_REALS(CS_S_FIELD)
+#undef CS_S_FIELD
+} cs_summary;
+
+/* All reals NaN, strings empty, status "ok". */
+void cs_summary_init(cs_summary *s);
+/* Build the JSON object (caller frees with cJSON_Delete). */
+cJSON *cs_summary_json(const cs_summary *s);
+/* FAA Part 107 category an impact energy meets: "category 2", "category 3", "none". */
+const char *cs_faa_category(double energy_J);
+/* Write a cJSON document to PATH atomically (pretty). 0 ok. */
+int cs_json_write(const char *path, const cJSON *doc);
+#endif

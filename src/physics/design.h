@@ -1,0 +1,52 @@
+/* Phase I design (paper 7.2) by the paper's own method, beside corrected figures. */
+#ifndef CS_DESIGN_H
+#define CS_DESIGN_H
+#include "model.h"
+
+typedef struct {
+    double Ixx_kgm2, Iyy_kgm2, Izz_kgm2, cg_z_m; /* about the system CG; cg_z from skirt plane, +up */
+    double Ixx_O_kgm2, Izz_O_kgm2;               /* about origin O (canopy skirt centre) */
+} cs_inertia;
+
+typedef struct {
+    /* the paper's method, SI and imperial as the paper computes it */
+    double cds0_m2, cds0_ft2, d0_m, d0_ft, d0_ft_rounded, line_length_ft, line_length_m;
+    double fill_time_s, q_Pa, q_psf, opening_force_lbf, paper_opening_force_N, opening_force_si_N;
+    double line_strength_lbf, paper_line_strength_N, paper_impact_force_N;
+    /* corrected figures */
+    double mass_ratio, pflanz_x1, pflanz_force_N, twodof_nograv_force_N;
+    double knacke_cx_force_N;        /* q CdS Cx X1(Pflanz) with flat-circular Cx */
+    double opening_force_N;          /* 2-DOF with gravity, model deployment */
+    double opening_time_s, opening_speed_mps, opening_accel_g;
+    double line_stretch_speed_mps, line_stretch_altitude_m, payout_s;
+    double snatch_force_N, snatch_dv_mps, snatch_k_Npm, snatch_meff_kg;
+    double governing_force_N, line_angle_deg, line_load_N, line_strength_req_N;
+    double line_strength_N;          /* the model's line breaking strength */
+    double steady_descent_mps, steady_descent_cd_text_mps, d0_cd_text_m;
+    double impact_energy_J, impact_force_N, impact_speed_mps;
+    double cat2_speed_mps, cat3_speed_mps;
+    double full_inflation_altitude_m, full_inflation_time_s, min_deploy_altitude_m;
+    int full_inflation_reached;
+    double ground_inflation_fraction, ground_speed_mps;
+    cs_inertia table_7_1, appendix;
+    double rp_m, gamma_deg;
+    char warnings[16][320];
+    int n_warnings;
+} cs_design;
+
+#define CS_FAA_CAT2_J 14.9 /* 11 ft-lbf, 14 CFR 107.120 */
+#define CS_FAA_CAT3_J 33.9 /* 25 ft-lbf, 14 CFR 107.130 */
+#define CS_F3389_J 73.0    /* ASTM F3389 test-method threshold */
+
+/* Compute everything. 0 ok, -1 numerical failure. */
+int cs_design_compute(const cs_model *m, cs_design *d);
+
+/* Hemispheroidal shell (radius R, height eps R, mass mass) by numerical integration:
+ * centroid height above the rim plane, axial and transverse (about centroid) inertia. */
+void cs_shell_inertia(double mass, double R, double eps, double *zc, double *Iaxis,
+                      double *Itrans);
+/* Table 7.1 inertia with the parallel-axis theorem, for the model's geometry. */
+void cs_inertia_table71(const cs_model *m, cs_inertia *out);
+/* The Matlab appendix's inertia, computed exactly as its code does (errors included). */
+void cs_inertia_appendix(cs_inertia *out);
+#endif

@@ -1,0 +1,107 @@
+/* Internal interfaces of the renderer (src/render only; GL stays in scene.c/render.c). */
+#ifndef CS_RENDER_INTERNAL_H
+#define CS_RENDER_INTERNAL_H
+
+#include <stddef.h>
+
+#define CS_PI 3.14159265358979323846
+
+/* Numeric trajectory columns, in the order of cs_traj_col_names. */
+enum {
+  CS_C_T, CS_C_X, CS_C_Y, CS_C_Z, CS_C_VX, CS_C_VY, CS_C_VZ,
+  CS_C_QW, CS_C_QX, CS_C_QY, CS_C_QZ,
+  CS_C_CX, CS_C_CY, CS_C_CZ, CS_C_AX, CS_C_AY, CS_C_AZ,
+  CS_C_INFL, CS_C_RADIUS, CS_C_TENSION,
+  CS_C_COUNT
+};
+
+#define CS_PHASE_LEN 16
+
+/* Scene geometry from scene.json (defaults: 16, 2.68, 0.8, 2.19, 1.2, 0.9, 16). */
+typedef struct {
+  int line_count;
+  double canopy_d0_m, canopy_eps, line_length_m, uav_span_m, uav_length_m;
+  int gore_count;
+} cs_scene_params;
+
+/* One loaded run: all arrays owned, freed by cs_run_data_free. */
+typedef struct {
+  char dir[1024];
+  int nrows;
+  double *v;                        /* nrows * CS_C_COUNT */
+  char (*phase)[CS_PHASE_LEN];      /* nrows */
+  double *peak_tension;             /* nrows: running max of line_tension_N */
+  int has[CS_C_COUNT];
+  int has_phase;
+  cs_scene_params scene;
+  /* summary.json */
+  char model[64], dynamics[32], trigger[32];
+  double summary_peak_tension_N;    /* < 0 when absent/null */
+  /* lines.csv */
+  int lines_n, lines_nodes;         /* lines, nodes per line (S+1) */
+  int lines_rows;
+  double *lines_t;                  /* lines_rows */
+  float *lines_p;                   /* lines_rows * lines_n * lines_nodes * 3 */
+} cs_run_data;
+
+/* Loads RUN_DIR; returns 0, or 2 (input error) / 1 with a message in err. */
+int cs_run_data_load(cs_run_data *rd, const char *dir, char *err, size_t errsz);
+void cs_run_data_free(cs_run_data *rd);
+
+/* State at one time, interpolated between log rows. */
+typedef struct {
+  double t;
+  double pos[3], vel[3], q[4];     /* payload/UAV CoM, ground frame (x E, y N, z up) */
+  double canopy[3], axis[3];       /* skirt centre, unit axis skirt -> apex */
+  double inflation, radius_m, tension_N, peak_tension_N;
+  char phase[CS_PHASE_LEN];
+  int row;                         /* log row at or before t */
+  int has_lines;
+  float *line_nodes;               /* lines_n * lines_nodes * 3, caller-owned scratch */
+  int past;                        /* t beyond the end of the run (held last state) */
+} cs_frame_state;
+
+void cs_run_data_sample(const cs_run_data *rd, double t, cs_frame_state *fs);
+
+/* Camera and per-view smoothing state. */
+typedef struct {
+  int camera;
+  int initialised;
+  double heading;          /* chase: azimuth the camera looks along, rad */
+  double dist_m;           /* chase: smoothed distance */
+  double last_t;
+  double ground_eye[3];    /* ground observer */
+} cs_view_state;
+
+void cs_view_init(cs_view_state *vs, const cs_run_data *rd, int camera);
+
+/* GL drawing of one view into the current context's viewport (scene.c). */
+void cs_scene_gl_setup(void);
+void cs_scene_draw(cs_view_state *vs, const cs_run_data *rd, const cs_frame_state *fs, int vx,
+                   int vy, int vw, int vh);
+
+/* HUD (hud.c): glyph atlas from FreeType, composited into an RGBA bottom-up buffer. */
+typedef struct cs_font cs_font;
+cs_font *cs_font_open(int pixel_height, char *err, size_t errsz);
+void cs_font_close(cs_font *f);
+int cs_font_line_height(const cs_font *f);
+int cs_font_text_width(const cs_font *f, const char *s);
+/* Draws s with its top-left at (x, y_top) (image coordinates, y down) into rgba (w x h,
+ * rows bottom-up as OSMesa writes them). */
+void cs_font_draw(const cs_font *f, unsigned char *rgba, int w, int h, int x, int y_top,
+                  const char *s, const unsigned char rgb[3]);
+/* Darkens the rectangle (image coordinates) by alpha 0..255. */
+void cs_hud_panel(unsigned char *rgba, int w, int h, int x0, int y0, int x1, int y1, int alpha);
+
+/* PNG (png_out.c): writes the bottom-up RGBA buffer as RGB PNG to path (via path.tmp).
+ * Returns bytes written, or -1 with err set. */
+long cs_png_write_rgba_flipped(const char *path, const unsigned char *rgba, int w, int h,
+                               int level, char *err, size_t errsz);
+
+void cs_set_err(char *err, size_t errsz, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+#endif
