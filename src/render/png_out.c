@@ -25,6 +25,8 @@ static void sink_flush(png_structp png) { (void)png; }
 long cs_png_write_rgba_flipped(const char *path, const unsigned char *rgba, int w, int h,
                                int level, char *err, size_t errsz) {
   char tmp[1300];
+  if (level < 0) level = 0;
+  if (level > 9) level = 9;
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "wb");
   if (!f) {
@@ -53,8 +55,6 @@ long cs_png_write_rgba_flipped(const char *path, const unsigned char *rgba, int 
     return -1;
   }
   png_set_write_fn(png, &sink, sink_write, sink_flush);
-  if (level < 0) level = 0;
-  if (level > 9) level = 9;
   png_set_compression_level(png, level);
   /* SUB filter + RLE matching: fast, and the sky/ground rows compress to almost nothing. */
   png_set_filter(png, PNG_FILTER_TYPE_BASE, level == 0 ? PNG_FILTER_NONE : PNG_FILTER_SUB);

@@ -1,5 +1,6 @@
 /* Scene drawing with legacy fixed-function GL (OSMesa/llvmpipe): sky, ground + grid,
  * shadows, trail, UAV, suspension lines, canopy. The only file that draws with GL. */
+#include "render.h"
 #include "render_internal.h"
 
 #include <GL/gl.h>
