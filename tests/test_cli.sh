@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# CLI contract: exit codes, no output on bad input, --json is pure JSON, --force,
+# atomic outputs, README model reference in step with the parameter table.
+set -u
+CS=${1:-build/chutesim}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0; fail=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL: $*"; fail=$((fail+1)); }
+expect_rc() { # rc description command...
+  local want=$1 what=$2; shift 2
+  "$@" >"$T/out" 2>"$T/err"; local rc=$?
+  if [ $rc -eq "$want" ]; then ok; else bad "$what: rc=$rc want $want; stderr: $(head -c 300 "$T/err")"; fi
+}
+
+expect_rc 0 "--help" "$CS" --help
+expect_rc 0 "--version" "$CS" --version
+expect_rc 2 "no command" "$CS"
+expect_rc 2 "unknown command" "$CS" fly
+expect_rc 2 "unknown option" "$CS" design --bogus
+expect_rc 0 "design" "$CS" design
+grep -q "WARNINGS" "$T/out" && ok || bad "design text report"
+expect_rc 0 "design --json" "$CS" design --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d[k] for k in ("paper","corrected","inertia","warnings")]; [d["paper"][k] for k in ("cds0_m2","d0_m","line_length_m","fill_time_s","dynamic_pressure_Pa","opening_force_N","line_strength_N","impact_force_N")]; [d["corrected"][k] for k in ("opening_force_N","snatch_force_N","line_strength_N","impact_energy_J","impact_force_N","full_inflation_altitude_m","min_deploy_altitude_m")]; [d["inertia"][a][k] for a in ("table_7_1","appendix") for k in ("Ixx_kgm2","Iyy_kgm2","Izz_kgm2","cg_z_m")]' "$T/out" && ok || bad "design --json keys"
+
+# bad input: exit 2, message names file:line and key, no output directory
+printf '[uav]\nmass_kg = -3\n' > "$T/bad.ini"
+expect_rc 2 "bad model" "$CS" run "$T/bad.ini" --dynamics 2dof --out "$T/o1"
+grep -q "bad.ini:2: \[uav\] mass_kg = -3: out of range (allowed:" "$T/err" && ok || bad "bad model message: $(cat "$T/err")"
+[ ! -e "$T/o1" ] && ok || bad "output dir written on bad input"
+ls "$T" | grep -q tmp- && bad "staging dir left behind" || ok
+expect_rc 2 "bad --set" "$CS" run --dynamics 2dof --set wind.speed=3 --out "$T/o2"
+grep -q "did you mean \[wind\] speed_mps" "$T/err" && ok || bad "--set suggestion"
+[ ! -e "$T/o2" ] && ok || bad "output dir written on bad --set"
+expect_rc 2 "missing model" "$CS" design "$T/none.ini"
+expect_rc 2 "bad --dynamics" "$CS" run --dynamics 3dof --out "$T/o3"
+expect_rc 2 "bad --seed" "$CS" run --seed abc --out "$T/o3"
+
+# a 2-DOF run
+expect_rc 0 "run 2dof" "$CS" run --dynamics 2dof --firmware none --out "$T/r1"
+for f in trajectory.csv summary.json model.ini plots/speed.png plots/altitude.png plots/drag_force.png plots/shock_factor.png; do
+  [ -s "$T/r1/$f" ] && ok || bad "missing $f"
+done
+head -1 "$T/r1/trajectory.csv" | grep -q '^t_s,x_m,y_m,z_m' && ok || bad "csv header"
+find "$T/r1" -name '*.tmp' | grep -q . && bad "tmp files left" || ok
+# the resolved model.ini reloads and reproduces the run bit for bit
+expect_rc 0 "run from model.ini" "$CS" run "$T/r1/model.ini" --dynamics 2dof --firmware none --out "$T/r2"
+cmp -s "$T/r1/trajectory.csv" "$T/r2/trajectory.csv" && ok || bad "determinism via model.ini"
+# existing directory without --force
+expect_rc 2 "existing out" "$CS" run --dynamics 2dof --out "$T/r1"
+grep -q "exists (use --force" "$T/err" && ok || bad "exists message"
+expect_rc 0 "--force" "$CS" run --dynamics 2dof --out "$T/r1" --force
+# --json prints only JSON on stdout
+expect_rc 0 "run --json" "$CS" run --dynamics 2dof --json --out "$T/r3"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["dynamics"]=="2dof"; assert "landing_speed_mps" in d and "real_time_factor" in d' "$T/out" && ok || bad "run --json is not pure JSON"
+
+# params, and the README reference generated from the same table
+expect_rc 0 "params" "$CS" params
+grep -q "parachute.diameter_m" "$T/out" && ok || bad "params lists keys"
+"$CS" params --markdown > "$T/ref.md"
+awk '/<!-- params:begin -->/{f=1;next}/<!-- params:end -->/{f=0}f' README.md > "$T/readme_ref.md"
+cmp -s "$T/ref.md" "$T/readme_ref.md" && ok || bad "README model-file reference is stale: run scripts/gen-docs.sh"
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]

@@ -280,7 +280,7 @@ typedef struct {
     int line;          /* line most recently read */
     unsigned char seen[N_PARAMS];
     int seen_line[N_PARAMS];
-    int failed;
+    int failed, fail_line;
     char *err;
     size_t errsz;
 } load_ctx;
@@ -304,6 +304,7 @@ static int handler(void *user, const char *section, const char *name, const char
         snprintf(c->err, c->errsz, "%s:%d: [%s] %s = %s: unknown section [%s] (allowed: %s)",
                  c->path, c->line, section, name, value, section, allowed);
         c->failed = 1;
+        c->fail_line = c->line;
         return 0;
     }
     const cs_param_info *p = cs_param_find(section, name);
@@ -312,6 +313,7 @@ static int handler(void *user, const char *section, const char *name, const char
         snprintf(c->err, c->errsz, "%s:%d: [%s] %s = %s: unknown key (%s)", c->path, c->line,
                  section, name, value, why);
         c->failed = 1;
+        c->fail_line = c->line;
         return 0;
     }
     size_t idx = (size_t)(p - k_params);
@@ -319,6 +321,7 @@ static int handler(void *user, const char *section, const char *name, const char
         snprintf(c->err, c->errsz, "%s:%d: [%s] %s = %s: duplicate key (first set on line %d)",
                  c->path, c->line, section, name, value, c->seen_line[idx]);
         c->failed = 1;
+        c->fail_line = c->line;
         return 0;
     }
     if (param_assign(c->m, p, value, why, sizeof why)) {
@@ -326,6 +329,7 @@ static int handler(void *user, const char *section, const char *name, const char
         snprintf(c->err, c->errsz, "%s:%d: [%s] %s = %s: %s (allowed: %s)", c->path, c->line,
                  section, name, value, why, allowed);
         c->failed = 1;
+        c->fail_line = c->line;
         return 0;
     }
     c->seen[idx] = 1;
@@ -365,7 +369,7 @@ int cs_model_load(cs_model *m, const char *path, char *err, size_t errsz)
         snprintf(err, errsz, "%s:%d: read error", path, c.line);
         return 2;
     }
-    if (c.failed) return 2;
+    if (c.failed && !(r > 0 && r < c.fail_line)) return 2;
     if (r != 0) {
         snprintf(err, errsz,
                  "%s:%d: malformed line (allowed: '[section]', 'key = value', '; comment' or "
