@@ -15,6 +15,8 @@
 #include "summary.h"
 #include "twodof.h"
 
+int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera);
+
 static const char *k_usage =
     "usage: chutesim run [MODEL] [--dynamics 2dof|lumped|multibody] [--firmware none|sil|pil]\n"
     "                    [--render] [--out DIR] [--force] [--json] [--seed N] [--set S.K=V]...\n"
@@ -136,7 +138,7 @@ int cs_cmd_run(int argc, char **argv)
 {
     cs_cli c;
     int r = cs_cli_parse(&c, argc, argv, "run",
-                         "dynamics,firmware,render,out,force,json,seed,set,video", k_usage);
+                         "dynamics,firmware,render,out,force,json,seed,set,video,width,height,fps", k_usage);
     if (r) return r == 3 ? 0 : r;
     cs_model m;
     if (cs_cli_load_model(&c, &m)) return 2;
@@ -205,8 +207,9 @@ int cs_cmd_run(int argc, char **argv)
     }
     cJSON_Delete(j);
     if (c.render) {
-        fprintf(stderr, "chutesim run: --render: renderer not linked yet\n");
-        return 2;
+        int rr = cs_render_dir_cli(o.final_dir, &c, 0);
+        if (rr) return rr;
+        if (!c.json) printf("frames in %s/frames/\n", o.final_dir);
     }
     if (rc == 1) {
         fprintf(stderr, "chutesim run: %s\n", s.message);

@@ -23,9 +23,3 @@ int cs_cmd_scenarios(int argc, char **argv)
     return todo("scenarios", "needs the firmware in the loop");
 }
 
-int cs_cmd_render(int argc, char **argv)
-{
-    (void)argc;
-    (void)argv;
-    return todo("render", "renderer not linked yet");
-}

@@ -1,0 +1,72 @@
+/* chutesim render RUN_DIR: re-render a recorded run into RUN_DIR/frames/. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#ifdef CS_HAVE_RENDER
+#include "render.h"
+#endif
+
+static const char *k_usage =
+    "usage: chutesim render RUN_DIR [--width W] [--height H] [--fps F] [--camera chase|ground]\n"
+    "                       [--force] [--video]\n"
+    "  Draws the recorded run RUN_DIR (trajectory.csv, lines.csv, scene.json, summary.json)\n"
+    "  off-screen into RUN_DIR/frames/frame_00000.png ... (default 1280x720 at 30 fps).\n"
+    "  --video also assembles RUN_DIR/descent.mp4 when ffmpeg is installed.\n";
+
+int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera);
+
+int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera)
+{
+#ifdef CS_HAVE_RENDER
+    cs_render_opts o;
+    cs_render_opts_default(&o);
+    o.width = c->width;
+    o.height = c->height;
+    o.fps = c->fps;
+    o.force = c->force;
+    o.video = c->video;
+    o.camera = camera;
+    char err[1024] = "";
+    int r = cs_render_run_dir(dir, &o, err, sizeof err);
+    if (r) fprintf(stderr, "chutesim render: %s\n", err);
+    return r;
+#else
+    (void)dir;
+    (void)c;
+    (void)camera;
+    fprintf(stderr, "chutesim render: built without the renderer (OSMesa missing)\n");
+    return 2;
+#endif
+}
+
+int cs_cmd_render(int argc, char **argv)
+{
+    /* --camera is specific to this command: take it out before the common parser */
+    int camera = 0;
+    char *args[128];
+    int n = 0;
+    for (int i = 0; i < argc && n < 128; i++) {
+        if (!strcmp(argv[i], "--camera") && i + 1 < argc) {
+            const char *v = argv[++i];
+            if (!strcmp(v, "chase"))
+                camera = 0;
+            else if (!strcmp(v, "ground"))
+                camera = 1;
+            else {
+                fprintf(stderr, "chutesim render: --camera %s: unknown (allowed: chase|ground)\n", v);
+                return 2;
+            }
+            continue;
+        }
+        args[n++] = argv[i];
+    }
+    cs_cli c;
+    int r = cs_cli_parse(&c, n, args, "render", "width,height,fps,force,video", k_usage);
+    if (r) return r == 3 ? 0 : r;
+    if (c.npositional != 1) {
+        fprintf(stderr, "chutesim render: RUN_DIR missing (usage: chutesim render RUN_DIR)\n");
+        return 2;
+    }
+    return cs_render_dir_cli(c.positional[0], &c, camera);
+}
