@@ -98,7 +98,7 @@ static uint8_t parse_coord(const char *s, const char *hemi, int16_t max_deg, cha
     min_e5 = v % 10000000L;
     if (deg > max_deg || min_e5 >= 6000000L)
         return 0;
-    e7 = deg * 10000000L + (min_e5 * 5) / 3;
+    e7 = deg * 10000000L + (min_e5 * 5 + 1) / 3; /* minutes / 60, rounded */
     if (e7 > (int32_t)max_deg * 10000000L)
         return 0;
     if (hemi[0] == neg && hemi[1] == 0)

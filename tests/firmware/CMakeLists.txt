@@ -1,0 +1,67 @@
+# Host tests of the recovery firmware (cmocka through CTest; every test is named fw_*).
+pkg_check_modules(CMOCKA cmocka)
+if(NOT CMOCKA_FOUND)
+  find_path(CMOCKA_INCLUDE_DIRS cmocka.h)
+  find_library(CMOCKA_LIBRARIES cmocka)
+endif()
+
+if(CMOCKA_LIBRARIES)
+  add_library(fw_harness STATIC fw_harness.c)
+  target_link_libraries(fw_harness PUBLIC rec_core m)
+  target_include_directories(fw_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+  foreach(t nmea triggers scenarios params)
+    add_executable(test_fw_${t} test_fw_${t}.c)
+    target_include_directories(test_fw_${t} PRIVATE ${CMOCKA_INCLUDE_DIRS})
+    target_link_libraries(test_fw_${t} PRIVATE fw_harness ${CMOCKA_LIBRARIES})
+    add_test(NAME fw_${t} COMMAND test_fw_${t})
+  endforeach()
+else()
+  message(WARNING "tests/firmware: cmocka not found (libcmocka-dev), host firmware tests skipped")
+endif()
+
+# --- AVR image budget: flash <= 24 KiB, static RAM (data + bss) <= 1 KiB -------------
+if(REC_AVR_BUILT)
+  add_test(NAME fw_avr_size
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_avr_size.sh ${AVR_SIZE} ${REC_AVR_ELF} 24576 1024)
+else()
+  add_test(NAME fw_avr_size COMMAND sh -c "echo 'fw_avr_size: AVR image not built (avr-gcc missing or CHUTESIM_AVR=OFF), skipped'; exit 77")
+  set_tests_properties(fw_avr_size PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
+# --- libFuzzer harness (clang -fsanitize=fuzzer,address), short bounded run ---------
+set(REC_FUZZ_OK OFF)
+find_program(REC_CLANG NAMES clang clang-14)
+if(REC_CLANG)
+  set(_probe ${CMAKE_CURRENT_BINARY_DIR}/fuzz_probe.c)
+  file(WRITE ${_probe} "#include <stdint.h>\n#include <stddef.h>\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n);\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }\n")
+  execute_process(COMMAND ${REC_CLANG} -fsanitize=fuzzer,address ${_probe} -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_probe
+    RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+  if(_rc EQUAL 0)
+    set(REC_FUZZ_OK ON)
+  endif()
+endif()
+set(REC_FUZZ_BIN ${CMAKE_CURRENT_BINARY_DIR}/fw_fuzz_nmea)
+if(REC_FUZZ_OK)
+  set(_fw ${PROJECT_SOURCE_DIR}/firmware)
+  if(NOT EXISTS ${_fw}/core/recovery.h)
+    get_filename_component(_fw ${CMAKE_CURRENT_SOURCE_DIR}/../../firmware ABSOLUTE)
+  endif()
+  add_custom_command(OUTPUT ${REC_FUZZ_BIN}
+    COMMAND ${REC_CLANG} -std=c11 -g -O1 -Wall -Wextra -Werror -Wmissing-prototypes
+      -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+      -I${_fw}/core ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_nmea.c ${REC_CORE_SOURCES} -lm -o ${REC_FUZZ_BIN}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_nmea.c ${REC_CORE_SOURCES}
+      ${_fw}/core/recovery.h ${_fw}/core/rec_nmea.h ${_fw}/core/rec_params.def
+    COMMENT "clang libFuzzer: fw_fuzz_nmea"
+    VERBATIM)
+  add_custom_target(fw_fuzz_nmea ALL DEPENDS ${REC_FUZZ_BIN})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  add_test(NAME fw_fuzz_short
+    COMMAND ${REC_FUZZ_BIN} -max_total_time=15 -timeout=5 -rss_limit_mb=1024 -print_final_stats=1
+      ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_seeds)
+  set_tests_properties(fw_fuzz_short PROPERTIES TIMEOUT 120)
+else()
+  add_test(NAME fw_fuzz_short COMMAND sh -c "echo 'fw_fuzz_short: clang with libFuzzer not available (install clang libclang-rt-14-dev), skipped'; exit 77")
+  set_tests_properties(fw_fuzz_short PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -1,0 +1,162 @@
+/* Host test harness for the recovery core (see fw_harness.h). */
+#include "fw_harness.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+uint16_t fw_batt_adc(double v)
+{
+    double c = floor(v / 4.0 * 1024.0 / 5.0);
+    if (c < 0)
+        c = 0;
+    if (c > 1023)
+        c = 1023;
+    return (uint16_t)c;
+}
+
+uint16_t fw_acc_adc(double g)
+{
+    double c = floor(512.0 + g * 1024.0 / 6.0 + 0.5);
+    if (c < 0)
+        c = 0;
+    if (c > 1023)
+        c = 1023;
+    return (uint16_t)c;
+}
+
+void fw_nmea_make(char *buf, size_t n, const char *body)
+{
+    unsigned sum = 0;
+    const char *b;
+    for (b = body; *b; b++)
+        sum ^= (unsigned char)*b;
+    snprintf(buf, n, "$%s*%02X\r\n", body, sum);
+}
+
+void fw_feed_str(rec_state *st, const char *s)
+{
+    for (; *s; s++)
+        rec_gps_feed_byte(st, (uint8_t)*s);
+}
+
+void fw_sim_init(fw_sim *s, uint32_t t0)
+{
+    memset(s, 0, sizeof *s);
+    rec_params_default(&s->p);
+    rec_init(&s->p, &s->st);
+    s->in.now_ms = t0;
+    s->batt_v = 12.0;
+    s->acc_g[2] = 1.0;
+    s->rc_us = 1000;
+    s->gps_period_ms = 1000;
+    s->gps_next_ms = t0;
+    s->lat_deg = 48.1173;
+    s->lon_deg = 11.5167;
+    s->alt_m = 545.4;
+    s->sats = 8;
+    s->quality = 1;
+    s->hdop = 0.9;
+    for (int i = 0; i < 4; i++)
+        s->adc_force[i] = -1;
+}
+
+void fw_sim_reinit(fw_sim *s)
+{
+    rec_init(&s->p, &s->st);
+}
+
+static void coord(char *buf, size_t n, double deg, int lon)
+{
+    double a = fabs(deg);
+    int d = (int)a;
+    double m = (a - d) * 60.0;
+    if (lon)
+        snprintf(buf, n, "%03d%08.5f,%c", d, m, deg < 0 ? 'W' : 'E');
+    else
+        snprintf(buf, n, "%02d%08.5f,%c", d, m, deg < 0 ? 'S' : 'N');
+}
+
+void fw_sim_gps_now(fw_sim *s)
+{
+    char lat[32], lon[32], body[200], line[220];
+    coord(lat, sizeof lat, s->lat_deg, 0);
+    coord(lon, sizeof lon, s->lon_deg, 1);
+    snprintf(body, sizeof body, "GPGGA,123519.00,%s,%s,%d,%02d,%.1f,%.1f,M,46.9,M,,", lat, lon,
+             s->quality, s->sats, s->hdop, s->alt_m);
+    fw_nmea_make(line, sizeof line, body);
+    fw_feed_str(&s->st, line);
+    snprintf(body, sizeof body, "GPRMC,123519.00,%c,%s,%s,%.2f,084.4,230394,003.1,W",
+             s->quality ? 'A' : 'V', lat, lon, s->speed_mps / 0.514444);
+    fw_nmea_make(line, sizeof line, body);
+    fw_feed_str(&s->st, line);
+}
+
+void fw_sim_step(fw_sim *s)
+{
+    int i;
+    if (s->gps_on && (int32_t)(s->in.now_ms - s->gps_next_ms) >= 0) {
+        fw_sim_gps_now(s);
+        s->gps_next_ms += s->gps_period_ms;
+    }
+    s->in.adc[0] = fw_batt_adc(s->batt_v);
+    for (i = 0; i < 3; i++)
+        s->in.adc[1 + i] = fw_acc_adc(s->acc_g[i]);
+    for (i = 0; i < 4; i++)
+        if (s->adc_force[i] >= 0)
+            s->in.adc[i] = (uint16_t)s->adc_force[i];
+    s->in.rc_pulse_us = s->rc_us;
+    rec_update(&s->p, &s->st, &s->in, &s->out);
+    if (s->out.relay && !s->relay_seen) {
+        s->relay_seen = 1;
+        s->relay_ms = s->in.now_ms;
+    }
+    if (s->out.servo_pulse_us == s->p.servo_open_us && !s->servo_seen) {
+        s->servo_seen = 1;
+        s->servo_ms = s->in.now_ms;
+    }
+    s->in.now_ms += REC_LOOP_MS;
+}
+
+void fw_sim_run(fw_sim *s, uint32_t ms)
+{
+    uint32_t n = ms / REC_LOOP_MS, i;
+    for (i = 0; i < n; i++)
+        fw_sim_step(s);
+}
+
+int fw_sim_run_until(fw_sim *s, uint8_t state, uint32_t max_ms)
+{
+    uint32_t n = max_ms / REC_LOOP_MS, i;
+    for (i = 0; i < n; i++) {
+        fw_sim_step(s);
+        if (s->st.state == state)
+            return 1;
+    }
+    return s->st.state == state;
+}
+
+void fw_sim_arm_by_throw(fw_sim *s)
+{
+    fw_sim_run_until(s, REC_ST_DISARMED, 5000);
+    s->acc_g[0] = 3.0;
+    s->acc_g[2] = 0.3;
+    fw_sim_run_until(s, REC_ST_ARMED, 200);
+    s->acc_g[0] = 0.0;
+    s->acc_g[2] = 1.0;
+}
+
+int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev)
+{
+    int i, found = -1;
+    rec_event e;
+    for (i = 0; i < rec_event_count(st); i++) {
+        rec_event_get(st, (uint8_t)i, &e);
+        if (e.to == to && e.from != e.to) {
+            found = i;
+            if (ev)
+                *ev = e;
+        }
+    }
+    return found;
+}

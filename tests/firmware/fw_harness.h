@@ -1,0 +1,56 @@
+/* Host test harness for the recovery core: physical inputs -> ADC counts, NMEA sentences
+ * with checksums, fixed-rate stepping. Test-only code (doubles are fine here). */
+#ifndef FW_HARNESS_H
+#define FW_HARNESS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "recovery.h"
+
+typedef struct {
+    rec_params p;
+    rec_state st;
+    rec_inputs in;
+    rec_outputs out;
+    double batt_v;     /* main battery, V */
+    double acc_g[3];   /* proper acceleration X, Y, Z, g */
+    uint16_t rc_us;    /* RC pulse, us (0 = none) */
+    int adc_force[4];  /* >= 0: raw count fed instead of the physical value */
+    int gps_on;        /* feed GGA + RMC every gps_period_ms */
+    uint32_t gps_period_ms;
+    uint32_t gps_next_ms;
+    double lat_deg, lon_deg, alt_m, speed_mps;
+    int sats, quality;
+    double hdop;
+    uint32_t relay_ms;  /* first time relay seen 1 (0 = never, valid when relay_seen) */
+    uint32_t servo_ms;  /* first time servo seen open */
+    int relay_seen, servo_seen;
+} fw_sim;
+
+/* ADC counts of a battery voltage through the 4:1 divider (5 V ref, 1024 steps). */
+uint16_t fw_batt_adc(double v);
+/* ADC counts of an accelerometer axis (512 + g * 170.67), clamped 0..1023. */
+uint16_t fw_acc_adc(double g);
+/* Writes "$body*HH\r\n" into buf. */
+void fw_nmea_make(char *buf, size_t n, const char *body);
+/* Feeds a NUL-terminated string byte by byte into the core's GPS feed. */
+void fw_feed_str(rec_state *st, const char *s);
+/* Defaults, ground state (12.0 V, 1 g on Z, RC 1000 us, GPS off), now = t0. */
+void fw_sim_init(fw_sim *s, uint32_t t0);
+/* Re-initialises the core with s->p (after changing parameters). */
+void fw_sim_reinit(fw_sim *s);
+/* One REC_LOOP_MS step: GPS bytes if due, ADC from the physical fields, rec_update. */
+void fw_sim_step(fw_sim *s);
+/* Steps for ms milliseconds (ms / REC_LOOP_MS steps). */
+void fw_sim_run(fw_sim *s, uint32_t ms);
+/* Steps until the state is `state` or max_ms elapsed; returns 1 if reached. */
+int fw_sim_run_until(fw_sim *s, uint8_t state, uint32_t max_ms);
+/* Feeds one GGA + RMC pair built from the GPS fields now. */
+void fw_sim_gps_now(fw_sim *s);
+/* Boot to DISARMED, then a hand-launch throw (3 g for 200 ms) to ARMED, then 1 g. */
+void fw_sim_arm_by_throw(fw_sim *s);
+/* Index of the last logged event with `to` state (or -1). */
+int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev);
+
+#endif

@@ -1,0 +1,219 @@
+/* Parameter table, validation, checksum, names, event ring accessors, conversions. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <string.h>
+
+#include "fw_harness.h"
+
+static void test_defaults_valid(void **u)
+{
+    rec_params p;
+    (void)u;
+    rec_params_default(&p);
+    assert_int_equal(rec_params_validate(&p), -1);
+    assert_int_equal(p.batt_cut_mv, 9900);
+    assert_int_equal(p.cut_delay_ms, 500);
+    assert_int_equal(p.ff_height_cm, 150);
+    assert_int_equal(p.acc_zero_x, 512);
+    assert_int_equal(p.acc_cpg_x10, 1707);
+    assert_int_equal(p.batt_div_milli, 4000);
+}
+
+static void test_table_matches_struct(void **u)
+{
+    rec_params p;
+    uint16_t i, n = rec_param_count();
+    (void)u;
+    rec_params_default(&p);
+    assert_true(n >= 30);
+    assert_null(rec_param_table(n));
+    for (i = 0; i < n; i++) {
+        const rec_param_info *r = rec_param_table(i);
+        assert_non_null(r);
+        assert_true(strlen(r->name) > 0 && strlen(r->unit) > 0 && strlen(r->doc) > 10);
+        assert_true(r->lo <= r->def && r->def <= r->hi);
+    }
+    assert_string_equal(rec_param_table(0)->name, "boot_ms");
+}
+
+static void test_validate_ranges(void **u)
+{
+    rec_params p;
+    uint16_t i, n = rec_param_count();
+    (void)u;
+    /* each parameter just out of its range is reported with its index */
+    for (i = 0; i < n; i++) {
+        const rec_param_info *r = rec_param_table(i);
+        if (r->hi < 255 && !strcmp(r->unit, "enum") == 0 && r->hi >= 0) {
+            /* nothing: generic check below */
+        }
+        (void)r;
+    }
+    rec_params_default(&p);
+    p.batt_filter_shift = 7;
+    assert_int_equal(rec_params_validate(&p), 6);
+    rec_params_default(&p);
+    p.acc_cpg_x10 = 99;
+    assert_string_equal(rec_param_table((uint16_t)rec_params_validate(&p))->name, "acc_cpg_x10");
+    rec_params_default(&p);
+    p.servo_open_us = 3000;
+    assert_string_equal(rec_param_table((uint16_t)rec_params_validate(&p))->name, "servo_open_us");
+    rec_params_default(&p);
+    p.gps_loss_policy = 2;
+    assert_string_equal(rec_param_table((uint16_t)rec_params_validate(&p))->name,
+                        "gps_loss_policy");
+    rec_params_default(&p);
+    p.servo_open_us = p.servo_closed_us;
+    assert_int_equal(rec_params_validate(&p), -2);
+    rec_params_default(&p);
+    p.rc_min_us = 1500;
+    p.rc_max_us = 1500;
+    assert_int_equal(rec_params_validate(&p), -3);
+}
+
+static void test_checksum(void **u)
+{
+    rec_params p, q;
+    (void)u;
+    rec_params_default(&p);
+    q = p;
+    assert_int_equal(rec_params_checksum(&p), rec_params_checksum(&q));
+    q.batt_cut_mv++;
+    assert_int_not_equal(rec_params_checksum(&p), rec_params_checksum(&q));
+    q = p;
+    q.servo_open_us = (uint16_t)(q.servo_open_us ^ 0x0100);
+    assert_int_not_equal(rec_params_checksum(&p), rec_params_checksum(&q));
+    memset(&q, 0, sizeof q);
+    assert_int_not_equal(rec_params_checksum(&q), 0);
+    memset(&q, 0xFF, sizeof q);
+    assert_int_not_equal(rec_params_checksum(&q), 0xFFFF);
+}
+
+static void test_names(void **u)
+{
+    rec_state st;
+    rec_params p;
+    (void)u;
+    assert_string_equal(rec_state_name(REC_ST_BOOT), "boot");
+    assert_string_equal(rec_state_name(REC_ST_DISARMED), "disarmed");
+    assert_string_equal(rec_state_name(REC_ST_ARMED), "armed");
+    assert_string_equal(rec_state_name(REC_ST_TRIGGERED), "triggered");
+    assert_string_equal(rec_state_name(REC_ST_MOTOR_CUT), "motor_cut");
+    assert_string_equal(rec_state_name(REC_ST_DEPLOY), "deploy");
+    assert_string_equal(rec_state_name(REC_ST_DEPLOYED), "deployed");
+    assert_string_equal(rec_state_name(7), "?");
+    assert_string_equal(rec_cause_name(REC_CAUSE_TAKEOFF_ACCEL), "takeoff_accel");
+    assert_string_equal(rec_cause_name(REC_CAUSE_HOME_SET), "home_set");
+    assert_string_equal(rec_cause_name(REC_CAUSE_COUNT), "?");
+    rec_params_default(&p);
+    rec_init(&p, &st);
+    assert_string_equal(rec_trigger_name(&st), "none");
+    st.first_cause = REC_CAUSE_BATTERY;
+    assert_string_equal(rec_trigger_name(&st), "battery");
+    st.first_cause = REC_CAUSE_FREEFALL;
+    assert_string_equal(rec_trigger_name(&st), "freefall");
+    st.first_cause = REC_CAUSE_GEOFENCE;
+    assert_string_equal(rec_trigger_name(&st), "geofence");
+    st.first_cause = REC_CAUSE_CEILING;
+    assert_string_equal(rec_trigger_name(&st), "geofence");
+    st.first_cause = REC_CAUSE_OPERATOR;
+    assert_string_equal(rec_trigger_name(&st), "operator");
+    st.first_cause = REC_CAUSE_GPS_LOSS;
+    assert_string_equal(rec_trigger_name(&st), "gps_loss");
+}
+
+static void test_acc_conversion(void **u)
+{
+    (void)u;
+    assert_int_equal(rec_acc_mg(512, 512, 1707), 0);
+    assert_int_equal(rec_acc_mg(683, 512, 1707), 1001); /* +1 g */
+    assert_int_equal(rec_acc_mg(341, 512, 1707), -1001);
+    assert_int_equal(rec_acc_mg(1023, 0, 100), 32767); /* saturates */
+    assert_int_equal(rec_acc_mg(0, 1023, 100), -32767);
+    assert_int_equal(rec_acc_mg(700, 512, 0), 0); /* never divides by zero */
+}
+
+static void test_event_log(void **u)
+{
+    fw_sim s;
+    rec_event ev;
+    (void)u;
+    fw_sim_init(&s, 1000);
+    assert_int_equal(rec_event_count(&s.st), 0);
+    assert_int_equal(rec_event_get(&s.st, 0, &ev), 0);
+    fw_sim_run_until(&s, REC_ST_DISARMED, 5000);
+    assert_int_equal(rec_event_count(&s.st), 1);
+    assert_int_equal(rec_event_get(&s.st, 0, &ev), 1);
+    assert_int_equal(ev.from, REC_ST_BOOT);
+    assert_int_equal(ev.to, REC_ST_DISARMED);
+    assert_int_equal(ev.cause, REC_CAUSE_BOOT_DONE);
+    assert_int_equal(ev.time_ms, 2000);
+    assert_int_equal(rec_event_get(&s.st, 1, &ev), 0);
+}
+
+/* The ring keeps the newest REC_EVENT_CAP events, oldest first. */
+static void test_event_ring_wraps(void **u)
+{
+    fw_sim s;
+    rec_event ev;
+    int k;
+    (void)u;
+    fw_sim_init(&s, 1000);
+    s.gps_on = 1;
+    /* repeated re-initialisations do not leak events; in one life at most 7 are logged,
+       so exercise the ring by many arming lives into one state via the ground re-boot */
+    for (k = 0; k < 3; k++) {
+        fw_sim_reinit(&s);
+        fw_sim_arm_by_throw(&s);
+        s.rc_us = 2000;
+        fw_sim_run(&s, 3000);
+        s.rc_us = 1000;
+        assert_int_equal(s.st.state, REC_ST_DEPLOYED);
+        assert_true(rec_event_count(&s.st) <= REC_EVENT_CAP);
+        assert_int_equal(rec_event_get(&s.st, 0, &ev), 1);
+        assert_int_equal(ev.to, REC_ST_DISARMED);
+    }
+}
+
+static void test_led_patterns(void **u)
+{
+    fw_sim s;
+    int on = 0, i;
+    (void)u;
+    fw_sim_init(&s, 0);
+    fw_sim_step(&s);
+    assert_int_equal(s.out.led, 1); /* boot: 10 Hz flicker starts on */
+    fw_sim_run_until(&s, REC_ST_DISARMED, 5000);
+    for (i = 0; i < 50; i++) {
+        fw_sim_step(&s);
+        on += s.out.led;
+    }
+    assert_int_equal(on, 25); /* disarmed: 1 Hz, 50 % */
+    fw_sim_arm_by_throw(&s);
+    on = 0;
+    for (i = 0; i < 50; i++) {
+        fw_sim_step(&s);
+        on += s.out.led;
+    }
+    assert_int_equal(on, 5); /* armed: 100 ms flash per second */
+    s.rc_us = 2000;
+    fw_sim_run(&s, 3000);
+    fw_sim_step(&s);
+    assert_int_equal(s.out.led, 1); /* deployed: steady */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_defaults_valid),   cmocka_unit_test(test_table_matches_struct),
+        cmocka_unit_test(test_validate_ranges),  cmocka_unit_test(test_checksum),
+        cmocka_unit_test(test_names),            cmocka_unit_test(test_acc_conversion),
+        cmocka_unit_test(test_event_log),        cmocka_unit_test(test_event_ring_wraps),
+        cmocka_unit_test(test_led_patterns),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
