@@ -389,7 +389,7 @@ static void test_geofence(void **u)
     assert_int_equal(s.st.state, REC_ST_ARMED);
     s.lat_deg = lat0 + north_deg(301.0);
     start = s.gps_next_ms; /* time of the next fix */
-    fw_sim_run(&s, start - s.in.now_ms + 1980);
+    fw_sim_run(&s, start - s.in.now_ms + 2000); /* last step at start + 1980 */
     assert_int_equal(s.st.state, REC_ST_ARMED);
     fw_sim_run(&s, 20);
     assert_int_equal(s.st.dist_m, 301);
