@@ -38,13 +38,13 @@ if(TARGET cs_vehicle)
   target_link_libraries(cs_dynamics PUBLIC cs_vehicle)
 endif()
 
-# firmware-in-the-loop
-file(GLOB CS_FWLINK_SRC CONFIGURE_DEPENDS fwlink/*.c)
-if(CS_FWLINK_SRC AND TARGET rec_core)
-  add_library(cs_fwlink STATIC ${CS_FWLINK_SRC})
-  target_include_directories(cs_fwlink PUBLIC fwlink)
-  target_link_libraries(cs_fwlink PUBLIC rec_core cs_model)
-  target_link_libraries(cs_dynamics PUBLIC cs_fwlink)
+# firmware-in-the-loop (SIL links rec_core, PIL runs the AVR ELF in simavr): own CMakeLists
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fwlink/CMakeLists.txt)
+  add_subdirectory(fwlink)
+  if(TARGET cs_fwlink)
+    target_link_libraries(cs_dynamics PUBLIC cs_fwlink)
+    target_compile_definitions(cs_dynamics PUBLIC CS_HAVE_FWLINK=1)
+  endif()
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
