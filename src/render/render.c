@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
+#include <signal.h>
 #include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -74,6 +75,30 @@ static int mkdir_p(const char *path) {
     }
   if (mkdir(tmp, 0777) != 0 && errno != EEXIST) return -1;
   return is_dir(tmp) ? 0 : -1;
+}
+
+/* Removes frames.tmp-PID / frames.old-PID left in out_dir by renders that were killed
+ * (PID no longer running); a frames.old-PID without frames/ is moved back. */
+static void clean_stale(const char *out_dir, const char *frames) {
+  DIR *d = opendir(out_dir);
+  if (!d) return;
+  struct dirent *e;
+  char p[1400];
+  while ((e = readdir(d)) != NULL) {
+    long pid;
+    int n = 0, old = 0;
+    if (sscanf(e->d_name, "frames.tmp-%ld%n", &pid, &n) == 1 && e->d_name[n] == '\0')
+      old = 0;
+    else if (sscanf(e->d_name, "frames.old-%ld%n", &pid, &n) == 1 && e->d_name[n] == '\0')
+      old = 1;
+    else
+      continue;
+    if (pid <= 0 || pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;
+    snprintf(p, sizeof p, "%s/%s", out_dir, e->d_name);
+    if (old && !path_exists(frames) && rename(p, frames) == 0) continue;
+    remove_flat_dir(p);
+  }
+  closedir(d);
 }
 
 /* ---- HUD text per view --------------------------------------------------------------- */
@@ -333,6 +358,7 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir,
   snprintf(frames, sizeof frames, "%s/frames", out_dir);
   snprintf(tmpdir, sizeof tmpdir, "%s/frames.tmp-%ld", out_dir, (long)getpid());
   snprintf(olddir, sizeof olddir, "%s/frames.old-%ld", out_dir, (long)getpid());
+  clean_stale(out_dir, frames);
   if (path_exists(frames) && !o->force) {
     cs_set_err(err, errsz, "%s exists (use --force)", frames);
     return 2;

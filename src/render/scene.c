@@ -53,7 +53,9 @@ void cs_scene_gl_setup(void) {
   glLightfv(GL_LIGHT0, GL_DIFFUSE, dif);
   glLightfv(GL_LIGHT0, GL_SPECULAR, spec);
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, model_amb);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  /* One-sided lighting: the inside of the canopy shows the lit outside colour, as the
+   * translucent fabric does when seen from below. */
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
   glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
   glEnable(GL_COLOR_MATERIAL);
   glEnable(GL_NORMALIZE);
@@ -338,10 +340,12 @@ static void draw_sky(double pitch, double fovy) {
   glLoadIdentity();
   double tf = tan(0.5 * fovy);
   double yh = tan(-pitch) / tf;
-  double bands = 12;
+  /* Only above the horizon (a little margin): the ground covers the rest. */
+  double y0 = clampd(yh - 0.1, -1, 1);
+  const int bands = 12;
   glBegin(GL_QUAD_STRIP);
   for (int i = 0; i <= bands; i++) {
-    double y = -1 + 2 * i / bands;
+    double y = y0 + (1 - y0) * i / bands;
     /* Elevation of this screen row above the horizon, approximately. */
     double el = atan(y * tf) + pitch;
     double a = clampd(el / (55 * CS_PI / 180), 0, 1);
@@ -353,7 +357,6 @@ static void draw_sky(double pitch, double fovy) {
     glVertex2d(1, y);
   }
   glEnd();
-  (void)yh;
   glEnable(GL_DEPTH_TEST);
 }
 
@@ -405,15 +408,26 @@ static void draw_ground(const double eye[3], const double target[3], double px_s
     }
     glEnd();
   }
+  /* Major lines fade out towards 600 m from the target, so the grid has no hard edge. */
   glLineWidth((float)(1.5 * px_scale));
-  glColor4f(0.92f, 0.96f, 0.85f, 0.45f);
   glBegin(GL_LINES);
-  double M = 1000;
-  for (int i = -100; i <= 100; i++) {
+  const double M = 600;
+  const float mc[3] = {0.92f, 0.96f, 0.85f}, ma = 0.45f;
+  for (int i = -60; i <= 60; i++) {
     double x = cx + 10 * i, y = cy + 10 * i;
+    float a = (float)(ma * (1 - fabs((double)i) / 61));
+    glColor4f(mc[0], mc[1], mc[2], 0);
     glVertex3d(x, cy - M, 0);
+    glColor4f(mc[0], mc[1], mc[2], a);
+    glVertex3d(x, cy, 0);
+    glVertex3d(x, cy, 0);
+    glColor4f(mc[0], mc[1], mc[2], 0);
     glVertex3d(x, cy + M, 0);
     glVertex3d(cx - M, y, 0);
+    glColor4f(mc[0], mc[1], mc[2], a);
+    glVertex3d(cx, y, 0);
+    glVertex3d(cx, y, 0);
+    glColor4f(mc[0], mc[1], mc[2], 0);
     glVertex3d(cx + M, y, 0);
   }
   glEnd();
@@ -539,7 +553,8 @@ void cs_scene_draw(cs_view_state *vs, const cs_run_data *rd, const cs_frame_stat
   glScissor(vx, vy, vw, vh);
   glEnable(GL_SCISSOR_TEST);
   glClearStencil(0);
-  glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  glClearColor(sky_horizon[0], sky_horizon[1], sky_horizon[2], 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   draw_sky(pitch, fovy);
 
   glMatrixMode(GL_PROJECTION);
