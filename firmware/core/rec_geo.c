@@ -16,10 +16,7 @@ uint32_t rec_haversine_m(int32_t lat1_e7, int32_t lon1_e7, int32_t lat2_e7, int3
     float s1 = sinf(dlat_h), s2 = sinf(dlon_h);
     float a = s1 * s1 + cosf((float)lat1_e7 * REC_E7_TO_RAD) * cosf((float)lat2_e7 * REC_E7_TO_RAD) *
                             s2 * s2;
-    float d;
-    if (a > 1.0f)
-        a = 1.0f;
-    d = 2.0f * REC_EARTH_RADIUS_M * asinf(sqrtf(a));
+    float d = 2.0f * REC_EARTH_RADIUS_M * asinf(sqrtf(fminf(a, 1.0f))); /* a <= 1 despite rounding */
     return (uint32_t)(d + 0.5f);
 }
 

@@ -103,6 +103,15 @@ static void test_recovers_after_garbage(void **unused)
     assert_int_equal(p.n_ok, 3);
     assert_int_equal(p.n_err, 3);
     assert_true(p.len <= REC_NMEA_MAX_BODY);
+    /* counters saturate */
+    p.n_ok = 0xFFFF;
+    p.n_err = 0xFFFF;
+    for (i = 0; good[i]; i++)
+        rec_nmea_feed(&p, (uint8_t)good[i], &s);
+    rec_nmea_feed(&p, '$', &s);
+    rec_nmea_feed(&p, '\n', &s);
+    assert_int_equal(p.n_ok, 0xFFFF);
+    assert_int_equal(p.n_err, 0xFFFF);
 }
 
 /* Exactly REC_NMEA_MAX_BODY body bytes are accepted, one more is over-long. */

@@ -40,18 +40,43 @@ static void test_table_matches_struct(void **u)
     assert_string_equal(rec_param_table(0)->name, "boot_ms");
 }
 
+/* Sets parameter number idx (rec_params.def order) to v. */
+static void set_param(rec_params *p, uint16_t idx, int32_t v)
+{
+    uint16_t i = 0;
+#define REC_PARAM(type, name, def, lo, hi, unit, doc)                                            \
+    if (i++ == idx)                                                                              \
+        p->name = (type)v;
+#include "rec_params.def"
+#undef REC_PARAM
+}
+
 static void test_validate_ranges(void **u)
 {
     rec_params p;
     uint16_t i, n = rec_param_count();
     (void)u;
-    /* each parameter just out of its range is reported with its index */
+    /* each parameter just outside its range (where representable) is reported by index,
+       and at both ends of its range is accepted */
     for (i = 0; i < n; i++) {
         const rec_param_info *r = rec_param_table(i);
-        if (r->hi < 255 && !strcmp(r->unit, "enum") == 0 && r->hi >= 0) {
-            /* nothing: generic check below */
+        rec_params_default(&p);
+        set_param(&p, i, r->hi + 1);
+        assert_int_equal(rec_params_validate(&p), i);
+        if (r->lo > 0) {
+            rec_params_default(&p);
+            set_param(&p, i, r->lo - 1);
+            assert_int_equal(rec_params_validate(&p), i);
         }
-        (void)r;
+        rec_params_default(&p);
+        set_param(&p, i, r->lo);
+        if (strcmp(r->name, "rc_max_us") && strcmp(r->name, "servo_open_us") &&
+            strcmp(r->name, "servo_closed_us"))
+            assert_int_equal(rec_params_validate(&p), -1);
+        set_param(&p, i, r->hi);
+        if (strcmp(r->name, "rc_min_us") && strcmp(r->name, "servo_open_us") &&
+            strcmp(r->name, "servo_closed_us"))
+            assert_int_equal(rec_params_validate(&p), -1);
     }
     rec_params_default(&p);
     p.batt_filter_shift = 7;
@@ -155,28 +180,31 @@ static void test_event_log(void **u)
     assert_int_equal(rec_event_get(&s.st, 1, &ev), 0);
 }
 
-/* The ring keeps the newest REC_EVENT_CAP events, oldest first. */
+/* The ring keeps the newest REC_EVENT_CAP events, oldest first (white-box: a normal life
+ * logs at most 7 events, so the ring is pre-filled through the caller-owned state). */
 static void test_event_ring_wraps(void **u)
 {
     fw_sim s;
     rec_event ev;
-    int k;
+    uint8_t i;
     (void)u;
     fw_sim_init(&s, 1000);
-    s.gps_on = 1;
-    /* repeated re-initialisations do not leak events; in one life at most 7 are logged,
-       so exercise the ring by many arming lives into one state via the ground re-boot */
-    for (k = 0; k < 3; k++) {
-        fw_sim_reinit(&s);
-        fw_sim_arm_by_throw(&s);
-        s.rc_us = 2000;
-        fw_sim_run(&s, 3000);
-        s.rc_us = 1000;
-        assert_int_equal(s.st.state, REC_ST_DEPLOYED);
-        assert_true(rec_event_count(&s.st) <= REC_EVENT_CAP);
-        assert_int_equal(rec_event_get(&s.st, 0, &ev), 1);
-        assert_int_equal(ev.to, REC_ST_DISARMED);
+    for (i = 0; i < REC_EVENT_CAP; i++) {
+        s.st.events[i].time_ms = i;
+        s.st.events[i].cause = REC_CAUSE_NONE;
     }
+    s.st.ev_head = 3;
+    s.st.ev_count = REC_EVENT_CAP;
+    s.st.ev_total = 0xFFFF;
+    fw_sim_run_until(&s, REC_ST_DISARMED, 5000);
+    assert_int_equal(rec_event_count(&s.st), REC_EVENT_CAP);
+    assert_int_equal(s.st.ev_total, 0xFFFF); /* saturates */
+    rec_event_get(&s.st, 0, &ev);
+    assert_int_equal(ev.time_ms, 4); /* the oldest after overwriting slot 3 */
+    rec_event_get(&s.st, REC_EVENT_CAP - 1, &ev);
+    assert_int_equal(ev.to, REC_ST_DISARMED);
+    assert_int_equal(ev.cause, REC_CAUSE_BOOT_DONE);
+    assert_int_equal(rec_event_get(&s.st, REC_EVENT_CAP, &ev), 0);
 }
 
 static void test_led_patterns(void **u)

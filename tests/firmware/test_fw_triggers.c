@@ -632,6 +632,116 @@ static void test_wrap(void **u)
     assert_int_equal(s.st.state, REC_ST_ARMED);
 }
 
+
+/* Triggers switched off (0 = off) never fire, whatever the inputs. */
+static void test_triggers_off(void **u)
+{
+    fw_sim s;
+    (void)u;
+    fw_sim_init(&s, T0);
+    s.p.op_thresh_us = 0;
+    s.p.ff_thresh_mg = 0;
+    s.p.batt_cut_mv = 0;
+    s.p.geo_radius_m = 0;
+    s.p.geo_ceiling_m = 0;
+    fw_sim_reinit(&s);
+    s.gps_on = 1;
+    fw_sim_arm_by_throw(&s);
+    fw_sim_run(&s, 2000);
+    s.rc_us = 2000;
+    s.acc_g[2] = 0.0;
+    s.batt_v = 5.0;
+    s.lat_deg += 0.1;
+    s.alt_m += 1000.0;
+    fw_sim_run(&s, 20000);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+}
+
+/* Everything at once: the first cause by priority is kept (operator, free fall, battery,
+ * geofence, ceiling, GPS loss), the others are still evaluated. */
+static void test_simultaneous(void **u)
+{
+    fw_sim s;
+    (void)u;
+    fw_sim_init(&s, T0);
+    s.p.batt_filter_shift = 0;
+    s.p.op_persist_ms = 4000;
+    s.p.batt_persist_ms = 4000;
+    s.p.geo_persist_ms = 4000;
+    s.p.gps_loss_policy = 1;
+    s.p.gps_loss_ms = 4000;
+    s.p.ff_height_cm = 1999; /* 2019 ms */
+    fw_sim_reinit(&s);
+    s.gps_on = 1;
+    s.gps_period_ms = 200;
+    fw_sim_arm_by_throw(&s);
+    fw_sim_run(&s, 1000);
+    assert_int_equal(s.st.home_set, 1);
+    /* all conditions start together; free fall is the shortest here (2.02 s + hold-off) */
+    s.acc_g[2] = 0.0;
+    s.batt_v = 8.0;
+    s.lat_deg += 0.01;
+    s.alt_m += 500.0;
+    fw_sim_run(&s, 100);
+    s.gps_on = 0;
+    fw_sim_run(&s, 5000);
+    assert_string_equal(rec_trigger_name(&s.st), "freefall");
+    /* free fall off: battery and geofence and ceiling and GPS loss coincide */
+    fw_sim_init(&s, T0);
+    s.p.batt_filter_shift = 0;
+    s.p.batt_persist_ms = 600;
+    s.p.geo_persist_ms = 600;
+    s.p.gps_loss_policy = 1;
+    s.p.gps_loss_ms = 600;
+    s.p.ff_thresh_mg = 0;
+    fw_sim_reinit(&s);
+    s.gps_on = 1;
+    s.gps_period_ms = 200;
+    fw_sim_arm_by_throw(&s);
+    fw_sim_run(&s, 1000);
+    s.batt_v = 8.0;
+    s.lat_deg += 0.01;
+    s.alt_m += 500.0;
+    s.gps_on = 0;
+    fw_sim_gps_now(&s);
+    fw_sim_step(&s);
+    s.st.p_geo.active = 1; /* white-box: all persistence timers expire in the same loop */
+    s.st.p_geo.since_ms = s.in.now_ms - 600;
+    s.st.p_ceil.active = 1;
+    s.st.p_ceil.since_ms = s.in.now_ms - 600;
+    s.st.p_batt.active = 1;
+    s.st.p_batt.since_ms = s.in.now_ms - 600;
+    s.st.last_fix_ms = s.in.now_ms - 600;
+    fw_sim_gps_now(&s);
+    fw_sim_step(&s);
+    assert_string_equal(rec_trigger_name(&s.st), "battery");
+}
+
+/* GGA without altitude, RMC without speed: not a good fix, no speed update. */
+static void test_partial_sentences(void **u)
+{
+    fw_sim s;
+    char line[120];
+    int i;
+    (void)u;
+    fw_sim_init(&s, T0);
+    fw_sim_arm_by_throw(&s);
+    for (i = 0; i < 5; i++) {
+        fw_nmea_make(line, sizeof line, "GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,,M,,M,,");
+        fw_feed_str(&s.st, line);
+        fw_nmea_make(line, sizeof line, "GPGGA,123519,,,,,1,08,0.9,545.4,M,,M,,");
+        fw_feed_str(&s.st, line);
+        fw_nmea_make(line, sizeof line, "GPRMC,123519,A,4807.038,N,01131.000,E,,084.4,230394,,");
+        fw_feed_str(&s.st, line);
+        fw_nmea_make(line, sizeof line, "GPRMC,123519,V,4807.038,N,01131.000,E,5.0,084.4,230394,,");
+        fw_feed_str(&s.st, line);
+        fw_sim_run(&s, 1000);
+    }
+    assert_int_equal(s.st.home_set, 0);
+    assert_int_equal(s.st.gps.speed_cms, 0);
+    assert_int_equal(s.st.gps.ever_fix, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -656,6 +766,9 @@ int main(void)
         cmocka_unit_test(test_sequence_order),
         cmocka_unit_test(test_first_cause_kept),
         cmocka_unit_test(test_wrap),
+        cmocka_unit_test(test_triggers_off),
+        cmocka_unit_test(test_simultaneous),
+        cmocka_unit_test(test_partial_sentences),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
