@@ -131,7 +131,7 @@ static void fill_hud(hud_info *hi, const view_ctx *v, const cs_frame_state *fs, 
   snprintf(hi->lines[n++], 64, "time     %8.2f s", fs->t);
   snprintf(hi->lines[n++], 64, "altitude %8.1f m", fs->pos[2]);
   snprintf(hi->lines[n++], 64, "speed    %8.2f m/s", sp);
-  snprintf(hi->lines[n++], 64, "descent  %8.2f m/s", -fs->vel[2]);
+  snprintf(hi->lines[n++], 64, "descent  %8.2f m/s", 0.0 - fs->vel[2] + 0.0);
   snprintf(hi->lines[n++], 64, "phase    %s", fs->phase[0] ? fs->phase : "-");
   snprintf(hi->lines[n++], 64, "trigger  %s", rd->trigger[0] ? rd->trigger : "-");
   if (fs->peak_tension_N >= 0)

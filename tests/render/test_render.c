@@ -360,6 +360,49 @@ static void test_video_without_ffmpeg(void **state) {
   assert_int_equal(access(mp4, F_OK), -1);
 }
 
+/* A stand-in ffmpeg on PATH records its arguments and creates its output file. */
+static void test_video_with_ffmpeg(void **state) {
+  (void)state;
+  char dir[600], bin[600], script[700], args[700], mp4[700];
+  sub(dir, sizeof dir, "video_ok");
+  sub(bin, sizeof bin, "fakebin");
+  mkdir(bin, 0777);
+  snprintf(args, sizeof args, "%s/args.txt", dir);
+  snprintf(script, sizeof script, "%s/ffmpeg", bin);
+  FILE *f = fopen(script, "w");
+  assert_non_null(f);
+  fprintf(f, "#!/bin/sh\nprintf '%%s\\n' \"$@\" > '%s'\nfor a; do last=$a; done\n"
+             "echo fake > \"$last\"\n", args);
+  fclose(f);
+  chmod(script, 0755);
+  cs_render_write_synthetic_run(dir, 0.3, 100.0, 0, NULL, 0);
+  cs_render_opts o;
+  small_opts(&o);
+  o.video = 1;
+  char *old = getenv("PATH") ? strdup(getenv("PATH")) : NULL;
+  char path[1400];
+  snprintf(path, sizeof path, "%s:%s", bin, old ? old : "/usr/bin:/bin");
+  setenv("PATH", path, 1);
+  char err[512] = "";
+  int rc = cs_render_run_dir(dir, &o, err, sizeof err);
+  if (old) {
+    setenv("PATH", old, 1);
+    free(old);
+  }
+  assert_int_equal(rc, 0);
+  snprintf(mp4, sizeof mp4, "%s/descent.mp4", dir);
+  assert_int_equal(access(mp4, F_OK), 0);
+  f = fopen(args, "r");
+  assert_non_null(f);
+  char all[4096];
+  size_t n = fread(all, 1, sizeof all - 1, f);
+  all[n] = '\0';
+  fclose(f);
+  assert_non_null(strstr(all, "-framerate\n10\n"));
+  assert_non_null(strstr(all, "frames/frame_%05d.png"));
+  assert_non_null(strstr(all, "yuv420p"));
+}
+
 static void test_bad_options(void **state) {
   (void)state;
   char dir[600];
@@ -387,6 +430,7 @@ int main(int argc, char **argv) {
       cmocka_unit_test_setup_teardown(test_force_and_tmp, setup, teardown),
       cmocka_unit_test_setup_teardown(test_compare, setup, teardown),
       cmocka_unit_test_setup_teardown(test_video_without_ffmpeg, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_video_with_ffmpeg, setup, teardown),
       cmocka_unit_test_setup_teardown(test_bad_options, setup, teardown),
   };
   if (argc > 1) cmocka_set_test_filter(argv[1]);
