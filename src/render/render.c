@@ -479,7 +479,7 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir,
     pthread_mutex_unlock(&p.mu);
     if (o->progress) {
       double el = now_s() - load_end;
-      if (el - last_prog > 0.1 || k + 1 == nframes) {
+      if (el - last_prog > 0.1 && k + 1 < nframes) {
         progress(k + 1, nframes, el, 0);
         last_prog = el;
       }
