@@ -121,12 +121,16 @@ typedef struct {
 static void fill_hud(hud_info *hi, const view_ctx *v, const cs_frame_state *fs, int compare) {
   const cs_run_data *rd = &v->rd;
   double sp = sqrt(fs->vel[0] * fs->vel[0] + fs->vel[1] * fs->vel[1] + fs->vel[2] * fs->vel[2]);
-  const char *model = rd->model[0] ? rd->model : "?";
-  const char *dyn = rd->dynamics[0] ? rd->dynamics : "?";
+  /* Without summary.json the run directory's name stands in for the model. */
+  const char *base = strrchr(rd->dir, '/');
+  base = base && base[1] ? base + 1 : rd->dir;
+  const char *model = rd->model[0] ? rd->model : base;
   if (compare)
     snprintf(hi->title, sizeof hi->title, "%s | model %s", v->label, model);
+  else if (rd->dynamics[0])
+    snprintf(hi->title, sizeof hi->title, "model %s | dynamics %s", model, rd->dynamics);
   else
-    snprintf(hi->title, sizeof hi->title, "model %s | dynamics %s", model, dyn);
+    snprintf(hi->title, sizeof hi->title, "model %s", model);
   int n = 0;
   snprintf(hi->lines[n++], 64, "time     %8.2f s", fs->t);
   snprintf(hi->lines[n++], 64, "altitude %8.1f m", fs->pos[2]);

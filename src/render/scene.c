@@ -362,18 +362,24 @@ static void draw_sky(double pitch, double fovy) {
 
 static void draw_ground(const double eye[3], const double target[3], double px_scale) {
   static const float grass[3] = {0.36f, 0.55f, 0.27f};
-  double R = 5000;
+  /* Concentric rings around the eye: fixed-function fog is evaluated per vertex, so the
+   * ground must be tessellated for the fog to follow distance. */
+  static const double radii[] = {0, 25, 60, 120, 240, 480, 900, 1500, 2300, 3300, 4500, 6000};
+  const int nr = (int)(sizeof radii / sizeof radii[0]), seg = 36;
   glEnable(GL_LIGHTING);
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(2.0f, 4.0f);
   glColor3fv(grass);
   glNormal3d(0, 0, 1);
-  glBegin(GL_QUADS);
-  glVertex3d(eye[0] - R, eye[1] - R, 0);
-  glVertex3d(eye[0] + R, eye[1] - R, 0);
-  glVertex3d(eye[0] + R, eye[1] + R, 0);
-  glVertex3d(eye[0] - R, eye[1] + R, 0);
-  glEnd();
+  for (int r = 0; r + 1 < nr; r++) {
+    glBegin(GL_QUAD_STRIP);
+    for (int i = 0; i <= seg; i++) {
+      double a = 2 * CS_PI * i / seg, c = cos(a), s = sin(a);
+      glVertex3d(eye[0] + radii[r] * c, eye[1] + radii[r] * s, 0);
+      glVertex3d(eye[0] + radii[r + 1] * c, eye[1] + radii[r + 1] * s, 0);
+    }
+    glEnd();
+  }
   glDisable(GL_POLYGON_OFFSET_FILL);
 
   /* Grid: 10 m major lines over 2 km, 1 m minor lines near the target while the camera is

@@ -4,10 +4,16 @@ pkg_check_modules(CS_RENDER_TEST_PKG REQUIRED IMPORTED_TARGET cmocka libpng)
 add_executable(test_render test_render.c)
 target_link_libraries(test_render PRIVATE cs_render PkgConfig::CS_RENDER_TEST_PKG)
 
-foreach(t frame_structure ground_camera frame_count missing_dir missing_trajectory
+foreach(t frame_structure ground_camera minimal_columns frame_count missing_dir missing_trajectory
           malformed_trajectory malformed_optional_files force_and_tmp compare
           video_without_ffmpeg video_with_ffmpeg bad_options)
   add_test(NAME render_${t} COMMAND test_render test_${t})
   set_tests_properties(render_${t} PROPERTIES TIMEOUT 120 ENVIRONMENT
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endforeach()
+
+# The benchmark runs end to end (small frames so that the suite stays fast).
+add_test(NAME render_bench_smoke COMMAND cs_render_bench --width 320 --height 180 --fps 10)
+set_tests_properties(render_bench_smoke PROPERTIES TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "render: 101 frames 320x180 in [0-9.]+ s = [0-9.]+ frames/s"
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")

@@ -179,6 +179,38 @@ static void test_ground_camera(void **state) {
   free(px);
 }
 
+/* A 2-DOF style log (no attitude, no canopy position, extra columns): the canopy is
+ * drawn trailing the payload from the inflation column. */
+static void test_minimal_columns(void **state) {
+  (void)state;
+  char dir[600], path[700];
+  sub(dir, sizeof dir, "twodof");
+  char text[65536];
+  size_t n = (size_t)snprintf(text, sizeof text,
+                              "t_s,x_m,y_m,z_m,speed_mps,inflation,cds_m2,phase\n");
+  for (int i = 0; i <= 100; i++) {
+    double t = 0.02 * i, infl = t < 0.4 ? 0 : (t > 1.4 ? 1 : (t - 0.4));
+    n += (size_t)snprintf(text + n, sizeof text - n, "%.2f,%.3f,0,%.3f,9,%.3f,0.5,%s\n", t,
+                          3.0 * t, 60 - 6.0 * t, infl, t < 0.4 ? "deploying" : "descent");
+  }
+  write_file(dir, "trajectory.csv", text);
+  cs_render_opts o;
+  small_opts(&o);
+  char err[512] = "";
+  assert_int_equal(cs_render_run_dir(dir, &o, err, sizeof err), 0);
+  snprintf(path, sizeof path, "%s/frames/frame_00020.png", dir);
+  int w = 0, h = 0;
+  unsigned char *px = read_png(path, &w, &h);
+  assert_non_null(px);
+  int orange = 0;
+  for (int i = 0; i < w * h; i++) orange += is_orange(px + (size_t)i * 4);
+  assert_true(orange > w * h / 100);
+  /* Ground below the horizon is grass, not fog, in the lower corners. */
+  const unsigned char *g = px + ((size_t)(h - 4) * w + (w - 40)) * 4;
+  assert_true(g[1] > g[0] && g[1] > g[2]);
+  free(px);
+}
+
 static void check_count_and_decode(const char *dir, int expect, int w_expect, int h_expect) {
   char frames[700], path[800];
   snprintf(frames, sizeof frames, "%s/frames", dir);
@@ -422,6 +454,7 @@ int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_frame_structure, setup, teardown),
       cmocka_unit_test_setup_teardown(test_ground_camera, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_minimal_columns, setup, teardown),
       cmocka_unit_test_setup_teardown(test_frame_count, setup, teardown),
       cmocka_unit_test_setup_teardown(test_missing_dir, setup, teardown),
       cmocka_unit_test_setup_teardown(test_missing_trajectory, setup, teardown),
