@@ -296,7 +296,9 @@ static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz
   int t_field = -1, max_i = -1, max_j = -1;
   int *fi = malloc(sizeof(int) * (size_t)nf), *fj = malloc(sizeof(int) * (size_t)nf),
       *fc = malloc(sizeof(int) * (size_t)nf);
+  char **hdr = malloc(sizeof(char *) * (size_t)nf); /* names stay valid inside buf */
   for (int k = 0; k < nf; k++) {
+    hdr[k] = r.fields[k];
     int i, j, n = 0;
     char c;
     fi[k] = -1;
@@ -356,21 +358,28 @@ static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz
       rd->lines_p = realloc(rd->lines_p, sizeof(float) * per_row * (size_t)cap);
     }
     float *p = rd->lines_p + per_row * (size_t)rd->lines_rows;
+    int finite = 1;
     for (int k = 0; k < nf; k++) {
       if (k != t_field && fi[k] < 0) continue;
       double v;
-      if (!parse_number(r.fields[k], &v) || !isfinite(v)) {
-        cs_set_err(err, errsz, "%s:%d:%d: column '%s': '%s' is not a finite number", path,
-                   r.line_no, r.cols[k], k == t_field ? "t_s" : "line node", r.fields[k]);
+      if (!parse_number(r.fields[k], &v)) {
+        cs_set_err(err, errsz, "%s:%d:%d: column '%s': '%s' is not a number", path, r.line_no,
+                   r.cols[k], hdr[k], r.fields[k]);
         status = 2;
         break;
       }
+      if (!isfinite(v)) finite = 0;
       if (k == t_field)
         rd->lines_t[rd->lines_rows] = v;
       else
         p[((size_t)fi[k] * (size_t)nn + (size_t)fj[k]) * 3 + (size_t)fc[k]] = (float)v;
     }
     if (status) break;
+    if (!finite) {
+      fprintf(stderr, "render: %s:%d: non-finite value; using the %d rows before it\n", path,
+              r.line_no, rd->lines_rows);
+      break;
+    }
     if (rd->lines_rows > 0 && rd->lines_t[rd->lines_rows] < rd->lines_t[rd->lines_rows - 1]) {
       cs_set_err(err, errsz, "%s:%d:%d: t_s goes backwards", path, r.line_no, r.cols[t_field]);
       status = 2;
@@ -385,6 +394,7 @@ static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz
   free(fi);
   free(fj);
   free(fc);
+  free(hdr);
   free(buf);
   if (!status && rd->lines_rows > 0) {
     rd->lines_n = nl;

@@ -62,8 +62,9 @@ int cs_render_write_synthetic_run(const char *dir, double duration_s, double rat
              "line_tension_N,extra_unknown\n");
   int n = (int)floor(duration_s * rate_hz + 1e-9) + 1;
   double x = 0, y = 0, z = 120, vx = 18, vy = 0, vz = 0;
-  const double t_fail = 0.2 * duration_s, t_dep = 0.25 * duration_s, t_str = 0.3 * duration_s,
-               t_full = 0.4 * duration_s;
+  /* Event times scale with the duration up to 10 s; longer runs just descend longer. */
+  const double ts = duration_s < 10 ? duration_s : 10;
+  const double t_fail = 0.2 * ts, t_dep = 0.25 * ts, t_str = 0.3 * ts, t_full = 0.4 * ts;
   for (int k = 0; k < n; k++) {
     double t = k / rate_hz, dt = 1 / rate_hz;
     const char *phase;
@@ -107,6 +108,7 @@ int cs_render_write_synthetic_run(const char *dir, double duration_s, double rat
       ay = 0;
       az = (-vz / (sp > 1e-6 ? sp : 1)) * (1 - up) + up;
       double an = sqrt(ax * ax + ay * ay + az * az);
+      if (an < 1e-9) ax = ay = 0, az = an = 1;
       ax /= an;
       ay /= an;
       az /= an;

@@ -318,7 +318,7 @@ static void test_malformed_optional_files(void **state) {
   write_file(dir, "lines.csv",
              "t_s,line0_p0_x_m,line0_p0_y_m,line0_p0_z_m,line0_p1_x_m,line0_p1_y_m,line0_p1_z_m\n"
              "0,0,0,50,0,0,x52\n");
-  expect_input_error(dir, "lines.csv:2:", "x52");
+  expect_input_error(dir, "lines.csv:2:", "line0_p1_z_m");
 }
 
 static void test_force_and_tmp(void **state) {
