@@ -1,0 +1,396 @@
+/* Rigid-lumped 6-DOF model (the paper's Phase II, 7.3-7.5): one ODE body.
+ * Before line stretch: the UAV with the packed canopy (point-mass-like flight forces from
+ * src/vehicle, attitude held by the autopilot or tumbling freely).
+ * From line stretch: canopy + lines + payload as one rigid body, inertia from Table 7.1
+ * (cs_inertia_table71, parallel-axis theorem), origin at the system CG. The UAV body z axis
+ * is the canopy axis (skirt -> apex); at line stretch the system is turned (minimal rotation)
+ * so that the canopy trails along the air flow, keeping the CG velocity. Canopy force
+ * C_D(alpha_sp) q S0 (eq. 7.27) at the centre of pressure (shell centroid) and moment
+ * 2 q S0 R0 [C_m(beta), C_m(alpha), 0] (eq. 7.28), drag area scaled by the inflation law.
+ * Added mass: isotropic m_a = k rho (2/3) pi R^3 (R = Rp sqrt(inflation)) folded into the ODE
+ * mass (gravity acts on the structural mass only), transverse inertia += m_a d_cp^2, and the
+ * momentum term -dm_a/dt v_air at the centre of pressure. */
+#include <math.h>
+#include <ode/ode.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aero.h"
+#include "design.h"
+#include "dyn.h"
+#include "uav.h"
+
+typedef struct {
+    const cs_model *m;
+    const cs_sim_env *env;
+    dWorldID w;
+    dBodyID b;
+    cs_aero *aero;
+    unsigned mask;
+    int canopy;        /* 0 UAV flight, 1 parachute system */
+    int ejected;
+    double t_eject;
+    double m_struct, m_uav, ma, I_sys[3], I_uav[3], I_cur[3];
+    double r_pl[3], r_sk[3], r_cp[3]; /* body-frame offsets from the CG */
+    double R0, S0, Rp;
+    double v_prev[3], w_prev[3];
+    double F_mom[3];
+    cs_dyn_sample s;
+} lumped;
+
+static int g_ode_users;
+
+static void rot(const dReal *R, const double v[3], double o[3])
+{
+    /* ODE matrices are 3x4 row-major */
+    for (int i = 0; i < 3; i++) o[i] = R[4 * i] * v[0] + R[4 * i + 1] * v[1] + R[4 * i + 2] * v[2];
+}
+static void rotT(const dReal *R, const double v[3], double o[3])
+{
+    for (int i = 0; i < 3; i++) o[i] = R[i] * v[0] + R[4 + i] * v[1] + R[8 + i] * v[2];
+}
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+static double dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void set_mass(lumped *L, double mass, const double I[3])
+{
+    dMass dm;
+    dMassSetZero(&dm);
+    dMassSetParameters(&dm, mass, 0, 0, 0, I[0], I[1], I[2], 0, 0, 0);
+    dBodySetMass(L->b, &dm);
+    memcpy(L->I_cur, I, sizeof L->I_cur);
+}
+
+static void sys_mass(lumped *L)
+{
+    double I[3] = {L->I_sys[0], L->I_sys[1], L->I_sys[2]};
+    double d2 = L->r_cp[2] * L->r_cp[2];
+    I[0] += L->ma * d2;
+    I[1] += L->ma * d2;
+    set_mass(L, L->m_struct + L->ma, I);
+}
+
+static void *l_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_init *in, char *err,
+                      size_t errsz)
+{
+    lumped *L = calloc(1, sizeof *L);
+    if (!L) {
+        snprintf(err, errsz, "out of memory");
+        return NULL;
+    }
+    L->m = m;
+    L->env = env;
+    L->mask = in->force_mask;
+    L->aero = cs_aero_create(m, err, errsz);
+    if (!L->aero) {
+        free(L);
+        return NULL;
+    }
+    if (g_ode_users++ == 0) dInitODE2(0);
+    L->w = dWorldCreate();
+    dWorldSetGravity(L->w, 0, 0, 0); /* gravity is a force source of its own */
+    L->b = dBodyCreate(L->w);
+    dBodySetGyroscopicMode(L->b, 1);
+    L->m_struct = cs_model_total_mass(m);
+    L->R0 = m->parachute_diameter_m / 2;
+    L->S0 = cs_model_s0(m);
+    L->Rp = m->parachute_inflated_radius_ratio * L->R0;
+    /* UAV with packed canopy: slender-body estimate from span and length */
+    double sp = m->uav_wingspan_m, ln = m->uav_length_m, M = L->m_struct;
+    L->I_uav[0] = M * sp * sp / 24;
+    L->I_uav[1] = M * ln * ln / 16;
+    L->I_uav[2] = L->I_uav[0] + L->I_uav[1];
+    /* parachute system, Table 7.1 */
+    cs_inertia ti;
+    cs_inertia_table71(m, &ti);
+    L->I_sys[0] = ti.Ixx_kgm2;
+    L->I_sys[1] = ti.Iyy_kgm2;
+    L->I_sys[2] = ti.Izz_kgm2;
+    double sg = (L->Rp - m->uav_payload_side_m / sqrt(2)) / m->parachute_line_length_m;
+    if (sg > 1) sg = 1;
+    double zp = -m->parachute_line_length_m * sqrt(1 - sg * sg) - m->uav_payload_side_m / 2;
+    double zc, Ia, It;
+    cs_shell_inertia(m->parachute_mass_kg, L->Rp, m->parachute_shape_ratio, &zc, &Ia, &It);
+    double zcg = ti.cg_z_m;
+    L->r_pl[2] = zp - zcg;
+    L->r_sk[2] = -zcg;
+    L->r_cp[2] = zc - zcg;
+
+    dQuaternion q = {in->quat[0], in->quat[1], in->quat[2], in->quat[3]};
+    dBodySetQuaternion(L->b, q);
+    if (in->under_canopy) {
+        L->canopy = 1;
+        L->ejected = 1;
+        const dReal *R = dBodyGetRotation(L->b);
+        double o[3];
+        rot(R, L->r_pl, o);
+        dBodySetPosition(L->b, in->pos[0] - o[0], in->pos[1] - o[1], in->pos[2] - o[2]);
+        sys_mass(L);
+    } else {
+        dBodySetPosition(L->b, in->pos[0], in->pos[1], in->pos[2]);
+        set_mass(L, M, L->I_uav);
+    }
+    dBodySetLinearVel(L->b, in->vel[0], in->vel[1], in->vel[2]);
+    double wg[3];
+    rot(dBodyGetRotation(L->b), in->omega, wg);
+    dBodySetAngularVel(L->b, wg[0], wg[1], wg[2]);
+    memcpy(L->v_prev, in->vel, sizeof L->v_prev);
+    memcpy(L->w_prev, wg, sizeof L->w_prev);
+    L->s.mass_kg = M;
+    return L;
+}
+
+static void l_destroy(void *d)
+{
+    lumped *L = d;
+    if (!L) return;
+    dWorldDestroy(L->w);
+    if (--g_ode_users == 0) dCloseODE();
+    cs_aero_free(L->aero);
+    free(L);
+}
+
+/* Fill the sample after a step (positions, axes, accelerations). */
+static void fill(lumped *L, const cs_dyn_input *in, double dt)
+{
+    cs_dyn_sample *s = &L->s;
+    const dReal *p = dBodyGetPosition(L->b), *R = dBodyGetRotation(L->b);
+    const dReal *v = dBodyGetLinearVel(L->b), *wv = dBodyGetAngularVel(L->b);
+    const dReal *q = dBodyGetQuaternion(L->b);
+    double w[3] = {wv[0], wv[1], wv[2]}, vc[3] = {v[0], v[1], v[2]};
+    double rp[3], wxr[3], wwr[3];
+    rot(R, L->r_pl, rp);
+    cross(w, rp, wxr);
+    cross(w, wxr, wwr);
+    for (int i = 0; i < 3; i++) {
+        s->pos[i] = p[i] + rp[i];
+        s->vel[i] = vc[i] + wxr[i];
+    }
+    for (int i = 0; i < 4; i++) s->quat[i] = q[i];
+    rotT(R, w, s->omega_body);
+    /* accelerations by difference over the step */
+    double a[3], al[3], axr[3];
+    for (int i = 0; i < 3; i++) {
+        a[i] = (vc[i] - L->v_prev[i]) / dt;
+        al[i] = (w[i] - L->w_prev[i]) / dt;
+        L->v_prev[i] = vc[i];
+        L->w_prev[i] = w[i];
+    }
+    cross(al, rp, axr);
+    double g = L->m->env_gravity_mps2;
+    if (!(L->mask & CS_F_GRAVITY)) g = 0;
+    for (int i = 0; i < 3; i++) s->spec_force[i] = a[i] + axr[i] + wwr[i] + (i == 2 ? g : 0);
+    rotT(R, s->spec_force, s->spec_force_body);
+    double zb[3] = {0, 0, 1};
+    rot(R, zb, s->canopy_axis);
+    if (L->canopy) {
+        double sk[3];
+        rot(R, L->r_sk, sk);
+        for (int i = 0; i < 3; i++) s->canopy_pos[i] = p[i] + sk[i];
+        s->inflation = in->inflation;
+        s->canopy_radius_m = L->Rp * sqrt(in->inflation > 0 ? in->inflation : 0);
+        /* payload equation: m4 (a_p) = m4 g + F_payload + T -> T = m4 f - F_payload */
+        double T[3];
+        for (int i = 0; i < 3; i++) T[i] = L->m->uav_mass_kg * s->spec_force[i] - s->F_payload[i];
+        s->line_tension_N = sqrt(dot(T, T));
+        for (int i = 0; i < 3; i++) s->F_added[i] = L->F_mom[i] - L->ma * a[i];
+    } else {
+        s->inflation = 0;
+        s->canopy_radius_m = 0;
+        s->line_tension_N = 0;
+        memcpy(s->canopy_pos, s->pos, sizeof s->canopy_pos);
+        if (L->ejected) {
+            /* the pack trails behind along the air flow while the lines pay out */
+            double va[3], wd[3], n;
+            L->env->wind(L->env, s->pos, wd);
+            for (int i = 0; i < 3; i++) va[i] = s->vel[i] - wd[i];
+            n = sqrt(dot(va, va));
+            double dist = L->m->parachute_eject_speed_mps * (in->t_s + dt - L->t_eject);
+            double lmax = L->m->parachute_line_length_m + L->m->parachute_riser_length_m;
+            if (dist > lmax) dist = lmax;
+            if (n > 1e-6)
+                for (int i = 0; i < 3; i++) {
+                    s->canopy_axis[i] = -va[i] / n;
+                    s->canopy_pos[i] = s->pos[i] + dist * s->canopy_axis[i];
+                }
+        }
+        memset(s->F_added, 0, sizeof s->F_added);
+    }
+    double Iw[3] = {L->I_cur[0] * s->omega_body[0], L->I_cur[1] * s->omega_body[1],
+                    L->I_cur[2] * s->omega_body[2]};
+    rot(R, Iw, s->ang_mom);
+    s->mass_kg = L->m_struct;
+    s->energy_J = 0.5 * (L->m_struct + L->ma) * dot(vc, vc) +
+                  0.5 * dot(Iw, s->omega_body) + L->m_struct * L->m->env_gravity_mps2 * p[2];
+}
+
+static void l_step(void *d, const cs_dyn_input *in, double dt)
+{
+    lumped *L = d;
+    const cs_model *m = L->m;
+    const cs_sim_env *env = L->env;
+    cs_dyn_sample *s = &L->s;
+    dBodyID b = L->b;
+    double g = m->env_gravity_mps2;
+    memset(s->F_canopy, 0, sizeof s->F_canopy);
+    memset(s->F_payload, 0, sizeof s->F_payload);
+    memset(s->M_canopy, 0, sizeof s->M_canopy);
+    memset(L->F_mom, 0, sizeof L->F_mom);
+    s->F_gravity[0] = s->F_gravity[1] = 0;
+    s->F_gravity[2] = (L->mask & CS_F_GRAVITY) ? -L->m_struct * g : 0;
+    dBodyAddForce(b, 0, 0, s->F_gravity[2]);
+    if (!L->canopy) {
+        if (in->kinematic) {
+            dQuaternion q = {in->quat[0], in->quat[1], in->quat[2], in->quat[3]};
+            dBodySetQuaternion(b, q);
+            dBodySetAngularVel(b, 0, 0, 0);
+            L->w_prev[0] = L->w_prev[1] = L->w_prev[2] = 0;
+        }
+        if (L->mask & CS_F_PAYLOAD) {
+            memcpy(s->F_payload, in->uav_force, sizeof s->F_payload);
+            dBodyAddForce(b, s->F_payload[0], s->F_payload[1], s->F_payload[2]);
+        }
+    } else {
+        const dReal *p = dBodyGetPosition(b), *R = dBodyGetRotation(b);
+        const dReal *v = dBodyGetLinearVel(b), *wv = dBodyGetAngularVel(b);
+        double w[3] = {wv[0], wv[1], wv[2]};
+        double rc[3], vcp[3], pcp[3], wd[3], va[3];
+        rot(R, L->r_cp, rc);
+        cross(w, rc, vcp);
+        for (int i = 0; i < 3; i++) {
+            pcp[i] = p[i] + rc[i];
+            vcp[i] += v[i];
+        }
+        env->wind(env, pcp, wd);
+        for (int i = 0; i < 3; i++) va[i] = vcp[i] - wd[i];
+        double rho = env->density(env, pcp[2]);
+        double frac = in->inflation;
+        if (L->mask & CS_F_CANOPY) {
+            double ax[3], ex[3], ey[3];
+            double zb[3] = {0, 0, 1}, xb[3] = {1, 0, 0}, yb[3] = {0, -1, 0};
+            rot(R, zb, ax);
+            rot(R, xb, ex);
+            rot(R, yb, ey);
+            cs_aero_canopy(m, L->aero, va, ax, ex, ey, rho, frac, L->R0, L->S0, s->F_canopy,
+                           s->M_canopy, &s->alpha_sp_deg);
+            dBodyAddForceAtPos(b, s->F_canopy[0], s->F_canopy[1], s->F_canopy[2], pcp[0], pcp[1],
+                               pcp[2]);
+            dBodyAddTorque(b, s->M_canopy[0], s->M_canopy[1], s->M_canopy[2]);
+        }
+        if ((L->mask & CS_F_PAYLOAD) && m->sim_payload_drag > 0.5) {
+            double rp[3], vp[3], pp[3], wp[3], vap[3];
+            rot(R, L->r_pl, rp);
+            cross(w, rp, vp);
+            for (int i = 0; i < 3; i++) {
+                pp[i] = p[i] + rp[i];
+                vp[i] += v[i];
+            }
+            env->wind(env, pp, wp);
+            for (int i = 0; i < 3; i++) vap[i] = vp[i] - wp[i];
+            double V = sqrt(dot(vap, vap));
+            double k = -0.5 * env->density(env, pp[2]) * V * m->uav_payload_cd *
+                       m->uav_payload_area_m2;
+            for (int i = 0; i < 3; i++) s->F_payload[i] = k * vap[i];
+            dBodyAddForceAtPos(b, s->F_payload[0], s->F_payload[1], s->F_payload[2], pp[0], pp[1],
+                               pp[2]);
+        }
+        if ((L->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5) {
+            double f = frac > 0 ? frac : 0;
+            double R3 = L->Rp * L->Rp * L->Rp * f * sqrt(f);
+            double ma = m->parachute_added_mass_coeff * rho * (2.0 / 3.0) * M_PI * R3;
+            if (fabs(ma - L->ma) > 1e-12) {
+                double dm = (ma - L->ma) / dt;
+                for (int i = 0; i < 3; i++) L->F_mom[i] = -dm * va[i];
+                dBodyAddForceAtPos(b, L->F_mom[0], L->F_mom[1], L->F_mom[2], pcp[0], pcp[1],
+                                   pcp[2]);
+                L->ma = ma;
+                sys_mass(L);
+            }
+        }
+    }
+    dWorldQuickStep(L->w, dt);
+    fill(L, in, dt);
+}
+
+static void l_read(const void *d, cs_dyn_sample *out)
+{
+    const lumped *L = d;
+    *out = L->s;
+}
+
+static void quat_mul(const double a[4], const double b[4], double o[4])
+{
+    o[0] = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
+    o[1] = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
+    o[2] = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
+    o[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
+}
+
+static void l_event(void *d, int ev, const cs_dyn_input *in)
+{
+    lumped *L = d;
+    dBodyID b = L->b;
+    if (ev == CS_DYN_EV_TUMBLE && !L->canopy) {
+        double wb[3], wg[3];
+        cs_uav_tumble_rates(L->m, wb);
+        rot(dBodyGetRotation(b), wb, wg);
+        dBodySetAngularVel(b, wg[0], wg[1], wg[2]);
+        memcpy(L->w_prev, wg, sizeof L->w_prev);
+    } else if (ev == CS_DYN_EV_PACK_EJECT) {
+        L->ejected = 1;
+        L->t_eject = in->t_s;
+    } else if (ev == CS_DYN_EV_LINE_STRETCH && !L->canopy) {
+        /* turn the body so that its z axis (canopy axis) points away from the air flow */
+        const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b), *R = dBodyGetRotation(b);
+        const dReal *q0 = dBodyGetQuaternion(b);
+        double pc[3] = {p[0], p[1], p[2]}, wd[3], va[3], zb[3] = {0, 0, 1}, z[3];
+        L->env->wind(L->env, pc, wd);
+        for (int i = 0; i < 3; i++) va[i] = v[i] - wd[i];
+        double n = sqrt(dot(va, va));
+        double a[3] = {0, 0, 1};
+        if (n > 1e-6)
+            for (int i = 0; i < 3; i++) a[i] = -va[i] / n;
+        rot(R, zb, z);
+        double c = dot(z, a), ax[3], qr[4], qo[4], qn[4];
+        cross(z, a, ax);
+        double sn = sqrt(dot(ax, ax));
+        if (sn < 1e-9 && c < 0) { /* opposite: turn about the body x axis */
+            double xb[3] = {1, 0, 0};
+            rot(R, xb, ax);
+            sn = 1;
+            qr[0] = 0;
+            for (int i = 0; i < 3; i++) qr[i + 1] = ax[i];
+        } else {
+            double ang = atan2(sn, c);
+            qr[0] = cos(ang / 2);
+            for (int i = 0; i < 3; i++) qr[i + 1] = sn > 1e-12 ? sin(ang / 2) * ax[i] / sn : 0;
+        }
+        for (int i = 0; i < 4; i++) qo[i] = q0[i];
+        quat_mul(qr, qo, qn);
+        double nq = sqrt(qn[0] * qn[0] + qn[1] * qn[1] + qn[2] * qn[2] + qn[3] * qn[3]);
+        dQuaternion dq = {qn[0] / nq, qn[1] / nq, qn[2] / nq, qn[3] / nq};
+        dBodySetQuaternion(b, dq);
+        /* the UAV CG stays where it is: move the body origin to the system CG */
+        double rp[3];
+        rot(dBodyGetRotation(b), L->r_pl, rp);
+        dBodySetPosition(b, pc[0] - rp[0], pc[1] - rp[1], pc[2] - rp[2]);
+        dBodySetAngularVel(b, 0, 0, 0);
+        L->w_prev[0] = L->w_prev[1] = L->w_prev[2] = 0;
+        L->canopy = 1;
+        L->ma = 0;
+        sys_mass(L);
+    }
+    (void)in;
+}
+
+const cs_dyn_ops cs_dyn_lumped = {"lumped", 0, l_create, l_step, l_read, l_event, l_destroy};
+

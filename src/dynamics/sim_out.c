@@ -1,0 +1,186 @@
+/* Outputs of a sim run: trajectory.csv, events.csv, scene.json, plots/. */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plot.h"
+#include "sim.h"
+
+#define R2D (180.0 / M_PI)
+
+/* roll (right wing down +), pitch (nose up +), heading (deg true) of body->ground q */
+static void euler(const double q[4], double *roll, double *pitch, double *yaw)
+{
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    double r00 = 1 - 2 * (y * y + z * z), r10 = 2 * (x * y + w * z), r20 = 2 * (x * z - w * y);
+    double r21 = 2 * (y * z + w * x), r22 = 1 - 2 * (x * x + y * y);
+    *roll = atan2(r21, r22) * R2D;
+    double s = -r20;
+    *pitch = -asin(s > 1 ? 1 : s < -1 ? -1 : s) * R2D;
+    double yaw_enu = atan2(r10, r00) * R2D;
+    double h = 90 - yaw_enu;
+    while (h < 0) h += 360;
+    while (h >= 360) h -= 360;
+    *yaw = h;
+}
+
+int cs_sim_write_trajectory(const cs_sim *s, const char *path)
+{
+    char tmp[1400];
+    FILE *f = cs_file_open(path, tmp, sizeof tmp);
+    if (!f) return -1;
+    fputs("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,roll_deg,pitch_deg,yaw_deg,p_dps,q_dps,"
+          "r_dps,qw,qx,qy,qz,canopy_x_m,canopy_y_m,canopy_z_m,canopy_ax,canopy_ay,canopy_az,"
+          "inflation,canopy_radius_m,phase,line_tension_N,F_canopy_x_N,F_canopy_y_N,"
+          "F_canopy_z_N,F_payload_x_N,F_payload_y_N,F_payload_z_N,F_gravity_z_N,F_added_x_N,"
+          "F_added_y_N,F_added_z_N,accel_g,ax_body_mps2,ay_body_mps2,az_body_mps2,alpha_sp_deg,"
+          "wind_x_mps,wind_y_mps,wind_z_mps,rho_kgpm3,thrust_N,battery_V,battery_A,energy_J\n",
+          f);
+    size_t n;
+    const cs_sim_row *r = cs_sim_rows(s, &n);
+    for (size_t i = 0; i < n; i++) {
+        const cs_dyn_sample *d = &r[i].d;
+        double ro, pi, ya;
+        euler(d->quat, &ro, &pi, &ya);
+        double sp = sqrt(d->vel[0] * d->vel[0] + d->vel[1] * d->vel[1] + d->vel[2] * d->vel[2]);
+        double sf = sqrt(d->spec_force[0] * d->spec_force[0] + d->spec_force[1] * d->spec_force[1] +
+                         d->spec_force[2] * d->spec_force[2]);
+        fprintf(f,
+                "%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.7f,%.7f,"
+                "%.7f,%.7f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.5f,%.5f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,"
+                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.4f,"
+                "%.4f,%.4f,%.4f\n",
+                r[i].t_s, d->pos[0], d->pos[1], d->pos[2], d->vel[0], d->vel[1], d->vel[2], sp, ro,
+                pi, ya, d->omega_body[0] * R2D, d->omega_body[1] * R2D, d->omega_body[2] * R2D,
+                d->quat[0], d->quat[1], d->quat[2], d->quat[3], d->canopy_pos[0], d->canopy_pos[1],
+                d->canopy_pos[2], d->canopy_axis[0], d->canopy_axis[1], d->canopy_axis[2],
+                d->inflation, d->canopy_radius_m, cs_phase_name(r[i].phase), d->line_tension_N,
+                d->F_canopy[0], d->F_canopy[1], d->F_canopy[2], d->F_payload[0], d->F_payload[1],
+                d->F_payload[2], d->F_gravity[2], d->F_added[0], d->F_added[1], d->F_added[2],
+                sf / 9.80665, d->spec_force_body[0], d->spec_force_body[1], d->spec_force_body[2],
+                d->alpha_sp_deg, r[i].wind[0], r[i].wind[1], r[i].wind[2], r[i].rho, r[i].thrust_N,
+                r[i].battery_v, r[i].battery_A, d->energy_J);
+    }
+    return cs_file_commit(f, tmp, path);
+}
+
+int cs_sim_write_events(const cs_sim *s, const char *path)
+{
+    char tmp[1400];
+    FILE *f = cs_file_open(path, tmp, sizeof tmp);
+    if (!f) return -1;
+    fputs("t_s,event,detail\n", f);
+    size_t n;
+    const cs_sim_event *e = cs_sim_events(s, &n);
+    for (size_t i = 0; i < n; i++) {
+        char det[128];
+        snprintf(det, sizeof det, "%s", e[i].detail);
+        for (char *c = det; *c; c++)
+            if (*c == '"') *c = '\'';
+        fprintf(f, "%.4f,%s,\"%s\"\n", e[i].t_s, cs_event_name(e[i].ev), det);
+    }
+    return cs_file_commit(f, tmp, path);
+}
+
+int cs_sim_write_scene(const cs_model *m, const char *path)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "line_count", m->parachute_line_count);
+    cJSON_AddNumberToObject(o, "canopy_d0_m", m->parachute_diameter_m);
+    cJSON_AddNumberToObject(o, "canopy_eps", m->parachute_shape_ratio);
+    cJSON_AddNumberToObject(o, "line_length_m", m->parachute_line_length_m);
+    cJSON_AddNumberToObject(o, "riser_length_m", m->parachute_riser_length_m);
+    cJSON_AddNumberToObject(o, "inflated_radius_m",
+                            m->parachute_inflated_radius_ratio * m->parachute_diameter_m / 2);
+    cJSON_AddNumberToObject(o, "uav_span_m", m->uav_wingspan_m);
+    cJSON_AddNumberToObject(o, "uav_length_m", m->uav_length_m);
+    cJSON_AddNumberToObject(o, "gore_count", m->parachute_line_count);
+    int r = cs_json_write(path, o);
+    cJSON_Delete(o);
+    return r;
+}
+
+int cs_sim_write_plots(const cs_sim *s, const char *dir)
+{
+    size_t n;
+    const cs_sim_row *r = cs_sim_rows(s, &n);
+    if (n < 2) return 0;
+    enum { T, X, Y, Z, VZ, SP, RO, PI, YA, FC, LT, AG, INF, RAD, NV };
+    double *v[NV];
+    for (int k = 0; k < NV; k++) {
+        v[k] = malloc(n * sizeof(double));
+        if (!v[k]) {
+            for (int j = 0; j < k; j++) free(v[j]);
+            return -1;
+        }
+    }
+    for (size_t i = 0; i < n; i++) {
+        const cs_dyn_sample *d = &r[i].d;
+        v[T][i] = r[i].t_s;
+        v[X][i] = d->pos[0];
+        v[Y][i] = d->pos[1];
+        v[Z][i] = d->pos[2];
+        v[VZ][i] = d->vel[2];
+        v[SP][i] = sqrt(d->vel[0] * d->vel[0] + d->vel[1] * d->vel[1] + d->vel[2] * d->vel[2]);
+        euler(d->quat, &v[RO][i], &v[PI][i], &v[YA][i]);
+        v[FC][i] = sqrt(d->F_canopy[0] * d->F_canopy[0] + d->F_canopy[1] * d->F_canopy[1] +
+                        d->F_canopy[2] * d->F_canopy[2]);
+        v[LT][i] = d->line_tension_N;
+        v[AG][i] = sqrt(d->spec_force[0] * d->spec_force[0] + d->spec_force[1] * d->spec_force[1] +
+                        d->spec_force[2] * d->spec_force[2]) / 9.80665;
+        v[INF][i] = d->inflation;
+        v[RAD][i] = d->canopy_radius_m;
+    }
+    char path[1400];
+    int rc = 0;
+#define P2(file, title, xl, yl, eq, ...)                                                            \
+    do {                                                                                           \
+        cs_series se[] = {__VA_ARGS__};                                                            \
+        snprintf(path, sizeof path, "%s/%s", dir, file);                                          \
+        rc |= cs_plot_xy(path, title, xl, yl, se, (int)(sizeof se / sizeof se[0]), eq);           \
+    } while (0)
+    const char *tl = "time [s]";
+    P2("speed.png", "Speed", tl, "speed [m/s]", 0, {v[T], v[SP], NULL, n, "speed"});
+    P2("altitude.png", "Altitude", tl, "altitude above ground [m]", 0, {v[T], v[Z], NULL, n, "z"});
+    P2("vertical_velocity.png", "Vertical velocity", tl, "vertical velocity [m/s]", 0,
+       {v[T], v[VZ], NULL, n, "v_z"});
+    P2("top_view.png", "Top view", "east x [m]", "north y [m]", 1, {v[X], v[Y], NULL, n, "path"});
+    P2("front_view.png", "Front view (from the south)", "east x [m]", "altitude z [m]", 1,
+       {v[X], v[Z], NULL, n, "path"});
+    P2("side_view.png", "Side view (from the east)", "north y [m]", "altitude z [m]", 1,
+       {v[Y], v[Z], NULL, n, "path"});
+    P2("attitude.png", "Roll, pitch and heading", tl, "angle [deg]", 0,
+       {v[T], v[RO], NULL, n, "roll"}, {v[T], v[PI], NULL, n, "pitch"},
+       {v[T], v[YA], NULL, n, "heading"});
+    P2("loads.png", "Loads: canopy force and line tension", tl, "force [N]", 0,
+       {v[T], v[FC], NULL, n, "canopy force"}, {v[T], v[LT], NULL, n, "line tension"});
+    P2("payload_accel.png", "Payload specific force", tl, "specific force [g]", 0,
+       {v[T], v[AG], NULL, n, "|f|/g"});
+    P2("inflation.png", "Inflation: drag-area fraction and canopy radius", tl,
+       "fraction [-] / radius [m]", 0, {v[T], v[INF], NULL, n, "drag-area fraction"},
+       {v[T], v[RAD], NULL, n, "radius [m]"});
+    {
+        cs_series se = {v[X], v[Y], v[Z], n, "path"};
+        snprintf(path, sizeof path, "%s/trajectory_3d.png", dir);
+        rc |= cs_plot_3d(path, "3-D trajectory (x east, y north, z up) [m]", &se, 1);
+    }
+    for (int k = 0; k < NV; k++) free(v[k]);
+    return rc ? -1 : 0;
+}
+
+int cs_sim_write_outputs(const cs_sim *s, const cs_outdir *o)
+{
+    char p[1300];
+    int rc = 0;
+    cs_outdir_path(o, "trajectory.csv", p, sizeof p);
+    rc |= cs_sim_write_trajectory(s, p);
+    cs_outdir_path(o, "events.csv", p, sizeof p);
+    rc |= cs_sim_write_events(s, p);
+    cs_outdir_path(o, "scene.json", p, sizeof p);
+    rc |= cs_sim_write_scene(cs_sim_model(s), p);
+    cs_outdir_path(o, "plots", p, sizeof p);
+    if (cs_mkdirs(p) == 0) cs_sim_write_plots(s, p); /* a failed plot is not a failed run */
+    return rc ? -1 : 0;
+}

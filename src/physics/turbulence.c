@@ -1,0 +1,94 @@
+#include "turbulence.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <string.h>
+
+#define FT 0.3048
+#define KT 0.514444
+
+void cs_dryden_scales_at(int intensity, double h_m, cs_dryden_scales *o)
+{
+    memset(o, 0, sizeof *o);
+    double h = h_m / FT;
+    if (h < 10) h = 10;
+    if (h > 1000) h = 1000;
+    double w20 = intensity == CS_TURB_LIGHT      ? 15
+                 : intensity == CS_TURB_MODERATE ? 30
+                 : intensity == CS_TURB_SEVERE   ? 45
+                                                 : 0;
+    double b = 0.177 + 0.000823 * h;
+    o->Lw_m = h * FT;
+    o->Lu_m = o->Lv_m = h / pow(b, 1.2) * FT;
+    o->sw_mps = 0.1 * w20 * KT;
+    o->su_mps = o->sv_mps = o->sw_mps / pow(b, 0.4);
+}
+
+int cs_turb_init(cs_turbulence *t, int intensity, unsigned long seed, double de, double dn)
+{
+    memset(t, 0, sizeof *t);
+    t->intensity = intensity;
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!r) return -1;
+    gsl_rng_set(r, seed);
+    t->rng = r;
+    double n = sqrt(de * de + dn * dn);
+    t->dir[0] = n > 1e-9 ? de / n : 1;
+    t->dir[1] = n > 1e-9 ? dn / n : 0;
+    /* start from the stationary distribution */
+    if (intensity != CS_TURB_NONE)
+        for (int k = 0; k < 3; k++) {
+            t->z[k][0] = gsl_ran_gaussian_ziggurat(r, 1.0);
+            /* z2 | z1 for cascaded equal lags: var 1/2, cov 1/2 -> z2 = z1/2 + N(0, 1/4) */
+            t->z[k][1] = 0.5 * t->z[k][0] + gsl_ran_gaussian_ziggurat(r, 0.5);
+        }
+    return 0;
+}
+
+void cs_turb_free(cs_turbulence *t)
+{
+    if (t->rng) gsl_rng_free((gsl_rng *)t->rng);
+    t->rng = NULL;
+}
+
+void cs_turb_components(const cs_turbulence *t, double h, double uvw[3])
+{
+    cs_dryden_scales s;
+    cs_dryden_scales_at(t->intensity, h, &s);
+    const double r3 = sqrt(3.0), inv2 = 1 / sqrt(2.0);
+    uvw[0] = s.su_mps * t->z[0][0];
+    uvw[1] = s.sv_mps * (r3 * t->z[1][0] + (1 - r3) * t->z[1][1]) * inv2;
+    uvw[2] = s.sw_mps * (r3 * t->z[2][0] + (1 - r3) * t->z[2][1]) * inv2;
+}
+
+void cs_turb_step(cs_turbulence *t, double dt, double h, double V, double out[3])
+{
+    if (t->intensity == CS_TURB_NONE || !t->rng) {
+        out[0] = out[1] = out[2] = 0;
+        memset(t->out, 0, sizeof t->out);
+        return;
+    }
+    if (V < 1) V = 1;
+    cs_dryden_scales s;
+    cs_dryden_scales_at(t->intensity, h, &s);
+    double L[3] = {s.Lu_m, s.Lv_m, s.Lw_m};
+    gsl_rng *r = (gsl_rng *)t->rng;
+    for (int k = 0; k < 3; k++) {
+        double tau = L[k] / V;
+        double a = exp(-dt / tau);
+        double z1 = t->z[k][0];
+        /* exact update of the first lag (Ornstein-Uhlenbeck, unit variance) */
+        t->z[k][0] = a * z1 + sqrt(1 - a * a) * gsl_ran_gaussian_ziggurat(r, 1.0);
+        /* second lag driven by the first: trapezoidal, exact for the stationary variance
+         * to O((dt/tau)^2) */
+        double b = dt / tau;
+        t->z[k][1] = (t->z[k][1] * (1 - 0.5 * b) + 0.5 * b * (z1 + t->z[k][0])) / (1 + 0.5 * b);
+    }
+    double uvw[3];
+    cs_turb_components(t, h, uvw);
+    out[0] = uvw[0] * t->dir[0] - uvw[1] * t->dir[1];
+    out[1] = uvw[0] * t->dir[1] + uvw[1] * t->dir[0];
+    out[2] = uvw[2];
+    memcpy(t->out, out, sizeof t->out);
+}

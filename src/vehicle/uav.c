@@ -1,0 +1,220 @@
+#include "uav.h"
+
+#include <math.h>
+#include <string.h>
+
+#define D2R (M_PI / 180.0)
+
+double cs_lipo_cell_voc(double soc)
+{
+    if (soc < 0) soc = 0;
+    if (soc > 1) soc = 1;
+    return 3.0 + 0.6 * soc + 0.6 * (1 - exp(-soc / 0.08));
+}
+
+void cs_battery_init(const cs_model *m, cs_battery *b)
+{
+    memset(b, 0, sizeof *b);
+    b->soc = m->uav_battery_soc;
+    b->v_oc = b->v_term = m->uav_battery_cells * cs_lipo_cell_voc(b->soc);
+}
+
+void cs_battery_step(const cs_model *m, cs_battery *b, double I, double dt)
+{
+    I += m->uav_avionics_current_A;
+    double C = m->uav_battery_capacity_Ah * 3600;
+    double ds = I * dt / C;
+    if (b->fault) ds += b->soc * dt / m->uav_battery_fault_tau_s;
+    b->soc -= ds;
+    if (b->soc < 0) b->soc = 0;
+    b->current_A = I;
+    b->v_oc = m->uav_battery_cells * cs_lipo_cell_voc(b->soc);
+    b->v_term = b->v_oc - I * m->uav_battery_rint_ohm;
+    if (b->v_term < 0) b->v_term = 0;
+}
+
+static double uav_mass(const cs_model *m)
+{
+    return m->uav_mass_kg + m->parachute_mass_kg + m->parachute_lines_mass_kg;
+}
+
+void cs_uav_init(const cs_model *m, cs_uav *u, double pos[3], double vel[3])
+{
+    memset(u, 0, sizeof *u);
+    cs_battery_init(m, &u->bat);
+    u->gps_valid = 1;
+    double V = m->scenario_speed_mps, h = m->scenario_altitude_m;
+    double gam = m->scenario_flight_path_deg * D2R;
+    if (m->scenario_flight_state == CS_FS_HAND_LAUNCH) {
+        V = 8; /* thrown at ~8 m/s from shoulder height */
+        h = 1.5;
+        gam = 10 * D2R;
+    }
+    double psi = m->scenario_heading_deg * D2R;
+    pos[0] = pos[1] = 0;
+    pos[2] = h;
+    vel[0] = V * cos(gam) * sin(psi);
+    vel[1] = V * cos(gam) * cos(psi);
+    vel[2] = V * sin(gam);
+    memcpy(u->home, pos, sizeof u->home);
+    u->mode = CS_UAV_FLYING;
+}
+
+void cs_uav_tumble_rates(const cs_model *m, double w[3])
+{
+    /* nose-down departure about the wing axis (body y, left wing: positive = nose down) */
+    w[0] = 0;
+    w[1] = m->uav_tumble_rate_dps * D2R;
+    w[2] = 0;
+}
+
+void cs_quat_from_axes(const double x[3], const double y[3], const double z[3], double q[4])
+{
+    /* R columns x, y, z; Shepperd's method */
+    double r00 = x[0], r11 = y[1], r22 = z[2], tr = r00 + r11 + r22;
+    if (tr > 0) {
+        double s = sqrt(tr + 1) * 2;
+        q[0] = 0.25 * s;
+        q[1] = (y[2] - z[1]) / s;
+        q[2] = (z[0] - x[2]) / s;
+        q[3] = (x[1] - y[0]) / s;
+    } else if (r00 > r11 && r00 > r22) {
+        double s = sqrt(1 + r00 - r11 - r22) * 2;
+        q[0] = (y[2] - z[1]) / s;
+        q[1] = 0.25 * s;
+        q[2] = (y[0] + x[1]) / s;
+        q[3] = (z[0] + x[2]) / s;
+    } else if (r11 > r22) {
+        double s = sqrt(1 + r11 - r00 - r22) * 2;
+        q[0] = (z[0] - x[2]) / s;
+        q[1] = (y[0] + x[1]) / s;
+        q[2] = 0.25 * s;
+        q[3] = (z[1] + y[2]) / s;
+    } else {
+        double s = sqrt(1 + r22 - r00 - r11) * 2;
+        q[0] = (x[1] - y[0]) / s;
+        q[1] = (z[0] + x[2]) / s;
+        q[2] = (z[1] + y[2]) / s;
+        q[3] = 0.25 * s;
+    }
+    double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int i = 0; i < 4; i++) q[i] /= n;
+    if (q[0] < 0)
+        for (int i = 0; i < 4; i++) q[i] = -q[i];
+}
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+static double norm3(const double a[3]) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+/* Commanded flight-path angle [rad] of the flight state at altitude h. */
+static double gamma_cmd(const cs_model *m, double h)
+{
+    double hc = m->scenario_altitude_m, fp = m->scenario_flight_path_deg * D2R;
+    double hold = 0.15 * (hc - h) / fmax(m->scenario_speed_mps, 3); /* altitude hold */
+    if (hold > 0.2) hold = 0.2;
+    if (hold < -0.2) hold = -0.2;
+    switch (m->scenario_flight_state) {
+    case CS_FS_HAND_LAUNCH: return h < hc - 1 ? 12 * D2R : hold;
+    case CS_FS_CLIMB: return fp > 0 ? fp : 10 * D2R;
+    case CS_FS_APPROACH: return fp < 0 ? fp : -5 * D2R;
+    default: return hold;
+    }
+}
+
+int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const double pos[3],
+                  const double vel[3], const double wind[3], double rho, double F[3],
+                  double quat[4])
+{
+    const double g = m->env_gravity_mps2, mass = uav_mass(m), S = m->uav_wing_area_m2;
+    /* failure injection */
+    if (!u->failed && m->scenario_failure != CS_FAIL_NONE && t >= m->scenario_failure_time_s) {
+        u->failed = 1;
+        switch (m->scenario_failure) {
+        case CS_FAIL_BATTERY: u->bat.fault = 1; break;
+        case CS_FAIL_MOTOR:
+            u->motor_stopped = 1;
+            u->mode = CS_UAV_TUMBLING;
+            u->tumble_started = 1;
+            break;
+        case CS_FAIL_OPERATOR: u->rc_deploy = 1; break;
+        case CS_FAIL_GPS_LOSS: u->gps_valid = 0; break;
+        default: break; /* flyaway: keeps flying straight away from home */
+        }
+    }
+    double va[3] = {vel[0] - wind[0], vel[1] - wind[1], vel[2] - wind[2]};
+    double V = norm3(va);
+    double q = 0.5 * rho * V * V;
+    double vh[3] = {1, 0, 0};
+    if (V > 1e-6)
+        for (int i = 0; i < 3; i++) vh[i] = va[i] / V;
+
+    /* motor: thrust available ~ (V_term / V_full)^2, ESC low-voltage cut-off latches */
+    double vfull = 4.2 * m->uav_battery_cells;
+    if (u->bat.v_term < m->uav_battery_cutoff_v_per_cell * m->uav_battery_cells)
+        u->motor_stopped = 1;
+    int powered = !u->motor_stopped && !u->relay_cut;
+    double vr = u->bat.v_term / vfull;
+    u->thrust_avail_N = powered ? m->uav_max_thrust_N * vr * vr : 0;
+
+    if (u->mode == CS_UAV_TUMBLING) {
+        double cd = m->uav_tumble_cd;
+        for (int i = 0; i < 3; i++) F[i] = -cd * q * S * vh[i];
+        u->thrust_N = 0;
+        cs_battery_step(m, &u->bat, 0, dt);
+        return 0;
+    }
+    if (!powered && u->mode == CS_UAV_FLYING) u->mode = CS_UAV_GLIDING;
+
+    double k_ind = 1 / (4 * m->uav_cd0 * m->uav_glide_ratio * m->uav_glide_ratio);
+    double gam = V > 1e-6 ? asin(fmax(-1, fmin(1, vh[2]))) : 0;
+    double gc = gamma_cmd(m, pos[2]);
+    double Vc = m->scenario_speed_mps;
+    /* drag estimate at the current lift (weight support) */
+    double cl_est = q > 1e-6 ? mass * g * cos(gam) / (q * S) : 0;
+    if (cl_est > m->uav_cl_max) cl_est = m->uav_cl_max;
+    double D = q * S * (m->uav_cd0 + k_ind * cl_est * cl_est);
+    const double kv = 0.5, kg = 2.0;
+    /* total-energy limit: with the thrust available, keep the speed by trading height */
+    double sg = (u->thrust_avail_N - D - mass * kv * (Vc - V)) / (mass * g);
+    sg = fmax(-1, fmin(1, sg));
+    if (gc > asin(sg)) gc = asin(sg);
+    double T = D + mass * g * sin(gc) + mass * kv * (Vc - V);
+    if (T < 0) T = 0;
+    if (T > u->thrust_avail_N) T = u->thrust_avail_N;
+    u->thrust_N = T;
+    u->throttle = m->uav_max_thrust_N > 0 ? T / m->uav_max_thrust_N : 0;
+
+    double phi = m->scenario_flight_state == CS_FS_TURN && u->mode == CS_UAV_FLYING ? 30 * D2R : 0;
+    u->bank_rad = phi;
+    double L = mass * (g * cos(gam) + V * kg * (gc - gam)) / cos(phi);
+    double Lmax = m->uav_cl_max * q * S;
+    if (L > Lmax) L = Lmax;
+    if (L < -0.3 * Lmax) L = -0.3 * Lmax;
+    double cl = q > 1e-6 ? L / (q * S) : 0;
+    D = q * S * (m->uav_cd0 + k_ind * cl * cl);
+    /* lift direction: perpendicular to the air velocity in the vertical plane, banked */
+    double up[3] = {0, 0, 1}, n0[3], right[3], n[3], y[3];
+    double c = vh[2];
+    for (int i = 0; i < 3; i++) n0[i] = up[i] - c * vh[i];
+    double nn = norm3(n0);
+    if (nn < 1e-6) {
+        n0[0] = -vh[2], n0[1] = 0, n0[2] = vh[0];
+        nn = norm3(n0);
+    }
+    for (int i = 0; i < 3; i++) n0[i] /= nn;
+    cross(vh, n0, right);
+    for (int i = 0; i < 3; i++) n[i] = cos(phi) * n0[i] + sin(phi) * right[i];
+    for (int i = 0; i < 3; i++) F[i] = T * vh[i] + L * n[i] - D * vh[i];
+    cross(n, vh, y);
+    cs_quat_from_axes(vh, y, n, quat);
+    /* electrical power for the thrust (momentum-theory-like: T (V + 5 m/s) / eff) */
+    double vt = u->bat.v_term > 1 ? u->bat.v_term : 1;
+    double I = T * (V + 5) / m->uav_motor_efficiency / vt;
+    cs_battery_step(m, &u->bat, I, dt);
+    return 1;
+}

@@ -1,0 +1,56 @@
+/* The UAV before deployment: LiPo battery, point-mass flight model with a simple autopilot,
+ * failure injection (PHYSICS 2, deployment sequence). No ODE here: the dynamics integrate the
+ * forces this module returns. Ground frame: x east, y north, z up; UAV body: x nose, y left
+ * wing, z up. */
+#ifndef CS_UAV_H
+#define CS_UAV_H
+#include "model.h"
+
+/* Main battery: open-circuit voltage from the state of charge, sag I*R under load. */
+typedef struct {
+    double soc;        /* state of charge 0..1 */
+    double v_oc, v_term; /* open-circuit and terminal voltage [V] */
+    double current_A;  /* drawn current [A] */
+    int fault;         /* 1 after a battery failure: the charge collapses (uav.battery_fault_tau_s) */
+} cs_battery;
+
+void cs_battery_init(const cs_model *m, cs_battery *b);
+/* Open-circuit voltage of one LiPo cell at soc: 3.0 + 0.6 soc + 0.6 (1 - e^(-soc/0.08)) V. */
+double cs_lipo_cell_voc(double soc);
+/* Advance by dt drawing current_A (plus avionics); updates soc, v_oc, v_term. */
+void cs_battery_step(const cs_model *m, cs_battery *b, double current_A, double dt);
+
+enum { CS_UAV_FLYING = 0, CS_UAV_GLIDING, CS_UAV_TUMBLING };
+
+typedef struct {
+    int mode;            /* CS_UAV_* */
+    int failed;          /* failure injected */
+    int motor_stopped;   /* ESC cut-off, motor failure or relay */
+    int relay_cut;       /* recovery relay has cut motor power */
+    int rc_deploy;       /* operator's deploy command (failure "operator") */
+    int gps_valid;       /* 0 after failure "gps_loss" */
+    int tumble_started;  /* set once: the dynamics must apply the departure rates */
+    double thrust_N, thrust_avail_N, throttle;
+    double bank_rad;
+    cs_battery bat;
+    double home[3];      /* take-off point */
+} cs_uav;
+
+/* Initial state from the scenario: position pos (m), velocity vel (m/s, ground frame). */
+void cs_uav_init(const cs_model *m, cs_uav *u, double pos[3], double vel[3]);
+
+/* One autopilot/airframe update at time t [s]: given the CG position and velocity, the wind
+ * at the aircraft and the air density, returns the airframe force (lift, drag, thrust;
+ * ground frame, N, gravity excluded) and, while the autopilot flies, the attitude quaternion
+ * (w,x,y,z; body->ground) it holds. Returns 1 when the attitude is kinematic (quat valid),
+ * 0 when the airframe tumbles freely. Drives the battery by dt. */
+int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const double pos[3],
+                  const double vel[3], const double wind[3], double rho, double force[3],
+                  double quat[4]);
+
+/* Body-frame angular velocity [rad/s] the airframe departs with after a motor failure. */
+void cs_uav_tumble_rates(const cs_model *m, double omega_body[3]);
+
+/* Quaternion (w,x,y,z) of a body->ground rotation matrix given by its columns. */
+void cs_quat_from_axes(const double x[3], const double y[3], const double z[3], double q[4]);
+#endif
