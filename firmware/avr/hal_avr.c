@@ -13,9 +13,11 @@
 static volatile uint32_t ms_ticks;
 static volatile uint8_t uart_buf[UART_RING];
 static volatile uint8_t uart_head, uart_tail;
-static volatile uint16_t rc_rise_ticks, rc_width_us;
+static volatile uint32_t rc_rise_us;
+static volatile uint16_t rc_width_us;
 static volatile uint8_t rc_have_rise, rc_seen;
 static volatile uint32_t rc_last_ms;
+static uint16_t servo_ticks; /* value last written to OCR1A */
 
 /* Timer0 compare A: 1 kHz millisecond clock. */
 ISR(TIMER0_COMPA_vect)
@@ -34,21 +36,41 @@ ISR(USART_RX_vect)
     }
 }
 
-/* INT0 (D2), any edge: pulse width from Timer1 ticks (0.5 us), modulo the 20 ms frame. */
+/* Microseconds from the Timer0 millisecond clock (4 us resolution); call with interrupts
+ * off. A pending compare flag with a small count means the tick ISR has not run yet. */
+static uint32_t micros_locked(void)
+{
+    uint8_t t = TCNT0;
+    uint32_t m = ms_ticks;
+    if ((TIFR0 & (1 << OCF0A)) && t < 125U)
+        m++;
+    return m * 1000UL + (uint32_t)t * 4U;
+}
+
+/* INT0 (D2): alternates between rising and falling edge sensing (no pin read, so the
+ * edge is known even if the ISR is late); width from the Timer0 microsecond clock, so
+ * Timer1 is left alone for the servo PWM. */
 ISR(INT0_vect)
 {
-    uint16_t t = TCNT1;
-    if (PIND & (1 << PD2)) {
-        rc_rise_ticks = t;
+    uint32_t t = micros_locked();
+    uint8_t rising = (EICRA & (1 << ISC00)) != 0;
+    EIMSK &= (uint8_t) ~(1 << INT0); /* datasheet: change ISC with INT0 off, clear INTF0 */
+    if (rising) {
+        rc_rise_us = t;
         rc_have_rise = 1;
-    } else if (rc_have_rise) {
-        uint16_t d = t >= rc_rise_ticks ? (uint16_t)(t - rc_rise_ticks)
-                                        : (uint16_t)(t + (T1_TOP + 1U) - rc_rise_ticks);
-        rc_width_us = (uint16_t)(d >> 1);
-        rc_last_ms = ms_ticks;
-        rc_seen = 1;
+        EICRA = (1 << ISC01); /* next: falling edge */
+    } else {
+        uint32_t d = t - rc_rise_us;
+        if (rc_have_rise && d < 20000UL) {
+            rc_width_us = (uint16_t)d;
+            rc_last_ms = ms_ticks;
+            rc_seen = 1;
+        }
         rc_have_rise = 0;
+        EICRA = (1 << ISC01) | (1 << ISC00); /* next: rising edge */
     }
+    EIFR = (1 << INTF0);
+    EIMSK |= (1 << INT0);
 }
 
 void rec_hal_init(uint16_t servo_closed_us)
@@ -67,11 +89,15 @@ void rec_hal_init(uint16_t servo_closed_us)
     OCR0A = 249;
     TIMSK0 = (1 << OCIE0A);
 
-    /* Timer1: fast PWM mode 14 (TOP = ICR1), /8, non-inverting OC1A */
+    /* Timer1: fast PWM mode 14 (TOP = ICR1), /8, non-inverting OC1A; TOP and compare are
+     * written before the clock is started */
+    TCCR1B = 0;
+    ICR1 = T1_TOP;
+    servo_ticks = (uint16_t)(servo_closed_us * 2U);
+    OCR1A = servo_ticks; /* rec_hal_set_servo_us writes on change only */
+    TCNT1 = 0;
     TCCR1A = (1 << COM1A1) | (1 << WGM11);
     TCCR1B = (1 << WGM13) | (1 << WGM12) | (1 << CS11);
-    ICR1 = T1_TOP;
-    OCR1A = (uint16_t)(servo_closed_us * 2U);
 
     /* ADC: AVcc reference, /128 (125 kHz), A0..A3 digital inputs disabled */
     ADMUX = (1 << REFS0);
@@ -84,8 +110,8 @@ void rec_hal_init(uint16_t servo_closed_us)
     UCSR0C = (1 << UCSZ01) | (1 << UCSZ00);
     UCSR0B = (1 << RXEN0) | (1 << RXCIE0);
 
-    /* INT0 on any edge */
-    EICRA = (1 << ISC00);
+    /* INT0 on the rising edge first */
+    EICRA = (1 << ISC01) | (1 << ISC00);
     EIFR = (1 << INTF0);
     EIMSK = (1 << INT0);
     sei();
@@ -136,8 +162,15 @@ uint16_t rec_hal_rc_pulse_us(uint32_t now_ms)
     return w;
 }
 
+/* Port writes on change only: fewer read-modify-writes of PORTB/PORTD, which also keeps
+ * simavr (1.6) from re-raising the OC1A pin from the PORTB latch on every LED write. */
 void rec_hal_set_relay(uint8_t on)
 {
+    static uint8_t last;
+    on = on ? 1U : 0U;
+    if (on == last)
+        return;
+    last = on;
     if (on)
         PORTD |= (1 << PD7);
     else
@@ -146,18 +179,37 @@ void rec_hal_set_relay(uint8_t on)
 
 void rec_hal_set_servo_us(uint16_t us)
 {
+    uint16_t ticks;
     uint8_t s = SREG;
     if (us < 500U)
         us = 500U;
     if (us > 2500U)
         us = 2500U;
-    cli(); /* 16-bit register write shares TEMP with the INT0 read of TCNT1 */
-    OCR1A = (uint16_t)(us * 2U);
+    ticks = (uint16_t)(us * 2U);
+    if (ticks == servo_ticks)
+        return; /* write on change only (OCR1A is double-buffered to BOTTOM anyway) */
+    servo_ticks = ticks;
+    cli(); /* 16-bit register write uses the shared TEMP register */
+    OCR1A = ticks;
+    /* Pausing the Timer1 clock for a few cycles is harmless on the chip (TCNT1 holds, the
+     * frame is a few cycles longer, once per change); simavr 1.6 only recomputes its OC1A
+     * compare when the clock is (re)started, so this makes the simulated D9 waveform follow
+     * OCR1A in PIL. */
+    {
+        uint8_t b = TCCR1B;
+        TCCR1B = 0;
+        TCCR1B = b;
+    }
     SREG = s;
 }
 
 void rec_hal_set_led(uint8_t on)
 {
+    static uint8_t last;
+    on = on ? 1U : 0U;
+    if (on == last)
+        return;
+    last = on;
     if (on)
         PORTB |= (1 << PB5);
     else

@@ -1,0 +1,191 @@
+/* fw_pil_smoke: the AVR image (build/firmware/recovery.elf) under simavr, driven only
+ * through its pins as the PIL harness will: ADC on A0..A3 (mV), NMEA bytes into UART0,
+ * RC pulses on D2; D7 (relay) and the D9 servo pulse are observed. Checks: boots without a
+ * GPS, never deploys on the ground, arms on a throw, operator command -> relay, then the
+ * servo opens cut_delay_ms (500 ms) later, and the servo pulse is 1000 us / 2000 us. */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <avr_adc.h>
+#include <avr_ioport.h>
+#include <avr_timer.h>
+#include <avr_uart.h>
+#include <sim_avr.h>
+#include <sim_elf.h>
+#include <sim_time.h>
+
+static avr_t *avr;
+static uint16_t rc_us = 1000;    /* RC pulse width driven on D2 */
+static int relay;                 /* last D7 level */
+static double relay_on_s = -1.0;  /* first time D7 went high */
+static uint64_t pb1_rise;         /* cycle of the last D9 rising edge */
+static uint16_t pb1_width_us;     /* last measured D9 pulse */
+static double servo_open_s = -1.0;
+static const char *uart_text;     /* NMEA bytes still to send */
+static int failures;
+
+static double now_s(void)
+{
+    return (double)avr->cycle / (double)avr->frequency;
+}
+
+static void on_relay(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    (void)param;
+    relay = value != 0;
+    if (relay && relay_on_s < 0)
+        relay_on_s = now_s();
+}
+
+static void on_pb1(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    (void)param;
+    if (value) {
+        pb1_rise = avr->cycle;
+    } else if (pb1_rise) {
+        pb1_width_us = (uint16_t)((avr->cycle - pb1_rise) * 1000000ULL / avr->frequency);
+        if (pb1_width_us > 1900 && servo_open_s < 0)
+            servo_open_s = now_s();
+    }
+}
+
+/* OCR1A read from the register file: the servo command even if the pin is not modelled. */
+static uint16_t ocr1a_us(void)
+{
+    return (uint16_t)((avr->data[0x88] | (avr->data[0x89] << 8)) / 2);
+}
+
+static avr_cycle_count_t rc_edge(struct avr_t *a, avr_cycle_count_t when, void *param)
+{
+    static int high;
+    avr_irq_t *pin = avr_io_getirq(a, AVR_IOCTL_IOPORT_GETIRQ('D'), 2);
+    (void)param;
+    high = !high;
+    avr_raise_irq(pin, (uint32_t)high);
+    return when + avr_usec_to_cycles(a, high ? rc_us : 20000U - rc_us);
+}
+
+static avr_cycle_count_t uart_byte(struct avr_t *a, avr_cycle_count_t when, void *param)
+{
+    (void)param;
+    if (uart_text && *uart_text) {
+        avr_raise_irq(avr_io_getirq(a, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT),
+                      (uint8_t)*uart_text);
+        uart_text++;
+    }
+    return when + avr_usec_to_cycles(a, 1100); /* a little slower than 9600 baud */
+}
+
+/* simavr's default sleep callback usleep()s to keep real time: run as fast as possible. */
+static void no_sleep(struct avr_t *a, avr_cycle_count_t how_long)
+{
+    (void)a;
+    (void)how_long;
+}
+
+static void set_adc(int ch, uint32_t mv)
+{
+    avr_raise_irq(avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + ch), mv);
+}
+
+static void run_until(double t_s)
+{
+    while (now_s() < t_s) {
+        int st = avr_run(avr);
+        if (st == cpu_Done || st == cpu_Crashed) {
+            fprintf(stderr, "fw_pil_smoke: AVR stopped (state %d) at %.3f s\n", st, now_s());
+            exit(1);
+        }
+    }
+}
+
+static void expect(int ok, const char *what)
+{
+    printf("%s: %s\n", ok ? "ok  " : "FAIL", what);
+    if (!ok)
+        failures++;
+}
+
+int main(int argc, char **argv)
+{
+    elf_firmware_t f;
+    static const char gga[] =
+        "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n"
+        "$GPRMC,123519,A,4807.038,N,01131.000,E,000.0,084.4,230394,003.1,W*6C\r\n";
+    if (argc < 2) {
+        fprintf(stderr, "usage: %s recovery.elf\n", argv[0]);
+        return 2;
+    }
+    memset(&f, 0, sizeof f);
+    if (elf_read_firmware(argv[1], &f) != 0) {
+        fprintf(stderr, "fw_pil_smoke: cannot read %s\n", argv[1]);
+        return 1;
+    }
+    avr = avr_make_mcu_by_name(f.mmcu[0] ? f.mmcu : "atmega328p");
+    if (!avr)
+        return 1;
+    avr_init(avr);
+    avr_load_firmware(avr, &f);
+    if (!avr->frequency)
+        avr->frequency = 16000000;
+    avr->sleep = no_sleep;
+    expect(strcmp(f.mmcu, "atmega328p") == 0 && f.frequency == 16000000,
+           ".mmcu section names atmega328p at 16 MHz");
+
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), 7), on_relay, NULL);
+    /* the OC1A waveform as the timer drives it (simavr 1.6 also re-raises the PB1 pin irq
+       from the PORTB latch on unrelated PORTB writes, so the timer's irq is the clean one) */
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_TIMER_GETIRQ('1'), TIMER_IRQ_OUT_COMP + 0),
+                            on_pb1, NULL);
+    avr_cycle_timer_register_usec(avr, 1000, rc_edge, NULL);
+    avr_cycle_timer_register_usec(avr, 1100, uart_byte, NULL);
+
+    /* on the ground: 12.0 V battery (3.0 V on A0), 1 g on Z, no GPS, RC switch off */
+    set_adc(0, 3000);
+    set_adc(1, 2500);
+    set_adc(2, 2500);
+    set_adc(3, 3333);
+    run_until(3.0);
+    expect(relay == 0, "no GPS, on the ground, 3 s: relay off");
+    expect(ocr1a_us() == 1000, "servo command closed (1000 us)");
+    expect(pb1_width_us == 0 || (pb1_width_us >= 990 && pb1_width_us <= 1010),
+           "D9 pulse closed (if the pin is modelled)");
+
+    /* operator switch on the ground: ignored (disarmed) */
+    rc_us = 2000;
+    run_until(5.0);
+    expect(relay == 0, "operator command on the ground: ignored");
+    rc_us = 1000;
+
+    /* GPS bytes, battery sag on the bench: still nothing */
+    uart_text = gga;
+    set_adc(0, 2300);
+    run_until(9.0);
+    set_adc(0, 3000);
+    expect(relay == 0, "NMEA + battery low on the ground: relay off");
+
+    /* throw: 2.5 g on X for 300 ms -> armed; then operator command for 1 s */
+    set_adc(1, 2500 + 2083);
+    run_until(9.3);
+    set_adc(1, 2500);
+    run_until(10.0);
+    rc_us = 2000;
+    run_until(12.5);
+    expect(relay == 1 && relay_on_s > 10.45 && relay_on_s < 10.65,
+           "operator 2000 us for 0.5 s after arming: relay on");
+    expect(ocr1a_us() == 2000, "servo command open (2000 us)");
+    if (pb1_width_us) {
+        expect(pb1_width_us >= 1990 && pb1_width_us <= 2010, "D9 pulse open 2000 us");
+        expect(servo_open_s - relay_on_s > 0.49 && servo_open_s - relay_on_s < 0.56,
+               "servo opens 500 ms after the relay");
+    } else {
+        printf("note: D9 pin edges not modelled by this simavr; checked OCR1A only\n");
+    }
+    printf("relay at %.3f s, servo open at %.3f s, D9 pulse %u us\n", relay_on_s, servo_open_s,
+           pb1_width_us);
+    return failures ? 1 : 0;
+}
