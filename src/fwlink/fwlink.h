@@ -1,0 +1,84 @@
+/* chutesim firmware-in-the-loop link: one pin-level interface for SIL and PIL.
+ *
+ * The simulator sees the recovery firmware only through its pins (ARCHITECTURE.md):
+ * ADC millivolts on A0..A3, GPS NMEA bytes into D0 (UART0 RX, 9600 baud), the operator's RC
+ * pulse on D2, and reads back the relay level on D7, the servo pulse width on D9 and the LED
+ * on D13. Both kinds present exactly this interface:
+ *  - CS_FW_SIL: the portable core (rec_core) called every REC_LOOP_MS of simulated time with
+ *    the ADC counts the ATmega328P would convert (10 bit, 5 V AVcc reference,
+ *    counts = floor(mv * 1024 / 5000) clamped to 0..1023), UART bytes fed at their 9600-baud
+ *    byte times, and the RC pulse width as rec_inputs.rc_pulse_us.
+ *  - CS_FW_PIL: simavr runs the AVR image (build/firmware/recovery.elf) in lockstep: mV into
+ *    the ADC IRQs, bytes into UART0 (flow control + byte time), a real 50 Hz pulse train on
+ *    D2, relay from D7 pin changes, servo pulse width measured from D9 (PB1) edges in cycles.
+ *    The trigger name and event log are read from the firmware's own RAM (ELF symbol
+ *    `state`, AVR struct layout).
+ * Both firmware clocks start at 0 at t = 0; a single cs_fw is not thread safe. */
+#ifndef CS_FWLINK_H
+#define CS_FWLINK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct cs_fw cs_fw; /* opaque */
+
+typedef enum { CS_FW_SIL = 0, CS_FW_PIL = 1 } cs_fw_kind;
+
+/* One entry of the firmware's own event log (names from rec_state_name / rec_cause_name). */
+typedef struct {
+    uint32_t time_ms;  /* firmware millisecond clock of the update that logged it */
+    int from, to;      /* rec_state_id before / after (equal for non-transition events) */
+    int cause;         /* rec_cause */
+    const char *from_name, *to_name, *cause_name; /* static strings */
+} cs_fw_event;
+
+/* Creates a firmware instance with all pins idle (ADC 0 mV, no UART bytes, no RC pulse).
+ * elf_path is used by PIL only (NULL: build/firmware/recovery.elf relative to the working
+ * directory, or $CHUTESIM_FW_ELF). Returns NULL with a message in err on failure. */
+cs_fw *cs_fw_create(cs_fw_kind kind, const char *elf_path, char *err, size_t errsz);
+
+/* Pin voltage on A0..A3 in mV (held until changed; sampled by the firmware's ADC). */
+void cs_fw_set_adc_mv(cs_fw *fw, int channel, double mv);
+
+/* Queues bytes for D0 (UART0 RX); they are delivered one per 9600-baud byte time
+ * (10 bits = 1.0417 ms), starting no earlier than the current simulated time. */
+void cs_fw_uart_rx(cs_fw *fw, const uint8_t *bytes, size_t n);
+
+/* Operator's RC channel pulse width on D2, us (<= 0: no pulses; 50 Hz frames). */
+void cs_fw_set_rc_pulse_us(cs_fw *fw, double us);
+
+/* Runs the firmware up to simulated time t_s (monotonic; earlier times are a no-op).
+ * Returns 0 on success, -1 if the firmware crashed / stopped (PIL). */
+int cs_fw_advance_to(cs_fw *fw, double t_s);
+
+/* Pin outputs: D7 relay level (1 = motors cut), D9 servo pulse width in us (last complete
+ * pulse; the closed width before the first), D13 LED level. Any pointer may be NULL. */
+void cs_fw_read_outputs(const cs_fw *fw, int *relay, double *servo_pulse_us, int *led);
+
+/* The first trigger: "battery"|"freefall"|"geofence"|"operator"|"gps_loss"|"none". */
+const char *cs_fw_trigger(const cs_fw *fw);
+
+/* Copies up to max events (oldest first) of the firmware's event ring; returns the number
+ * stored in the ring (may exceed max). */
+int cs_fw_events(const cs_fw *fw, cs_fw_event *out, int max);
+
+/* Simulated MCU time run so far, s. */
+double cs_fw_mcu_seconds(const cs_fw *fw);
+
+/* "sil" or "pil". */
+const char *cs_fw_kind_name(const cs_fw *fw);
+
+void cs_fw_destroy(cs_fw *fw);
+
+/* ADC conversion of the ATmega328P with a 5 V reference: floor(mv * 1024 / 5000) in 0..1023. */
+uint16_t cs_fw_adc_counts(double mv);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

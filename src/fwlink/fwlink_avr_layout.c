@@ -1,0 +1,29 @@
+/* The ATmega328P memory layout of the firmware's rec_state. avr-gcc aligns every type to one
+ * byte and rec_state holds only fixed-width integers (no pointers, enums or floats), so the
+ * host compiler reproduces the AVR layout when the header is included under pack(1). This
+ * translation unit only computes offsets: it never calls into the core with these types. */
+#include <stddef.h>
+
+#pragma pack(push, 1)
+#include "recovery.h"
+#pragma pack(pop)
+
+#include "fwlink_layout_decl.h"
+
+const cs_fw_avr_layout *cs_fw_avr_rec_layout(void)
+{
+    static const cs_fw_avr_layout l = {
+        sizeof(rec_state),
+        offsetof(rec_state, first_cause),
+        offsetof(rec_state, events),
+        offsetof(rec_state, ev_head),
+        offsetof(rec_state, ev_count),
+        offsetof(rec_state, ev_total),
+        sizeof(rec_event),
+        offsetof(rec_event, time_ms),
+        offsetof(rec_event, from),
+        offsetof(rec_event, to),
+        offsetof(rec_event, cause),
+    };
+    return &l;
+}

@@ -1,0 +1,16 @@
+/* Private to src/fwlink: AVR RAM layout of rec_state (no firmware types here). */
+#ifndef CS_FWLINK_LAYOUT_DECL_H
+#define CS_FWLINK_LAYOUT_DECL_H
+
+#include <stddef.h>
+
+/* AVR layout of rec_state (fwlink_avr_layout.c): avr-gcc packs structs (alignment 1) and
+ * the firmware types are fixed width, so a host #pragma pack(1) copy matches byte for byte. */
+typedef struct {
+    size_t state_size;
+    size_t first_cause, events, ev_head, ev_count, ev_total;
+    size_t event_size, ev_time_ms, ev_from, ev_to, ev_cause;
+} cs_fw_avr_layout;
+const cs_fw_avr_layout *cs_fw_avr_rec_layout(void);
+
+#endif
