@@ -10,13 +10,13 @@
 #include <unistd.h>
 
 typedef struct {
-  unsigned char *bitmap;
-  int w, h, left, top, advance;
+    unsigned char *bitmap;
+    int w, h, left, top, advance;
 } glyph;
 
 struct cs_font {
-  glyph g[95]; /* ' ' .. '~' */
-  int ascender, line_height;
+    glyph g[95]; /* ' ' .. '~' */
+    int ascender, line_height;
 };
 
 static const char *const font_paths[] = {
@@ -26,112 +26,122 @@ static const char *const font_paths[] = {
     "/usr/local/share/fonts/DejaVuSansMono.ttf",
 };
 
-cs_font *cs_font_open(int pixel_height, char *err, size_t errsz) {
-  const char *path = getenv("CS_RENDER_FONT");
-  if (!path || access(path, R_OK) != 0) {
-    path = NULL;
-    for (size_t i = 0; i < sizeof font_paths / sizeof font_paths[0]; i++)
-      if (access(font_paths[i], R_OK) == 0) {
-        path = font_paths[i];
-        break;
-      }
-  }
-  if (!path) {
-    cs_set_err(err, errsz, "DejaVuSansMono.ttf not found (install fonts-dejavu-core)");
-    return NULL;
-  }
-  FT_Library lib;
-  if (FT_Init_FreeType(&lib)) {
-    cs_set_err(err, errsz, "FreeType initialisation failed");
-    return NULL;
-  }
-  FT_Face face;
-  if (FT_New_Face(lib, path, 0, &face)) {
-    cs_set_err(err, errsz, "%s: FreeType cannot load the font", path);
-    FT_Done_FreeType(lib);
-    return NULL;
-  }
-  if (pixel_height < 6) pixel_height = 6;
-  FT_Set_Pixel_Sizes(face, 0, (FT_UInt)pixel_height);
-  cs_font *f = calloc(1, sizeof *f);
-  f->ascender = (int)(face->size->metrics.ascender >> 6);
-  f->line_height = (int)(face->size->metrics.height >> 6);
-  for (int c = 32; c < 127; c++) {
-    glyph *g = &f->g[c - 32];
-    if (FT_Load_Char(face, (FT_ULong)c, FT_LOAD_RENDER)) continue;
-    FT_GlyphSlot s = face->glyph;
-    g->w = (int)s->bitmap.width;
-    g->h = (int)s->bitmap.rows;
-    g->left = s->bitmap_left;
-    g->top = s->bitmap_top;
-    g->advance = (int)(s->advance.x >> 6);
-    if (g->w > 0 && g->h > 0) {
-      g->bitmap = malloc((size_t)g->w * (size_t)g->h);
-      for (int y = 0; y < g->h; y++)
-        memcpy(g->bitmap + (size_t)y * g->w, s->bitmap.buffer + (ptrdiff_t)y * s->bitmap.pitch,
-               (size_t)g->w);
+cs_font *cs_font_open(int pixel_height, char *err, size_t errsz)
+{
+    const char *path = getenv("CS_RENDER_FONT");
+    if (!path || access(path, R_OK) != 0) {
+        path = NULL;
+        for (size_t i = 0; i < sizeof font_paths / sizeof font_paths[0]; i++)
+            if (access(font_paths[i], R_OK) == 0) {
+                path = font_paths[i];
+                break;
+            }
     }
-  }
-  FT_Done_Face(face);
-  FT_Done_FreeType(lib);
-  return f;
+    if (!path) {
+        cs_set_err(err, errsz, "DejaVuSansMono.ttf not found (install fonts-dejavu-core)");
+        return NULL;
+    }
+    FT_Library lib;
+    if (FT_Init_FreeType(&lib)) {
+        cs_set_err(err, errsz, "FreeType initialisation failed");
+        return NULL;
+    }
+    FT_Face face;
+    if (FT_New_Face(lib, path, 0, &face)) {
+        cs_set_err(err, errsz, "%s: FreeType cannot load the font", path);
+        FT_Done_FreeType(lib);
+        return NULL;
+    }
+    if (pixel_height < 6) pixel_height = 6;
+    FT_Set_Pixel_Sizes(face, 0, (FT_UInt)pixel_height);
+    cs_font *f = calloc(1, sizeof *f);
+    f->ascender = (int)(face->size->metrics.ascender >> 6);
+    f->line_height = (int)(face->size->metrics.height >> 6);
+    for (int c = 32; c < 127; c++) {
+        glyph *g = &f->g[c - 32];
+        if (FT_Load_Char(face, (FT_ULong)c, FT_LOAD_RENDER)) continue;
+        FT_GlyphSlot s = face->glyph;
+        g->w = (int)s->bitmap.width;
+        g->h = (int)s->bitmap.rows;
+        g->left = s->bitmap_left;
+        g->top = s->bitmap_top;
+        g->advance = (int)(s->advance.x >> 6);
+        if (g->w > 0 && g->h > 0) {
+            g->bitmap = malloc((size_t)g->w * (size_t)g->h);
+            for (int y = 0; y < g->h; y++)
+                memcpy(g->bitmap + (size_t)y * g->w,
+                       s->bitmap.buffer + (ptrdiff_t)y * s->bitmap.pitch, (size_t)g->w);
+        }
+    }
+    FT_Done_Face(face);
+    FT_Done_FreeType(lib);
+    return f;
 }
 
-void cs_font_close(cs_font *f) {
-  if (!f) return;
-  for (int i = 0; i < 95; i++) free(f->g[i].bitmap);
-  free(f);
+void cs_font_close(cs_font *f)
+{
+    if (!f) return;
+    for (int i = 0; i < 95; i++)
+        free(f->g[i].bitmap);
+    free(f);
 }
 
-int cs_font_line_height(const cs_font *f) { return f->line_height; }
+int cs_font_line_height(const cs_font *f)
+{
+    return f->line_height;
+}
 
-int cs_font_text_width(const cs_font *f, const char *s) {
-  int w = 0;
-  for (; *s; s++) {
-    int c = (unsigned char)*s;
-    if (c < 32 || c > 126) c = '?';
-    w += f->g[c - 32].advance;
-  }
-  return w;
+int cs_font_text_width(const cs_font *f, const char *s)
+{
+    int w = 0;
+    for (; *s; s++) {
+        int c = (unsigned char)*s;
+        if (c < 32 || c > 126) c = '?';
+        w += f->g[c - 32].advance;
+    }
+    return w;
 }
 
 void cs_font_draw(const cs_font *f, unsigned char *rgba, int w, int h, int x, int y_top,
-                  const char *s, const unsigned char rgb[3]) {
-  int pen = x, base = y_top + f->ascender;
-  for (; *s; s++) {
-    int c = (unsigned char)*s;
-    if (c < 32 || c > 126) c = '?';
-    const glyph *g = &f->g[c - 32];
-    for (int gy = 0; gy < g->h; gy++) {
-      int iy = base - g->top + gy;
-      if (iy < 0 || iy >= h) continue;
-      unsigned char *row = rgba + (size_t)(h - 1 - iy) * (size_t)w * 4;
-      const unsigned char *src = g->bitmap + (size_t)gy * g->w;
-      for (int gx = 0; gx < g->w; gx++) {
-        int ix = pen + g->left + gx;
-        unsigned a = src[gx];
-        if (ix < 0 || ix >= w || a == 0) continue;
-        unsigned char *p = row + (size_t)ix * 4;
-        for (int k = 0; k < 3; k++) p[k] = (unsigned char)((p[k] * (255 - a) + rgb[k] * a) / 255);
-      }
+                  const char *s, const unsigned char rgb[3])
+{
+    int pen = x, base = y_top + f->ascender;
+    for (; *s; s++) {
+        int c = (unsigned char)*s;
+        if (c < 32 || c > 126) c = '?';
+        const glyph *g = &f->g[c - 32];
+        for (int gy = 0; gy < g->h; gy++) {
+            int iy = base - g->top + gy;
+            if (iy < 0 || iy >= h) continue;
+            unsigned char *row = rgba + (size_t)(h - 1 - iy) * (size_t)w * 4;
+            const unsigned char *src = g->bitmap + (size_t)gy * g->w;
+            for (int gx = 0; gx < g->w; gx++) {
+                int ix = pen + g->left + gx;
+                unsigned a = src[gx];
+                if (ix < 0 || ix >= w || a == 0) continue;
+                unsigned char *p = row + (size_t)ix * 4;
+                for (int k = 0; k < 3; k++)
+                    p[k] = (unsigned char)((p[k] * (255 - a) + rgb[k] * a) / 255);
+            }
+        }
+        pen += g->advance;
     }
-    pen += g->advance;
-  }
 }
 
-void cs_hud_panel(unsigned char *rgba, int w, int h, int x0, int y0, int x1, int y1, int alpha) {
-  if (x0 < 0) x0 = 0;
-  if (y0 < 0) y0 = 0;
-  if (x1 > w) x1 = w;
-  if (y1 > h) y1 = h;
-  unsigned keep = (unsigned)(255 - alpha);
-  for (int y = y0; y < y1; y++) {
-    unsigned char *row = rgba + (size_t)(h - 1 - y) * (size_t)w * 4;
-    for (int x = x0; x < x1; x++) {
-      unsigned char *p = row + (size_t)x * 4;
-      p[0] = (unsigned char)(p[0] * keep / 255);
-      p[1] = (unsigned char)(p[1] * keep / 255);
-      p[2] = (unsigned char)(p[2] * keep / 255);
+void cs_hud_panel(unsigned char *rgba, int w, int h, int x0, int y0, int x1, int y1, int alpha)
+{
+    if (x0 < 0) x0 = 0;
+    if (y0 < 0) y0 = 0;
+    if (x1 > w) x1 = w;
+    if (y1 > h) y1 = h;
+    unsigned keep = (unsigned)(255 - alpha);
+    for (int y = y0; y < y1; y++) {
+        unsigned char *row = rgba + (size_t)(h - 1 - y) * (size_t)w * 4;
+        for (int x = x0; x < x1; x++) {
+            unsigned char *p = row + (size_t)x * 4;
+            p[0] = (unsigned char)(p[0] * keep / 255);
+            p[1] = (unsigned char)(p[1] * keep / 255);
+            p[2] = (unsigned char)(p[2] * keep / 255);
+        }
     }
-  }
 }

@@ -21,589 +21,621 @@
 
 extern char **environ;
 
-void cs_render_opts_default(cs_render_opts *o) {
-  o->width = 1280;
-  o->height = 720;
-  o->fps = 30.0;
-  o->camera = CS_CAM_CHASE;
-  o->png_level = 1;
-  o->threads = 2;
-  o->force = 0;
-  o->video = 0;
-  o->progress = isatty(STDERR_FILENO);
+void cs_render_opts_default(cs_render_opts *o)
+{
+    o->width = 1280;
+    o->height = 720;
+    o->fps = 30.0;
+    o->camera = CS_CAM_CHASE;
+    o->png_level = 1;
+    o->threads = 2;
+    o->force = 0;
+    o->video = 0;
+    o->progress = isatty(STDERR_FILENO);
 }
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static int is_dir(const char *p) {
-  struct stat st;
-  return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+static int is_dir(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-static int path_exists(const char *p) {
-  struct stat st;
-  return lstat(p, &st) == 0;
+static int path_exists(const char *p)
+{
+    struct stat st;
+    return lstat(p, &st) == 0;
 }
 
 /* Removes a directory and the files in it (frames directories are flat). */
-static int remove_flat_dir(const char *dir) {
-  DIR *d = opendir(dir);
-  if (!d) return errno == ENOENT ? 0 : -1;
-  struct dirent *e;
-  char p[1400];
-  while ((e = readdir(d)) != NULL) {
-    if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
-    snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-    if (unlink(p) != 0 && is_dir(p)) remove_flat_dir(p);
-  }
-  closedir(d);
-  return rmdir(dir);
+static int remove_flat_dir(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) return errno == ENOENT ? 0 : -1;
+    struct dirent *e;
+    char p[1400];
+    while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        if (unlink(p) != 0 && is_dir(p)) remove_flat_dir(p);
+    }
+    closedir(d);
+    return rmdir(dir);
 }
 
-static int mkdir_p(const char *path) {
-  char tmp[1100];
-  snprintf(tmp, sizeof tmp, "%s", path);
-  for (char *c = tmp + 1; *c; c++)
-    if (*c == '/') {
-      *c = '\0';
-      if (mkdir(tmp, 0777) != 0 && errno != EEXIST) return -1;
-      *c = '/';
-    }
-  if (mkdir(tmp, 0777) != 0 && errno != EEXIST) return -1;
-  return is_dir(tmp) ? 0 : -1;
+static int mkdir_p(const char *path)
+{
+    char tmp[1100];
+    snprintf(tmp, sizeof tmp, "%s", path);
+    for (char *c = tmp + 1; *c; c++)
+        if (*c == '/') {
+            *c = '\0';
+            if (mkdir(tmp, 0777) != 0 && errno != EEXIST) return -1;
+            *c = '/';
+        }
+    if (mkdir(tmp, 0777) != 0 && errno != EEXIST) return -1;
+    return is_dir(tmp) ? 0 : -1;
 }
 
 /* Removes frames.tmp-PID / frames.old-PID left in out_dir by renders that were killed
  * (PID no longer running); a frames.old-PID without frames/ is moved back. */
-static void clean_stale(const char *out_dir, const char *frames) {
-  DIR *d = opendir(out_dir);
-  if (!d) return;
-  struct dirent *e;
-  char p[1400];
-  while ((e = readdir(d)) != NULL) {
-    long pid;
-    int n = 0, old = 0;
-    if (sscanf(e->d_name, "frames.tmp-%ld%n", &pid, &n) == 1 && e->d_name[n] == '\0')
-      old = 0;
-    else if (sscanf(e->d_name, "frames.old-%ld%n", &pid, &n) == 1 && e->d_name[n] == '\0')
-      old = 1;
-    else
-      continue;
-    if (pid <= 0 || pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;
-    snprintf(p, sizeof p, "%s/%s", out_dir, e->d_name);
-    if (old && !path_exists(frames) && rename(p, frames) == 0) continue;
-    remove_flat_dir(p);
-  }
-  closedir(d);
+static void clean_stale(const char *out_dir, const char *frames)
+{
+    DIR *d = opendir(out_dir);
+    if (!d) return;
+    struct dirent *e;
+    char p[1400];
+    while ((e = readdir(d)) != NULL) {
+        long pid;
+        int n = 0, old = 0;
+        if (sscanf(e->d_name, "frames.tmp-%ld%n", &pid, &n) == 1 && e->d_name[n] == '\0')
+            old = 0;
+        else if (sscanf(e->d_name, "frames.old-%ld%n", &pid, &n) == 1 && e->d_name[n] == '\0')
+            old = 1;
+        else
+            continue;
+        if (pid <= 0 || pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+            continue;
+        snprintf(p, sizeof p, "%s/%s", out_dir, e->d_name);
+        if (old && !path_exists(frames) && rename(p, frames) == 0) continue;
+        remove_flat_dir(p);
+    }
+    closedir(d);
 }
 
 /* ---- HUD text per view --------------------------------------------------------------- */
 
 #define HUD_LINES 8
 typedef struct {
-  int x0, w;             /* view rectangle (image x) */
-  char title[160];
-  char lines[HUD_LINES][64];
-  int nlines;
+    int x0, w; /* view rectangle (image x) */
+    char title[160];
+    char lines[HUD_LINES][64];
+    int nlines;
 } hud_info;
 
 typedef struct {
-  cs_run_data rd;
-  cs_view_state vs;
-  float *nodes;
-  char label[32];
+    cs_run_data rd;
+    cs_view_state vs;
+    float *nodes;
+    char label[32];
 } view_ctx;
 
-static void fill_hud(hud_info *hi, const view_ctx *v, const cs_frame_state *fs, int compare) {
-  const cs_run_data *rd = &v->rd;
-  double sp = sqrt(fs->vel[0] * fs->vel[0] + fs->vel[1] * fs->vel[1] + fs->vel[2] * fs->vel[2]);
-  /* Without summary.json the run directory's name stands in for the model. */
-  const char *base = strrchr(rd->dir, '/');
-  base = base && base[1] ? base + 1 : rd->dir;
-  const char *model = rd->model[0] ? rd->model : base;
-  if (compare)
-    snprintf(hi->title, sizeof hi->title, "%s | model %s", v->label, model);
-  else if (rd->dynamics[0])
-    snprintf(hi->title, sizeof hi->title, "model %s | dynamics %s", model, rd->dynamics);
-  else
-    snprintf(hi->title, sizeof hi->title, "model %s", model);
-  int n = 0;
-  snprintf(hi->lines[n++], 64, "time     %8.2f s", fs->t);
-  snprintf(hi->lines[n++], 64, "altitude %8.1f m", fs->pos[2]);
-  snprintf(hi->lines[n++], 64, "speed    %8.2f m/s", sp);
-  snprintf(hi->lines[n++], 64, "descent  %8.2f m/s", 0.0 - fs->vel[2] + 0.0);
-  snprintf(hi->lines[n++], 64, "phase    %s", fs->phase[0] ? fs->phase : "-");
-  snprintf(hi->lines[n++], 64, "trigger  %s", rd->trigger[0] ? rd->trigger : "-");
-  if (fs->peak_tension_N >= 0)
-    snprintf(hi->lines[n++], 64, "peak T   %8.0f N", fs->peak_tension_N);
-  else
-    snprintf(hi->lines[n++], 64, "peak T        n/a");
-  hi->nlines = n;
+static void fill_hud(hud_info *hi, const view_ctx *v, const cs_frame_state *fs, int compare)
+{
+    const cs_run_data *rd = &v->rd;
+    double sp = sqrt(fs->vel[0] * fs->vel[0] + fs->vel[1] * fs->vel[1] + fs->vel[2] * fs->vel[2]);
+    /* Without summary.json the run directory's name stands in for the model. */
+    const char *base = strrchr(rd->dir, '/');
+    base = base && base[1] ? base + 1 : rd->dir;
+    const char *model = rd->model[0] ? rd->model : base;
+    if (compare)
+        snprintf(hi->title, sizeof hi->title, "%s | model %s", v->label, model);
+    else if (rd->dynamics[0])
+        snprintf(hi->title, sizeof hi->title, "model %s | dynamics %s", model, rd->dynamics);
+    else
+        snprintf(hi->title, sizeof hi->title, "model %s", model);
+    int n = 0;
+    snprintf(hi->lines[n++], 64, "time     %8.2f s", fs->t);
+    snprintf(hi->lines[n++], 64, "altitude %8.1f m", fs->pos[2]);
+    snprintf(hi->lines[n++], 64, "speed    %8.2f m/s", sp);
+    snprintf(hi->lines[n++], 64, "descent  %8.2f m/s", 0.0 - fs->vel[2] + 0.0);
+    snprintf(hi->lines[n++], 64, "phase    %s", fs->phase[0] ? fs->phase : "-");
+    snprintf(hi->lines[n++], 64, "trigger  %s", rd->trigger[0] ? rd->trigger : "-");
+    if (fs->peak_tension_N >= 0)
+        snprintf(hi->lines[n++], 64, "peak T   %8.0f N", fs->peak_tension_N);
+    else
+        snprintf(hi->lines[n++], 64, "peak T        n/a");
+    hi->nlines = n;
 }
 
-static void draw_hud(const cs_font *font, unsigned char *px, int w, int h, const hud_info *hi) {
-  static const unsigned char white[3] = {255, 255, 255}, amber[3] = {255, 210, 90};
-  int lh = cs_font_line_height(font), pad = lh / 3 + 2;
-  /* Title, centred at the top of the view, truncated to 80 % of its width. */
-  char title[160];
-  snprintf(title, sizeof title, "%s", hi->title);
-  size_t tl = strlen(title);
-  while (tl > 1 && cs_font_text_width(font, title) > hi->w * 8 / 10) title[--tl] = '\0';
-  int tw = cs_font_text_width(font, title);
-  int tx = hi->x0 + (hi->w - tw) / 2, ty = pad + lh / 4;
-  cs_hud_panel(px, w, h, tx - pad, ty - pad / 2, tx + tw + pad, ty + lh + pad / 2, 120);
-  cs_font_draw(font, px, w, h, tx, ty, title, amber);
-  /* Flight data, bottom left. */
-  int bw = 0;
-  for (int i = 0; i < hi->nlines; i++) {
-    int lw = cs_font_text_width(font, hi->lines[i]);
-    if (lw > bw) bw = lw;
-  }
-  int bx = hi->x0 + pad * 2, by = h - pad * 2 - hi->nlines * lh;
-  cs_hud_panel(px, w, h, bx - pad, by - pad, bx + bw + pad, h - pad, 120);
-  for (int i = 0; i < hi->nlines; i++)
-    cs_font_draw(font, px, w, h, bx, by + i * lh, hi->lines[i], white);
-  /* Scale legend, bottom right. */
-  const char *legend = "grid 1 m / 10 m";
-  int lw = cs_font_text_width(font, legend);
-  int lx = hi->x0 + hi->w - lw - pad * 2, ly = h - pad * 2 - lh;
-  if (lx > bx + bw + 2 * pad) {
-    cs_hud_panel(px, w, h, lx - pad, ly - pad / 2, lx + lw + pad, ly + lh + pad / 2, 100);
-    cs_font_draw(font, px, w, h, lx, ly, legend, white);
-  }
+static void draw_hud(const cs_font *font, unsigned char *px, int w, int h, const hud_info *hi)
+{
+    static const unsigned char white[3] = {255, 255, 255}, amber[3] = {255, 210, 90};
+    int lh = cs_font_line_height(font), pad = lh / 3 + 2;
+    /* Title, centred at the top of the view, truncated to 80 % of its width. */
+    char title[160];
+    snprintf(title, sizeof title, "%s", hi->title);
+    size_t tl = strlen(title);
+    while (tl > 1 && cs_font_text_width(font, title) > hi->w * 8 / 10)
+        title[--tl] = '\0';
+    int tw = cs_font_text_width(font, title);
+    int tx = hi->x0 + (hi->w - tw) / 2, ty = pad + lh / 4;
+    cs_hud_panel(px, w, h, tx - pad, ty - pad / 2, tx + tw + pad, ty + lh + pad / 2, 120);
+    cs_font_draw(font, px, w, h, tx, ty, title, amber);
+    /* Flight data, bottom left. */
+    int bw = 0;
+    for (int i = 0; i < hi->nlines; i++) {
+        int lw = cs_font_text_width(font, hi->lines[i]);
+        if (lw > bw) bw = lw;
+    }
+    int bx = hi->x0 + pad * 2, by = h - pad * 2 - hi->nlines * lh;
+    cs_hud_panel(px, w, h, bx - pad, by - pad, bx + bw + pad, h - pad, 120);
+    for (int i = 0; i < hi->nlines; i++)
+        cs_font_draw(font, px, w, h, bx, by + i * lh, hi->lines[i], white);
+    /* Scale legend, bottom right. */
+    const char *legend = "grid 1 m / 10 m";
+    int lw = cs_font_text_width(font, legend);
+    int lx = hi->x0 + hi->w - lw - pad * 2, ly = h - pad * 2 - lh;
+    if (lx > bx + bw + 2 * pad) {
+        cs_hud_panel(px, w, h, lx - pad, ly - pad / 2, lx + lw + pad, ly + lh + pad / 2, 100);
+        cs_font_draw(font, px, w, h, lx, ly, legend, white);
+    }
 }
 
 /* ---- encoder pool -------------------------------------------------------------------- */
 
 typedef struct {
-  unsigned char *pixels;
-  int frame;
-  int nviews;
-  hud_info hud[2];
+    unsigned char *pixels;
+    int frame;
+    int nviews;
+    hud_info hud[2];
 } slot;
 
 typedef struct {
-  pthread_mutex_t mu;
-  pthread_cond_t cv_work, cv_free;
-  slot *slots;
-  int nslots;
-  int *work_q, wq_head, wq_count;
-  int *free_q, fq_count;
-  int quit, failed;
-  char err[600];
-  double hud_s, enc_s, bytes;
-  const cs_font *font;
-  int w, h, level;
-  char dir[1200];
+    pthread_mutex_t mu;
+    pthread_cond_t cv_work, cv_free;
+    slot *slots;
+    int nslots;
+    int *work_q, wq_head, wq_count;
+    int *free_q, fq_count;
+    int quit, failed;
+    char err[600];
+    double hud_s, enc_s, bytes;
+    const cs_font *font;
+    int w, h, level;
+    char dir[1200];
 } pool;
 
-static void process_slot(pool *p, slot *s) {
-  double t0 = now_s();
-  if (p->font)
-    for (int v = 0; v < s->nviews; v++) draw_hud(p->font, s->pixels, p->w, p->h, &s->hud[v]);
-  double t1 = now_s();
-  char path[1300], e[600];
-  snprintf(path, sizeof path, "%s/frame_%05d.png", p->dir, s->frame);
-  long n = cs_png_write_rgba_flipped(path, s->pixels, p->w, p->h, p->level, e, sizeof e);
-  double t2 = now_s();
-  pthread_mutex_lock(&p->mu);
-  p->hud_s += t1 - t0;
-  p->enc_s += t2 - t1;
-  if (n < 0) {
-    if (!p->failed) snprintf(p->err, sizeof p->err, "%s", e);
-    p->failed = 1;
-  } else {
-    p->bytes += (double)n;
-  }
-  pthread_mutex_unlock(&p->mu);
-}
-
-static void *worker(void *arg) {
-  pool *p = arg;
-  for (;;) {
+static void process_slot(pool *p, slot *s)
+{
+    double t0 = now_s();
+    if (p->font)
+        for (int v = 0; v < s->nviews; v++)
+            draw_hud(p->font, s->pixels, p->w, p->h, &s->hud[v]);
+    double t1 = now_s();
+    char path[1300], e[600];
+    snprintf(path, sizeof path, "%s/frame_%05d.png", p->dir, s->frame);
+    long n = cs_png_write_rgba_flipped(path, s->pixels, p->w, p->h, p->level, e, sizeof e);
+    double t2 = now_s();
     pthread_mutex_lock(&p->mu);
-    while (p->wq_count == 0 && !p->quit) pthread_cond_wait(&p->cv_work, &p->mu);
-    if (p->wq_count == 0) {
-      pthread_mutex_unlock(&p->mu);
-      return NULL;
+    p->hud_s += t1 - t0;
+    p->enc_s += t2 - t1;
+    if (n < 0) {
+        if (!p->failed) snprintf(p->err, sizeof p->err, "%s", e);
+        p->failed = 1;
+    } else {
+        p->bytes += (double)n;
     }
-    int si = p->work_q[p->wq_head];
-    p->wq_head = (p->wq_head + 1) % p->nslots;
-    p->wq_count--;
-    int skip = p->failed;
     pthread_mutex_unlock(&p->mu);
-    if (!skip) process_slot(p, &p->slots[si]);
+}
+
+static void *worker(void *arg)
+{
+    pool *p = arg;
+    for (;;) {
+        pthread_mutex_lock(&p->mu);
+        while (p->wq_count == 0 && !p->quit)
+            pthread_cond_wait(&p->cv_work, &p->mu);
+        if (p->wq_count == 0) {
+            pthread_mutex_unlock(&p->mu);
+            return NULL;
+        }
+        int si = p->work_q[p->wq_head];
+        p->wq_head = (p->wq_head + 1) % p->nslots;
+        p->wq_count--;
+        int skip = p->failed;
+        pthread_mutex_unlock(&p->mu);
+        if (!skip) process_slot(p, &p->slots[si]);
+        pthread_mutex_lock(&p->mu);
+        p->free_q[p->fq_count++] = si;
+        pthread_cond_signal(&p->cv_free);
+        pthread_mutex_unlock(&p->mu);
+    }
+}
+
+static int acquire_slot(pool *p)
+{
     pthread_mutex_lock(&p->mu);
-    p->free_q[p->fq_count++] = si;
-    pthread_cond_signal(&p->cv_free);
+    while (p->fq_count == 0)
+        pthread_cond_wait(&p->cv_free, &p->mu);
+    int si = p->free_q[--p->fq_count];
     pthread_mutex_unlock(&p->mu);
-  }
+    return si;
 }
 
-static int acquire_slot(pool *p) {
-  pthread_mutex_lock(&p->mu);
-  while (p->fq_count == 0) pthread_cond_wait(&p->cv_free, &p->mu);
-  int si = p->free_q[--p->fq_count];
-  pthread_mutex_unlock(&p->mu);
-  return si;
-}
-
-static void submit_slot(pool *p, int si) {
-  pthread_mutex_lock(&p->mu);
-  p->work_q[(p->wq_head + p->wq_count) % p->nslots] = si;
-  p->wq_count++;
-  pthread_cond_signal(&p->cv_work);
-  pthread_mutex_unlock(&p->mu);
+static void submit_slot(pool *p, int si)
+{
+    pthread_mutex_lock(&p->mu);
+    p->work_q[(p->wq_head + p->wq_count) % p->nslots] = si;
+    p->wq_count++;
+    pthread_cond_signal(&p->cv_work);
+    pthread_mutex_unlock(&p->mu);
 }
 
 /* ---- progress ------------------------------------------------------------------------ */
 
-static void progress(int done, int total, double elapsed, int final) {
-  const int width = 30;
-  int fill = total > 0 ? (int)((long)done * width / total) : width;
-  char bar[64];
-  for (int i = 0; i < width; i++) bar[i] = i < fill ? '#' : '.';
-  bar[width] = '\0';
-  fprintf(stderr, "\rrender [%s] %d/%d frames %.0f fps", bar, done, total,
-          elapsed > 0 ? done / elapsed : 0.0);
-  if (final) fputc('\n', stderr);
-  fflush(stderr);
+static void progress(int done, int total, double elapsed, int final)
+{
+    const int width = 30;
+    int fill = total > 0 ? (int)((long)done * width / total) : width;
+    char bar[64];
+    for (int i = 0; i < width; i++)
+        bar[i] = i < fill ? '#' : '.';
+    bar[width] = '\0';
+    fprintf(stderr, "\rrender [%s] %d/%d frames %.0f fps", bar, done, total,
+            elapsed > 0 ? done / elapsed : 0.0);
+    if (final) fputc('\n', stderr);
+    fflush(stderr);
 }
 
 /* ---- video --------------------------------------------------------------------------- */
 
-static int on_path(const char *prog) {
-  const char *path = getenv("PATH");
-  if (!path) return 0;
-  char buf[4096];
-  snprintf(buf, sizeof buf, "%s", path);
-  for (char *save = NULL, *d = strtok_r(buf, ":", &save); d; d = strtok_r(NULL, ":", &save)) {
-    char p[4200];
-    snprintf(p, sizeof p, "%s/%s", *d ? d : ".", prog);
-    if (access(p, X_OK) == 0) return 1;
-  }
-  return 0;
+static int on_path(const char *prog)
+{
+    const char *path = getenv("PATH");
+    if (!path) return 0;
+    char buf[4096];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *save = NULL, *d = strtok_r(buf, ":", &save); d; d = strtok_r(NULL, ":", &save)) {
+        char p[4200];
+        snprintf(p, sizeof p, "%s/%s", *d ? d : ".", prog);
+        if (access(p, X_OK) == 0) return 1;
+    }
+    return 0;
 }
 
-static int make_video(const char *out_dir, const char *name, double fps, char *err,
-                      size_t errsz) {
-  if (!on_path("ffmpeg")) {
-    fprintf(stderr, "render: ffmpeg is not on PATH: no video made (frames are in %s/frames; "
-                    "install ffmpeg, e.g. scripts/setup.sh --with-video)\n", out_dir);
-    return 0;
-  }
-  char rate[32], in[1200], tmp[1200], out[1200];
-  snprintf(rate, sizeof rate, "%g", fps);
-  snprintf(in, sizeof in, "%s/frames/frame_%%05d.png", out_dir);
-  snprintf(tmp, sizeof tmp, "%s/%s.tmp.mp4", out_dir, name);
-  snprintf(out, sizeof out, "%s/%s.mp4", out_dir, name);
-  char *argv[] = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate, "-i", in,
-                  "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                  "-movflags", "+faststart", tmp, NULL};
-  pid_t pid;
-  int rc = posix_spawnp(&pid, "ffmpeg", NULL, NULL, argv, environ);
-  if (rc != 0) {
-    cs_set_err(err, errsz, "cannot start ffmpeg: %s", strerror(rc));
-    return 1;
-  }
-  int status;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) {
-      cs_set_err(err, errsz, "waiting for ffmpeg: %s", strerror(errno));
-      return 1;
+static int make_video(const char *out_dir, const char *name, double fps, char *err, size_t errsz)
+{
+    if (!on_path("ffmpeg")) {
+        fprintf(stderr,
+                "render: ffmpeg is not on PATH: no video made (frames are in %s/frames; "
+                "install ffmpeg, e.g. scripts/setup.sh --with-video)\n",
+                out_dir);
+        return 0;
     }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    remove(tmp);
-    cs_set_err(err, errsz, "ffmpeg failed (status %d) making %s", status, out);
-    return 1;
-  }
-  if (rename(tmp, out) != 0) {
-    cs_set_err(err, errsz, "%s: rename failed: %s", out, strerror(errno));
-    return 1;
-  }
-  fprintf(stderr, "render: wrote %s\n", out);
-  return 0;
+    char rate[32], in[1200], tmp[1200], out[1200];
+    snprintf(rate, sizeof rate, "%g", fps);
+    snprintf(in, sizeof in, "%s/frames/frame_%%05d.png", out_dir);
+    snprintf(tmp, sizeof tmp, "%s/%s.tmp.mp4", out_dir, name);
+    snprintf(out, sizeof out, "%s/%s.mp4", out_dir, name);
+    char *argv[] = {"ffmpeg",     "-y",         "-loglevel", "error",
+                    "-framerate", rate,         "-i",        in,
+                    "-pix_fmt",   "yuv420p",    "-vf",       "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                    "-movflags",  "+faststart", tmp,         NULL};
+    pid_t pid;
+    int rc = posix_spawnp(&pid, "ffmpeg", NULL, NULL, argv, environ);
+    if (rc != 0) {
+        cs_set_err(err, errsz, "cannot start ffmpeg: %s", strerror(rc));
+        return 1;
+    }
+    int status;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) {
+            cs_set_err(err, errsz, "waiting for ffmpeg: %s", strerror(errno));
+            return 1;
+        }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        remove(tmp);
+        cs_set_err(err, errsz, "ffmpeg failed (status %d) making %s", status, out);
+        return 1;
+    }
+    if (rename(tmp, out) != 0) {
+        cs_set_err(err, errsz, "%s: rename failed: %s", out, strerror(errno));
+        return 1;
+    }
+    fprintf(stderr, "render: wrote %s\n", out);
+    return 0;
 }
 
 /* ---- the frame loop ------------------------------------------------------------------ */
 
-static int check_opts(const cs_render_opts *o, char *err, size_t errsz) {
-  if (o->width < 16 || o->width > 8192 || o->height < 16 || o->height > 8192) {
-    cs_set_err(err, errsz, "frame size %dx%d outside 16..8192", o->width, o->height);
-    return 2;
-  }
-  if (!(o->fps > 0 && o->fps <= 1000)) {
-    cs_set_err(err, errsz, "fps %g outside (0, 1000]", o->fps);
-    return 2;
-  }
-  if (o->camera != CS_CAM_CHASE && o->camera != CS_CAM_GROUND) {
-    cs_set_err(err, errsz, "camera %d is not chase (0) or ground (1)", o->camera);
-    return 2;
-  }
-  if (o->png_level < 0 || o->png_level > 9) {
-    cs_set_err(err, errsz, "png_level %d outside 0..9", o->png_level);
-    return 2;
-  }
-  if (o->threads < 0 || o->threads > 64) {
-    cs_set_err(err, errsz, "threads %d outside 0..64", o->threads);
-    return 2;
-  }
-  return 0;
+static int check_opts(const cs_render_opts *o, char *err, size_t errsz)
+{
+    if (o->width < 16 || o->width > 8192 || o->height < 16 || o->height > 8192) {
+        cs_set_err(err, errsz, "frame size %dx%d outside 16..8192", o->width, o->height);
+        return 2;
+    }
+    if (!(o->fps > 0 && o->fps <= 1000)) {
+        cs_set_err(err, errsz, "fps %g outside (0, 1000]", o->fps);
+        return 2;
+    }
+    if (o->camera != CS_CAM_CHASE && o->camera != CS_CAM_GROUND) {
+        cs_set_err(err, errsz, "camera %d is not chase (0) or ground (1)", o->camera);
+        return 2;
+    }
+    if (o->png_level < 0 || o->png_level > 9) {
+        cs_set_err(err, errsz, "png_level %d outside 0..9", o->png_level);
+        return 2;
+    }
+    if (o->threads < 0 || o->threads > 64) {
+        cs_set_err(err, errsz, "threads %d outside 0..64", o->threads);
+        return 2;
+    }
+    return 0;
 }
 
-static int render_views(view_ctx *views, int nviews, const char *out_dir,
-                        const cs_render_opts *o, const char *video_name, cs_render_stats *st,
-                        double t_start, char *err, size_t errsz) {
-  char frames[1200], tmpdir[1200], olddir[1200];
-  snprintf(frames, sizeof frames, "%s/frames", out_dir);
-  snprintf(tmpdir, sizeof tmpdir, "%s/frames.tmp-%ld", out_dir, (long)getpid());
-  snprintf(olddir, sizeof olddir, "%s/frames.old-%ld", out_dir, (long)getpid());
-  clean_stale(out_dir, frames);
-  if (path_exists(frames) && !o->force) {
-    cs_set_err(err, errsz, "%s exists (use --force)", frames);
-    return 2;
-  }
-  double t0 = INFINITY, t1 = -INFINITY;
-  for (int v = 0; v < nviews; v++) {
-    const cs_run_data *rd = &views[v].rd;
-    double a = rd->v[CS_C_T], b = rd->v[(size_t)(rd->nrows - 1) * CS_C_COUNT + CS_C_T];
-    if (a < t0) t0 = a;
-    if (b > t1) t1 = b;
-  }
-  double nf = floor((t1 - t0) * o->fps + 1e-6) + 1;
-  if (nf > 5e6) {
-    cs_set_err(err, errsz, "%.0f frames is too many (duration %g s at %g fps)", nf, t1 - t0,
-               o->fps);
-    return 2;
-  }
-  int nframes = (int)nf;
-
-  remove_flat_dir(tmpdir);
-  if (mkdir(tmpdir, 0777) != 0) {
-    cs_set_err(err, errsz, "%s: cannot create: %s", tmpdir, strerror(errno));
-    return errno == ENOENT || errno == ENOTDIR ? 2 : 1;
-  }
-
-  int w = o->width, h = o->height;
-  OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL);
-  if (!ctx) {
-    remove_flat_dir(tmpdir);
-    cs_set_err(err, errsz, "OSMesaCreateContextExt failed");
-    return 1;
-  }
-  pool p;
-  memset(&p, 0, sizeof p);
-  pthread_mutex_init(&p.mu, NULL);
-  pthread_cond_init(&p.cv_work, NULL);
-  pthread_cond_init(&p.cv_free, NULL);
-  int nthreads = o->threads;
-  p.nslots = nthreads + 2;
-  p.slots = calloc((size_t)p.nslots, sizeof(slot));
-  p.work_q = calloc((size_t)p.nslots, sizeof(int));
-  p.free_q = calloc((size_t)p.nslots, sizeof(int));
-  size_t bytes = ((size_t)w * (size_t)h * 4 + 63) / 64 * 64;
-  int rc = 0;
-  for (int i = 0; i < p.nslots; i++) {
-    p.slots[i].pixels = aligned_alloc(64, bytes);
-    if (!p.slots[i].pixels) rc = 1;
-    p.free_q[p.fq_count++] = i;
-  }
-  p.w = w;
-  p.h = h;
-  p.level = o->png_level;
-  snprintf(p.dir, sizeof p.dir, "%s", tmpdir);
-  char ferr[256];
-  int font_px = h / 36 > 9 ? h / 36 : 9;
-  if (nviews > 1 && w / nviews < 640 && font_px > 9) font_px = font_px * 3 / 4 > 9 ? font_px * 3 / 4 : 9;
-  cs_font *font = cs_font_open(font_px, ferr, sizeof ferr);
-  if (!font) fprintf(stderr, "render: %s: frames will have no text\n", ferr);
-  p.font = font;
-
-  if (rc || !OSMesaMakeCurrent(ctx, p.slots[0].pixels, GL_UNSIGNED_BYTE, w, h)) {
-    cs_set_err(err, errsz, rc ? "out of memory for %dx%d frames" : "OSMesaMakeCurrent failed",
-               w, h);
-    rc = 1;
-  }
-  pthread_t *tids = calloc((size_t)(nthreads > 0 ? nthreads : 1), sizeof(pthread_t));
-  int started = 0;
-  if (!rc) {
-    cs_scene_gl_setup();
-    for (; started < nthreads; started++)
-      if (pthread_create(&tids[started], NULL, worker, &p) != 0) break;
-  }
-  double load_end = now_s(), draw_s = 0, wait_s = 0, last_prog = 0;
-  cs_frame_state fs;
-  for (int k = 0; k < nframes && !rc; k++) {
-    double tw = now_s();
-    int si = acquire_slot(&p);
-    double td = now_s();
-    wait_s += td - tw;
-    slot *s = &p.slots[si];
-    if (!OSMesaMakeCurrent(ctx, s->pixels, GL_UNSIGNED_BYTE, w, h)) {
-      cs_set_err(err, errsz, "OSMesaMakeCurrent failed");
-      rc = 1;
-      break;
+static int render_views(view_ctx *views, int nviews, const char *out_dir, const cs_render_opts *o,
+                        const char *video_name, cs_render_stats *st, double t_start, char *err,
+                        size_t errsz)
+{
+    char frames[1200], tmpdir[1200], olddir[1200];
+    snprintf(frames, sizeof frames, "%s/frames", out_dir);
+    snprintf(tmpdir, sizeof tmpdir, "%s/frames.tmp-%ld", out_dir, (long)getpid());
+    snprintf(olddir, sizeof olddir, "%s/frames.old-%ld", out_dir, (long)getpid());
+    clean_stale(out_dir, frames);
+    if (path_exists(frames) && !o->force) {
+        cs_set_err(err, errsz, "%s exists (use --force)", frames);
+        return 2;
     }
-    double t = t0 + k / o->fps;
-    s->frame = k;
-    s->nviews = nviews;
+    double t0 = INFINITY, t1 = -INFINITY;
     for (int v = 0; v < nviews; v++) {
-      int vx = v * w / nviews, vw = (v + 1) * w / nviews - vx;
-      memset(&fs, 0, sizeof fs);
-      fs.line_nodes = views[v].nodes;
-      cs_run_data_sample(&views[v].rd, t, &fs);
-      fs.t = t;
-      cs_scene_draw(&views[v].vs, &views[v].rd, &fs, vx, 0, vw, h);
-      fill_hud(&s->hud[v], &views[v], &fs, nviews > 1);
-      s->hud[v].x0 = vx;
-      s->hud[v].w = vw;
+        const cs_run_data *rd = &views[v].rd;
+        double a = rd->v[CS_C_T], b = rd->v[(size_t)(rd->nrows - 1) * CS_C_COUNT + CS_C_T];
+        if (a < t0) t0 = a;
+        if (b > t1) t1 = b;
     }
-    if (nviews > 1) {
-      /* Divider between the halves. */
-      glEnable(GL_SCISSOR_TEST);
-      glScissor(w / 2 - 1, 0, 2, h);
-      glClearColor(0.1f, 0.1f, 0.1f, 1);
-      glClear(GL_COLOR_BUFFER_BIT);
-      glDisable(GL_SCISSOR_TEST);
+    double nf = floor((t1 - t0) * o->fps + 1e-6) + 1;
+    if (nf > 5e6) {
+        cs_set_err(err, errsz, "%.0f frames is too many (duration %g s at %g fps)", nf, t1 - t0,
+                   o->fps);
+        return 2;
     }
-    glFinish();
-    draw_s += now_s() - td;
-    if (started > 0) {
-      submit_slot(&p, si);
-    } else {
-      process_slot(&p, s);
-      p.free_q[p.fq_count++] = si;
+    int nframes = (int)nf;
+
+    remove_flat_dir(tmpdir);
+    if (mkdir(tmpdir, 0777) != 0) {
+        cs_set_err(err, errsz, "%s: cannot create: %s", tmpdir, strerror(errno));
+        return errno == ENOENT || errno == ENOTDIR ? 2 : 1;
+    }
+
+    int w = o->width, h = o->height;
+    OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL);
+    if (!ctx) {
+        remove_flat_dir(tmpdir);
+        cs_set_err(err, errsz, "OSMesaCreateContextExt failed");
+        return 1;
+    }
+    pool p;
+    memset(&p, 0, sizeof p);
+    pthread_mutex_init(&p.mu, NULL);
+    pthread_cond_init(&p.cv_work, NULL);
+    pthread_cond_init(&p.cv_free, NULL);
+    int nthreads = o->threads;
+    p.nslots = nthreads + 2;
+    p.slots = calloc((size_t)p.nslots, sizeof(slot));
+    p.work_q = calloc((size_t)p.nslots, sizeof(int));
+    p.free_q = calloc((size_t)p.nslots, sizeof(int));
+    size_t bytes = ((size_t)w * (size_t)h * 4 + 63) / 64 * 64;
+    int rc = 0;
+    for (int i = 0; i < p.nslots; i++) {
+        p.slots[i].pixels = aligned_alloc(64, bytes);
+        if (!p.slots[i].pixels) rc = 1;
+        p.free_q[p.fq_count++] = i;
+    }
+    p.w = w;
+    p.h = h;
+    p.level = o->png_level;
+    snprintf(p.dir, sizeof p.dir, "%s", tmpdir);
+    char ferr[256];
+    int font_px = h / 36 > 9 ? h / 36 : 9;
+    if (nviews > 1 && w / nviews < 640 && font_px > 9)
+        font_px = font_px * 3 / 4 > 9 ? font_px * 3 / 4 : 9;
+    cs_font *font = cs_font_open(font_px, ferr, sizeof ferr);
+    if (!font) fprintf(stderr, "render: %s: frames will have no text\n", ferr);
+    p.font = font;
+
+    if (rc || !OSMesaMakeCurrent(ctx, p.slots[0].pixels, GL_UNSIGNED_BYTE, w, h)) {
+        cs_set_err(err, errsz, rc ? "out of memory for %dx%d frames" : "OSMesaMakeCurrent failed",
+                   w, h);
+        rc = 1;
+    }
+    pthread_t *tids = calloc((size_t)(nthreads > 0 ? nthreads : 1), sizeof(pthread_t));
+    int started = 0;
+    if (!rc) {
+        cs_scene_gl_setup();
+        for (; started < nthreads; started++)
+            if (pthread_create(&tids[started], NULL, worker, &p) != 0) break;
+    }
+    double load_end = now_s(), draw_s = 0, wait_s = 0, last_prog = 0;
+    cs_frame_state fs;
+    for (int k = 0; k < nframes && !rc; k++) {
+        double tw = now_s();
+        int si = acquire_slot(&p);
+        double td = now_s();
+        wait_s += td - tw;
+        slot *s = &p.slots[si];
+        if (!OSMesaMakeCurrent(ctx, s->pixels, GL_UNSIGNED_BYTE, w, h)) {
+            cs_set_err(err, errsz, "OSMesaMakeCurrent failed");
+            rc = 1;
+            break;
+        }
+        double t = t0 + k / o->fps;
+        s->frame = k;
+        s->nviews = nviews;
+        for (int v = 0; v < nviews; v++) {
+            int vx = v * w / nviews, vw = (v + 1) * w / nviews - vx;
+            memset(&fs, 0, sizeof fs);
+            fs.line_nodes = views[v].nodes;
+            cs_run_data_sample(&views[v].rd, t, &fs);
+            fs.t = t;
+            cs_scene_draw(&views[v].vs, &views[v].rd, &fs, vx, 0, vw, h);
+            fill_hud(&s->hud[v], &views[v], &fs, nviews > 1);
+            s->hud[v].x0 = vx;
+            s->hud[v].w = vw;
+        }
+        if (nviews > 1) {
+            /* Divider between the halves. */
+            glEnable(GL_SCISSOR_TEST);
+            glScissor(w / 2 - 1, 0, 2, h);
+            glClearColor(0.1f, 0.1f, 0.1f, 1);
+            glClear(GL_COLOR_BUFFER_BIT);
+            glDisable(GL_SCISSOR_TEST);
+        }
+        glFinish();
+        draw_s += now_s() - td;
+        if (started > 0) {
+            submit_slot(&p, si);
+        } else {
+            process_slot(&p, s);
+            p.free_q[p.fq_count++] = si;
+        }
+        pthread_mutex_lock(&p.mu);
+        if (p.failed) rc = 1;
+        pthread_mutex_unlock(&p.mu);
+        if (o->progress) {
+            double el = now_s() - load_end;
+            if (el - last_prog > 0.1 && k + 1 < nframes) {
+                progress(k + 1, nframes, el, 0);
+                last_prog = el;
+            }
+        }
     }
     pthread_mutex_lock(&p.mu);
-    if (p.failed) rc = 1;
+    p.quit = 1;
+    pthread_cond_broadcast(&p.cv_work);
     pthread_mutex_unlock(&p.mu);
-    if (o->progress) {
-      double el = now_s() - load_end;
-      if (el - last_prog > 0.1 && k + 1 < nframes) {
-        progress(k + 1, nframes, el, 0);
-        last_prog = el;
-      }
+    for (int i = 0; i < started; i++)
+        pthread_join(tids[i], NULL);
+    double end = now_s();
+    if (o->progress) progress(nframes, nframes, end - load_end, 1);
+    if (!rc && p.failed) rc = 1;
+    if (p.failed) cs_set_err(err, errsz, "%s", p.err);
+    OSMesaDestroyContext(ctx);
+    for (int i = 0; i < p.nslots; i++)
+        free(p.slots[i].pixels);
+    free(p.slots);
+    free(p.work_q);
+    free(p.free_q);
+    free(tids);
+    cs_font_close(font);
+    pthread_mutex_destroy(&p.mu);
+    pthread_cond_destroy(&p.cv_work);
+    pthread_cond_destroy(&p.cv_free);
+    if (st) {
+        st->frames = rc ? 0 : nframes;
+        st->load_s = load_end - t_start;
+        st->draw_s = draw_s;
+        st->wait_s = wait_s;
+        st->hud_cpu_s = p.hud_s;
+        st->encode_cpu_s = p.enc_s;
+        st->bytes_written = p.bytes;
+        st->total_s = end - t_start;
     }
-  }
-  pthread_mutex_lock(&p.mu);
-  p.quit = 1;
-  pthread_cond_broadcast(&p.cv_work);
-  pthread_mutex_unlock(&p.mu);
-  for (int i = 0; i < started; i++) pthread_join(tids[i], NULL);
-  double end = now_s();
-  if (o->progress) progress(nframes, nframes, end - load_end, 1);
-  if (!rc && p.failed) rc = 1;
-  if (p.failed) cs_set_err(err, errsz, "%s", p.err);
-  OSMesaDestroyContext(ctx);
-  for (int i = 0; i < p.nslots; i++) free(p.slots[i].pixels);
-  free(p.slots);
-  free(p.work_q);
-  free(p.free_q);
-  free(tids);
-  cs_font_close(font);
-  pthread_mutex_destroy(&p.mu);
-  pthread_cond_destroy(&p.cv_work);
-  pthread_cond_destroy(&p.cv_free);
-  if (st) {
-    st->frames = rc ? 0 : nframes;
-    st->load_s = load_end - t_start;
-    st->draw_s = draw_s;
-    st->wait_s = wait_s;
-    st->hud_cpu_s = p.hud_s;
-    st->encode_cpu_s = p.enc_s;
-    st->bytes_written = p.bytes;
-    st->total_s = end - t_start;
-  }
-  if (rc) {
-    remove_flat_dir(tmpdir);
-    return rc;
-  }
-  /* Publish: tmp -> frames; an old frames/ (force) is moved aside and removed after. */
-  int had_old = path_exists(frames);
-  if (had_old && rename(frames, olddir) != 0) {
-    cs_set_err(err, errsz, "%s: cannot move aside: %s", frames, strerror(errno));
-    remove_flat_dir(tmpdir);
-    return 1;
-  }
-  if (rename(tmpdir, frames) != 0) {
-    cs_set_err(err, errsz, "%s: rename to %s failed: %s", tmpdir, frames, strerror(errno));
-    if (had_old) rename(olddir, frames);
-    remove_flat_dir(tmpdir);
-    return 1;
-  }
-  if (had_old) remove_flat_dir(olddir);
-  if (o->video) return make_video(out_dir, video_name, o->fps, err, errsz);
-  return 0;
+    if (rc) {
+        remove_flat_dir(tmpdir);
+        return rc;
+    }
+    /* Publish: tmp -> frames; an old frames/ (force) is moved aside and removed after. */
+    int had_old = path_exists(frames);
+    if (had_old && rename(frames, olddir) != 0) {
+        cs_set_err(err, errsz, "%s: cannot move aside: %s", frames, strerror(errno));
+        remove_flat_dir(tmpdir);
+        return 1;
+    }
+    if (rename(tmpdir, frames) != 0) {
+        cs_set_err(err, errsz, "%s: rename to %s failed: %s", tmpdir, frames, strerror(errno));
+        if (had_old) rename(olddir, frames);
+        remove_flat_dir(tmpdir);
+        return 1;
+    }
+    if (had_old) remove_flat_dir(olddir);
+    if (o->video) return make_video(out_dir, video_name, o->fps, err, errsz);
+    return 0;
 }
 
 int cs_render_run_dir_stats(const char *run_dir, const cs_render_opts *o, cs_render_stats *st,
-                            char *err, size_t errsz) {
-  double t_start = now_s();
-  if (st) memset(st, 0, sizeof *st);
-  int rc = check_opts(o, err, errsz);
-  if (rc) return rc;
-  view_ctx *v = calloc(1, sizeof *v);
-  rc = cs_run_data_load(&v->rd, run_dir, err, errsz);
-  if (rc) {
+                            char *err, size_t errsz)
+{
+    double t_start = now_s();
+    if (st) memset(st, 0, sizeof *st);
+    int rc = check_opts(o, err, errsz);
+    if (rc) return rc;
+    view_ctx *v = calloc(1, sizeof *v);
+    rc = cs_run_data_load(&v->rd, run_dir, err, errsz);
+    if (rc) {
+        free(v);
+        return rc;
+    }
+    cs_view_init(&v->vs, &v->rd, o->camera);
+    if (v->rd.lines_rows > 0)
+        v->nodes = malloc(sizeof(float) * 3 * (size_t)v->rd.lines_n * (size_t)v->rd.lines_nodes);
+    rc = render_views(v, 1, run_dir, o, "descent", st, t_start, err, errsz);
+    free(v->nodes);
+    cs_run_data_free(&v->rd);
     free(v);
     return rc;
-  }
-  cs_view_init(&v->vs, &v->rd, o->camera);
-  if (v->rd.lines_rows > 0)
-    v->nodes = malloc(sizeof(float) * 3 * (size_t)v->rd.lines_n * (size_t)v->rd.lines_nodes);
-  rc = render_views(v, 1, run_dir, o, "descent", st, t_start, err, errsz);
-  free(v->nodes);
-  cs_run_data_free(&v->rd);
-  free(v);
-  return rc;
 }
 
-int cs_render_run_dir(const char *run_dir, const cs_render_opts *o, char *err, size_t errsz) {
-  return cs_render_run_dir_stats(run_dir, o, NULL, err, errsz);
+int cs_render_run_dir(const char *run_dir, const cs_render_opts *o, char *err, size_t errsz)
+{
+    return cs_render_run_dir_stats(run_dir, o, NULL, err, errsz);
 }
 
 int cs_render_compare_stats(const char *left_dir, const char *right_dir, const char *out_dir,
-                            const cs_render_opts *o, cs_render_stats *st, char *err,
-                            size_t errsz) {
-  double t_start = now_s();
-  if (st) memset(st, 0, sizeof *st);
-  int rc = check_opts(o, err, errsz);
-  if (rc) return rc;
-  view_ctx *v = calloc(2, sizeof *v);
-  const char *dirs[2] = {left_dir, right_dir};
-  const char *defaults[2] = {"lumped", "multibody"};
-  int loaded = 0;
-  for (; loaded < 2 && !rc; loaded++) {
-    rc = cs_run_data_load(&v[loaded].rd, dirs[loaded], err, errsz);
-    if (rc) break;
-    cs_view_init(&v[loaded].vs, &v[loaded].rd, o->camera);
-    const char *d = v[loaded].rd.dynamics[0] ? v[loaded].rd.dynamics : defaults[loaded];
-    size_t k = 0;
-    for (; d[k] && k + 1 < sizeof v[loaded].label; k++)
-      v[loaded].label[k] = (char)(d[k] >= 'a' && d[k] <= 'z' ? d[k] - 32 : d[k]);
-    v[loaded].label[k] = '\0';
-    if (v[loaded].rd.lines_rows > 0)
-      v[loaded].nodes = malloc(sizeof(float) * 3 * (size_t)v[loaded].rd.lines_n *
-                               (size_t)v[loaded].rd.lines_nodes);
-  }
-  if (!rc && mkdir_p(out_dir) != 0) {
-    cs_set_err(err, errsz, "%s: cannot create output directory: %s", out_dir, strerror(errno));
-    rc = 2;
-  }
-  if (!rc) rc = render_views(v, 2, out_dir, o, "compare", st, t_start, err, errsz);
-  for (int i = 0; i < loaded; i++) {
-    free(v[i].nodes);
-    cs_run_data_free(&v[i].rd);
-  }
-  free(v);
-  return rc;
+                            const cs_render_opts *o, cs_render_stats *st, char *err, size_t errsz)
+{
+    double t_start = now_s();
+    if (st) memset(st, 0, sizeof *st);
+    int rc = check_opts(o, err, errsz);
+    if (rc) return rc;
+    view_ctx *v = calloc(2, sizeof *v);
+    const char *dirs[2] = {left_dir, right_dir};
+    const char *defaults[2] = {"lumped", "multibody"};
+    int loaded = 0;
+    for (; loaded < 2 && !rc; loaded++) {
+        rc = cs_run_data_load(&v[loaded].rd, dirs[loaded], err, errsz);
+        if (rc) break;
+        cs_view_init(&v[loaded].vs, &v[loaded].rd, o->camera);
+        const char *d = v[loaded].rd.dynamics[0] ? v[loaded].rd.dynamics : defaults[loaded];
+        size_t k = 0;
+        for (; d[k] && k + 1 < sizeof v[loaded].label; k++)
+            v[loaded].label[k] = (char)(d[k] >= 'a' && d[k] <= 'z' ? d[k] - 32 : d[k]);
+        v[loaded].label[k] = '\0';
+        if (v[loaded].rd.lines_rows > 0)
+            v[loaded].nodes = malloc(sizeof(float) * 3 * (size_t)v[loaded].rd.lines_n *
+                                     (size_t)v[loaded].rd.lines_nodes);
+    }
+    if (!rc && mkdir_p(out_dir) != 0) {
+        cs_set_err(err, errsz, "%s: cannot create output directory: %s", out_dir, strerror(errno));
+        rc = 2;
+    }
+    if (!rc) rc = render_views(v, 2, out_dir, o, "compare", st, t_start, err, errsz);
+    for (int i = 0; i < loaded; i++) {
+        free(v[i].nodes);
+        cs_run_data_free(&v[i].rd);
+    }
+    free(v);
+    return rc;
 }
 
 int cs_render_compare(const char *left_dir, const char *right_dir, const char *out_dir,
-                      const cs_render_opts *o, char *err, size_t errsz) {
-  return cs_render_compare_stats(left_dir, right_dir, out_dir, o, NULL, err, errsz);
+                      const cs_render_opts *o, char *err, size_t errsz)
+{
+    return cs_render_compare_stats(left_dir, right_dir, out_dir, o, NULL, err, errsz);
 }

@@ -10,14 +10,14 @@ enum { CS_CAM_CHASE = 0, CS_CAM_GROUND = 1 };
 
 /* Render options; always start from cs_render_opts_default(). */
 typedef struct {
-  int width, height; /* frame size in pixels, 16..8192 */
-  double fps;        /* frames per second of simulated time, > 0 */
-  int camera;        /* CS_CAM_CHASE chases the payload, CS_CAM_GROUND fixed ground observer */
-  int png_level;     /* zlib level 0..9 (1 = fast, the default) */
-  int threads;       /* PNG encoder threads overlapping drawing (0 = encode inline) */
-  int force;         /* replace an existing frames/ directory */
-  int video;         /* also assemble descent.mp4 (compare.mp4) with ffmpeg if on PATH */
-  int progress;      /* progress bar on stderr */
+    int width, height; /* frame size in pixels, 16..8192 */
+    double fps;        /* frames per second of simulated time, > 0 */
+    int camera;        /* CS_CAM_CHASE chases the payload, CS_CAM_GROUND fixed ground observer */
+    int png_level;     /* zlib level 0..9 (1 = fast, the default) */
+    int threads;       /* PNG encoder threads overlapping drawing (0 = encode inline) */
+    int force;         /* replace an existing frames/ directory */
+    int video;         /* also assemble descent.mp4 (compare.mp4) with ffmpeg if on PATH */
+    int progress;      /* progress bar on stderr */
 } cs_render_opts;
 
 /* 1280x720, 30 fps, chase camera, PNG level 1, 2 threads, progress on if stderr is a TTY. */
@@ -37,14 +37,14 @@ int cs_render_compare(const char *left_dir, const char *right_dir, const char *o
 
 /* Where the time of one render went (seconds of wall time unless noted). */
 typedef struct {
-  int frames;
-  double total_s;       /* whole call, including loading inputs */
-  double load_s;        /* parsing trajectory.csv, lines.csv, JSON */
-  double draw_s;        /* main thread: GL drawing + glFinish (llvmpipe rasterisation) */
-  double wait_s;        /* main thread blocked waiting for a free encoder slot */
-  double hud_cpu_s;     /* summed over encoder threads: HUD text compositing */
-  double encode_cpu_s;  /* summed over encoder threads: libpng/zlib encoding + write */
-  double bytes_written; /* total PNG bytes */
+    int frames;
+    double total_s;       /* whole call, including loading inputs */
+    double load_s;        /* parsing trajectory.csv, lines.csv, JSON */
+    double draw_s;        /* main thread: GL drawing + glFinish (llvmpipe rasterisation) */
+    double wait_s;        /* main thread blocked waiting for a free encoder slot */
+    double hud_cpu_s;     /* summed over encoder threads: HUD text compositing */
+    double encode_cpu_s;  /* summed over encoder threads: libpng/zlib encoding + write */
+    double bytes_written; /* total PNG bytes */
 } cs_render_stats;
 
 /* cs_render_run_dir / cs_render_compare that also fill *stats (may be NULL). */

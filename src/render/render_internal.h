@@ -8,40 +8,56 @@
 
 /* Numeric trajectory columns, in the order of cs_traj_col_names. */
 enum {
-  CS_C_T, CS_C_X, CS_C_Y, CS_C_Z, CS_C_VX, CS_C_VY, CS_C_VZ,
-  CS_C_QW, CS_C_QX, CS_C_QY, CS_C_QZ,
-  CS_C_CX, CS_C_CY, CS_C_CZ, CS_C_AX, CS_C_AY, CS_C_AZ,
-  CS_C_INFL, CS_C_RADIUS, CS_C_TENSION,
-  CS_C_COUNT
+    CS_C_T,
+    CS_C_X,
+    CS_C_Y,
+    CS_C_Z,
+    CS_C_VX,
+    CS_C_VY,
+    CS_C_VZ,
+    CS_C_QW,
+    CS_C_QX,
+    CS_C_QY,
+    CS_C_QZ,
+    CS_C_CX,
+    CS_C_CY,
+    CS_C_CZ,
+    CS_C_AX,
+    CS_C_AY,
+    CS_C_AZ,
+    CS_C_INFL,
+    CS_C_RADIUS,
+    CS_C_TENSION,
+    CS_C_COUNT
 };
 
 #define CS_PHASE_LEN 16
 
 /* Scene geometry from scene.json (defaults: 16, 2.68, 0.8, 2.19, 1.2, 0.9, 16). */
 typedef struct {
-  int line_count;
-  double canopy_d0_m, canopy_eps, line_length_m, uav_span_m, uav_length_m;
-  int gore_count;
+    int line_count;
+    double canopy_d0_m, canopy_eps, line_length_m, uav_span_m, uav_length_m;
+    int gore_count;
 } cs_scene_params;
 
 /* One loaded run: all arrays owned, freed by cs_run_data_free. */
 typedef struct {
-  char dir[1024];
-  int nrows;
-  double *v;                        /* nrows * CS_C_COUNT */
-  char (*phase)[CS_PHASE_LEN];      /* nrows */
-  double *peak_tension;             /* nrows: running max of line_tension_N */
-  int has[CS_C_COUNT];
-  int has_phase;
-  cs_scene_params scene;
-  /* summary.json */
-  char model[64], dynamics[32], trigger[32];
-  double summary_peak_tension_N;    /* < 0 when absent/null */
-  /* lines.csv */
-  int lines_n, lines_nodes;         /* lines, nodes per line (S+1) */
-  int lines_rows;
-  double *lines_t;                  /* lines_rows */
-  float *lines_p;                   /* lines_rows * lines_n * lines_nodes * 3 */
+    char dir[1024];
+    int nrows;
+    double *v;                   /* nrows * CS_C_COUNT */
+    char (*phase)[CS_PHASE_LEN]; /* nrows */
+    double *peak_tension;        /* nrows: running max of line_tension_N */
+    int has[CS_C_COUNT];
+    int has_phase;
+    cs_scene_params scene;
+    /* summary.json */
+    char model[64], dynamics[32], trigger[32];
+    double summary_peak_tension_N; /* < 0 when absent/null */
+    /* lines.csv */
+    int lines_n, lines_nodes; /* lines, nodes per line (S+1) */
+    int lines_rows;
+    double *lines_t; /* lines_rows */
+    float *lines_p;  /* lines_rows * lines_n * lines_nodes * 3 */
 } cs_run_data;
 
 /* Loads RUN_DIR; returns 0, or 2 (input error) / 1 with a message in err. */
@@ -50,27 +66,27 @@ void cs_run_data_free(cs_run_data *rd);
 
 /* State at one time, interpolated between log rows. */
 typedef struct {
-  double t;
-  double pos[3], vel[3], q[4];     /* payload/UAV CoM, ground frame (x E, y N, z up) */
-  double canopy[3], axis[3];       /* skirt centre, unit axis skirt -> apex */
-  double inflation, radius_m, tension_N, peak_tension_N;
-  char phase[CS_PHASE_LEN];
-  int row;                         /* log row at or before t */
-  int has_lines;
-  float *line_nodes;               /* lines_n * lines_nodes * 3, caller-owned scratch */
-  int past;                        /* t beyond the end of the run (held last state) */
+    double t;
+    double pos[3], vel[3], q[4]; /* payload/UAV CoM, ground frame (x E, y N, z up) */
+    double canopy[3], axis[3];   /* skirt centre, unit axis skirt -> apex */
+    double inflation, radius_m, tension_N, peak_tension_N;
+    char phase[CS_PHASE_LEN];
+    int row; /* log row at or before t */
+    int has_lines;
+    float *line_nodes; /* lines_n * lines_nodes * 3, caller-owned scratch */
+    int past;          /* t beyond the end of the run (held last state) */
 } cs_frame_state;
 
 void cs_run_data_sample(const cs_run_data *rd, double t, cs_frame_state *fs);
 
 /* Camera and per-view smoothing state. */
 typedef struct {
-  int camera;
-  int initialised;
-  double heading;          /* chase: azimuth the camera looks along, rad */
-  double dist_m;           /* chase: smoothed distance */
-  double last_t;
-  double ground_eye[3];    /* ground observer */
+    int camera;
+    int initialised;
+    double heading; /* chase: azimuth the camera looks along, rad */
+    double dist_m;  /* chase: smoothed distance */
+    double last_t;
+    double ground_eye[3]; /* ground observer */
 } cs_view_state;
 
 void cs_view_init(cs_view_state *vs, const cs_run_data *rd, int camera);
@@ -95,8 +111,8 @@ void cs_hud_panel(unsigned char *rgba, int w, int h, int x0, int y0, int x1, int
 
 /* PNG (png_out.c): writes the bottom-up RGBA buffer as RGB PNG to path (via path.tmp).
  * Returns bytes written, or -1 with err set. */
-long cs_png_write_rgba_flipped(const char *path, const unsigned char *rgba, int w, int h,
-                               int level, char *err, size_t errsz);
+long cs_png_write_rgba_flipped(const char *path, const unsigned char *rgba, int w, int h, int level,
+                               char *err, size_t errsz);
 
 void cs_set_err(char *err, size_t errsz, const char *fmt, ...)
 #if defined(__GNUC__)

@@ -11,658 +11,724 @@
 #include <string.h>
 #include <sys/stat.h>
 
-void cs_set_err(char *err, size_t errsz, const char *fmt, ...) {
-  if (!err || errsz == 0) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err, errsz, fmt, ap);
-  va_end(ap);
+void cs_set_err(char *err, size_t errsz, const char *fmt, ...)
+{
+    if (!err || errsz == 0) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errsz, fmt, ap);
+    va_end(ap);
 }
 
-static const char *const traj_names[CS_C_COUNT] = {
-    "t_s",        "x_m",        "y_m",        "z_m",        "vx_mps",          "vy_mps",
-    "vz_mps",     "qw",         "qx",         "qy",         "qz",              "canopy_x_m",
-    "canopy_y_m", "canopy_z_m", "canopy_ax",  "canopy_ay",  "canopy_az",       "inflation",
-    "canopy_radius_m", "line_tension_N"};
+static const char *const traj_names[CS_C_COUNT] = {"t_s",
+                                                   "x_m",
+                                                   "y_m",
+                                                   "z_m",
+                                                   "vx_mps",
+                                                   "vy_mps",
+                                                   "vz_mps",
+                                                   "qw",
+                                                   "qx",
+                                                   "qy",
+                                                   "qz",
+                                                   "canopy_x_m",
+                                                   "canopy_y_m",
+                                                   "canopy_z_m",
+                                                   "canopy_ax",
+                                                   "canopy_ay",
+                                                   "canopy_az",
+                                                   "inflation",
+                                                   "canopy_radius_m",
+                                                   "line_tension_N"};
 
 /* Reads a whole file; returns NULL (errno set) on failure. */
-static char *read_file(const char *path, size_t *len_out) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  size_t cap = 1 << 16, len = 0;
-  char *buf = malloc(cap);
-  if (!buf) {
-    fclose(f);
-    errno = ENOMEM;
-    return NULL;
-  }
-  for (;;) {
-    if (len + 1 >= cap) {
-      cap *= 2;
-      char *nb = realloc(buf, cap);
-      if (!nb) {
-        free(buf);
+static char *read_file(const char *path, size_t *len_out)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 1 << 16, len = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
         fclose(f);
         errno = ENOMEM;
         return NULL;
-      }
-      buf = nb;
     }
-    size_t n = fread(buf + len, 1, cap - len - 1, f);
-    if (n == 0) break;
-    len += n;
-  }
-  int bad = ferror(f);
-  fclose(f);
-  if (bad) {
-    free(buf);
-    errno = EIO;
-    return NULL;
-  }
-  buf[len] = '\0';
-  if (len_out) *len_out = len;
-  return buf;
+    for (;;) {
+        if (len + 1 >= cap) {
+            cap *= 2;
+            char *nb = realloc(buf, cap);
+            if (!nb) {
+                free(buf);
+                fclose(f);
+                errno = ENOMEM;
+                return NULL;
+            }
+            buf = nb;
+        }
+        size_t n = fread(buf + len, 1, cap - len - 1, f);
+        if (n == 0) break;
+        len += n;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        errno = EIO;
+        return NULL;
+    }
+    buf[len] = '\0';
+    if (len_out) *len_out = len;
+    return buf;
 }
 
 /* ---- generic CSV tokenizer ---------------------------------------------------------- */
 
-#define CSV_MAX_FIELDS 4096
+#define CSV_MAX_FIELDS 16384
 
 typedef struct {
-  char *p;      /* cursor into the buffer */
-  int line_no;  /* 1-based line number of the row returned last */
-  char *fields[CSV_MAX_FIELDS];
-  int cols[CSV_MAX_FIELDS]; /* 1-based character column of each field */
-  int nf;
+    char *p;     /* cursor into the buffer */
+    int line_no; /* 1-based line number of the row returned last */
+    char *fields[CSV_MAX_FIELDS];
+    int cols[CSV_MAX_FIELDS]; /* 1-based character column of each field */
+    int nf;
 } csv_reader;
 
-static char *trim(char *s) {
-  while (*s == ' ' || *s == '\t') s++;
-  size_t n = strlen(s);
-  while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r')) s[--n] = '\0';
-  return s;
+static char *trim(char *s)
+{
+    while (*s == ' ' || *s == '\t')
+        s++;
+    size_t n = strlen(s);
+    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r'))
+        s[--n] = '\0';
+    return s;
 }
 
 /* Next non-comment, non-blank row; 1 if a row, 0 at end, -1 too many fields. */
-static int csv_next(csv_reader *r) {
-  while (*r->p) {
-    char *line = r->p;
-    char *nl = strchr(line, '\n');
-    if (nl) {
-      *nl = '\0';
-      r->p = nl + 1;
-    } else {
-      r->p = line + strlen(line);
+static int csv_next(csv_reader *r)
+{
+    while (*r->p) {
+        char *line = r->p;
+        char *nl = strchr(line, '\n');
+        if (nl) {
+            *nl = '\0';
+            r->p = nl + 1;
+        } else {
+            r->p = line + strlen(line);
+        }
+        r->line_no++;
+        char *s = line;
+        while (*s == ' ' || *s == '\t' || *s == '\r')
+            s++;
+        if (*s == '\0' || *s == '#') continue;
+        r->nf = 0;
+        char *f = line;
+        for (;;) {
+            if (r->nf >= CSV_MAX_FIELDS) return -1;
+            char *c = strchr(f, ',');
+            if (c) *c = '\0';
+            r->cols[r->nf] = (int)(f - line) + 1;
+            r->fields[r->nf] = trim(f);
+            r->nf++;
+            if (!c) break;
+            f = c + 1;
+        }
+        return 1;
     }
-    r->line_no++;
-    char *s = line;
-    while (*s == ' ' || *s == '\t' || *s == '\r') s++;
-    if (*s == '\0' || *s == '#') continue;
-    r->nf = 0;
-    char *f = line;
-    for (;;) {
-      if (r->nf >= CSV_MAX_FIELDS) return -1;
-      char *c = strchr(f, ',');
-      if (c) *c = '\0';
-      r->cols[r->nf] = (int)(f - line) + 1;
-      r->fields[r->nf] = trim(f);
-      r->nf++;
-      if (!c) break;
-      f = c + 1;
-    }
+    return 0;
+}
+
+static int parse_number(const char *s, double *out)
+{
+    if (*s == '\0') return 0;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0') return 0;
+    *out = v;
     return 1;
-  }
-  return 0;
 }
 
-static int parse_number(const char *s, double *out) {
-  if (*s == '\0') return 0;
-  char *end;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (end == s || *end != '\0') return 0;
-  *out = v;
-  return 1;
-}
-
-static int file_exists(const char *path) {
-  struct stat st;
-  return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+static int file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
 /* ---- trajectory.csv ------------------------------------------------------------------- */
 
-static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t errsz) {
-  size_t len;
-  char *buf = read_file(path, &len);
-  if (!buf) {
-    cs_set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
-    return 2;
-  }
-  csv_reader r = {.p = buf};
-  int rc = csv_next(&r);
-  if (rc <= 0) {
-    cs_set_err(err, errsz, "%s:%d: %s", path, r.line_no,
-               rc < 0 ? "too many columns" : "no header row (empty file)");
-    free(buf);
-    return 2;
-  }
-  int header_line = r.line_no;
-  int nf = r.nf;
-  int *map = malloc(sizeof(int) * (size_t)nf);
-  int phase_field = -1;
-  memset(rd->has, 0, sizeof rd->has);
-  for (int k = 0; k < nf; k++) {
-    map[k] = -1;
-    for (int c = 0; c < CS_C_COUNT; c++)
-      if (strcmp(r.fields[k], traj_names[c]) == 0) {
-        if (rd->has[c]) {
-          cs_set_err(err, errsz, "%s:%d:%d: duplicate column '%s'", path, header_line,
-                     r.cols[k], r.fields[k]);
-          free(map);
-          free(buf);
-          return 2;
+static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t errsz)
+{
+    size_t len;
+    char *buf = read_file(path, &len);
+    if (!buf) {
+        cs_set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
+        return 2;
+    }
+    csv_reader *rp = calloc(1, sizeof *rp);
+    if (!rp) {
+        free(buf);
+        cs_set_err(err, errsz, "%s: out of memory", path);
+        return 1;
+    }
+    rp->p = buf;
+    int rc = csv_next(rp);
+    if (rc <= 0) {
+        cs_set_err(err, errsz, "%s:%d: %s", path, rp->line_no,
+                   rc < 0 ? "too many columns" : "no header row (empty file)");
+        free(buf);
+        free(rp);
+        return 2;
+    }
+    int header_line = rp->line_no;
+    int nf = rp->nf;
+    int *map = malloc(sizeof(int) * (size_t)nf);
+    int phase_field = -1;
+    memset(rd->has, 0, sizeof rd->has);
+    for (int k = 0; k < nf; k++) {
+        map[k] = -1;
+        for (int c = 0; c < CS_C_COUNT; c++)
+            if (strcmp(rp->fields[k], traj_names[c]) == 0) {
+                if (rd->has[c]) {
+                    cs_set_err(err, errsz, "%s:%d:%d: duplicate column '%s'", path, header_line,
+                               rp->cols[k], rp->fields[k]);
+                    free(map);
+                    free(buf);
+                    free(rp);
+                    return 2;
+                }
+                map[k] = c;
+                rd->has[c] = 1;
+            }
+        if (strcmp(rp->fields[k], "phase") == 0) phase_field = k;
+    }
+    static const int required[] = {CS_C_T, CS_C_X, CS_C_Y, CS_C_Z};
+    for (size_t i = 0; i < sizeof required / sizeof required[0]; i++)
+        if (!rd->has[required[i]]) {
+            cs_set_err(err, errsz, "%s:%d: missing column '%s' in the header", path, header_line,
+                       traj_names[required[i]]);
+            free(map);
+            free(buf);
+            free(rp);
+            return 2;
         }
-        map[k] = c;
-        rd->has[c] = 1;
-      }
-    if (strcmp(r.fields[k], "phase") == 0) phase_field = k;
-  }
-  static const int required[] = {CS_C_T, CS_C_X, CS_C_Y, CS_C_Z};
-  for (size_t i = 0; i < sizeof required / sizeof required[0]; i++)
-    if (!rd->has[required[i]]) {
-      cs_set_err(err, errsz, "%s:%d: missing column '%s' in the header", path, header_line,
-                 traj_names[required[i]]);
-      free(map);
-      free(buf);
-      return 2;
-    }
-  rd->has_phase = phase_field >= 0;
+    rd->has_phase = phase_field >= 0;
 
-  int cap = 1024;
-  rd->v = malloc(sizeof(double) * CS_C_COUNT * (size_t)cap);
-  rd->phase = malloc(sizeof *rd->phase * (size_t)cap);
-  rd->nrows = 0;
-  int status = 0;
-  while ((rc = csv_next(&r)) > 0) {
-    if (r.nf != nf) {
-      cs_set_err(err, errsz, "%s:%d: %d fields, the header (line %d) has %d", path, r.line_no,
-                 r.nf, header_line, nf);
-      status = 2;
-      break;
+    int cap = 1024;
+    rd->v = malloc(sizeof(double) * CS_C_COUNT * (size_t)cap);
+    rd->phase = malloc(sizeof *rd->phase * (size_t)cap);
+    rd->nrows = 0;
+    int status = 0;
+    while ((rc = csv_next(rp)) > 0) {
+        if (rp->nf != nf) {
+            cs_set_err(err, errsz, "%s:%d: %d fields, the header (line %d) has %d", path,
+                       rp->line_no, rp->nf, header_line, nf);
+            status = 2;
+            break;
+        }
+        if (rd->nrows == cap) {
+            cap *= 2;
+            rd->v = realloc(rd->v, sizeof(double) * CS_C_COUNT * (size_t)cap);
+            rd->phase = realloc(rd->phase, sizeof *rd->phase * (size_t)cap);
+        }
+        double *row = rd->v + (size_t)rd->nrows * CS_C_COUNT;
+        for (int c = 0; c < CS_C_COUNT; c++)
+            row[c] = 0.0;
+        int finite = 1;
+        for (int k = 0; k < nf && !status; k++) {
+            if (map[k] < 0) continue;
+            if (!parse_number(rp->fields[k], &row[map[k]])) {
+                cs_set_err(err, errsz, "%s:%d:%d: column '%s': '%s' is not a number", path,
+                           rp->line_no, rp->cols[k], traj_names[map[k]], rp->fields[k]);
+                status = 2;
+            } else if (!isfinite(row[map[k]])) {
+                finite = 0;
+            }
+        }
+        if (status) break;
+        if (!finite) {
+            fprintf(stderr, "render: %s:%d: non-finite value; rendering the %d rows before it\n",
+                    path, rp->line_no, rd->nrows);
+            break;
+        }
+        if (rd->nrows > 0 && row[CS_C_T] < row[CS_C_T - CS_C_COUNT]) {
+            int k = 0;
+            while (map[k] != CS_C_T)
+                k++;
+            cs_set_err(err, errsz, "%s:%d:%d: t_s goes backwards (%g after %g)", path, rp->line_no,
+                       rp->cols[k], row[CS_C_T], row[CS_C_T - CS_C_COUNT]);
+            status = 2;
+            break;
+        }
+        char *ph = rd->phase[rd->nrows];
+        ph[0] = '\0';
+        if (phase_field >= 0) {
+            snprintf(ph, CS_PHASE_LEN, "%s", rp->fields[phase_field]);
+        }
+        rd->nrows++;
     }
-    if (rd->nrows == cap) {
-      cap *= 2;
-      rd->v = realloc(rd->v, sizeof(double) * CS_C_COUNT * (size_t)cap);
-      rd->phase = realloc(rd->phase, sizeof *rd->phase * (size_t)cap);
-    }
-    double *row = rd->v + (size_t)rd->nrows * CS_C_COUNT;
-    for (int c = 0; c < CS_C_COUNT; c++) row[c] = 0.0;
-    int finite = 1;
-    for (int k = 0; k < nf && !status; k++) {
-      if (map[k] < 0) continue;
-      if (!parse_number(r.fields[k], &row[map[k]])) {
-        cs_set_err(err, errsz, "%s:%d:%d: column '%s': '%s' is not a number", path, r.line_no,
-                   r.cols[k], traj_names[map[k]], r.fields[k]);
+    if (!status && rc < 0) {
+        cs_set_err(err, errsz, "%s:%d: too many columns", path, rp->line_no);
         status = 2;
-      } else if (!isfinite(row[map[k]])) {
-        finite = 0;
-      }
     }
-    if (status) break;
-    if (!finite) {
-      fprintf(stderr, "render: %s:%d: non-finite value; rendering the %d rows before it\n", path,
-              r.line_no, rd->nrows);
-      break;
+    if (!status && rd->nrows == 0) {
+        cs_set_err(err, errsz, "%s:%d: no data rows after the header", path, rp->line_no);
+        status = 2;
     }
-    if (rd->nrows > 0 && row[CS_C_T] < row[CS_C_T - CS_C_COUNT]) {
-      int k = 0;
-      while (map[k] != CS_C_T) k++;
-      cs_set_err(err, errsz, "%s:%d:%d: t_s goes backwards (%g after %g)", path, r.line_no,
-                 r.cols[k], row[CS_C_T], row[CS_C_T - CS_C_COUNT]);
-      status = 2;
-      break;
-    }
-    char *ph = rd->phase[rd->nrows];
-    ph[0] = '\0';
-    if (phase_field >= 0) {
-      snprintf(ph, CS_PHASE_LEN, "%s", r.fields[phase_field]);
-    }
-    rd->nrows++;
-  }
-  if (!status && rc < 0) {
-    cs_set_err(err, errsz, "%s:%d: too many columns", path, r.line_no);
-    status = 2;
-  }
-  if (!status && rd->nrows == 0) {
-    cs_set_err(err, errsz, "%s:%d: no data rows after the header", path, r.line_no);
-    status = 2;
-  }
-  free(map);
-  free(buf);
-  if (status) return status;
+    free(map);
+    free(buf);
+    free(rp);
+    if (status) return status;
 
-  /* Fill what the file did not give. */
-  int n = rd->nrows;
-  for (int i = 0; i < n; i++) {
-    double *row = rd->v + (size_t)i * CS_C_COUNT;
-    if (!rd->has[CS_C_VX] || !rd->has[CS_C_VY] || !rd->has[CS_C_VZ]) {
-      int a = i > 0 ? i - 1 : i, b = i < n - 1 ? i + 1 : i;
-      double *ra = rd->v + (size_t)a * CS_C_COUNT, *rb = rd->v + (size_t)b * CS_C_COUNT;
-      double dt = rb[CS_C_T] - ra[CS_C_T];
-      for (int k = 0; k < 3; k++)
-        if (!rd->has[CS_C_VX + k])
-          row[CS_C_VX + k] = dt > 0 ? (rb[CS_C_X + k] - ra[CS_C_X + k]) / dt : 0.0;
+    /* Fill what the file did not give. */
+    int n = rd->nrows;
+    for (int i = 0; i < n; i++) {
+        double *row = rd->v + (size_t)i * CS_C_COUNT;
+        if (!rd->has[CS_C_VX] || !rd->has[CS_C_VY] || !rd->has[CS_C_VZ]) {
+            int a = i > 0 ? i - 1 : i, b = i < n - 1 ? i + 1 : i;
+            double *ra = rd->v + (size_t)a * CS_C_COUNT, *rb = rd->v + (size_t)b * CS_C_COUNT;
+            double dt = rb[CS_C_T] - ra[CS_C_T];
+            for (int k = 0; k < 3; k++)
+                if (!rd->has[CS_C_VX + k])
+                    row[CS_C_VX + k] = dt > 0 ? (rb[CS_C_X + k] - ra[CS_C_X + k]) / dt : 0.0;
+        }
+        int hq = rd->has[CS_C_QW] && rd->has[CS_C_QX] && rd->has[CS_C_QY] && rd->has[CS_C_QZ];
+        double qn = sqrt(row[CS_C_QW] * row[CS_C_QW] + row[CS_C_QX] * row[CS_C_QX] +
+                         row[CS_C_QY] * row[CS_C_QY] + row[CS_C_QZ] * row[CS_C_QZ]);
+        if (!hq || qn < 1e-9) {
+            double yaw = atan2(row[CS_C_VY], row[CS_C_VX]);
+            row[CS_C_QW] = cos(yaw / 2);
+            row[CS_C_QX] = 0;
+            row[CS_C_QY] = 0;
+            row[CS_C_QZ] = sin(yaw / 2);
+        }
     }
-    int hq = rd->has[CS_C_QW] && rd->has[CS_C_QX] && rd->has[CS_C_QY] && rd->has[CS_C_QZ];
-    double qn = sqrt(row[CS_C_QW] * row[CS_C_QW] + row[CS_C_QX] * row[CS_C_QX] +
-                     row[CS_C_QY] * row[CS_C_QY] + row[CS_C_QZ] * row[CS_C_QZ]);
-    if (!hq || qn < 1e-9) {
-      double yaw = atan2(row[CS_C_VY], row[CS_C_VX]);
-      row[CS_C_QW] = cos(yaw / 2);
-      row[CS_C_QX] = 0;
-      row[CS_C_QY] = 0;
-      row[CS_C_QZ] = sin(yaw / 2);
+    rd->peak_tension = malloc(sizeof(double) * (size_t)n);
+    double pk = 0;
+    for (int i = 0; i < n; i++) {
+        double tn = rd->v[(size_t)i * CS_C_COUNT + CS_C_TENSION];
+        if (tn > pk) pk = tn;
+        rd->peak_tension[i] = pk;
     }
-  }
-  rd->peak_tension = malloc(sizeof(double) * (size_t)n);
-  double pk = 0;
-  for (int i = 0; i < n; i++) {
-    double tn = rd->v[(size_t)i * CS_C_COUNT + CS_C_TENSION];
-    if (tn > pk) pk = tn;
-    rd->peak_tension[i] = pk;
-  }
-  return 0;
+    return 0;
 }
 
 /* ---- lines.csv ----------------------------------------------------------------------- */
 
-static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz) {
-  size_t len;
-  char *buf = read_file(path, &len);
-  if (!buf) {
-    cs_set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
-    return 2;
-  }
-  csv_reader r = {.p = buf};
-  int rc = csv_next(&r);
-  if (rc <= 0) {
-    cs_set_err(err, errsz, "%s:%d: %s", path, r.line_no,
-               rc < 0 ? "too many columns" : "no header row (empty file)");
-    free(buf);
-    return 2;
-  }
-  int header_line = r.line_no, nf = r.nf;
-  int t_field = -1, max_i = -1, max_j = -1;
-  int *fi = malloc(sizeof(int) * (size_t)nf), *fj = malloc(sizeof(int) * (size_t)nf),
-      *fc = malloc(sizeof(int) * (size_t)nf);
-  char **hdr = malloc(sizeof(char *) * (size_t)nf); /* names stay valid inside buf */
-  for (int k = 0; k < nf; k++) {
-    hdr[k] = r.fields[k];
-    int i, j, n = 0;
-    char c;
-    fi[k] = -1;
-    if (strcmp(r.fields[k], "t_s") == 0) {
-      t_field = k;
-    } else if (sscanf(r.fields[k], "line%d_p%d_%c_m%n", &i, &j, &c, &n) == 3 &&
-               r.fields[k][n] == '\0' && i >= 0 && j >= 0 && i < 1024 && j < 1024 &&
-               (c == 'x' || c == 'y' || c == 'z')) {
-      fi[k] = i;
-      fj[k] = j;
-      fc[k] = c - 'x';
-      if (i > max_i) max_i = i;
-      if (j > max_j) max_j = j;
+static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz)
+{
+    size_t len;
+    char *buf = read_file(path, &len);
+    if (!buf) {
+        cs_set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
+        return 2;
     }
-  }
-  int status = 0;
-  if (t_field < 0) {
-    cs_set_err(err, errsz, "%s:%d: missing column 't_s' in the header", path, header_line);
-    status = 2;
-  } else if (max_i < 0 || max_j < 1) {
-    cs_set_err(err, errsz, "%s:%d: no line{i}_p{j}_x_m columns (need nodes 0..S, S >= 1)", path,
-               header_line);
-    status = 2;
-  }
-  int nl = max_i + 1, nn = max_j + 1;
-  size_t per_row = (size_t)nl * (size_t)nn * 3;
-  if (!status) {
-    /* Every node coordinate must be present exactly once. */
-    unsigned char *seen = calloc(per_row, 1);
-    for (int k = 0; k < nf; k++)
-      if (fi[k] >= 0) seen[((size_t)fi[k] * (size_t)nn + (size_t)fj[k]) * 3 + (size_t)fc[k]]++;
-    for (size_t s = 0; s < per_row && !status; s++)
-      if (seen[s] != 1) {
-        int li = (int)(s / 3 / (size_t)nn), nj = (int)(s / 3 % (size_t)nn);
-        cs_set_err(err, errsz, "%s:%d: column 'line%d_p%d_%c_m' %s", path, header_line, li, nj,
-                   (char)('x' + s % 3), seen[s] ? "appears twice" : "is missing");
-        status = 2;
-      }
-    free(seen);
-  }
-  int cap = 256;
-  if (!status) {
-    rd->lines_t = malloc(sizeof(double) * (size_t)cap);
-    rd->lines_p = malloc(sizeof(float) * per_row * (size_t)cap);
-    rd->lines_rows = 0;
-  }
-  while (!status && (rc = csv_next(&r)) > 0) {
-    if (r.nf != nf) {
-      cs_set_err(err, errsz, "%s:%d: %d fields, the header (line %d) has %d", path, r.line_no,
-                 r.nf, header_line, nf);
-      status = 2;
-      break;
+    csv_reader *rp = calloc(1, sizeof *rp);
+    if (!rp) {
+        free(buf);
+        cs_set_err(err, errsz, "%s: out of memory", path);
+        return 1;
     }
-    if (rd->lines_rows == cap) {
-      cap *= 2;
-      rd->lines_t = realloc(rd->lines_t, sizeof(double) * (size_t)cap);
-      rd->lines_p = realloc(rd->lines_p, sizeof(float) * per_row * (size_t)cap);
+    rp->p = buf;
+    int rc = csv_next(rp);
+    if (rc <= 0) {
+        cs_set_err(err, errsz, "%s:%d: %s", path, rp->line_no,
+                   rc < 0 ? "too many columns" : "no header row (empty file)");
+        free(buf);
+        free(rp);
+        return 2;
     }
-    float *p = rd->lines_p + per_row * (size_t)rd->lines_rows;
-    int finite = 1;
+    int header_line = rp->line_no, nf = rp->nf;
+    int t_field = -1, max_i = -1, max_j = -1;
+    int *fi = malloc(sizeof(int) * (size_t)nf), *fj = malloc(sizeof(int) * (size_t)nf),
+        *fc = malloc(sizeof(int) * (size_t)nf);
+    char **hdr = malloc(sizeof(char *) * (size_t)nf); /* names stay valid inside buf */
     for (int k = 0; k < nf; k++) {
-      if (k != t_field && fi[k] < 0) continue;
-      double v;
-      if (!parse_number(r.fields[k], &v)) {
-        cs_set_err(err, errsz, "%s:%d:%d: column '%s': '%s' is not a number", path, r.line_no,
-                   r.cols[k], hdr[k], r.fields[k]);
+        hdr[k] = rp->fields[k];
+        int i, j, n = 0;
+        char c;
+        fi[k] = -1;
+        if (strcmp(rp->fields[k], "t_s") == 0) {
+            t_field = k;
+        } else if (sscanf(rp->fields[k], "line%d_p%d_%c_m%n", &i, &j, &c, &n) == 3 &&
+                   rp->fields[k][n] == '\0' && i >= 0 && j >= 0 && i < 1024 && j < 1024 &&
+                   (c == 'x' || c == 'y' || c == 'z')) {
+            fi[k] = i;
+            fj[k] = j;
+            fc[k] = c - 'x';
+            if (i > max_i) max_i = i;
+            if (j > max_j) max_j = j;
+        }
+    }
+    int status = 0;
+    if (t_field < 0) {
+        cs_set_err(err, errsz, "%s:%d: missing column 't_s' in the header", path, header_line);
         status = 2;
-        break;
-      }
-      if (!isfinite(v)) finite = 0;
-      if (k == t_field)
-        rd->lines_t[rd->lines_rows] = v;
-      else
-        p[((size_t)fi[k] * (size_t)nn + (size_t)fj[k]) * 3 + (size_t)fc[k]] = (float)v;
+    } else if (max_i < 0 || max_j < 1) {
+        cs_set_err(err, errsz, "%s:%d: no line{i}_p{j}_x_m columns (need nodes 0..S, S >= 1)", path,
+                   header_line);
+        status = 2;
     }
-    if (status) break;
-    if (!finite) {
-      fprintf(stderr, "render: %s:%d: non-finite value; using the %d rows before it\n", path,
-              r.line_no, rd->lines_rows);
-      break;
+    int nl = max_i + 1, nn = max_j + 1;
+    size_t per_row = (size_t)nl * (size_t)nn * 3;
+    if (!status) {
+        /* Every node coordinate must be present exactly once. */
+        unsigned char *seen = calloc(per_row, 1);
+        for (int k = 0; k < nf; k++)
+            if (fi[k] >= 0)
+                seen[((size_t)fi[k] * (size_t)nn + (size_t)fj[k]) * 3 + (size_t)fc[k]]++;
+        for (size_t s = 0; s < per_row && !status; s++)
+            if (seen[s] != 1) {
+                int li = (int)(s / 3 / (size_t)nn), nj = (int)(s / 3 % (size_t)nn);
+                cs_set_err(err, errsz, "%s:%d: column 'line%d_p%d_%c_m' %s", path, header_line, li,
+                           nj, (char)('x' + s % 3), seen[s] ? "appears twice" : "is missing");
+                status = 2;
+            }
+        free(seen);
     }
-    if (rd->lines_rows > 0 && rd->lines_t[rd->lines_rows] < rd->lines_t[rd->lines_rows - 1]) {
-      cs_set_err(err, errsz, "%s:%d:%d: t_s goes backwards", path, r.line_no, r.cols[t_field]);
-      status = 2;
-      break;
+    int cap = 256;
+    if (!status) {
+        rd->lines_t = malloc(sizeof(double) * (size_t)cap);
+        rd->lines_p = malloc(sizeof(float) * per_row * (size_t)cap);
+        rd->lines_rows = 0;
     }
-    rd->lines_rows++;
-  }
-  if (!status && rc < 0) {
-    cs_set_err(err, errsz, "%s:%d: too many columns", path, r.line_no);
-    status = 2;
-  }
-  free(fi);
-  free(fj);
-  free(fc);
-  free(hdr);
-  free(buf);
-  if (!status && rd->lines_rows > 0) {
-    rd->lines_n = nl;
-    rd->lines_nodes = nn;
-  } else {
-    rd->lines_rows = 0;
-  }
-  return status;
+    while (!status && (rc = csv_next(rp)) > 0) {
+        if (rp->nf != nf) {
+            cs_set_err(err, errsz, "%s:%d: %d fields, the header (line %d) has %d", path,
+                       rp->line_no, rp->nf, header_line, nf);
+            status = 2;
+            break;
+        }
+        if (rd->lines_rows == cap) {
+            cap *= 2;
+            rd->lines_t = realloc(rd->lines_t, sizeof(double) * (size_t)cap);
+            rd->lines_p = realloc(rd->lines_p, sizeof(float) * per_row * (size_t)cap);
+        }
+        float *p = rd->lines_p + per_row * (size_t)rd->lines_rows;
+        int finite = 1;
+        for (int k = 0; k < nf; k++) {
+            if (k != t_field && fi[k] < 0) continue;
+            double v;
+            if (!parse_number(rp->fields[k], &v)) {
+                cs_set_err(err, errsz, "%s:%d:%d: column '%s': '%s' is not a number", path,
+                           rp->line_no, rp->cols[k], hdr[k], rp->fields[k]);
+                status = 2;
+                break;
+            }
+            if (!isfinite(v)) finite = 0;
+            if (k == t_field)
+                rd->lines_t[rd->lines_rows] = v;
+            else
+                p[((size_t)fi[k] * (size_t)nn + (size_t)fj[k]) * 3 + (size_t)fc[k]] = (float)v;
+        }
+        if (status) break;
+        if (!finite) {
+            fprintf(stderr, "render: %s:%d: non-finite value; using the %d rows before it\n", path,
+                    rp->line_no, rd->lines_rows);
+            break;
+        }
+        if (rd->lines_rows > 0 && rd->lines_t[rd->lines_rows] < rd->lines_t[rd->lines_rows - 1]) {
+            cs_set_err(err, errsz, "%s:%d:%d: t_s goes backwards", path, rp->line_no,
+                       rp->cols[t_field]);
+            status = 2;
+            break;
+        }
+        rd->lines_rows++;
+    }
+    if (!status && rc < 0) {
+        cs_set_err(err, errsz, "%s:%d: too many columns", path, rp->line_no);
+        status = 2;
+    }
+    free(fi);
+    free(fj);
+    free(fc);
+    free(hdr);
+    free(buf);
+    free(rp);
+    if (!status && rd->lines_rows > 0) {
+        rd->lines_n = nl;
+        rd->lines_nodes = nn;
+    } else {
+        rd->lines_rows = 0;
+    }
+    return status;
 }
 
 /* ---- JSON ---------------------------------------------------------------------------- */
 
-static cJSON *load_json(const char *path, int *status, char *err, size_t errsz) {
-  size_t len;
-  char *buf = read_file(path, &len);
-  if (!buf) {
-    cs_set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
-    *status = 2;
-    return NULL;
-  }
-  const char *end = NULL;
-  cJSON *j = cJSON_ParseWithOpts(buf, &end, 0);
-  if (!j || !cJSON_IsObject(j)) {
-    const char *at = j ? buf : (end ? end : cJSON_GetErrorPtr());
-    int line = 1, col = 1;
-    for (const char *c = buf; at && c < at && *c; c++) {
-      if (*c == '\n') {
-        line++;
-        col = 1;
-      } else {
-        col++;
-      }
+static cJSON *load_json(const char *path, int *status, char *err, size_t errsz)
+{
+    size_t len;
+    char *buf = read_file(path, &len);
+    if (!buf) {
+        cs_set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
+        *status = 2;
+        return NULL;
     }
-    cs_set_err(err, errsz, "%s:%d:%d: %s", path, line, col,
-               j ? "expected a JSON object" : "malformed JSON");
-    cJSON_Delete(j);
+    const char *end = NULL;
+    cJSON *j = cJSON_ParseWithOpts(buf, &end, 0);
+    if (!j || !cJSON_IsObject(j)) {
+        const char *at = j ? buf : (end ? end : cJSON_GetErrorPtr());
+        int line = 1, col = 1;
+        for (const char *c = buf; at && c < at && *c; c++) {
+            if (*c == '\n') {
+                line++;
+                col = 1;
+            } else {
+                col++;
+            }
+        }
+        cs_set_err(err, errsz, "%s:%d:%d: %s", path, line, col,
+                   j ? "expected a JSON object" : "malformed JSON");
+        cJSON_Delete(j);
+        free(buf);
+        *status = 2;
+        return NULL;
+    }
     free(buf);
-    *status = 2;
-    return NULL;
-  }
-  free(buf);
-  *status = 0;
-  return j;
+    *status = 0;
+    return j;
 }
 
 static int json_number(const cJSON *o, const char *key, const char *path, double lo, double hi,
-                       double *out, char *err, size_t errsz) {
-  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, key);
-  if (!it || cJSON_IsNull(it)) return 0;
-  if (!cJSON_IsNumber(it) || !(it->valuedouble >= lo && it->valuedouble <= hi)) {
-    cs_set_err(err, errsz, "%s: key '%s' must be a number in [%g, %g]", path, key, lo, hi);
-    return 2;
-  }
-  *out = it->valuedouble;
-  return 0;
+                       double *out, char *err, size_t errsz)
+{
+    const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, key);
+    if (!it || cJSON_IsNull(it)) return 0;
+    if (!cJSON_IsNumber(it) || !(it->valuedouble >= lo && it->valuedouble <= hi)) {
+        cs_set_err(err, errsz, "%s: key '%s' must be a number in [%g, %g]", path, key, lo, hi);
+        return 2;
+    }
+    *out = it->valuedouble;
+    return 0;
 }
 
-static void json_string(const cJSON *o, const char *key, char *out, size_t n) {
-  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, key);
-  if (it && cJSON_IsString(it) && it->valuestring) {
-    /* Keep printable ASCII only (the HUD font atlas covers 32..126). */
-    size_t k = 0;
-    for (const char *c = it->valuestring; *c && k + 1 < n; c++)
-      out[k++] = (*c >= 32 && *c < 127) ? *c : '?';
-    out[k] = '\0';
-  }
+static void json_string(const cJSON *o, const char *key, char *out, size_t n)
+{
+    const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, key);
+    if (it && cJSON_IsString(it) && it->valuestring) {
+        /* Keep printable ASCII only (the HUD font atlas covers 32..126). */
+        size_t k = 0;
+        for (const char *c = it->valuestring; *c && k + 1 < n; c++)
+            out[k++] = (*c >= 32 && *c < 127) ? *c : '?';
+        out[k] = '\0';
+    }
 }
 
-static int load_scene(cs_run_data *rd, const char *path, char *err, size_t errsz) {
-  int st;
-  cJSON *j = load_json(path, &st, err, errsz);
-  if (!j) return st;
-  cs_scene_params *s = &rd->scene;
-  double lc = s->line_count, gc = s->gore_count;
-  st = json_number(j, "line_count", path, 1, 256, &lc, err, errsz);
-  if (!st) st = json_number(j, "gore_count", path, 3, 256, &gc, err, errsz);
-  if (!st) st = json_number(j, "canopy_d0_m", path, 0.01, 1000, &s->canopy_d0_m, err, errsz);
-  if (!st) st = json_number(j, "canopy_eps", path, 0.05, 5, &s->canopy_eps, err, errsz);
-  if (!st) st = json_number(j, "line_length_m", path, 0.01, 1000, &s->line_length_m, err, errsz);
-  if (!st) st = json_number(j, "uav_span_m", path, 0.01, 100, &s->uav_span_m, err, errsz);
-  if (!st) st = json_number(j, "uav_length_m", path, 0.01, 100, &s->uav_length_m, err, errsz);
-  s->line_count = (int)lc;
-  s->gore_count = (int)gc;
-  cJSON_Delete(j);
-  return st;
+static int load_scene(cs_run_data *rd, const char *path, char *err, size_t errsz)
+{
+    int st;
+    cJSON *j = load_json(path, &st, err, errsz);
+    if (!j) return st;
+    cs_scene_params *s = &rd->scene;
+    double lc = s->line_count, gc = s->gore_count;
+    st = json_number(j, "line_count", path, 1, 256, &lc, err, errsz);
+    if (!st) st = json_number(j, "gore_count", path, 3, 256, &gc, err, errsz);
+    if (!st) st = json_number(j, "canopy_d0_m", path, 0.01, 1000, &s->canopy_d0_m, err, errsz);
+    if (!st) st = json_number(j, "canopy_eps", path, 0.05, 5, &s->canopy_eps, err, errsz);
+    if (!st) st = json_number(j, "line_length_m", path, 0.01, 1000, &s->line_length_m, err, errsz);
+    if (!st) st = json_number(j, "uav_span_m", path, 0.01, 100, &s->uav_span_m, err, errsz);
+    if (!st) st = json_number(j, "uav_length_m", path, 0.01, 100, &s->uav_length_m, err, errsz);
+    s->line_count = (int)lc;
+    s->gore_count = (int)gc;
+    cJSON_Delete(j);
+    return st;
 }
 
-static int load_summary(cs_run_data *rd, const char *path, char *err, size_t errsz) {
-  int st;
-  cJSON *j = load_json(path, &st, err, errsz);
-  if (!j) return st;
-  json_string(j, "model", rd->model, sizeof rd->model);
-  json_string(j, "dynamics", rd->dynamics, sizeof rd->dynamics);
-  json_string(j, "deploy_trigger", rd->trigger, sizeof rd->trigger);
-  const cJSON *pk = cJSON_GetObjectItemCaseSensitive(j, "peak_line_tension_N");
-  if (pk && cJSON_IsNumber(pk)) rd->summary_peak_tension_N = pk->valuedouble;
-  cJSON_Delete(j);
-  return 0;
+static int load_summary(cs_run_data *rd, const char *path, char *err, size_t errsz)
+{
+    int st;
+    cJSON *j = load_json(path, &st, err, errsz);
+    if (!j) return st;
+    json_string(j, "model", rd->model, sizeof rd->model);
+    json_string(j, "dynamics", rd->dynamics, sizeof rd->dynamics);
+    json_string(j, "deploy_trigger", rd->trigger, sizeof rd->trigger);
+    const cJSON *pk = cJSON_GetObjectItemCaseSensitive(j, "peak_line_tension_N");
+    if (pk && cJSON_IsNumber(pk)) rd->summary_peak_tension_N = pk->valuedouble;
+    cJSON_Delete(j);
+    return 0;
 }
 
-int cs_run_data_load(cs_run_data *rd, const char *dir, char *err, size_t errsz) {
-  memset(rd, 0, sizeof *rd);
-  rd->scene = (cs_scene_params){16, 2.68, 0.8, 2.19, 1.2, 0.9, 16};
-  rd->summary_peak_tension_N = -1;
-  snprintf(rd->dir, sizeof rd->dir, "%s", dir);
-  struct stat st;
-  if (stat(dir, &st) != 0) {
-    cs_set_err(err, errsz, "%s: run directory: %s", dir, strerror(errno));
-    return 2;
-  }
-  if (!S_ISDIR(st.st_mode)) {
-    cs_set_err(err, errsz, "%s: run directory: not a directory", dir);
-    return 2;
-  }
-  char path[1200];
-  snprintf(path, sizeof path, "%s/trajectory.csv", dir);
-  if (!file_exists(path)) {
-    cs_set_err(err, errsz, "%s: missing (a run directory needs trajectory.csv)", path);
-    return 2;
-  }
-  int rc = load_trajectory(rd, path, err, errsz);
-  if (!rc) {
-    snprintf(path, sizeof path, "%s/scene.json", dir);
-    if (file_exists(path)) rc = load_scene(rd, path, err, errsz);
-  }
-  if (!rc) {
-    snprintf(path, sizeof path, "%s/summary.json", dir);
-    if (file_exists(path)) rc = load_summary(rd, path, err, errsz);
-  }
-  if (!rc) {
-    snprintf(path, sizeof path, "%s/lines.csv", dir);
-    if (file_exists(path)) rc = load_lines(rd, path, err, errsz);
-  }
-  if (rc) cs_run_data_free(rd);
-  return rc;
+int cs_run_data_load(cs_run_data *rd, const char *dir, char *err, size_t errsz)
+{
+    memset(rd, 0, sizeof *rd);
+    rd->scene = (cs_scene_params){16, 2.68, 0.8, 2.19, 1.2, 0.9, 16};
+    rd->summary_peak_tension_N = -1;
+    snprintf(rd->dir, sizeof rd->dir, "%s", dir);
+    struct stat st;
+    if (stat(dir, &st) != 0) {
+        cs_set_err(err, errsz, "%s: run directory: %s", dir, strerror(errno));
+        return 2;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        cs_set_err(err, errsz, "%s: run directory: not a directory", dir);
+        return 2;
+    }
+    char path[1200];
+    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    if (!file_exists(path)) {
+        cs_set_err(err, errsz, "%s: missing (a run directory needs trajectory.csv)", path);
+        return 2;
+    }
+    int rc = load_trajectory(rd, path, err, errsz);
+    if (!rc) {
+        snprintf(path, sizeof path, "%s/scene.json", dir);
+        if (file_exists(path)) rc = load_scene(rd, path, err, errsz);
+    }
+    if (!rc) {
+        snprintf(path, sizeof path, "%s/summary.json", dir);
+        if (file_exists(path)) rc = load_summary(rd, path, err, errsz);
+    }
+    if (!rc) {
+        snprintf(path, sizeof path, "%s/lines.csv", dir);
+        if (file_exists(path)) rc = load_lines(rd, path, err, errsz);
+    }
+    if (rc) cs_run_data_free(rd);
+    return rc;
 }
 
-void cs_run_data_free(cs_run_data *rd) {
-  free(rd->v);
-  free(rd->phase);
-  free(rd->peak_tension);
-  free(rd->lines_t);
-  free(rd->lines_p);
-  rd->v = NULL;
-  rd->phase = NULL;
-  rd->peak_tension = NULL;
-  rd->lines_t = NULL;
-  rd->lines_p = NULL;
-  rd->nrows = rd->lines_rows = 0;
+void cs_run_data_free(cs_run_data *rd)
+{
+    free(rd->v);
+    free(rd->phase);
+    free(rd->peak_tension);
+    free(rd->lines_t);
+    free(rd->lines_p);
+    rd->v = NULL;
+    rd->phase = NULL;
+    rd->peak_tension = NULL;
+    rd->lines_t = NULL;
+    rd->lines_p = NULL;
+    rd->nrows = rd->lines_rows = 0;
 }
 
 /* ---- sampling ------------------------------------------------------------------------ */
 
 /* Index i with t[i] <= t (or 0), and fraction towards i+1. */
-static int find_row(const double *t, size_t stride, int n, double tq, double *frac) {
-  if (tq <= t[0]) {
-    *frac = 0;
-    return 0;
-  }
-  if (tq >= t[(size_t)(n - 1) * stride]) {
-    *frac = 0;
-    return n - 1;
-  }
-  int lo = 0, hi = n - 1; /* t[lo] <= tq < t[hi] */
-  while (hi - lo > 1) {
-    int mid = (lo + hi) / 2;
-    if (t[(size_t)mid * stride] <= tq)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  double t0 = t[(size_t)lo * stride], t1 = t[(size_t)hi * stride];
-  *frac = t1 > t0 ? (tq - t0) / (t1 - t0) : 0;
-  return lo;
+static int find_row(const double *t, size_t stride, int n, double tq, double *frac)
+{
+    if (tq <= t[0]) {
+        *frac = 0;
+        return 0;
+    }
+    if (tq >= t[(size_t)(n - 1) * stride]) {
+        *frac = 0;
+        return n - 1;
+    }
+    int lo = 0, hi = n - 1; /* t[lo] <= tq < t[hi] */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (t[(size_t)mid * stride] <= tq)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double t0 = t[(size_t)lo * stride], t1 = t[(size_t)hi * stride];
+    *frac = t1 > t0 ? (tq - t0) / (t1 - t0) : 0;
+    return lo;
 }
 
-static void normalize3(double v[3], const double fallback[3]) {
-  double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  if (n < 1e-9) {
-    v[0] = fallback[0];
-    v[1] = fallback[1];
-    v[2] = fallback[2];
-    return;
-  }
-  v[0] /= n;
-  v[1] /= n;
-  v[2] /= n;
+static void normalize3(double v[3], const double fallback[3])
+{
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (n < 1e-9) {
+        v[0] = fallback[0];
+        v[1] = fallback[1];
+        v[2] = fallback[2];
+        return;
+    }
+    v[0] /= n;
+    v[1] /= n;
+    v[2] /= n;
 }
 
-void cs_run_data_sample(const cs_run_data *rd, double t, cs_frame_state *fs) {
-  double f;
-  int i = find_row(rd->v, CS_C_COUNT, rd->nrows, t, &f);
-  int j = i + 1 < rd->nrows ? i + 1 : i;
-  const double *a = rd->v + (size_t)i * CS_C_COUNT, *b = rd->v + (size_t)j * CS_C_COUNT;
-  double s[CS_C_COUNT];
-  for (int c = 0; c < CS_C_COUNT; c++) s[c] = a[c] + (b[c] - a[c]) * f;
-  fs->t = t;
-  fs->row = i;
-  fs->past = t > rd->v[(size_t)(rd->nrows - 1) * CS_C_COUNT + CS_C_T];
-  for (int k = 0; k < 3; k++) {
-    fs->pos[k] = s[CS_C_X + k];
-    fs->vel[k] = s[CS_C_VX + k];
-  }
-  /* Quaternion nlerp along the shorter arc. */
-  double dot = a[CS_C_QW] * b[CS_C_QW] + a[CS_C_QX] * b[CS_C_QX] + a[CS_C_QY] * b[CS_C_QY] +
-               a[CS_C_QZ] * b[CS_C_QZ];
-  double sg = dot < 0 ? -1 : 1, qn = 0;
-  for (int k = 0; k < 4; k++) {
-    fs->q[k] = a[CS_C_QW + k] * (1 - f) + sg * b[CS_C_QW + k] * f;
-    qn += fs->q[k] * fs->q[k];
-  }
-  qn = sqrt(qn);
-  for (int k = 0; k < 4; k++) fs->q[k] = qn > 1e-12 ? fs->q[k] / qn : (k == 0);
+void cs_run_data_sample(const cs_run_data *rd, double t, cs_frame_state *fs)
+{
+    double f;
+    int i = find_row(rd->v, CS_C_COUNT, rd->nrows, t, &f);
+    int j = i + 1 < rd->nrows ? i + 1 : i;
+    const double *a = rd->v + (size_t)i * CS_C_COUNT, *b = rd->v + (size_t)j * CS_C_COUNT;
+    double s[CS_C_COUNT];
+    for (int c = 0; c < CS_C_COUNT; c++)
+        s[c] = a[c] + (b[c] - a[c]) * f;
+    fs->t = t;
+    fs->row = i;
+    fs->past = t > rd->v[(size_t)(rd->nrows - 1) * CS_C_COUNT + CS_C_T];
+    for (int k = 0; k < 3; k++) {
+        fs->pos[k] = s[CS_C_X + k];
+        fs->vel[k] = s[CS_C_VX + k];
+    }
+    /* Quaternion nlerp along the shorter arc. */
+    double dot = a[CS_C_QW] * b[CS_C_QW] + a[CS_C_QX] * b[CS_C_QX] + a[CS_C_QY] * b[CS_C_QY] +
+                 a[CS_C_QZ] * b[CS_C_QZ];
+    double sg = dot < 0 ? -1 : 1, qn = 0;
+    for (int k = 0; k < 4; k++) {
+        fs->q[k] = a[CS_C_QW + k] * (1 - f) + sg * b[CS_C_QW + k] * f;
+        qn += fs->q[k] * fs->q[k];
+    }
+    qn = sqrt(qn);
+    for (int k = 0; k < 4; k++)
+        fs->q[k] = qn > 1e-12 ? fs->q[k] / qn : (k == 0);
 
-  const cs_scene_params *sc = &rd->scene;
-  int has_canopy = rd->has[CS_C_CX] && rd->has[CS_C_CY] && rd->has[CS_C_CZ];
-  double up[3] = {0, 0, 1};
-  if (has_canopy) {
-    for (int k = 0; k < 3; k++) fs->canopy[k] = s[CS_C_CX + k];
-  }
-  if (rd->has[CS_C_INFL]) {
-    fs->inflation = s[CS_C_INFL];
-  } else if (has_canopy) {
-    double d = 0;
-    for (int k = 0; k < 3; k++) d += (fs->canopy[k] - fs->pos[k]) * (fs->canopy[k] - fs->pos[k]);
-    fs->inflation = sqrt(d) > 0.5 * sc->line_length_m ? 1.0 : 0.0;
-  } else {
-    fs->inflation = 0;
-  }
-  if (fs->inflation < 0) fs->inflation = 0;
-  if (fs->inflation > 1.5) fs->inflation = 1.5;
-  if (!has_canopy) {
-    /* No canopy position logged (e.g. 2-DOF): trail it upstream of the payload. */
-    double dir[3] = {-fs->vel[0], -fs->vel[1], -fs->vel[2]};
-    normalize3(dir, up);
-    double l = fs->inflation > 0 ? sc->line_length_m : 0;
-    for (int k = 0; k < 3; k++) fs->canopy[k] = fs->pos[k] + dir[k] * l;
-  }
-  int has_axis = rd->has[CS_C_AX] && rd->has[CS_C_AY] && rd->has[CS_C_AZ];
-  double fb[3] = {fs->canopy[0] - fs->pos[0], fs->canopy[1] - fs->pos[1],
-                  fs->canopy[2] - fs->pos[2]};
-  normalize3(fb, up);
-  if (has_axis) {
-    for (int k = 0; k < 3; k++) fs->axis[k] = s[CS_C_AX + k];
-    normalize3(fs->axis, fb);
-  } else {
-    for (int k = 0; k < 3; k++) fs->axis[k] = fb[k];
-  }
-  fs->radius_m = rd->has[CS_C_RADIUS] ? s[CS_C_RADIUS]
-                                       : 0.5 * sc->canopy_d0_m * sqrt(fs->inflation);
-  if (fs->radius_m < 0) fs->radius_m = 0;
-  fs->tension_N = rd->has[CS_C_TENSION] ? s[CS_C_TENSION] : 0;
-  if (rd->has[CS_C_TENSION]) {
-    fs->peak_tension_N = rd->peak_tension[i];
-    if (fs->tension_N > fs->peak_tension_N) fs->peak_tension_N = fs->tension_N;
-  } else {
-    fs->peak_tension_N = rd->summary_peak_tension_N;
-  }
-  snprintf(fs->phase, CS_PHASE_LEN, "%s", rd->has_phase ? rd->phase[i] : "");
+    const cs_scene_params *sc = &rd->scene;
+    int has_canopy = rd->has[CS_C_CX] && rd->has[CS_C_CY] && rd->has[CS_C_CZ];
+    double up[3] = {0, 0, 1};
+    if (has_canopy) {
+        for (int k = 0; k < 3; k++)
+            fs->canopy[k] = s[CS_C_CX + k];
+    }
+    if (rd->has[CS_C_INFL]) {
+        fs->inflation = s[CS_C_INFL];
+    } else if (has_canopy) {
+        double d = 0;
+        for (int k = 0; k < 3; k++)
+            d += (fs->canopy[k] - fs->pos[k]) * (fs->canopy[k] - fs->pos[k]);
+        fs->inflation = sqrt(d) > 0.5 * sc->line_length_m ? 1.0 : 0.0;
+    } else {
+        fs->inflation = 0;
+    }
+    if (fs->inflation < 0) fs->inflation = 0;
+    if (fs->inflation > 1.5) fs->inflation = 1.5;
+    if (!has_canopy) {
+        /* No canopy position logged (e.g. 2-DOF): trail it upstream of the payload. */
+        double dir[3] = {-fs->vel[0], -fs->vel[1], -fs->vel[2]};
+        normalize3(dir, up);
+        double l = fs->inflation > 0 ? sc->line_length_m : 0;
+        for (int k = 0; k < 3; k++)
+            fs->canopy[k] = fs->pos[k] + dir[k] * l;
+    }
+    int has_axis = rd->has[CS_C_AX] && rd->has[CS_C_AY] && rd->has[CS_C_AZ];
+    double fb[3] = {fs->canopy[0] - fs->pos[0], fs->canopy[1] - fs->pos[1],
+                    fs->canopy[2] - fs->pos[2]};
+    normalize3(fb, up);
+    if (has_axis) {
+        for (int k = 0; k < 3; k++)
+            fs->axis[k] = s[CS_C_AX + k];
+        normalize3(fs->axis, fb);
+    } else {
+        for (int k = 0; k < 3; k++)
+            fs->axis[k] = fb[k];
+    }
+    fs->radius_m =
+        rd->has[CS_C_RADIUS] ? s[CS_C_RADIUS] : 0.5 * sc->canopy_d0_m * sqrt(fs->inflation);
+    if (fs->radius_m < 0) fs->radius_m = 0;
+    fs->tension_N = rd->has[CS_C_TENSION] ? s[CS_C_TENSION] : 0;
+    if (rd->has[CS_C_TENSION]) {
+        fs->peak_tension_N = rd->peak_tension[i];
+        if (fs->tension_N > fs->peak_tension_N) fs->peak_tension_N = fs->tension_N;
+    } else {
+        fs->peak_tension_N = rd->summary_peak_tension_N;
+    }
+    snprintf(fs->phase, CS_PHASE_LEN, "%s", rd->has_phase ? rd->phase[i] : "");
 
-  fs->has_lines = 0;
-  if (rd->lines_rows > 0 && fs->line_nodes) {
-    double lf;
-    int li = find_row(rd->lines_t, 1, rd->lines_rows, t, &lf);
-    int lj = li + 1 < rd->lines_rows ? li + 1 : li;
-    size_t per = (size_t)rd->lines_n * (size_t)rd->lines_nodes * 3;
-    const float *pa = rd->lines_p + per * (size_t)li, *pb = rd->lines_p + per * (size_t)lj;
-    for (size_t k = 0; k < per; k++) fs->line_nodes[k] = (float)(pa[k] + (pb[k] - pa[k]) * lf);
-    fs->has_lines = 1;
-  }
+    fs->has_lines = 0;
+    if (rd->lines_rows > 0 && fs->line_nodes) {
+        double lf;
+        int li = find_row(rd->lines_t, 1, rd->lines_rows, t, &lf);
+        int lj = li + 1 < rd->lines_rows ? li + 1 : li;
+        size_t per = (size_t)rd->lines_n * (size_t)rd->lines_nodes * 3;
+        const float *pa = rd->lines_p + per * (size_t)li, *pb = rd->lines_p + per * (size_t)lj;
+        for (size_t k = 0; k < per; k++)
+            fs->line_nodes[k] = (float)(pa[k] + (pb[k] - pa[k]) * lf);
+        fs->has_lines = 1;
+    }
 }

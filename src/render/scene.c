@@ -16,573 +16,604 @@ static const float canopy_white[3] = {0.96f, 0.96f, 0.94f};
 
 static int g_shadow; /* 1 while emitting geometry for the projected shadow: no colours */
 
-static void color3(const float c[3]) {
-  if (!g_shadow) glColor3fv(c);
+static void color3(const float c[3])
+{
+    if (!g_shadow) glColor3fv(c);
 }
 
-static double dot3(const double a[3], const double b[3]) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-static void cross3(const double a[3], const double b[3], double out[3]) {
-  out[0] = a[1] * b[2] - a[2] * b[1];
-  out[1] = a[2] * b[0] - a[0] * b[2];
-  out[2] = a[0] * b[1] - a[1] * b[0];
+static void cross3(const double a[3], const double b[3], double out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-static void norm3(double v[3]) {
-  double n = sqrt(dot3(v, v));
-  if (n > 1e-12) {
-    v[0] /= n;
-    v[1] /= n;
-    v[2] /= n;
-  }
+static void norm3(double v[3])
+{
+    double n = sqrt(dot3(v, v));
+    if (n > 1e-12) {
+        v[0] /= n;
+        v[1] /= n;
+        v[2] /= n;
+    }
 }
 
-static double clampd(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi : v; }
+static double clampd(double v, double lo, double hi)
+{
+    return v < lo ? lo : v > hi ? hi : v;
+}
 
-void cs_scene_gl_setup(void) {
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glShadeModel(GL_SMOOTH);
-  glDisable(GL_CULL_FACE);
-  glEnable(GL_LIGHT0);
-  GLfloat amb[4] = {0.38f, 0.38f, 0.40f, 1}, dif[4] = {0.78f, 0.76f, 0.72f, 1},
-          spec[4] = {0, 0, 0, 1}, model_amb[4] = {0.05f, 0.05f, 0.05f, 1};
-  glLightfv(GL_LIGHT0, GL_AMBIENT, amb);
-  glLightfv(GL_LIGHT0, GL_DIFFUSE, dif);
-  glLightfv(GL_LIGHT0, GL_SPECULAR, spec);
-  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, model_amb);
-  /* One-sided lighting: the inside of the canopy shows the lit outside colour, as the
-   * translucent fabric does when seen from below. */
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
-  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-  glEnable(GL_COLOR_MATERIAL);
-  glEnable(GL_NORMALIZE);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glFogi(GL_FOG_MODE, GL_LINEAR);
-  GLfloat fogc[4] = {sky_horizon[0], sky_horizon[1], sky_horizon[2], 1};
-  glFogfv(GL_FOG_COLOR, fogc);
-  glFogf(GL_FOG_START, 500.0f);
-  glFogf(GL_FOG_END, 4000.0f);
-  glHint(GL_FOG_HINT, GL_NICEST);
-  glEnable(GL_LINE_SMOOTH);
-  glHint(GL_LINE_SMOOTH_HINT, GL_NICEST);
+void cs_scene_gl_setup(void)
+{
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glShadeModel(GL_SMOOTH);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_LIGHT0);
+    GLfloat amb[4] = {0.38f, 0.38f, 0.40f, 1}, dif[4] = {0.78f, 0.76f, 0.72f, 1},
+            spec[4] = {0, 0, 0, 1}, model_amb[4] = {0.05f, 0.05f, 0.05f, 1};
+    glLightfv(GL_LIGHT0, GL_AMBIENT, amb);
+    glLightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+    glLightfv(GL_LIGHT0, GL_SPECULAR, spec);
+    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, model_amb);
+    /* One-sided lighting: the inside of the canopy shows the lit outside colour, as the
+     * translucent fabric does when seen from below. */
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
+    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    glEnable(GL_COLOR_MATERIAL);
+    glEnable(GL_NORMALIZE);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glFogi(GL_FOG_MODE, GL_LINEAR);
+    GLfloat fogc[4] = {sky_horizon[0], sky_horizon[1], sky_horizon[2], 1};
+    glFogfv(GL_FOG_COLOR, fogc);
+    glFogf(GL_FOG_START, 500.0f);
+    glFogf(GL_FOG_END, 4000.0f);
+    glHint(GL_FOG_HINT, GL_NICEST);
+    glEnable(GL_LINE_SMOOTH);
+    glHint(GL_LINE_SMOOTH_HINT, GL_NICEST);
 }
 
 /* ---- canopy shape -------------------------------------------------------------------- */
 
 /* Quarter perimeter of an ellipse with semi-axes a, b (Ramanujan). */
-static double quarter_perimeter(double a, double b) {
-  return 0.25 * CS_PI * (3 * (a + b) - sqrt((3 * a + b) * (a + 3 * b)));
+static double quarter_perimeter(double a, double b)
+{
+    return 0.25 * CS_PI * (3 * (a + b) - sqrt((3 * a + b) * (a + 3 * b)));
 }
 
 /* Height of the canopy for mouth radius r: a hemispheroid (eps = h/R0 when fully
  * inflated) whose meridian length (the gore cloth) is conserved, so a partly inflated
  * canopy is narrow and long. */
-static double canopy_height(const cs_scene_params *sc, double r) {
-  double r0 = 0.5 * sc->canopy_d0_m;
-  if (r >= r0) return sc->canopy_eps * r;
-  double lm = quarter_perimeter(r0, sc->canopy_eps * r0);
-  double lo = 0, hi = lm;
-  for (int it = 0; it < 40; it++) {
-    double mid = 0.5 * (lo + hi);
-    if (quarter_perimeter(r, mid) < lm)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  return 0.5 * (lo + hi);
+static double canopy_height(const cs_scene_params *sc, double r)
+{
+    double r0 = 0.5 * sc->canopy_d0_m;
+    if (r >= r0) return sc->canopy_eps * r;
+    double lm = quarter_perimeter(r0, sc->canopy_eps * r0);
+    double lo = 0, hi = lm;
+    for (int it = 0; it < 40; it++) {
+        double mid = 0.5 * (lo + hi);
+        if (quarter_perimeter(r, mid) < lm)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
 }
 
 typedef struct {
-  int deployed;   /* pack has left the UAV */
-  int packed;     /* still a pack/sock, no open canopy */
-  double r, h;    /* drawn mouth radius and height */
-  double e1[3], e2[3];
-  double apex[3];
+    int deployed; /* pack has left the UAV */
+    int packed;   /* still a pack/sock, no open canopy */
+    double r, h;  /* drawn mouth radius and height */
+    double e1[3], e2[3];
+    double apex[3];
 } canopy_geom;
 
-static void canopy_geometry(const cs_run_data *rd, const cs_frame_state *fs, canopy_geom *g) {
-  double d[3] = {fs->canopy[0] - fs->pos[0], fs->canopy[1] - fs->pos[1],
-                 fs->canopy[2] - fs->pos[2]};
-  double sep = sqrt(dot3(d, d));
-  memset(g, 0, sizeof *g);
-  g->deployed = fs->inflation > 0 || sep > 0.05;
-  g->packed = fs->inflation < 0.02;
-  if (!g->deployed) return;
-  double rmin = 0.06;
-  g->r = fs->radius_m > rmin ? fs->radius_m : rmin;
-  g->h = g->packed ? 0.3 : canopy_height(&rd->scene, g->r);
-  const double *ax = fs->axis;
-  double ref[3] = {1, 0, 0};
-  if (fabs(ax[0]) > 0.9) ref[0] = 0, ref[1] = 1;
-  cross3(ax, ref, g->e1);
-  norm3(g->e1);
-  cross3(ax, g->e1, g->e2);
-  for (int k = 0; k < 3; k++) g->apex[k] = fs->canopy[k] + ax[k] * g->h;
+static void canopy_geometry(const cs_run_data *rd, const cs_frame_state *fs, canopy_geom *g)
+{
+    double d[3] = {fs->canopy[0] - fs->pos[0], fs->canopy[1] - fs->pos[1],
+                   fs->canopy[2] - fs->pos[2]};
+    double sep = sqrt(dot3(d, d));
+    memset(g, 0, sizeof *g);
+    g->deployed = fs->inflation > 0 || sep > 0.05;
+    g->packed = fs->inflation < 0.02;
+    if (!g->deployed) return;
+    double rmin = 0.06;
+    g->r = fs->radius_m > rmin ? fs->radius_m : rmin;
+    g->h = g->packed ? 0.3 : canopy_height(&rd->scene, g->r);
+    const double *ax = fs->axis;
+    double ref[3] = {1, 0, 0};
+    if (fabs(ax[0]) > 0.9) ref[0] = 0, ref[1] = 1;
+    cross3(ax, ref, g->e1);
+    norm3(g->e1);
+    cross3(ax, g->e1, g->e2);
+    for (int k = 0; k < 3; k++)
+        g->apex[k] = fs->canopy[k] + ax[k] * g->h;
 }
 
 static void skirt_point(const cs_frame_state *fs, const canopy_geom *g, double theta, double r,
-                        double out[3]) {
-  double c = cos(theta), s = sin(theta);
-  for (int k = 0; k < 3; k++) out[k] = fs->canopy[k] + (g->e1[k] * c + g->e2[k] * s) * r;
+                        double out[3])
+{
+    double c = cos(theta), s = sin(theta);
+    for (int k = 0; k < 3; k++)
+        out[k] = fs->canopy[k] + (g->e1[k] * c + g->e2[k] * s) * r;
 }
 
-static void draw_canopy(const cs_run_data *rd, const cs_frame_state *fs, const canopy_geom *g) {
-  const int gores = rd->scene.gore_count, sub = 3, rings = 10;
-  const double *ax = fs->axis;
-  if (g->packed) {
-    /* Deployment bag: a short closed cylinder along the axis. */
-    const int n = 12;
-    double rb = 0.07;
-    color3(canopy_orange);
-    glBegin(GL_QUAD_STRIP);
-    for (int i = 0; i <= n; i++) {
-      double th = 2 * CS_PI * i / n, c = cos(th), s = sin(th);
-      double rad[3] = {g->e1[0] * c + g->e2[0] * s, g->e1[1] * c + g->e2[1] * s,
-                       g->e1[2] * c + g->e2[2] * s};
-      glNormal3dv(rad);
-      glVertex3d(fs->canopy[0] + rad[0] * rb, fs->canopy[1] + rad[1] * rb,
-                 fs->canopy[2] + rad[2] * rb);
-      glVertex3d(fs->canopy[0] + rad[0] * rb + ax[0] * g->h,
-                 fs->canopy[1] + rad[1] * rb + ax[1] * g->h,
-                 fs->canopy[2] + rad[2] * rb + ax[2] * g->h);
-    }
-    glEnd();
-    glBegin(GL_TRIANGLE_FAN);
-    glNormal3dv(ax);
-    glVertex3dv(g->apex);
-    for (int i = 0; i <= n; i++) {
-      double th = 2 * CS_PI * i / n, c = cos(th), s = sin(th);
-      glVertex3d(g->apex[0] + (g->e1[0] * c + g->e2[0] * s) * rb,
-                 g->apex[1] + (g->e1[1] * c + g->e2[1] * s) * rb,
-                 g->apex[2] + (g->e1[2] * c + g->e2[2] * s) * rb);
-    }
-    glEnd();
-    return;
-  }
-  /* Hemispheroid gores; cloth bulges slightly between the radial seams; small apex vent. */
-  double r = g->r, h = g->h;
-  double phi_max = acos(0.06);
-  for (int gi = 0; gi < gores; gi++) {
-    color3(gi % 2 ? canopy_white : canopy_orange);
-    for (int m = 0; m < rings; m++) {
-      glBegin(GL_QUAD_STRIP);
-      for (int k = 0; k <= sub; k++) {
-        double th = 2 * CS_PI * (gi + (double)k / sub) / gores;
-        double bulge = 1 + 0.045 * sin(CS_PI * k / sub);
-        double c = cos(th), s = sin(th);
-        double rad[3] = {g->e1[0] * c + g->e2[0] * s, g->e1[1] * c + g->e2[1] * s,
-                         g->e1[2] * c + g->e2[2] * s};
-        for (int mm = m + 1; mm >= m; mm--) {
-          double phi = phi_max * mm / rings;
-          double cp = cos(phi), sp = sin(phi);
-          double rr = r * cp * bulge, zz = h * sp;
-          double nrm[3];
-          for (int q = 0; q < 3; q++) nrm[q] = rad[q] * cp / r + ax[q] * sp / (h > 1e-3 ? h : 1e-3);
-          glNormal3dv(nrm);
-          glVertex3d(fs->canopy[0] + rad[0] * rr + ax[0] * zz,
-                     fs->canopy[1] + rad[1] * rr + ax[1] * zz,
-                     fs->canopy[2] + rad[2] * rr + ax[2] * zz);
+static void draw_canopy(const cs_run_data *rd, const cs_frame_state *fs, const canopy_geom *g)
+{
+    const int gores = rd->scene.gore_count, sub = 3, rings = 10;
+    const double *ax = fs->axis;
+    if (g->packed) {
+        /* Deployment bag: a short closed cylinder along the axis. */
+        const int n = 12;
+        double rb = 0.07;
+        color3(canopy_orange);
+        glBegin(GL_QUAD_STRIP);
+        for (int i = 0; i <= n; i++) {
+            double th = 2 * CS_PI * i / n, c = cos(th), s = sin(th);
+            double rad[3] = {g->e1[0] * c + g->e2[0] * s, g->e1[1] * c + g->e2[1] * s,
+                             g->e1[2] * c + g->e2[2] * s};
+            glNormal3dv(rad);
+            glVertex3d(fs->canopy[0] + rad[0] * rb, fs->canopy[1] + rad[1] * rb,
+                       fs->canopy[2] + rad[2] * rb);
+            glVertex3d(fs->canopy[0] + rad[0] * rb + ax[0] * g->h,
+                       fs->canopy[1] + rad[1] * rb + ax[1] * g->h,
+                       fs->canopy[2] + rad[2] * rb + ax[2] * g->h);
         }
-      }
-      glEnd();
+        glEnd();
+        glBegin(GL_TRIANGLE_FAN);
+        glNormal3dv(ax);
+        glVertex3dv(g->apex);
+        for (int i = 0; i <= n; i++) {
+            double th = 2 * CS_PI * i / n, c = cos(th), s = sin(th);
+            glVertex3d(g->apex[0] + (g->e1[0] * c + g->e2[0] * s) * rb,
+                       g->apex[1] + (g->e1[1] * c + g->e2[1] * s) * rb,
+                       g->apex[2] + (g->e1[2] * c + g->e2[2] * s) * rb);
+        }
+        glEnd();
+        return;
     }
-  }
+    /* Hemispheroid gores; cloth bulges slightly between the radial seams; small apex vent. */
+    double r = g->r, h = g->h;
+    double phi_max = acos(0.06);
+    for (int gi = 0; gi < gores; gi++) {
+        color3(gi % 2 ? canopy_white : canopy_orange);
+        for (int m = 0; m < rings; m++) {
+            glBegin(GL_QUAD_STRIP);
+            for (int k = 0; k <= sub; k++) {
+                double th = 2 * CS_PI * (gi + (double)k / sub) / gores;
+                double bulge = 1 + 0.045 * sin(CS_PI * k / sub);
+                double c = cos(th), s = sin(th);
+                double rad[3] = {g->e1[0] * c + g->e2[0] * s, g->e1[1] * c + g->e2[1] * s,
+                                 g->e1[2] * c + g->e2[2] * s};
+                for (int mm = m + 1; mm >= m; mm--) {
+                    double phi = phi_max * mm / rings;
+                    double cp = cos(phi), sp = sin(phi);
+                    double rr = r * cp * bulge, zz = h * sp;
+                    double nrm[3];
+                    for (int q = 0; q < 3; q++)
+                        nrm[q] = rad[q] * cp / r + ax[q] * sp / (h > 1e-3 ? h : 1e-3);
+                    glNormal3dv(nrm);
+                    glVertex3d(fs->canopy[0] + rad[0] * rr + ax[0] * zz,
+                               fs->canopy[1] + rad[1] * rr + ax[1] * zz,
+                               fs->canopy[2] + rad[2] * rr + ax[2] * zz);
+                }
+            }
+            glEnd();
+        }
+    }
 }
 
 /* Payload confluence point: top of the fuselage. */
-static void confluence_point(const cs_run_data *rd, const cs_frame_state *fs, double out[3]) {
-  const double *q = fs->q;
-  double up[3] = {2 * (q[1] * q[3] + q[0] * q[2]), 2 * (q[2] * q[3] - q[0] * q[1]),
-                  1 - 2 * (q[1] * q[1] + q[2] * q[2])};
-  double off = 0.07 * rd->scene.uav_length_m;
-  for (int k = 0; k < 3; k++) out[k] = fs->pos[k] + up[k] * off;
+static void confluence_point(const cs_run_data *rd, const cs_frame_state *fs, double out[3])
+{
+    const double *q = fs->q;
+    double up[3] = {2 * (q[1] * q[3] + q[0] * q[2]), 2 * (q[2] * q[3] - q[0] * q[1]),
+                    1 - 2 * (q[1] * q[1] + q[2] * q[2])};
+    double off = 0.07 * rd->scene.uav_length_m;
+    for (int k = 0; k < 3; k++)
+        out[k] = fs->pos[k] + up[k] * off;
 }
 
 static void draw_lines(const cs_run_data *rd, const cs_frame_state *fs, const canopy_geom *g,
-                       float width) {
-  static const float line_col[3] = {0.93f, 0.93f, 0.88f};
-  glDisable(GL_LIGHTING);
-  glLineWidth(width);
-  color3(line_col);
-  if (fs->has_lines && !g->packed) {
-    int nn = rd->lines_nodes;
-    for (int i = 0; i < rd->lines_n; i++) {
-      glBegin(GL_LINE_STRIP);
-      for (int j = 0; j < nn; j++) glVertex3fv(fs->line_nodes + ((size_t)i * nn + j) * 3);
-      glEnd();
+                       float width)
+{
+    static const float line_col[3] = {0.93f, 0.93f, 0.88f};
+    glDisable(GL_LIGHTING);
+    glLineWidth(width);
+    color3(line_col);
+    if (fs->has_lines && !g->packed) {
+        int nn = rd->lines_nodes;
+        for (int i = 0; i < rd->lines_n; i++) {
+            glBegin(GL_LINE_STRIP);
+            for (int j = 0; j < nn; j++)
+                glVertex3fv(fs->line_nodes + ((size_t)i * nn + j) * 3);
+            glEnd();
+        }
+    } else {
+        double cf[3], sk[3];
+        confluence_point(rd, fs, cf);
+        int n = rd->scene.line_count;
+        glBegin(GL_LINES);
+        for (int i = 0; i < n; i++) {
+            skirt_point(fs, g, 2 * CS_PI * i / n, g->packed ? 0.05 : g->r, sk);
+            glVertex3dv(cf);
+            glVertex3dv(sk);
+        }
+        glEnd();
     }
-  } else {
-    double cf[3], sk[3];
-    confluence_point(rd, fs, cf);
-    int n = rd->scene.line_count;
-    glBegin(GL_LINES);
-    for (int i = 0; i < n; i++) {
-      skirt_point(fs, g, 2 * CS_PI * i / n, g->packed ? 0.05 : g->r, sk);
-      glVertex3dv(cf);
-      glVertex3dv(sk);
-    }
-    glEnd();
-  }
-  glEnable(GL_LIGHTING);
+    glEnable(GL_LIGHTING);
 }
 
 /* ---- UAV ----------------------------------------------------------------------------- */
 
 static void box(double cx, double cy, double cz, double hx, double hy, double hz,
-                const float col[3]) {
-  static const int faces[6][4] = {{1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3},
-                                  {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
-  static const double normals[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                       {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-  color3(col);
-  glBegin(GL_QUADS);
-  for (int f = 0; f < 6; f++) {
-    glNormal3dv(normals[f]);
-    for (int v = 0; v < 4; v++) {
-      int c = faces[f][v];
-      glVertex3d(cx + (c & 1 ? hx : -hx), cy + (c & 2 ? hy : -hy), cz + (c & 4 ? hz : -hz));
+                const float col[3])
+{
+    static const int faces[6][4] = {{1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3},
+                                    {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
+    static const double normals[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                         {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+    color3(col);
+    glBegin(GL_QUADS);
+    for (int f = 0; f < 6; f++) {
+        glNormal3dv(normals[f]);
+        for (int v = 0; v < 4; v++) {
+            int c = faces[f][v];
+            glVertex3d(cx + (c & 1 ? hx : -hx), cy + (c & 2 ? hy : -hy), cz + (c & 4 ? hz : -hz));
+        }
     }
-  }
-  glEnd();
+    glEnd();
 }
 
-static void uav_matrix(const cs_frame_state *fs, GLdouble m[16]) {
-  double w = fs->q[0], x = fs->q[1], y = fs->q[2], z = fs->q[3];
-  m[0] = 1 - 2 * (y * y + z * z);
-  m[1] = 2 * (x * y + w * z);
-  m[2] = 2 * (x * z - w * y);
-  m[3] = 0;
-  m[4] = 2 * (x * y - w * z);
-  m[5] = 1 - 2 * (x * x + z * z);
-  m[6] = 2 * (y * z + w * x);
-  m[7] = 0;
-  m[8] = 2 * (x * z + w * y);
-  m[9] = 2 * (y * z - w * x);
-  m[10] = 1 - 2 * (x * x + y * y);
-  m[11] = 0;
-  m[12] = fs->pos[0];
-  m[13] = fs->pos[1];
-  m[14] = fs->pos[2];
-  m[15] = 1;
+static void uav_matrix(const cs_frame_state *fs, GLdouble m[16])
+{
+    double w = fs->q[0], x = fs->q[1], y = fs->q[2], z = fs->q[3];
+    m[0] = 1 - 2 * (y * y + z * z);
+    m[1] = 2 * (x * y + w * z);
+    m[2] = 2 * (x * z - w * y);
+    m[3] = 0;
+    m[4] = 2 * (x * y - w * z);
+    m[5] = 1 - 2 * (x * x + z * z);
+    m[6] = 2 * (y * z + w * x);
+    m[7] = 0;
+    m[8] = 2 * (x * z + w * y);
+    m[9] = 2 * (y * z - w * x);
+    m[10] = 1 - 2 * (x * x + y * y);
+    m[11] = 0;
+    m[12] = fs->pos[0];
+    m[13] = fs->pos[1];
+    m[14] = fs->pos[2];
+    m[15] = 1;
 }
 
-static void draw_uav(const cs_run_data *rd, const cs_frame_state *fs) {
-  static const float body[3] = {0.86f, 0.86f, 0.89f}, dark[3] = {0.25f, 0.25f, 0.28f},
-                     wing[3] = {0.18f, 0.42f, 0.85f}, fin[3] = {0.85f, 0.15f, 0.12f},
-                     red[3] = {0.95f, 0.1f, 0.1f}, green[3] = {0.1f, 0.85f, 0.2f};
-  double L = rd->scene.uav_length_m, S = rd->scene.uav_span_m;
-  GLdouble m[16];
-  uav_matrix(fs, m);
-  glPushMatrix();
-  glMultMatrixd(m);
-  box(0, 0, 0, 0.5 * L, 0.06 * L, 0.065 * L, body);
-  box(0.54 * L, 0, 0, 0.04 * L, 0.04 * L, 0.045 * L, dark);
-  box(0.05 * L, 0, 0.035 * L, 0.11 * L, 0.5 * S, 0.012 * L, wing);
-  box(0.05 * L, 0.5 * S, 0.035 * L, 0.07 * L, 0.012 * L, 0.02 * L, red);    /* left tip */
-  box(0.05 * L, -0.5 * S, 0.035 * L, 0.07 * L, 0.012 * L, 0.02 * L, green); /* right tip */
-  box(-0.44 * L, 0, 0.02 * L, 0.06 * L, 0.18 * S, 0.01 * L, wing);
-  box(-0.44 * L, 0, 0.13 * L, 0.06 * L, 0.01 * L, 0.1 * L, fin);
-  glPopMatrix();
+static void draw_uav(const cs_run_data *rd, const cs_frame_state *fs)
+{
+    static const float body[3] = {0.86f, 0.86f, 0.89f}, dark[3] = {0.25f, 0.25f, 0.28f},
+                       wing[3] = {0.18f, 0.42f, 0.85f}, fin[3] = {0.85f, 0.15f, 0.12f},
+                       red[3] = {0.95f, 0.1f, 0.1f}, green[3] = {0.1f, 0.85f, 0.2f};
+    double L = rd->scene.uav_length_m, S = rd->scene.uav_span_m;
+    GLdouble m[16];
+    uav_matrix(fs, m);
+    glPushMatrix();
+    glMultMatrixd(m);
+    box(0, 0, 0, 0.5 * L, 0.06 * L, 0.065 * L, body);
+    box(0.54 * L, 0, 0, 0.04 * L, 0.04 * L, 0.045 * L, dark);
+    box(0.05 * L, 0, 0.035 * L, 0.11 * L, 0.5 * S, 0.012 * L, wing);
+    box(0.05 * L, 0.5 * S, 0.035 * L, 0.07 * L, 0.012 * L, 0.02 * L, red);    /* left tip */
+    box(0.05 * L, -0.5 * S, 0.035 * L, 0.07 * L, 0.012 * L, 0.02 * L, green); /* right tip */
+    box(-0.44 * L, 0, 0.02 * L, 0.06 * L, 0.18 * S, 0.01 * L, wing);
+    box(-0.44 * L, 0, 0.13 * L, 0.06 * L, 0.01 * L, 0.1 * L, fin);
+    glPopMatrix();
 }
 
 /* ---- camera -------------------------------------------------------------------------- */
 
-void cs_view_init(cs_view_state *vs, const cs_run_data *rd, int camera) {
-  memset(vs, 0, sizeof *vs);
-  vs->camera = camera;
-  /* Ground observer: 30 m from the touchdown point, across the ground track, on the sun's
-   * side so that it sees the lit side; eye height 1.7 m. */
-  const double *first = rd->v, *last = rd->v + (size_t)(rd->nrows - 1) * CS_C_COUNT;
-  double d[2] = {last[CS_C_X] - first[CS_C_X], last[CS_C_Y] - first[CS_C_Y]};
-  double n = sqrt(d[0] * d[0] + d[1] * d[1]);
-  if (n < 1) {
-    d[0] = 1;
-    d[1] = 0;
-    n = 1;
-  }
-  double perp[2] = {-d[1] / n, d[0] / n};
-  if (perp[0] * sun_dir[0] + perp[1] * sun_dir[1] < 0) {
-    perp[0] = -perp[0];
-    perp[1] = -perp[1];
-  }
-  vs->ground_eye[0] = last[CS_C_X] + 30 * perp[0];
-  vs->ground_eye[1] = last[CS_C_Y] + 30 * perp[1];
-  vs->ground_eye[2] = 1.7;
+void cs_view_init(cs_view_state *vs, const cs_run_data *rd, int camera)
+{
+    memset(vs, 0, sizeof *vs);
+    vs->camera = camera;
+    /* Ground observer: 30 m from the touchdown point, across the ground track, on the sun's
+     * side so that it sees the lit side; eye height 1.7 m. */
+    const double *first = rd->v, *last = rd->v + (size_t)(rd->nrows - 1) * CS_C_COUNT;
+    double d[2] = {last[CS_C_X] - first[CS_C_X], last[CS_C_Y] - first[CS_C_Y]};
+    double n = sqrt(d[0] * d[0] + d[1] * d[1]);
+    if (n < 1) {
+        d[0] = 1;
+        d[1] = 0;
+        n = 1;
+    }
+    double perp[2] = {-d[1] / n, d[0] / n};
+    if (perp[0] * sun_dir[0] + perp[1] * sun_dir[1] < 0) {
+        perp[0] = -perp[0];
+        perp[1] = -perp[1];
+    }
+    vs->ground_eye[0] = last[CS_C_X] + 30 * perp[0];
+    vs->ground_eye[1] = last[CS_C_Y] + 30 * perp[1];
+    vs->ground_eye[2] = 1.7;
 }
 
-static void look_at(const double eye[3], const double target[3]) {
-  double f[3] = {target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]};
-  norm3(f);
-  double up[3] = {0, 0, 1};
-  if (fabs(f[2]) > 0.999) up[0] = 1, up[2] = 0;
-  double s[3], u[3];
-  cross3(f, up, s);
-  norm3(s);
-  cross3(s, f, u);
-  GLdouble m[16] = {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0,
-                    s[2], u[2], -f[2], 0, 0,    0,    0,     1};
-  glMultMatrixd(m);
-  glTranslated(-eye[0], -eye[1], -eye[2]);
+static void look_at(const double eye[3], const double target[3])
+{
+    double f[3] = {target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]};
+    norm3(f);
+    double up[3] = {0, 0, 1};
+    if (fabs(f[2]) > 0.999) up[0] = 1, up[2] = 0;
+    double s[3], u[3];
+    cross3(f, up, s);
+    norm3(s);
+    cross3(s, f, u);
+    GLdouble m[16] = {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0, 0, 0, 0, 1};
+    glMultMatrixd(m);
+    glTranslated(-eye[0], -eye[1], -eye[2]);
 }
 
 /* ---- drawing ------------------------------------------------------------------------- */
 
-static void draw_sky(double pitch, double fovy) {
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_LIGHTING);
-  glDisable(GL_FOG);
-  glMatrixMode(GL_PROJECTION);
-  glLoadIdentity();
-  glMatrixMode(GL_MODELVIEW);
-  glLoadIdentity();
-  double tf = tan(0.5 * fovy);
-  double yh = tan(-pitch) / tf;
-  /* Only above the horizon (a little margin): the ground covers the rest. */
-  double y0 = clampd(yh - 0.1, -1, 1);
-  const int bands = 12;
-  glBegin(GL_QUAD_STRIP);
-  for (int i = 0; i <= bands; i++) {
-    double y = y0 + (1 - y0) * i / bands;
-    /* Elevation of this screen row above the horizon, approximately. */
-    double el = atan(y * tf) + pitch;
-    double a = clampd(el / (55 * CS_PI / 180), 0, 1);
-    a = sqrt(a);
-    glColor3f((float)(sky_horizon[0] + (sky_top[0] - sky_horizon[0]) * a),
-              (float)(sky_horizon[1] + (sky_top[1] - sky_horizon[1]) * a),
-              (float)(sky_horizon[2] + (sky_top[2] - sky_horizon[2]) * a));
-    glVertex2d(-1, y);
-    glVertex2d(1, y);
-  }
-  glEnd();
-  glEnable(GL_DEPTH_TEST);
-}
-
-static void draw_ground(const double eye[3], const double target[3], double px_scale) {
-  static const float grass[3] = {0.36f, 0.55f, 0.27f};
-  /* Concentric rings around the eye: fixed-function fog is evaluated per vertex, so the
-   * ground must be tessellated for the fog to follow distance. */
-  static const double radii[] = {0, 25, 60, 120, 240, 480, 900, 1500, 2300, 3300, 4500, 6000};
-  const int nr = (int)(sizeof radii / sizeof radii[0]), seg = 36;
-  glEnable(GL_LIGHTING);
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(2.0f, 4.0f);
-  glColor3fv(grass);
-  glNormal3d(0, 0, 1);
-  for (int r = 0; r + 1 < nr; r++) {
+static void draw_sky(double pitch, double fovy)
+{
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_LIGHTING);
+    glDisable(GL_FOG);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    double tf = tan(0.5 * fovy);
+    double yh = tan(-pitch) / tf;
+    /* Only above the horizon (a little margin): the ground covers the rest. */
+    double y0 = clampd(yh - 0.1, -1, 1);
+    const int bands = 12;
     glBegin(GL_QUAD_STRIP);
-    for (int i = 0; i <= seg; i++) {
-      double a = 2 * CS_PI * i / seg, c = cos(a), s = sin(a);
-      glVertex3d(eye[0] + radii[r] * c, eye[1] + radii[r] * s, 0);
-      glVertex3d(eye[0] + radii[r + 1] * c, eye[1] + radii[r + 1] * s, 0);
+    for (int i = 0; i <= bands; i++) {
+        double y = y0 + (1 - y0) * i / bands;
+        /* Elevation of this screen row above the horizon, approximately. */
+        double el = atan(y * tf) + pitch;
+        double a = clampd(el / (55 * CS_PI / 180), 0, 1);
+        a = sqrt(a);
+        glColor3f((float)(sky_horizon[0] + (sky_top[0] - sky_horizon[0]) * a),
+                  (float)(sky_horizon[1] + (sky_top[1] - sky_horizon[1]) * a),
+                  (float)(sky_horizon[2] + (sky_top[2] - sky_horizon[2]) * a));
+        glVertex2d(-1, y);
+        glVertex2d(1, y);
     }
     glEnd();
-  }
-  glDisable(GL_POLYGON_OFFSET_FILL);
+    glEnable(GL_DEPTH_TEST);
+}
 
-  /* Grid: 10 m major lines over 2 km, 1 m minor lines near the target while the camera is
-   * low enough to resolve them. */
-  glDisable(GL_LIGHTING);
-  glEnable(GL_BLEND);
-  glDepthMask(GL_FALSE);
-  double cx = floor(target[0] / 10) * 10, cy = floor(target[1] / 10) * 10;
-  double minor_a = clampd(1.5 - fabs(eye[2]) / 40, 0, 1) * 0.30;
-  if (minor_a > 0.01) {
-    double M = 60;
-    glLineWidth((float)(1.0 * px_scale));
+static void draw_ground(const double eye[3], const double target[3], double px_scale)
+{
+    static const float grass[3] = {0.36f, 0.55f, 0.27f};
+    /* Concentric rings around the eye: fixed-function fog is evaluated per vertex, so the
+     * ground must be tessellated for the fog to follow distance. */
+    static const double radii[] = {0, 25, 60, 120, 240, 480, 900, 1500, 2300, 3300, 4500, 6000};
+    const int nr = (int)(sizeof radii / sizeof radii[0]), seg = 36;
+    glEnable(GL_LIGHTING);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(2.0f, 4.0f);
+    glColor3fv(grass);
+    glNormal3d(0, 0, 1);
+    for (int r = 0; r + 1 < nr; r++) {
+        glBegin(GL_QUAD_STRIP);
+        for (int i = 0; i <= seg; i++) {
+            double a = 2 * CS_PI * i / seg, c = cos(a), s = sin(a);
+            glVertex3d(eye[0] + radii[r] * c, eye[1] + radii[r] * s, 0);
+            glVertex3d(eye[0] + radii[r + 1] * c, eye[1] + radii[r + 1] * s, 0);
+        }
+        glEnd();
+    }
+    glDisable(GL_POLYGON_OFFSET_FILL);
+
+    /* Grid: 10 m major lines over 2 km, 1 m minor lines near the target while the camera is
+     * low enough to resolve them. */
+    glDisable(GL_LIGHTING);
+    glEnable(GL_BLEND);
+    glDepthMask(GL_FALSE);
+    double cx = floor(target[0] / 10) * 10, cy = floor(target[1] / 10) * 10;
+    double minor_a = clampd(1.5 - fabs(eye[2]) / 40, 0, 1) * 0.30;
+    if (minor_a > 0.01) {
+        double M = 60;
+        glLineWidth((float)(1.0 * px_scale));
+        glBegin(GL_LINES);
+        for (int i = -60; i <= 60; i++) {
+            if (i % 10 == 0) continue;
+            double x = cx + i, y = cy + i;
+            /* Fade towards the ends: each line in two halves, opaque at the centre. */
+            glColor4f(0.15f, 0.25f, 0.10f, 0.0f);
+            glVertex3d(x, cy - M, 0);
+            glColor4f(0.15f, 0.25f, 0.10f, (float)minor_a);
+            glVertex3d(x, cy, 0);
+            glVertex3d(x, cy, 0);
+            glColor4f(0.15f, 0.25f, 0.10f, 0.0f);
+            glVertex3d(x, cy + M, 0);
+            glColor4f(0.15f, 0.25f, 0.10f, 0.0f);
+            glVertex3d(cx - M, y, 0);
+            glColor4f(0.15f, 0.25f, 0.10f, (float)minor_a);
+            glVertex3d(cx, y, 0);
+            glVertex3d(cx, y, 0);
+            glColor4f(0.15f, 0.25f, 0.10f, 0.0f);
+            glVertex3d(cx + M, y, 0);
+        }
+        glEnd();
+    }
+    /* Major lines fade out towards 600 m from the target, so the grid has no hard edge. */
+    glLineWidth((float)(1.5 * px_scale));
     glBegin(GL_LINES);
+    const double M = 600;
+    const float mc[3] = {0.92f, 0.96f, 0.85f}, ma = 0.45f;
     for (int i = -60; i <= 60; i++) {
-      if (i % 10 == 0) continue;
-      double x = cx + i, y = cy + i;
-      /* Fade towards the ends: each line in two halves, opaque at the centre. */
-      glColor4f(0.15f, 0.25f, 0.10f, 0.0f);
-      glVertex3d(x, cy - M, 0);
-      glColor4f(0.15f, 0.25f, 0.10f, (float)minor_a);
-      glVertex3d(x, cy, 0);
-      glVertex3d(x, cy, 0);
-      glColor4f(0.15f, 0.25f, 0.10f, 0.0f);
-      glVertex3d(x, cy + M, 0);
-      glColor4f(0.15f, 0.25f, 0.10f, 0.0f);
-      glVertex3d(cx - M, y, 0);
-      glColor4f(0.15f, 0.25f, 0.10f, (float)minor_a);
-      glVertex3d(cx, y, 0);
-      glVertex3d(cx, y, 0);
-      glColor4f(0.15f, 0.25f, 0.10f, 0.0f);
-      glVertex3d(cx + M, y, 0);
+        double x = cx + 10 * i, y = cy + 10 * i;
+        float a = (float)(ma * (1 - fabs((double)i) / 61));
+        glColor4f(mc[0], mc[1], mc[2], 0);
+        glVertex3d(x, cy - M, 0);
+        glColor4f(mc[0], mc[1], mc[2], a);
+        glVertex3d(x, cy, 0);
+        glVertex3d(x, cy, 0);
+        glColor4f(mc[0], mc[1], mc[2], 0);
+        glVertex3d(x, cy + M, 0);
+        glVertex3d(cx - M, y, 0);
+        glColor4f(mc[0], mc[1], mc[2], a);
+        glVertex3d(cx, y, 0);
+        glVertex3d(cx, y, 0);
+        glColor4f(mc[0], mc[1], mc[2], 0);
+        glVertex3d(cx + M, y, 0);
     }
     glEnd();
-  }
-  /* Major lines fade out towards 600 m from the target, so the grid has no hard edge. */
-  glLineWidth((float)(1.5 * px_scale));
-  glBegin(GL_LINES);
-  const double M = 600;
-  const float mc[3] = {0.92f, 0.96f, 0.85f}, ma = 0.45f;
-  for (int i = -60; i <= 60; i++) {
-    double x = cx + 10 * i, y = cy + 10 * i;
-    float a = (float)(ma * (1 - fabs((double)i) / 61));
-    glColor4f(mc[0], mc[1], mc[2], 0);
-    glVertex3d(x, cy - M, 0);
-    glColor4f(mc[0], mc[1], mc[2], a);
-    glVertex3d(x, cy, 0);
-    glVertex3d(x, cy, 0);
-    glColor4f(mc[0], mc[1], mc[2], 0);
-    glVertex3d(x, cy + M, 0);
-    glVertex3d(cx - M, y, 0);
-    glColor4f(mc[0], mc[1], mc[2], a);
-    glVertex3d(cx, y, 0);
-    glVertex3d(cx, y, 0);
-    glColor4f(mc[0], mc[1], mc[2], 0);
-    glVertex3d(cx + M, y, 0);
-  }
-  glEnd();
-  glDepthMask(GL_TRUE);
-  glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
 }
 
-static void draw_trail(const cs_run_data *rd, const cs_frame_state *fs, double px_scale) {
-  int n = fs->row + 1;
-  int step = rd->nrows / 3000 + 1;
-  glDisable(GL_LIGHTING);
-  glEnable(GL_BLEND);
-  glLineWidth((float)(2.0 * px_scale));
-  glColor4f(1.0f, 0.84f, 0.15f, 0.85f);
-  glBegin(GL_LINE_STRIP);
-  for (int i = 0; i < n; i += step) {
-    const double *r = rd->v + (size_t)i * CS_C_COUNT;
-    glVertex3d(r[CS_C_X], r[CS_C_Y], r[CS_C_Z]);
-  }
-  glVertex3dv(fs->pos);
-  glEnd();
-  /* Dashed drop line to the ground for altitude. */
-  glEnable(GL_LINE_STIPPLE);
-  glLineStipple((int)(2 * px_scale + 0.5) > 0 ? (int)(2 * px_scale + 0.5) : 1, 0x00FF);
-  glLineWidth((float)(1.0 * px_scale));
-  glColor4f(1.0f, 1.0f, 1.0f, 0.5f);
-  glBegin(GL_LINES);
-  glVertex3dv(fs->pos);
-  glVertex3d(fs->pos[0], fs->pos[1], 0);
-  glEnd();
-  glDisable(GL_LINE_STIPPLE);
-  glDisable(GL_BLEND);
-  glEnable(GL_LIGHTING);
+static void draw_trail(const cs_run_data *rd, const cs_frame_state *fs, double px_scale)
+{
+    int n = fs->row + 1;
+    int step = rd->nrows / 3000 + 1;
+    glDisable(GL_LIGHTING);
+    glEnable(GL_BLEND);
+    glLineWidth((float)(2.0 * px_scale));
+    glColor4f(1.0f, 0.84f, 0.15f, 0.85f);
+    glBegin(GL_LINE_STRIP);
+    for (int i = 0; i < n; i += step) {
+        const double *r = rd->v + (size_t)i * CS_C_COUNT;
+        glVertex3d(r[CS_C_X], r[CS_C_Y], r[CS_C_Z]);
+    }
+    glVertex3dv(fs->pos);
+    glEnd();
+    /* Dashed drop line to the ground for altitude. */
+    glEnable(GL_LINE_STIPPLE);
+    glLineStipple((int)(2 * px_scale + 0.5) > 0 ? (int)(2 * px_scale + 0.5) : 1, 0x00FF);
+    glLineWidth((float)(1.0 * px_scale));
+    glColor4f(1.0f, 1.0f, 1.0f, 0.5f);
+    glBegin(GL_LINES);
+    glVertex3dv(fs->pos);
+    glVertex3d(fs->pos[0], fs->pos[1], 0);
+    glEnd();
+    glDisable(GL_LINE_STIPPLE);
+    glDisable(GL_BLEND);
+    glEnable(GL_LIGHTING);
 }
 
-static void draw_shadows(const cs_run_data *rd, const cs_frame_state *fs,
-                         const canopy_geom *g) {
-  GLdouble m[16] = {1, 0, 0, 0, 0, 1, 0, 0, -sun_dir[0] / sun_dir[2], -sun_dir[1] / sun_dir[2],
-                    0, 0, 0, 0, 0.015, 1};
-  glDisable(GL_LIGHTING);
-  glEnable(GL_BLEND);
-  glEnable(GL_STENCIL_TEST);
-  glStencilFunc(GL_EQUAL, 0, 0xff);
-  glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
-  glDepthMask(GL_FALSE);
-  glColor4f(0.02f, 0.05f, 0.0f, 0.42f);
-  g_shadow = 1;
-  glPushMatrix();
-  glMultMatrixd(m);
-  draw_uav(rd, fs);
-  if (g->deployed) draw_canopy(rd, fs, g);
-  glPopMatrix();
-  g_shadow = 0;
-  glDepthMask(GL_TRUE);
-  glDisable(GL_STENCIL_TEST);
-  glDisable(GL_BLEND);
-  glEnable(GL_LIGHTING);
+static void draw_shadows(const cs_run_data *rd, const cs_frame_state *fs, const canopy_geom *g)
+{
+    GLdouble m[16] = {
+        1, 0, 0, 0, 0,     1, 0, 0, -sun_dir[0] / sun_dir[2], -sun_dir[1] / sun_dir[2],
+        0, 0, 0, 0, 0.015, 1};
+    glDisable(GL_LIGHTING);
+    glEnable(GL_BLEND);
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_EQUAL, 0, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+    glDepthMask(GL_FALSE);
+    glColor4f(0.02f, 0.05f, 0.0f, 0.42f);
+    g_shadow = 1;
+    glPushMatrix();
+    glMultMatrixd(m);
+    draw_uav(rd, fs);
+    if (g->deployed) draw_canopy(rd, fs, g);
+    glPopMatrix();
+    g_shadow = 0;
+    glDepthMask(GL_TRUE);
+    glDisable(GL_STENCIL_TEST);
+    glDisable(GL_BLEND);
+    glEnable(GL_LIGHTING);
 }
 
 void cs_scene_draw(cs_view_state *vs, const cs_run_data *rd, const cs_frame_state *fs, int vx,
-                   int vy, int vw, int vh) {
-  const cs_scene_params *sc = &rd->scene;
-  canopy_geom g;
-  canopy_geometry(rd, fs, &g);
+                   int vy, int vw, int vh)
+{
+    const cs_scene_params *sc = &rd->scene;
+    canopy_geom g;
+    canopy_geometry(rd, fs, &g);
 
-  /* What to look at: the payload, or the middle of payload and canopy. */
-  double target[3], ext;
-  if (g.deployed) {
-    for (int k = 0; k < 3; k++) target[k] = 0.5 * (fs->pos[k] + g.apex[k]);
-    double d[3] = {g.apex[0] - fs->pos[0], g.apex[1] - fs->pos[1], g.apex[2] - fs->pos[2]};
-    ext = sqrt(dot3(d, d)) + g.r;
-    if (ext < sc->uav_span_m) ext = sc->uav_span_m;
-  } else {
-    memcpy(target, fs->pos, sizeof target);
-    ext = sc->uav_span_m;
-  }
-  double aspect = (double)vw / (double)vh;
-  double eye[3], fovy, znear;
-  if (vs->camera == CS_CAM_GROUND) {
-    memcpy(eye, vs->ground_eye, sizeof eye);
-    double d[3] = {target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]};
-    double dist = sqrt(dot3(d, d));
-    double ang = 2 * atan(0.5 * (ext + sc->uav_length_m) / (dist > 0.1 ? dist : 0.1));
-    fovy = clampd(ang / 0.4, 6 * CS_PI / 180, 60 * CS_PI / 180);
-    if (aspect < 1) fovy = clampd(fovy / aspect, 6 * CS_PI / 180, 90 * CS_PI / 180);
-    znear = 0.5;
-  } else {
-    fovy = 50 * CS_PI / 180;
-    /* Distance so that canopy + lines + UAV fill about 60 % of the frame height. */
-    double want = 1.8 * ext + 1.0 * sc->uav_span_m;
-    if (aspect < 1) want /= aspect;
-    if (want < 2.5) want = 2.5;
-    double hv = sqrt(fs->vel[0] * fs->vel[0] + fs->vel[1] * fs->vel[1]);
-    double hd = atan2(fs->vel[1], fs->vel[0]);
-    double dt = fs->t - vs->last_t;
-    if (!vs->initialised) {
-      vs->dist_m = want;
-      vs->heading = hv > 0.5 ? hd : 0;
-      vs->initialised = 1;
-    } else if (dt > 0) {
-      vs->dist_m += (want - vs->dist_m) * (1 - exp(-dt / 0.6));
-      if (hv > 1.0) {
-        double dh = remainder(hd - vs->heading, 2 * CS_PI);
-        vs->heading += dh * (1 - exp(-dt / 1.2));
-      }
+    /* What to look at: the payload, or the middle of payload and canopy. */
+    double target[3], ext;
+    if (g.deployed) {
+        for (int k = 0; k < 3; k++)
+            target[k] = 0.5 * (fs->pos[k] + g.apex[k]);
+        double d[3] = {g.apex[0] - fs->pos[0], g.apex[1] - fs->pos[1], g.apex[2] - fs->pos[2]};
+        ext = sqrt(dot3(d, d)) + g.r;
+        if (ext < sc->uav_span_m) ext = sc->uav_span_m;
+    } else {
+        memcpy(target, fs->pos, sizeof target);
+        ext = sc->uav_span_m;
     }
-    vs->last_t = fs->t;
-    double az = vs->heading + CS_PI + 40 * CS_PI / 180, el = 15 * CS_PI / 180;
-    for (int k = 0; k < 3; k++) eye[k] = target[k];
-    eye[0] += vs->dist_m * cos(el) * cos(az);
-    eye[1] += vs->dist_m * cos(el) * sin(az);
-    eye[2] += vs->dist_m * sin(el);
-    if (eye[2] < 0.4) eye[2] = 0.4;
-    znear = clampd(0.05 * vs->dist_m, 0.05, 0.5);
-  }
-  double f[3] = {target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]};
-  norm3(f);
-  double pitch = asin(clampd(f[2], -1, 1));
-  double px_scale = vh / 720.0;
-  if (px_scale < 0.5) px_scale = 0.5;
+    double aspect = (double)vw / (double)vh;
+    double eye[3], fovy, znear;
+    if (vs->camera == CS_CAM_GROUND) {
+        memcpy(eye, vs->ground_eye, sizeof eye);
+        double d[3] = {target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]};
+        double dist = sqrt(dot3(d, d));
+        double ang = 2 * atan(0.5 * (ext + sc->uav_length_m) / (dist > 0.1 ? dist : 0.1));
+        fovy = clampd(ang / 0.4, 6 * CS_PI / 180, 60 * CS_PI / 180);
+        if (aspect < 1) fovy = clampd(fovy / aspect, 6 * CS_PI / 180, 90 * CS_PI / 180);
+        znear = 0.5;
+    } else {
+        fovy = 50 * CS_PI / 180;
+        /* Distance so that canopy + lines + UAV fill about 60 % of the frame height. */
+        double want = 1.8 * ext + 1.0 * sc->uav_span_m;
+        if (aspect < 1) want /= aspect;
+        if (want < 2.5) want = 2.5;
+        double hv = sqrt(fs->vel[0] * fs->vel[0] + fs->vel[1] * fs->vel[1]);
+        double hd = atan2(fs->vel[1], fs->vel[0]);
+        double dt = fs->t - vs->last_t;
+        if (!vs->initialised) {
+            vs->dist_m = want;
+            vs->heading = hv > 0.5 ? hd : 0;
+            vs->initialised = 1;
+        } else if (dt > 0) {
+            vs->dist_m += (want - vs->dist_m) * (1 - exp(-dt / 0.6));
+            if (hv > 1.0) {
+                double dh = remainder(hd - vs->heading, 2 * CS_PI);
+                vs->heading += dh * (1 - exp(-dt / 1.2));
+            }
+        }
+        vs->last_t = fs->t;
+        double az = vs->heading + CS_PI + 40 * CS_PI / 180, el = 15 * CS_PI / 180;
+        for (int k = 0; k < 3; k++)
+            eye[k] = target[k];
+        eye[0] += vs->dist_m * cos(el) * cos(az);
+        eye[1] += vs->dist_m * cos(el) * sin(az);
+        eye[2] += vs->dist_m * sin(el);
+        if (eye[2] < 0.4) eye[2] = 0.4;
+        znear = clampd(0.05 * vs->dist_m, 0.05, 0.5);
+    }
+    double f[3] = {target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]};
+    norm3(f);
+    double pitch = asin(clampd(f[2], -1, 1));
+    double px_scale = vh / 720.0;
+    if (px_scale < 0.5) px_scale = 0.5;
 
-  glViewport(vx, vy, vw, vh);
-  glScissor(vx, vy, vw, vh);
-  glEnable(GL_SCISSOR_TEST);
-  glClearStencil(0);
-  glClearColor(sky_horizon[0], sky_horizon[1], sky_horizon[2], 1);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-  draw_sky(pitch, fovy);
+    glViewport(vx, vy, vw, vh);
+    glScissor(vx, vy, vw, vh);
+    glEnable(GL_SCISSOR_TEST);
+    glClearStencil(0);
+    glClearColor(sky_horizon[0], sky_horizon[1], sky_horizon[2], 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    draw_sky(pitch, fovy);
 
-  glMatrixMode(GL_PROJECTION);
-  glLoadIdentity();
-  double top = znear * tan(0.5 * fovy);
-  glFrustum(-top * aspect, top * aspect, -top, top, znear, 9000.0);
-  glMatrixMode(GL_MODELVIEW);
-  glLoadIdentity();
-  look_at(eye, target);
-  GLfloat lp[4] = {(float)sun_dir[0], (float)sun_dir[1], (float)sun_dir[2], 0};
-  glLightfv(GL_LIGHT0, GL_POSITION, lp);
-  glEnable(GL_FOG);
-  glEnable(GL_LIGHTING);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    double top = znear * tan(0.5 * fovy);
+    glFrustum(-top * aspect, top * aspect, -top, top, znear, 9000.0);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    look_at(eye, target);
+    GLfloat lp[4] = {(float)sun_dir[0], (float)sun_dir[1], (float)sun_dir[2], 0};
+    glLightfv(GL_LIGHT0, GL_POSITION, lp);
+    glEnable(GL_FOG);
+    glEnable(GL_LIGHTING);
 
-  draw_ground(eye, target, px_scale);
-  draw_shadows(rd, fs, &g);
-  draw_trail(rd, fs, px_scale);
-  draw_uav(rd, fs);
-  if (g.deployed) {
-    draw_lines(rd, fs, &g, (float)(1.0 * px_scale));
-    draw_canopy(rd, fs, &g);
-  }
-  glDisable(GL_FOG);
-  glDisable(GL_SCISSOR_TEST);
+    draw_ground(eye, target, px_scale);
+    draw_shadows(rd, fs, &g);
+    draw_trail(rd, fs, px_scale);
+    draw_uav(rd, fs);
+    if (g.deployed) {
+        draw_lines(rd, fs, &g, (float)(1.0 * px_scale));
+        draw_canopy(rd, fs, &g);
+    }
+    glDisable(GL_FOG);
+    glDisable(GL_SCISSOR_TEST);
 }
