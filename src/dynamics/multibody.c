@@ -1,0 +1,777 @@
+/* Multibody parachute model (PHYSICS 2): the canopy, every suspension line as a chain of
+ * point-mass ODE bodies, the riser confluence and the payload, joined by tension-only
+ * elastic elements.
+ *
+ * Each element (riser, every line segment) is an ODE contact joint created every step
+ * while the element is stretched: its normal points from body 1 towards body 2, so the
+ * constraint force (lambda >= 0, the LCP's lower bound) can only pull the two ends
+ * together: a line never pushes, and a slack line (shorter than its rest length) carries
+ * nothing. Elasticity and damping come from the joint's soft constraint parameters
+ * (ODE manual, "Soft constraint and constraint force mixing"):
+ *     ERP = h k / (h k + c),   CFM = 1 / (h k + c)
+ * which make the element an implicit spring-damper of stiffness k = EA / l0 and damping c,
+ * stable at any step where an explicit spring of the same stiffness on a 3 g node is not.
+ * Contact force position is the body-1 end: the line of action is the element itself, so
+ * the moment on the other body is that of the true attachment point.
+ *
+ * Gravity acts on structural masses only; the canopy's apparent mass is folded into the
+ * canopy body as an isotropic mass (switchable) with the momentum-growth force -dm_a/dt v.
+ * Only this file and the other src/dynamics models include <ode/ode.h>. */
+#include <math.h>
+#include <ode/ode.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aero.h"
+#include "design.h"
+#include "dyn.h"
+#include "multibody.h"
+
+#define MB_MAX_LINES 64
+
+typedef struct {
+    dBodyID a, b;     /* body 1 (pulled towards b) and body 2 */
+    int b_skirt;      /* 1: end b is skirt point `line` on the canopy body */
+    int b_attach;     /* 1: end b is the payload attachment point */
+    int line;         /* line index, -1 for the riser */
+    double l0, k, c;  /* rest length [m], stiffness [N/m], damping [N s/m] */
+    double tension_N; /* after the last step */
+    double stretch_m;
+    dJointFeedback fb;
+    dJointID j;
+} mb_elem;
+
+typedef struct {
+    const cs_model *m;
+    const cs_sim_env *env;
+    unsigned mask;
+    cs_aero *aero;
+    dWorldID w;
+    dJointGroupID jg;
+    dBodyID payload, canopy, conf;
+    dBodyID *nodes; /* n_lines * (S - 1), line-major, index 0 next to the confluence */
+    mb_elem *el;
+    int n_el, n_lines, S;
+    int ejected, stretched, deployed_bodies;
+    double t_eject;
+    double m_uav, m_pack, m_canopy, m_node, m_conf, ma, ma_prev;
+    double R0, S0, Rp, zc_full, Ia_unit, It_unit; /* shell inertia per kg at full size */
+    double r_attach;                              /* payload attachment above its CG [m] */
+    double I_uav[3];
+    double v_prev[3];
+    double line_tension[MB_MAX_LINES];
+    double peak_line_tension[MB_MAX_LINES];
+    int broken[MB_MAX_LINES];
+    int new_break; /* line index broken this step, -1 none */
+    double F_lines_payload[3];
+    cs_dyn_sample s;
+} mb;
+
+static int g_ode_users_mb;
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void rot(const dReal *R, const double v[3], double o[3])
+{
+    for (int i = 0; i < 3; i++) o[i] = R[4 * i] * v[0] + R[4 * i + 1] * v[1] + R[4 * i + 2] * v[2];
+}
+
+static void rotT(const dReal *R, const double v[3], double o[3])
+{
+    for (int i = 0; i < 3; i++) o[i] = R[i] * v[0] + R[4 + i] * v[1] + R[8 + i] * v[2];
+}
+
+static void body_point(dBodyID b, const double rel[3], double out[3])
+{
+    dVector3 r;
+    dBodyGetRelPointPos(b, rel[0], rel[1], rel[2], r);
+    out[0] = r[0];
+    out[1] = r[1];
+    out[2] = r[2];
+}
+
+static void body_point_vel(dBodyID b, const double rel[3], double out[3])
+{
+    dVector3 r;
+    dBodyGetRelPointVel(b, rel[0], rel[1], rel[2], r);
+    out[0] = r[0];
+    out[1] = r[1];
+    out[2] = r[2];
+}
+
+/* Current skirt radius and centroid height for drag-area fraction f. */
+static double skirt_radius(const mb *M, double f)
+{
+    double r = M->Rp * sqrt(f > 0 ? f : 0);
+    return r > 0.05 ? r : 0.05;
+}
+
+/* Skirt point of line i in canopy body coordinates (canopy CG at the origin, z to the apex). */
+static void skirt_rel(const mb *M, int i, double out[3])
+{
+    double f = M->s.inflation, r = skirt_radius(M, f);
+    double ph = 2 * M_PI * i / M->n_lines;
+    out[0] = r * cos(ph);
+    out[1] = r * sin(ph);
+    out[2] = -M->zc_full * sqrt(f > 0 ? f : 0);
+}
+
+static void end_point(const mb *M, const mb_elem *e, int which_b, double p[3], double v[3])
+{
+    if (!which_b) {
+        const dReal *q = dBodyGetPosition(e->a), *u = dBodyGetLinearVel(e->a);
+        for (int i = 0; i < 3; i++) p[i] = q[i], v[i] = u[i];
+        return;
+    }
+    if (e->b_skirt) {
+        double rel[3];
+        skirt_rel(M, e->line, rel);
+        body_point(e->b, rel, p);
+        body_point_vel(e->b, rel, v);
+    } else if (e->b_attach) {
+        double rel[3] = {0, 0, M->r_attach};
+        body_point(e->b, rel, p);
+        body_point_vel(e->b, rel, v);
+    } else {
+        const dReal *q = dBodyGetPosition(e->b), *u = dBodyGetLinearVel(e->b);
+        for (int i = 0; i < 3; i++) p[i] = q[i], v[i] = u[i];
+    }
+}
+
+static void set_canopy_mass(mb *M, double f)
+{
+    double mt = M->m_canopy + M->ma;
+    double s = f > 0.05 ? f : 0.05; /* inertia grows with the radius squared ~ f */
+    dMass dm;
+    dMassSetParameters(&dm, mt, 0, 0, 0, mt * M->It_unit * s, mt * M->It_unit * s,
+                       mt * M->Ia_unit * s, 0, 0, 0);
+    dBodySetMass(M->canopy, &dm);
+}
+
+static void set_point_mass(dBodyID b, double mass)
+{
+    dMass dm;
+    dMassSetSphereTotal(&dm, mass, 0.01);
+    dBodySetMass(b, &dm);
+}
+
+static void set_payload_mass(mb *M, double mass)
+{
+    dMass dm;
+    double s = mass / M->m_uav;
+    dMassSetParameters(&dm, mass, 0, 0, 0, M->I_uav[0] * s, M->I_uav[1] * s, M->I_uav[2] * s, 0, 0,
+                       0);
+    dBodySetMass(M->payload, &dm);
+}
+
+/* Stiffness and damping of an element of axial stiffness EA and rest length l0, with the
+ * model's damping ratio against the lighter end mass. */
+static void elem_kc(const mb *M, mb_elem *e, double EA, double m_end)
+{
+    e->k = EA / e->l0;
+    e->c = 2 * M->m->parachute_line_damping_ratio * sqrt(e->k * m_end);
+}
+
+/* Create canopy, confluence, line nodes and elements. Positions: all at p0 offset along
+ * dir by a graded fraction of `spread` (0 = packed at one point), velocities v0 + dir*ve*frac. */
+static void build_system(mb *M, const double p_attach[3], const double v0[3], const double dir[3],
+                         double ve, double spread, int hanging)
+{
+    const cs_model *m = M->m;
+    int N = M->n_lines, S = M->S;
+    double L = m->parachute_line_length_m, lr = m->parachute_riser_length_m;
+    M->canopy = dBodyCreate(M->w);
+    dBodySetGyroscopicMode(M->canopy, 1);
+    M->conf = dBodyCreate(M->w);
+    set_point_mass(M->conf, M->m_conf);
+    M->nodes = calloc((size_t)N * (S - 1), sizeof *M->nodes);
+    M->el = calloc((size_t)N * S + 1, sizeof *M->el);
+    M->n_el = 0;
+    double Ltot = L + lr;
+    /* confluence */
+    double fc = lr / Ltot, dc = hanging ? lr : spread * fc;
+    dBodySetPosition(M->conf, p_attach[0] + dir[0] * dc, p_attach[1] + dir[1] * dc,
+                     p_attach[2] + dir[2] * dc);
+    dBodySetLinearVel(M->conf, v0[0] + dir[0] * ve * fc, v0[1] + dir[1] * ve * fc,
+                      v0[2] + dir[2] * ve * fc);
+    /* canopy: axis along dir (skirt towards the payload is -dir) */
+    dMatrix3 R;
+    {
+        double z[3] = {dir[0], dir[1], dir[2]}, x[3] = {1, 0, 0}, y[3];
+        if (fabs(z[0]) > 0.9) x[0] = 0, x[1] = 1;
+        double d = dot3(x, z);
+        for (int i = 0; i < 3; i++) x[i] -= d * z[i];
+        double n = sqrt(dot3(x, x));
+        for (int i = 0; i < 3; i++) x[i] /= n;
+        cross3(z, x, y);
+        for (int i = 0; i < 3; i++) {
+            R[4 * i + 0] = x[i];
+            R[4 * i + 1] = y[i];
+            R[4 * i + 2] = z[i];
+            R[4 * i + 3] = 0;
+        }
+    }
+    dBodySetRotation(M->canopy, R);
+    set_canopy_mass(M, M->s.inflation);
+    double zc = M->zc_full * sqrt(M->s.inflation > 0 ? M->s.inflation : 0);
+    double cdist = hanging ? lr + L * sqrt(1 - fmin(1.0, M->Rp / L) * fmin(1.0, M->Rp / L)) : spread;
+    dBodySetPosition(M->canopy, p_attach[0] + dir[0] * (cdist + zc), p_attach[1] + dir[1] * (cdist + zc),
+                     p_attach[2] + dir[2] * (cdist + zc));
+    dBodySetLinearVel(M->canopy, v0[0] + dir[0] * ve, v0[1] + dir[1] * ve, v0[2] + dir[2] * ve);
+    /* riser element: confluence (body 1) pulled towards the payload attachment */
+    double EAr = m->multibody_riser_ea_N > 0 ? m->multibody_riser_ea_N
+                                              : N * m->parachute_line_ea_N;
+    mb_elem *e = &M->el[M->n_el++];
+    e->a = M->conf;
+    e->b = M->payload;
+    e->b_attach = 1;
+    e->line = -1;
+    e->l0 = lr > 0.01 ? lr : 0.01;
+    elem_kc(M, e, EAr, M->m_conf + N * M->m_node);
+    /* lines */
+    for (int i = 0; i < N; i++) {
+        double skp[3];
+        if (hanging) {
+            double rel[3];
+            skirt_rel(M, i, rel);
+            body_point(M->canopy, rel, skp);
+        }
+        const dReal *pc = dBodyGetPosition(M->conf);
+        for (int j = 1; j < S; j++) {
+            dBodyID nb = dBodyCreate(M->w);
+            set_point_mass(nb, M->m_node);
+            double fr = (lr + L * j / S) / Ltot, p[3];
+            if (hanging)
+                for (int k = 0; k < 3; k++) p[k] = pc[k] + (skp[k] - pc[k]) * j / S;
+            else
+                for (int k = 0; k < 3; k++) p[k] = p_attach[k] + dir[k] * spread * fr;
+            dBodySetPosition(nb, p[0], p[1], p[2]);
+            dBodySetLinearVel(nb, v0[0] + dir[0] * ve * fr, v0[1] + dir[1] * ve * fr,
+                              v0[2] + dir[2] * ve * fr);
+            M->nodes[i * (S - 1) + (j - 1)] = nb;
+        }
+        for (int j = 0; j < S; j++) {
+            e = &M->el[M->n_el++];
+            e->line = i;
+            e->l0 = L / S;
+            elem_kc(M, e, m->parachute_line_ea_N, M->m_node);
+        }
+    }
+    M->deployed_bodies = 1;
+}
+
+/* Re-wire the segment ends so that segment j of line i joins node j and node j+1, with
+ * node 0 the confluence and node S the skirt point (see build_system). */
+static void fix_topology(mb *M)
+{
+    int N = M->n_lines, S = M->S;
+    mb_elem *e = M->el + 1;
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < S; j++, e++) {
+            e->b_skirt = 0;
+            e->b_attach = 0;
+            if (j == 0) {
+                e->a = M->nodes[i * (S - 1)];
+                e->b = M->conf;
+            } else if (j < S - 1) {
+                e->a = M->nodes[i * (S - 1) + j];
+                e->b = M->nodes[i * (S - 1) + j - 1];
+            } else {
+                e->a = M->nodes[i * (S - 1) + S - 2];
+                e->b = M->canopy;
+                e->b_skirt = 1;
+            }
+        }
+}
+
+static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_init *in, char *err,
+                       size_t errsz)
+{
+    if (m->parachute_line_count > MB_MAX_LINES) {
+        snprintf(err, errsz, "[parachute] line_count = %d: multibody supports at most %d lines",
+                 m->parachute_line_count, MB_MAX_LINES);
+        return NULL;
+    }
+    mb *M = calloc(1, sizeof *M);
+    if (!M) {
+        snprintf(err, errsz, "out of memory");
+        return NULL;
+    }
+    M->m = m;
+    M->env = env;
+    M->mask = in->force_mask;
+    M->aero = cs_aero_create(m, err, errsz);
+    if (!M->aero) {
+        free(M);
+        return NULL;
+    }
+    M->n_lines = m->parachute_line_count;
+    M->S = m->multibody_segments;
+    M->new_break = -1;
+    M->m_uav = m->uav_mass_kg;
+    M->m_canopy = m->parachute_mass_kg;
+    /* line mass: nodes carry it, the confluence a share of one segment per line */
+    M->m_node = m->parachute_lines_mass_kg / (M->n_lines * M->S);
+    M->m_conf = M->m_node * M->n_lines * 0.5 + 0.005;
+    M->m_pack = M->m_canopy + m->parachute_lines_mass_kg;
+    M->R0 = m->parachute_diameter_m / 2;
+    M->S0 = cs_model_s0(m);
+    M->Rp = m->parachute_inflated_radius_ratio * M->R0;
+    double zc, Ia, It;
+    cs_shell_inertia(1.0, M->Rp, m->parachute_shape_ratio, &zc, &Ia, &It);
+    M->zc_full = zc;
+    M->Ia_unit = Ia;
+    M->It_unit = It;
+    M->r_attach = m->uav_payload_side_m / 2;
+    double sp = m->uav_wingspan_m, ln = m->uav_length_m;
+    M->I_uav[0] = M->m_uav * sp * sp / 24;
+    M->I_uav[1] = M->m_uav * ln * ln / 16;
+    M->I_uav[2] = M->I_uav[0] + M->I_uav[1];
+
+    if (g_ode_users_mb++ == 0) dInitODE2(0);
+    M->w = dWorldCreate();
+    dWorldSetGravity(M->w, 0, 0, 0);
+    dWorldSetQuickStepNumIterations(M->w, m->multibody_iterations);
+    dWorldSetCFM(M->w, 1e-9);
+    dWorldSetERP(M->w, 0.2);
+    M->jg = dJointGroupCreate(0);
+    M->payload = dBodyCreate(M->w);
+    dBodySetGyroscopicMode(M->payload, 1);
+    dQuaternion q = {in->quat[0], in->quat[1], in->quat[2], in->quat[3]};
+    dBodySetQuaternion(M->payload, q);
+    dBodySetPosition(M->payload, in->pos[0], in->pos[1], in->pos[2]);
+    dBodySetLinearVel(M->payload, in->vel[0], in->vel[1], in->vel[2]);
+    double wg[3];
+    rot(dBodyGetRotation(M->payload), in->omega, wg);
+    dBodySetAngularVel(M->payload, wg[0], wg[1], wg[2]);
+    memcpy(M->v_prev, in->vel, sizeof M->v_prev);
+    if (in->under_canopy) {
+        set_payload_mass(M, M->m_uav);
+        M->ejected = M->stretched = 1;
+        M->s.inflation = 1;
+        if ((M->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5)
+            M->ma = M->ma_prev = m->parachute_added_mass_coeff * env->density(env, in->pos[2]) *
+                                 (2.0 / 3.0) * M_PI * M->Rp * M->Rp * M->Rp;
+        double att[3], up[3] = {0, 0, 1};
+        double rel[3] = {0, 0, M->r_attach};
+        body_point(M->payload, rel, att);
+        build_system(M, att, in->vel, up, 0, 0, 1);
+        fix_topology(M);
+        /* hanging: lines at rest length, no initial stretch */
+    } else {
+        set_payload_mass(M, M->m_uav + M->m_pack);
+    }
+    M->s.mass_kg = M->m_uav + M->m_pack;
+    return M;
+}
+
+static void mb_destroy(void *d)
+{
+    mb *M = d;
+    if (!M) return;
+    dJointGroupDestroy(M->jg);
+    dWorldDestroy(M->w);
+    if (--g_ode_users_mb == 0) dCloseODE();
+    cs_aero_free(M->aero);
+    free(M->nodes);
+    free(M->el);
+    free(M);
+}
+
+/* Drag of a point body with drag area cda [m^2] at its own air-relative velocity. */
+static void point_drag(const mb *M, dBodyID b, double cda, double F[3])
+{
+    const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b);
+    double pp[3] = {p[0], p[1], p[2]}, wd[3];
+    M->env->wind(M->env, pp, wd);
+    double va[3] = {v[0] - wd[0], v[1] - wd[1], v[2] - wd[2]};
+    double V = sqrt(dot3(va, va)), k = -0.5 * M->env->density(M->env, p[2]) * V * cda;
+    for (int i = 0; i < 3; i++) F[i] = k * va[i];
+}
+
+/* Line drag on node bodies: cross-flow drag of the half segments on each side. */
+static void line_drag(mb *M, double Fsum[3])
+{
+    const cs_model *m = M->m;
+    int N = M->n_lines, S = M->S;
+    double ls = m->parachute_line_length_m / S, d = m->multibody_line_diameter_m;
+    for (int i = 0; i < N; i++)
+        for (int j = 1; j < S; j++) {
+            dBodyID b = M->nodes[i * (S - 1) + j - 1];
+            const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b);
+            const dReal *pa = j > 1 ? dBodyGetPosition(M->nodes[i * (S - 1) + j - 2])
+                                    : dBodyGetPosition(M->conf);
+            const dReal *pb =
+                j < S - 1 ? dBodyGetPosition(M->nodes[i * (S - 1) + j]) : dBodyGetPosition(M->canopy);
+            double t[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+            double tn = sqrt(dot3(t, t));
+            double pp[3] = {p[0], p[1], p[2]}, wd[3];
+            M->env->wind(M->env, pp, wd);
+            double va[3] = {v[0] - wd[0], v[1] - wd[1], v[2] - wd[2]};
+            if (tn > 1e-9) {
+                double c = dot3(va, t) / (tn * tn);
+                for (int k = 0; k < 3; k++) va[k] -= c * t[k];
+            }
+            double V = sqrt(dot3(va, va));
+            double k = -0.5 * M->env->density(M->env, p[2]) * V * m->multibody_line_cd * d * ls;
+            double F[3] = {k * va[0], k * va[1], k * va[2]};
+            dBodyAddForce(b, F[0], F[1], F[2]);
+            for (int q = 0; q < 3; q++) Fsum[q] += F[q];
+        }
+}
+
+static void mb_step(void *d, const cs_dyn_input *in, double dt)
+{
+    mb *M = d;
+    const cs_model *m = M->m;
+    const cs_sim_env *env = M->env;
+    cs_dyn_sample *s = &M->s;
+    double g = (M->mask & CS_F_GRAVITY) ? m->env_gravity_mps2 : 0;
+    memset(s->F_canopy, 0, sizeof s->F_canopy);
+    memset(s->F_payload, 0, sizeof s->F_payload);
+    memset(s->F_added, 0, sizeof s->F_added);
+    memset(s->M_canopy, 0, sizeof s->M_canopy);
+    memset(s->F_gravity, 0, sizeof s->F_gravity);
+    s->inflation = M->stretched ? in->inflation : 0;
+    /* gravity on structural masses */
+    double mp = M->deployed_bodies ? M->m_uav : M->m_uav + M->m_pack;
+    dBodyAddForce(M->payload, 0, 0, -mp * g);
+    s->F_gravity[2] = -mp * g;
+    if (in->kinematic && !M->deployed_bodies) {
+        dQuaternion q = {in->quat[0], in->quat[1], in->quat[2], in->quat[3]};
+        dBodySetQuaternion(M->payload, q);
+        dBodySetAngularVel(M->payload, 0, 0, 0);
+    }
+    if (M->mask & CS_F_PAYLOAD) {
+        if (!M->stretched) {
+            memcpy(s->F_payload, in->uav_force, sizeof s->F_payload);
+        } else if (m->sim_payload_drag > 0.5) {
+            point_drag(M, M->payload, m->uav_payload_cd * m->uav_payload_area_m2, s->F_payload);
+        }
+        dBodyAddForce(M->payload, s->F_payload[0], s->F_payload[1], s->F_payload[2]);
+    }
+    if (M->deployed_bodies) {
+        dBodyAddForce(M->conf, 0, 0, -M->m_conf * g);
+        int nn = M->n_lines * (M->S - 1);
+        for (int i = 0; i < nn; i++) dBodyAddForce(M->nodes[i], 0, 0, -M->m_node * g);
+        dBodyAddForce(M->canopy, 0, 0, -M->m_canopy * g);
+        s->F_gravity[2] -= (M->m_conf + nn * M->m_node + M->m_canopy) * g;
+        double Fl[3] = {0, 0, 0};
+        if (M->mask & CS_F_PAYLOAD) line_drag(M, Fl);
+        /* canopy aerodynamics at the centre of pressure */
+        const dReal *R = dBodyGetRotation(M->canopy);
+        double rel_cp[3] = {0, 0, m->multibody_canopy_cp_offset * M->Rp}, pcp[3], vcp[3], wd[3],
+               va[3];
+        body_point(M->canopy, rel_cp, pcp);
+        body_point_vel(M->canopy, rel_cp, vcp);
+        env->wind(env, pcp, wd);
+        for (int i = 0; i < 3; i++) va[i] = vcp[i] - wd[i];
+        double rho = env->density(env, pcp[2]);
+        if (M->mask & CS_F_CANOPY) {
+            if (M->stretched) {
+                double ax[3], ex[3], ey[3];
+                double zb[3] = {0, 0, 1}, xb[3] = {1, 0, 0}, yb[3] = {0, -1, 0};
+                rot(R, zb, ax);
+                rot(R, xb, ex);
+                rot(R, yb, ey);
+                /* the canopy radius grows with inflation: the moment arm is its R */
+                cs_aero_canopy(m, M->aero, va, ax, ex, ey, rho, s->inflation, M->R0, M->S0,
+                               s->F_canopy, s->M_canopy, &s->alpha_sp_deg);
+            } else {
+                double V = sqrt(dot3(va, va)), k = -0.5 * rho * V * m->multibody_pack_cda_m2;
+                for (int i = 0; i < 3; i++) s->F_canopy[i] = k * va[i];
+            }
+            dBodyAddForceAtPos(M->canopy, s->F_canopy[0], s->F_canopy[1], s->F_canopy[2], pcp[0],
+                               pcp[1], pcp[2]);
+            dBodyAddTorque(M->canopy, s->M_canopy[0], s->M_canopy[1], s->M_canopy[2]);
+        }
+        /* added mass: grows with the inflated volume (Rp^3 f^1.5) */
+        if ((M->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5 && M->stretched) {
+            double f = s->inflation > 0 ? s->inflation : 0;
+            double ma = m->parachute_added_mass_coeff * rho * (2.0 / 3.0) * M_PI * M->Rp * M->Rp *
+                        M->Rp * f * sqrt(f);
+            double dm = (ma - M->ma) / dt;
+            for (int i = 0; i < 3; i++) s->F_added[i] = -dm * va[i];
+            dBodyAddForceAtPos(M->canopy, s->F_added[0], s->F_added[1], s->F_added[2], pcp[0],
+                               pcp[1], pcp[2]);
+            M->ma = ma;
+        }
+        set_canopy_mass(M, s->inflation);
+        /* tension-only elastic elements as soft one-sided contact constraints */
+        dJointGroupEmpty(M->jg);
+        for (int k = 0; k < M->n_el; k++) {
+            mb_elem *e = &M->el[k];
+            e->j = 0;
+            e->tension_N = 0;
+            if (e->line >= 0 && M->broken[e->line] == 2) continue;
+            double pa[3], va_[3], pb[3], vb[3];
+            end_point(M, e, 0, pa, va_);
+            end_point(M, e, 1, pb, vb);
+            double dvec[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+            double len = sqrt(dot3(dvec, dvec));
+            e->stretch_m = len - e->l0;
+            if (e->stretch_m <= 0 || len < 1e-9) continue; /* slack: carries nothing */
+            dContact c;
+            memset(&c, 0, sizeof c);
+            c.surface.mode = dContactSoftERP | dContactSoftCFM;
+            c.surface.mu = 0;
+            double hk = dt * e->k;
+            c.surface.soft_erp = hk / (hk + e->c);
+            c.surface.soft_cfm = 1.0 / (hk + e->c);
+            for (int i = 0; i < 3; i++) {
+                c.geom.pos[i] = pa[i];
+                c.geom.normal[i] = dvec[i] / len;
+            }
+            c.geom.depth = e->stretch_m;
+            e->j = dJointCreateContact(M->w, M->jg, &c);
+            dJointAttach(e->j, e->a, e->b);
+            dJointSetFeedback(e->j, &e->fb);
+        }
+    }
+    if (m->multibody_solver == 1)
+        dWorldStep(M->w, dt);
+    else
+        dWorldQuickStep(M->w, dt);
+
+    /* read back tensions */
+    M->new_break = -1;
+    memset(M->line_tension, 0, sizeof M->line_tension);
+    memset(M->F_lines_payload, 0, sizeof M->F_lines_payload);
+    s->line_tension_N = 0;
+    if (M->deployed_bodies) {
+        for (int k = 0; k < M->n_el; k++) {
+            mb_elem *e = &M->el[k];
+            if (!e->j) continue;
+            const dReal *f = e->fb.f1;
+            double t = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+            e->tension_N = t;
+            if (e->line < 0) {
+                s->line_tension_N = t;
+                for (int i = 0; i < 3; i++) M->F_lines_payload[i] = e->fb.f2[i];
+            } else if (t > M->line_tension[e->line]) {
+                M->line_tension[e->line] = t;
+            }
+        }
+        for (int i = 0; i < M->n_lines; i++) {
+            if (M->line_tension[i] > M->peak_line_tension[i])
+                M->peak_line_tension[i] = M->line_tension[i];
+            if (!M->broken[i] && M->line_tension[i] > m->parachute_line_strength_N) {
+                M->broken[i] = 1; /* flagged; the line keeps carrying (no failure model) */
+                M->new_break = i;
+            }
+        }
+        /* line stretch: the canopy reaches the end of its lines */
+        if (!M->stretched) {
+            double att[3], rel[3] = {0, 0, M->r_attach};
+            body_point(M->payload, rel, att);
+            const dReal *pc = dBodyGetPosition(M->canopy);
+            double dv[3] = {pc[0] - att[0], pc[1] - att[1], pc[2] - att[2]};
+            double Ltot = m->parachute_line_length_m + m->parachute_riser_length_m;
+            if (sqrt(dot3(dv, dv)) >= m->multibody_stretch_fraction * Ltot) {
+                M->stretched = 1;
+                s->line_stretched = 1;
+            }
+        }
+    }
+
+    /* sample */
+    const dReal *p = dBodyGetPosition(M->payload), *v = dBodyGetLinearVel(M->payload);
+    const dReal *q = dBodyGetQuaternion(M->payload), *Rp = dBodyGetRotation(M->payload);
+    const dReal *wv = dBodyGetAngularVel(M->payload);
+    double w[3] = {wv[0], wv[1], wv[2]};
+    for (int i = 0; i < 3; i++) {
+        s->pos[i] = p[i];
+        s->vel[i] = v[i];
+    }
+    for (int i = 0; i < 4; i++) s->quat[i] = q[i];
+    rotT(Rp, w, s->omega_body);
+    double a[3];
+    for (int i = 0; i < 3; i++) {
+        a[i] = (v[i] - M->v_prev[i]) / dt;
+        M->v_prev[i] = v[i];
+    }
+    for (int i = 0; i < 3; i++) s->spec_force[i] = a[i] + (i == 2 ? g : 0);
+    rotT(Rp, s->spec_force, s->spec_force_body);
+    if (M->deployed_bodies) {
+        const dReal *Rc = dBodyGetRotation(M->canopy);
+        double zb[3] = {0, 0, 1}, rel[3] = {0, 0, -M->zc_full * sqrt(s->inflation)};
+        rot(Rc, zb, s->canopy_axis);
+        body_point(M->canopy, rel, s->canopy_pos);
+        s->canopy_radius_m = M->stretched ? skirt_radius(M, s->inflation) : 0.05;
+    } else {
+        memcpy(s->canopy_pos, s->pos, sizeof s->canopy_pos);
+        s->canopy_axis[0] = s->canopy_axis[1] = 0;
+        s->canopy_axis[2] = 1;
+        s->canopy_radius_m = 0;
+    }
+    /* energy: kinetic + potential of structural masses + elastic */
+    double E = 0, L[3] = {0, 0, 0};
+    dBodyID list[3] = {M->payload, M->canopy, M->conf};
+    double masses[3] = {mp, M->m_canopy + M->ma, M->m_conf};
+    for (int k = 0; k < (M->deployed_bodies ? 3 : 1); k++) {
+        const dReal *vb = dBodyGetLinearVel(list[k]), *pb = dBodyGetPosition(list[k]);
+        double vv[3] = {vb[0], vb[1], vb[2]};
+        double ms = k == 1 ? M->m_canopy : masses[k];
+        E += 0.5 * masses[k] * dot3(vv, vv) + ms * m->env_gravity_mps2 * pb[2];
+        dMass dm;
+        dBodyGetMass(list[k], &dm);
+        const dReal *wb = dBodyGetAngularVel(list[k]);
+        const dReal *Rb = dBodyGetRotation(list[k]);
+        double wl[3], ww[3] = {wb[0], wb[1], wb[2]}, Iw[3], Iwg[3];
+        rotT(Rb, ww, wl);
+        for (int i = 0; i < 3; i++) Iw[i] = dm.I[4 * i + i] * wl[i];
+        E += 0.5 * dot3(Iw, wl);
+        rot(Rb, Iw, Iwg);
+        double r[3] = {pb[0], pb[1], pb[2]}, mv[3] = {masses[k] * vv[0], masses[k] * vv[1], masses[k] * vv[2]}, rxmv[3];
+        cross3(r, mv, rxmv);
+        for (int i = 0; i < 3; i++) L[i] += Iwg[i] + rxmv[i];
+    }
+    if (M->deployed_bodies) {
+        int nn = M->n_lines * (M->S - 1);
+        for (int k = 0; k < nn; k++) {
+            const dReal *vb = dBodyGetLinearVel(M->nodes[k]), *pb = dBodyGetPosition(M->nodes[k]);
+            E += 0.5 * M->m_node * (vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]) +
+                 M->m_node * m->env_gravity_mps2 * pb[2];
+        }
+        for (int k = 0; k < M->n_el; k++)
+            if (M->el[k].stretch_m > 0) E += 0.5 * M->el[k].k * M->el[k].stretch_m * M->el[k].stretch_m;
+    }
+    s->energy_J = E;
+    memcpy(s->ang_mom, L, sizeof L);
+    s->mass_kg = M->m_uav + M->m_pack;
+}
+
+static void mb_read(const void *d, cs_dyn_sample *out)
+{
+    const mb *M = d;
+    *out = M->s;
+}
+
+static void mb_event(void *d, int ev, const cs_dyn_input *in)
+{
+    mb *M = d;
+    (void)in;
+    if (ev == CS_DYN_EV_TUMBLE) {
+        const dReal *R = dBodyGetRotation(M->payload);
+        double wb[3] = {0, M->m->uav_tumble_rate_dps * M_PI / 180, 0}, wg[3];
+        rot(R, wb, wg);
+        dBodySetAngularVel(M->payload, wg[0], wg[1], wg[2]);
+    } else if (ev == CS_DYN_EV_PACK_EJECT && !M->ejected) {
+        M->ejected = 1;
+        M->t_eject = in ? in->t_s : 0;
+        /* the spring throws the pack out of the top of the fuselage (body +z); momentum is
+         * conserved: the aircraft recoils */
+        const dReal *R = dBodyGetRotation(M->payload);
+        double up[3], zb[3] = {0, 0, 1};
+        rot(R, zb, up);
+        double ve = M->m->parachute_eject_speed_mps;
+        const dReal *v = dBodyGetLinearVel(M->payload);
+        double Mt = M->m_uav + M->m_pack;
+        double vu[3];
+        for (int i = 0; i < 3; i++) vu[i] = v[i] - M->m_pack * ve * up[i] / Mt;
+        set_payload_mass(M, M->m_uav);
+        dBodySetLinearVel(M->payload, vu[0], vu[1], vu[2]);
+        double att[3], rel[3] = {0, 0, M->r_attach};
+        body_point(M->payload, rel, att);
+        /* pack leaves from the attachment point with everything packed at one place */
+        build_system(M, att, vu, up, ve, 0.0, 0);
+        fix_topology(M);
+        memcpy(M->v_prev, vu, sizeof M->v_prev);
+    } else if (ev == CS_DYN_EV_LINE_STRETCH) {
+        M->stretched = 1;
+    }
+}
+
+void cs_mb_pin_canopy(void *d)
+{
+    mb *M = d;
+    dJointID j = dJointCreateFixed(M->w, 0);
+    dJointAttach(j, M->canopy, 0);
+    dJointSetFixed(j);
+}
+
+int cs_mb_line_count(const void *d)
+{
+    return ((const mb *)d)->n_lines;
+}
+
+int cs_mb_segments(const void *d)
+{
+    return ((const mb *)d)->S;
+}
+
+int cs_mb_line_nodes(const void *d, int line, double *xyz)
+{
+    const mb *M = d;
+    int S = M->S;
+    if (!M->deployed_bodies) {
+        for (int j = 0; j <= S; j++) memcpy(xyz + 3 * j, M->s.pos, 3 * sizeof(double));
+        return S + 1;
+    }
+    const dReal *pc = dBodyGetPosition(M->conf);
+    for (int k = 0; k < 3; k++) xyz[k] = pc[k];
+    for (int j = 1; j < S; j++) {
+        const dReal *p = dBodyGetPosition(M->nodes[line * (S - 1) + j - 1]);
+        for (int k = 0; k < 3; k++) xyz[3 * j + k] = p[k];
+    }
+    double rel[3];
+    skirt_rel(M, line, rel);
+    body_point(M->canopy, rel, xyz + 3 * S);
+    return S + 1;
+}
+
+double cs_mb_line_tension(const void *d, int line)
+{
+    return ((const mb *)d)->line_tension[line];
+}
+
+double cs_mb_peak_line_tension(const void *d, int *which)
+{
+    const mb *M = d;
+    double best = 0;
+    int w = -1;
+    for (int i = 0; i < M->n_lines; i++)
+        if (M->peak_line_tension[i] > best) best = M->peak_line_tension[i], w = i;
+    if (which) *which = w;
+    return best;
+}
+
+int cs_mb_new_break(const void *d)
+{
+    return ((const mb *)d)->new_break;
+}
+
+double cs_mb_riser_stretch(const void *d)
+{
+    const mb *M = d;
+    return M->deployed_bodies ? M->el[0].stretch_m : 0;
+}
+
+double cs_mb_line_stretch(const void *d, int line)
+{
+    const mb *M = d;
+    if (!M->deployed_bodies) return 0;
+    double s = 0;
+    for (int j = 0; j < M->S; j++) s += M->el[1 + line * M->S + j].stretch_m;
+    return s;
+}
+
+void cs_mb_line_tension_vertical(const void *d, double *sum_vertical_N)
+{
+    const mb *M = d;
+    *sum_vertical_N = M->F_lines_payload[2];
+}
+
+const cs_dyn_ops cs_dyn_multibody = {"multibody", 1, mb_create, mb_step, mb_read, mb_event,
+                                     mb_destroy};

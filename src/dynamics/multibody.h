@@ -1,0 +1,26 @@
+/* Multibody model extras beyond cs_dyn_ops (d is the model pointer from create()). */
+#ifndef CS_MULTIBODY_H
+#define CS_MULTIBODY_H
+#include "dyn.h"
+
+extern const cs_dyn_ops cs_dyn_multibody;
+
+int cs_mb_line_count(const void *d);
+int cs_mb_segments(const void *d);
+/* Node positions of one line, confluence (node 0) to skirt (node S): 3*(S+1) doubles [m].
+ * Returns S+1. */
+int cs_mb_line_nodes(const void *d, int line, double *xyz);
+/* Tension of a line (its most loaded segment) after the last step [N]; never negative. */
+double cs_mb_line_tension(const void *d, int line);
+/* Peak over the run and over lines [N]; *which gets the line index. */
+double cs_mb_peak_line_tension(const void *d, int *which);
+/* Index of a line that passed its breaking strength in the last step, or -1. */
+int cs_mb_new_break(const void *d);
+/* Current stretch of the riser and of one whole line [m] (negative: slack). */
+double cs_mb_riser_stretch(const void *d);
+double cs_mb_line_stretch(const void *d, int line);
+/* Vertical force the riser applies to the payload [N]. */
+void cs_mb_line_tension_vertical(const void *d, double *sum_vertical_N);
+/* Validation: fix the canopy body to the world (a pendulum pivot). */
+void cs_mb_pin_canopy(void *d);
+#endif

@@ -1,0 +1,5 @@
+pkg_check_modules(CMOCKA_MB REQUIRED IMPORTED_TARGET cmocka)
+add_executable(test_multibody test_multibody.c)
+target_link_libraries(test_multibody PRIVATE cs_dynamics cs_physics cs_model PkgConfig::CMOCKA_MB m)
+add_test(NAME mb_validation COMMAND test_multibody)
+set_tests_properties(mb_validation PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)

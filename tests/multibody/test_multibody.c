@@ -1,0 +1,167 @@
+/* Multibody validation on tiny set-ups driven directly through cs_dyn_ops (no mission):
+ *  - calm air, payload drag off: steady descent = sqrt(2 M g/(rho C_D S0)) and = the lumped
+ *    model's, within 1 %;
+ *  - steady descent: riser force on the payload = payload weight within 1 %; per-line static
+ *    stretch = T L / EA within 5 %, riser stretch = W / K within 5 %;
+ *  - no line tension is ever negative;
+ *  - without aerodynamics a pendulum (canopy pinned) conserves mechanical energy within
+ *    0.5 % over 5 s with undamped lines. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "atmosphere.h"
+#include "dyn.h"
+#include "multibody.h"
+
+static double env_density(const cs_sim_env *e, double alt)
+{
+    return cs_atm_density(e->m, alt);
+}
+
+static void env_wind(const cs_sim_env *e, const double p[3], double out[3])
+{
+    (void)e;
+    (void)p;
+    out[0] = out[1] = out[2] = 0;
+}
+
+static void load(cs_model *m)
+{
+    char err[512];
+    assert_int_equal(cs_model_load(m, "models/slybird.ini", err, sizeof err), 0);
+    m->env_atmosphere = CS_ATM_CONSTANT;
+    m->sim_payload_drag = 0;
+}
+
+typedef struct {
+    double v_end, riser_fz, w_payload, riser_stretch, riser_k, line_stretch, line_T, min_tension;
+} descent_out;
+
+static void descend(const cs_model *m, const cs_dyn_ops *ops, double t_end, descent_out *o)
+{
+    cs_sim_env env = {m, 0, {0, 0, 0}, env_density, env_wind};
+    cs_dyn_init in;
+    memset(&in, 0, sizeof in);
+    in.pos[2] = 2000;
+    in.vel[2] = -4.0;
+    in.quat[0] = 1;
+    in.under_canopy = 1;
+    in.force_mask = CS_F_ALL;
+    char err[512];
+    void *d = ops->create(m, &env, &in, err, sizeof err);
+    if (!d) fail_msg("create: %s", err);
+    cs_dyn_input di;
+    memset(&di, 0, sizeof di);
+    di.inflation = 1;
+    di.quat[0] = 1;
+    double h = m->sim_step_s;
+    int n = (int)(t_end / h);
+    o->min_tension = 1e9;
+    int is_mb = ops == &cs_dyn_multibody;
+    for (int k = 0; k < n; k++) {
+        di.t_s = k * h;
+        env.t_s = di.t_s;
+        ops->step(d, &di, h);
+        if (is_mb)
+            for (int i = 0; i < cs_mb_line_count(d); i++) {
+                double t = cs_mb_line_tension(d, i);
+                if (t < o->min_tension) o->min_tension = t;
+            }
+    }
+    cs_dyn_sample s;
+    ops->read(d, &s);
+    o->v_end = -s.vel[2];
+    if (is_mb) {
+        cs_mb_line_tension_vertical(d, &o->riser_fz);
+        o->riser_stretch = cs_mb_riser_stretch(d);
+        o->line_stretch = cs_mb_line_stretch(d, 0);
+        o->line_T = cs_mb_line_tension(d, 0);
+    }
+    ops->destroy(d);
+}
+
+static void test_steady_descent(void **st)
+{
+    (void)st;
+    cs_model m;
+    load(&m);
+    descent_out mb, lu;
+    descend(&m, &cs_dyn_multibody, 25, &mb);
+    descend(&m, &cs_dyn_lumped, 25, &lu);
+    double vt = sqrt(2 * cs_model_total_mass(&m) * m.env_gravity_mps2 /
+                     (m.env_density_kgpm3 * cs_model_cds0(&m)));
+    printf("steady descent: multibody %.4f, lumped %.4f, analytic %.4f m/s\n", mb.v_end, lu.v_end,
+           vt);
+    if (fabs(mb.v_end / vt - 1) > 0.01) fail_msg("multibody %g vs analytic %g", mb.v_end, vt);
+    if (fabs(mb.v_end / lu.v_end - 1) > 0.01) fail_msg("multibody %g vs lumped %g", mb.v_end, lu.v_end);
+    /* tension balance at the payload */
+    double W = m.uav_mass_kg * m.env_gravity_mps2;
+    printf("riser vertical force %.3f N, payload weight %.3f N\n", mb.riser_fz, W);
+    if (fabs(mb.riser_fz / W - 1) > 0.01) fail_msg("riser Fz %g vs W %g", mb.riser_fz, W);
+    /* static stretch: riser W/K, line T L/EA */
+    double Kr = m.parachute_line_count * m.parachute_line_ea_N / m.parachute_riser_length_m;
+    printf("riser stretch %.5f m (W/K %.5f); line stretch %.5f m (T L/EA %.5f)\n", mb.riser_stretch,
+           mb.riser_fz / Kr, mb.line_stretch, mb.line_T * m.parachute_line_length_m / m.parachute_line_ea_N);
+    if (fabs(mb.riser_stretch / (W / Kr) - 1) > 0.05) fail_msg("riser stretch");
+    double want = mb.line_T * m.parachute_line_length_m / m.parachute_line_ea_N;
+    if (fabs(mb.line_stretch / want - 1) > 0.05) fail_msg("line stretch %g vs %g", mb.line_stretch, want);
+    assert_true(mb.min_tension >= 0);
+}
+
+static void test_pendulum_energy(void **st)
+{
+    (void)st;
+    cs_model m;
+    load(&m);
+    m.parachute_line_damping_ratio = 0;
+    m.parachute_added_mass = 0;
+    cs_sim_env env = {&m, 0, {0, 0, 0}, env_density, env_wind};
+    cs_dyn_init in;
+    memset(&in, 0, sizeof in);
+    in.pos[2] = 100;
+    in.quat[0] = 1;
+    in.vel[0] = 1.5; /* the payload starts swinging */
+    in.under_canopy = 1;
+    in.force_mask = CS_F_GRAVITY;
+    char err[512];
+    void *d = cs_dyn_multibody.create(&m, &env, &in, err, sizeof err);
+    assert_non_null(d);
+    cs_mb_pin_canopy(d);
+    cs_dyn_input di;
+    memset(&di, 0, sizeof di);
+    di.inflation = 1;
+    di.quat[0] = 1;
+    double h = m.sim_step_s, e0 = 0, emax = 0, emin = 1e30, xmax = 0;
+    /* let the node masses settle for 0.2 s, then measure over 5 s */
+    for (int k = 0; k < (int)(5.2 / h); k++) {
+        cs_dyn_multibody.step(d, &di, h);
+        cs_dyn_sample s;
+        cs_dyn_multibody.read(d, &s);
+        if (k == (int)(0.2 / h)) e0 = s.energy_J;
+        if (k >= (int)(0.2 / h)) {
+            if (s.energy_J > emax) emax = s.energy_J;
+            if (s.energy_J < emin) emin = s.energy_J;
+            if (fabs(s.pos[0]) > xmax) xmax = fabs(s.pos[0]);
+        }
+    }
+    /* swing energy: kinetic 1/2 m v^2 of the payload */
+    double swing = 0.5 * m.uav_mass_kg * 1.5 * 1.5;
+    printf("pendulum: swing amplitude %.3f m, energy range %.4f J of %.3f J swing energy\n", xmax,
+           emax - emin, swing);
+    assert_true(xmax > 0.2);
+    if ((emax - emin) > 0.005 * swing) fail_msg("energy drift %g J > 0.5 %% of %g J", emax - emin, swing);
+    (void)e0;
+    cs_dyn_multibody.destroy(d);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_steady_descent),
+                                       cmocka_unit_test(test_pendulum_energy)};
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
