@@ -1,0 +1,12 @@
+#!/bin/sh
+# Copies the portable core into the Arduino sketch (the IDE compiles only files inside the
+# sketch folder; src/ is compiled recursively). Run after every change of firmware/core.
+#   firmware/arduino/sync_core.sh
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+dst="$here/recovery/src/core"
+mkdir -p "$dst"
+for f in recovery.h rec_nmea.h rec_params.def recovery.c rec_params.c rec_geo.c rec_nmea.c; do
+  cp "$here/../core/$f" "$dst/$f"
+done
+echo "copied firmware/core into $dst"
