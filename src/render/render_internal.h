@@ -33,11 +33,13 @@ enum {
 
 #define CS_PHASE_LEN 16
 
-/* Scene geometry from scene.json (defaults: 16, 2.68, 0.8, 2.19, 1.2, 0.9, 16). */
+/* Scene geometry from scene.json (defaults: 16, 2.68, 0.8, 2.19, 1.2, 0.9, 16; optional
+ * inflated_radius_m and riser_length_m, 0 when absent). */
 typedef struct {
     int line_count;
     double canopy_d0_m, canopy_eps, line_length_m, uav_span_m, uav_length_m;
     int gore_count;
+    double inflated_radius_m, riser_length_m;
 } cs_scene_params;
 
 /* One loaded run: all arrays owned, freed by cs_run_data_free. */
@@ -49,6 +51,7 @@ typedef struct {
     double *peak_tension;        /* nrows: running max of line_tension_N */
     int has[CS_C_COUNT];
     int has_phase;
+    double full_radius_m; /* projected radius of the fully inflated canopy */
     cs_scene_params scene;
     /* summary.json */
     char model[64], dynamics[32], trigger[32];
@@ -75,6 +78,7 @@ typedef struct {
     int has_lines;
     float *line_nodes; /* lines_n * lines_nodes * 3, caller-owned scratch */
     int past;          /* t beyond the end of the run (held last state) */
+    int stowed;        /* the log's phase says the pack is still in the UAV */
 } cs_frame_state;
 
 void cs_run_data_sample(const cs_run_data *rd, double t, cs_frame_state *fs);

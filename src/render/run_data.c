@@ -528,6 +528,10 @@ static int load_scene(cs_run_data *rd, const char *path, char *err, size_t errsz
     if (!st) st = json_number(j, "line_length_m", path, 0.01, 1000, &s->line_length_m, err, errsz);
     if (!st) st = json_number(j, "uav_span_m", path, 0.01, 100, &s->uav_span_m, err, errsz);
     if (!st) st = json_number(j, "uav_length_m", path, 0.01, 100, &s->uav_length_m, err, errsz);
+    if (!st)
+        st =
+            json_number(j, "inflated_radius_m", path, 0.01, 500, &s->inflated_radius_m, err, errsz);
+    if (!st) st = json_number(j, "riser_length_m", path, 0, 100, &s->riser_length_m, err, errsz);
     s->line_count = (int)lc;
     s->gore_count = (int)gc;
     cJSON_Delete(j);
@@ -551,7 +555,7 @@ static int load_summary(cs_run_data *rd, const char *path, char *err, size_t err
 int cs_run_data_load(cs_run_data *rd, const char *dir, char *err, size_t errsz)
 {
     memset(rd, 0, sizeof *rd);
-    rd->scene = (cs_scene_params){16, 2.68, 0.8, 2.19, 1.2, 0.9, 16};
+    rd->scene = (cs_scene_params){16, 2.68, 0.8, 2.19, 1.2, 0.9, 16, 0, 0};
     rd->summary_peak_tension_N = -1;
     snprintf(rd->dir, sizeof rd->dir, "%s", dir);
     struct stat st;
@@ -582,8 +586,20 @@ int cs_run_data_load(cs_run_data *rd, const char *dir, char *err, size_t errsz)
         snprintf(path, sizeof path, "%s/lines.csv", dir);
         if (file_exists(path)) rc = load_lines(rd, path, err, errsz);
     }
-    if (rc) cs_run_data_free(rd);
-    return rc;
+    if (rc) {
+        cs_run_data_free(rd);
+        return rc;
+    }
+    /* Fully inflated projected radius: scene.json, else the largest logged radius, else
+     * the usual projected/nominal diameter ratio of flat circular canopies (~0.67). */
+    rd->full_radius_m = rd->scene.inflated_radius_m;
+    if (rd->full_radius_m <= 0 && rd->has[CS_C_RADIUS])
+        for (int i = 0; i < rd->nrows; i++) {
+            double r = rd->v[(size_t)i * CS_C_COUNT + CS_C_RADIUS];
+            if (r > rd->full_radius_m) rd->full_radius_m = r;
+        }
+    if (rd->full_radius_m <= 0.01) rd->full_radius_m = 0.67 * 0.5 * rd->scene.canopy_d0_m;
+    return 0;
 }
 
 void cs_run_data_free(cs_run_data *rd)
@@ -708,8 +724,7 @@ void cs_run_data_sample(const cs_run_data *rd, double t, cs_frame_state *fs)
         for (int k = 0; k < 3; k++)
             fs->axis[k] = fb[k];
     }
-    fs->radius_m =
-        rd->has[CS_C_RADIUS] ? s[CS_C_RADIUS] : 0.5 * sc->canopy_d0_m * sqrt(fs->inflation);
+    fs->radius_m = rd->has[CS_C_RADIUS] ? s[CS_C_RADIUS] : rd->full_radius_m * sqrt(fs->inflation);
     if (fs->radius_m < 0) fs->radius_m = 0;
     fs->tension_N = rd->has[CS_C_TENSION] ? s[CS_C_TENSION] : 0;
     if (rd->has[CS_C_TENSION]) {
@@ -719,6 +734,7 @@ void cs_run_data_sample(const cs_run_data *rd, double t, cs_frame_state *fs)
         fs->peak_tension_N = rd->summary_peak_tension_N;
     }
     snprintf(fs->phase, CS_PHASE_LEN, "%s", rd->has_phase ? rd->phase[i] : "");
+    fs->stowed = !strcmp(fs->phase, "cruise") || !strcmp(fs->phase, "failure");
 
     fs->has_lines = 0;
     if (rd->lines_rows > 0 && fs->line_nodes) {

@@ -86,14 +86,14 @@ static double quarter_perimeter(double a, double b)
     return 0.25 * CS_PI * (3 * (a + b) - sqrt((3 * a + b) * (a + 3 * b)));
 }
 
-/* Height of the canopy for mouth radius r: a hemispheroid (eps = h/R0 when fully
- * inflated) whose meridian length (the gore cloth) is conserved, so a partly inflated
- * canopy is narrow and long. */
-static double canopy_height(const cs_scene_params *sc, double r)
+/* Height of the canopy for mouth radius r: a hemispheroid (h = eps * r0 at the fully
+ * inflated radius r0) whose meridian length (the gore cloth) is conserved, so a partly
+ * inflated canopy is narrow and long. */
+static double canopy_height(const cs_run_data *rd, double r)
 {
-    double r0 = 0.5 * sc->canopy_d0_m;
-    if (r >= r0) return sc->canopy_eps * r;
-    double lm = quarter_perimeter(r0, sc->canopy_eps * r0);
+    double r0 = rd->full_radius_m, eps = rd->scene.canopy_eps;
+    if (r >= r0) return eps * r;
+    double lm = quarter_perimeter(r0, eps * r0);
     double lo = 0, hi = lm;
     for (int it = 0; it < 40; it++) {
         double mid = 0.5 * (lo + hi);
@@ -119,12 +119,14 @@ static void canopy_geometry(const cs_run_data *rd, const cs_frame_state *fs, can
                    fs->canopy[2] - fs->pos[2]};
     double sep = sqrt(dot3(d, d));
     memset(g, 0, sizeof *g);
-    g->deployed = fs->inflation > 0 || sep > 0.05;
+    /* The pack is out once the canopy point leaves the UAV (and the log's phase is past
+     * cruise/failure, which guards against an unset canopy position in early rows). */
+    g->deployed = fs->inflation > 0 || (sep > 0.05 && !fs->stowed);
     g->packed = fs->inflation < 0.02;
     if (!g->deployed) return;
     double rmin = 0.06;
     g->r = fs->radius_m > rmin ? fs->radius_m : rmin;
-    g->h = g->packed ? 0.3 : canopy_height(&rd->scene, g->r);
+    g->h = g->packed ? 0.3 : canopy_height(rd, g->r);
     const double *ax = fs->axis;
     double ref[3] = {1, 0, 0};
     if (fabs(ax[0]) > 0.9) ref[0] = 0, ref[1] = 1;
@@ -208,15 +210,22 @@ static void draw_canopy(const cs_run_data *rd, const cs_frame_state *fs, const c
     }
 }
 
-/* Payload confluence point: top of the fuselage. */
-static void confluence_point(const cs_run_data *rd, const cs_frame_state *fs, double out[3])
+/* Attachment on top of the fuselage, and the confluence point a riser length from it
+ * towards the canopy. */
+static void confluence_point(const cs_run_data *rd, const cs_frame_state *fs, double attach[3],
+                             double out[3])
 {
     const double *q = fs->q;
     double up[3] = {2 * (q[1] * q[3] + q[0] * q[2]), 2 * (q[2] * q[3] - q[0] * q[1]),
                     1 - 2 * (q[1] * q[1] + q[2] * q[2])};
     double off = 0.07 * rd->scene.uav_length_m;
     for (int k = 0; k < 3; k++)
-        out[k] = fs->pos[k] + up[k] * off;
+        attach[k] = fs->pos[k] + up[k] * off;
+    double d[3] = {fs->canopy[0] - attach[0], fs->canopy[1] - attach[1], fs->canopy[2] - attach[2]};
+    double n = sqrt(dot3(d, d)), riser = rd->scene.riser_length_m;
+    if (riser > 0.5 * n) riser = 0.5 * n;
+    for (int k = 0; k < 3; k++)
+        out[k] = attach[k] + (n > 1e-9 ? d[k] / n * riser : 0);
 }
 
 static void draw_lines(const cs_run_data *rd, const cs_frame_state *fs, const canopy_geom *g,
@@ -235,10 +244,12 @@ static void draw_lines(const cs_run_data *rd, const cs_frame_state *fs, const ca
             glEnd();
         }
     } else {
-        double cf[3], sk[3];
-        confluence_point(rd, fs, cf);
+        double at[3], cf[3], sk[3];
+        confluence_point(rd, fs, at, cf);
         int n = rd->scene.line_count;
         glBegin(GL_LINES);
+        glVertex3dv(at);
+        glVertex3dv(cf);
         for (int i = 0; i < n; i++) {
             skirt_point(fs, g, 2 * CS_PI * i / n, g->packed ? 0.05 : g->r, sk);
             glVertex3dv(cf);
