@@ -701,6 +701,13 @@ void cs_mb_pin_canopy(void *d)
     dJointSetFixed(j);
 }
 
+void cs_mb_kick_payload(void *d, const double dv[3])
+{
+    mb *M = d;
+    const dReal *v = dBodyGetLinearVel(M->payload);
+    dBodySetLinearVel(M->payload, v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]);
+}
+
 int cs_mb_line_count(const void *d)
 {
     return ((const mb *)d)->n_lines;

@@ -23,4 +23,6 @@ double cs_mb_line_stretch(const void *d, int line);
 void cs_mb_line_tension_vertical(const void *d, double *sum_vertical_N);
 /* Validation: fix the canopy body to the world (a pendulum pivot). */
 void cs_mb_pin_canopy(void *d);
+/* Validation: add dv [m/s] to the payload velocity. */
+void cs_mb_kick_payload(void *d, const double dv[3]);
 #endif
