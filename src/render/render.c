@@ -145,7 +145,8 @@ static void fill_hud(hud_info *hi, const view_ctx *v, const cs_frame_state *fs, 
     snprintf(hi->lines[n++], 64, "altitude %8.1f m", fs->pos[2]);
     snprintf(hi->lines[n++], 64, "speed    %8.2f m/s", sp);
     snprintf(hi->lines[n++], 64, "descent  %8.2f m/s", 0.0 - fs->vel[2] + 0.0);
-    snprintf(hi->lines[n++], 64, "phase    %s", fs->phase[0] ? fs->phase : "-");
+    snprintf(hi->lines[n++], 64, "phase    %s%s", fs->phase[0] ? fs->phase : "-",
+             fs->past ? " (log ended)" : "");
     snprintf(hi->lines[n++], 64, "trigger  %s", rd->trigger[0] ? rd->trigger : "-");
     if (fs->peak_tension_N >= 0)
         snprintf(hi->lines[n++], 64, "peak T   %8.0f N", fs->peak_tension_N);
@@ -483,7 +484,6 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
             memset(&fs, 0, sizeof fs);
             fs.line_nodes = views[v].nodes;
             cs_run_data_sample(&views[v].rd, t, &fs);
-            fs.t = t;
             cs_scene_draw(&views[v].vs, &views[v].rd, &fs, vx, 0, vw, h);
             fill_hud(&s->hud[v], &views[v], &fs, nviews > 1);
             s->hud[v].x0 = vx;
