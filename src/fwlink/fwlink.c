@@ -140,6 +140,12 @@ static uint16_t sil_rc_us(double us)
     return (uint16_t)floor(us);
 }
 
+/* The AVR wakes on the millisecond tick of now_ms, drains the UART ring, then converts A0..A3
+ * (4 x 104 us) and runs rec_update: its decisions for now_ms appear on the pins about 0.5 ms
+ * after the tick, and pin changes made at the tick itself are still sampled. SIL runs the
+ * update of now_ms once simulated time has passed now_ms + CS_FW_SIL_SAMPLE_S. */
+#define CS_FW_SIL_SAMPLE_S 0.0005
+
 static int sil_advance(cs_fw *fw, double t_s)
 {
     const double eps = 1e-9;
@@ -148,7 +154,7 @@ static int sil_advance(cs_fw *fw, double t_s)
         double t_loop = (double)fw->next_loop_ms / 1000.0;
         rec_inputs in;
         int ch;
-        if (t_loop > t_s + eps)
+        if (t_loop + CS_FW_SIL_SAMPLE_S > t_s + eps)
             break;
         /* the AVR main loop drains the UART ring before each update */
         while (cs_fw_q_peek(fw, &b) && b.t_s <= t_loop + eps) {
