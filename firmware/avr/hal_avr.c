@@ -7,7 +7,7 @@
 #include <avr/sleep.h>
 #include <avr/wdt.h>
 
-#define UART_RING 64 /* power of two; 9600 baud = 960 B/s, drained every loop */
+#define UART_RING 64  /* power of two; 9600 baud = 960 B/s, drained every loop */
 #define T1_TOP 39999U /* 16 MHz / 8 / 40000 = 50 Hz, 0.5 us per tick */
 
 static volatile uint32_t ms_ticks;
@@ -42,8 +42,7 @@ static uint32_t micros_locked(void)
 {
     uint8_t t = TCNT0;
     uint32_t m = ms_ticks;
-    if ((TIFR0 & (1 << OCF0A)) && t < 125U)
-        m++;
+    if ((TIFR0 & (1 << OCF0A)) && t < 125U) m++;
     return m * 1000UL + (uint32_t)t * 4U;
 }
 
@@ -140,8 +139,7 @@ uint16_t rec_hal_adc_read(uint8_t ch)
 int16_t rec_hal_uart_getc(void)
 {
     uint8_t c;
-    if (uart_tail == uart_head)
-        return -1;
+    if (uart_tail == uart_head) return -1;
     c = uart_buf[uart_tail];
     uart_tail = (uint8_t)((uart_tail + 1U) & (UART_RING - 1U));
     return c;
@@ -157,8 +155,7 @@ uint16_t rec_hal_rc_pulse_us(uint32_t now_ms)
     last = rc_last_ms;
     seen = rc_seen;
     SREG = s;
-    if (!seen || (uint32_t)(now_ms - last) > REC_HAL_RC_TIMEOUT_MS)
-        return 0;
+    if (!seen || (uint32_t)(now_ms - last) > REC_HAL_RC_TIMEOUT_MS) return 0;
     return w;
 }
 
@@ -168,8 +165,7 @@ void rec_hal_set_relay(uint8_t on)
 {
     static uint8_t last;
     on = on ? 1U : 0U;
-    if (on == last)
-        return;
+    if (on == last) return;
     last = on;
     if (on)
         PORTD |= (1 << PD7);
@@ -181,10 +177,8 @@ void rec_hal_set_servo_us(uint16_t us)
 {
     uint16_t ticks;
     uint8_t s = SREG;
-    if (us < 500U)
-        us = 500U;
-    if (us > 2500U)
-        us = 2500U;
+    if (us < 500U) us = 500U;
+    if (us > 2500U) us = 2500U;
     ticks = (uint16_t)(us * 2U);
     if (ticks == servo_ticks)
         return; /* write on change only (OCR1A is double-buffered to BOTTOM anyway) */
@@ -207,8 +201,7 @@ void rec_hal_set_led(uint8_t on)
 {
     static uint8_t last;
     on = on ? 1U : 0U;
-    if (on == last)
-        return;
+    if (on == last) return;
     last = on;
     if (on)
         PORTB |= (1 << PB5);

@@ -10,7 +10,7 @@
 #if defined(__has_include)
 #if __has_include(<avr_mcu_section.h>)
 #include <avr_mcu_section.h>
-AVR_MCU(F_CPU, "atmega328p"); /* tells simavr the chip and clock */
+AVR_MCU(F_CPU, "atmega328p");       /* tells simavr the chip and clock */
 AVR_MCU_VOLTAGES(5000, 5000, 5000); /* Vcc, AVcc, Aref in mV: ADC IRQs need AVcc */
 #endif
 #endif

@@ -11,12 +11,14 @@ uint32_t rec_haversine_m(int32_t lat1_e7, int32_t lon1_e7, int32_t lat2_e7, int3
     /* half-differences in int32 without overflow (|lon| <= 180e7); the haversine is
      * symmetric under a 360 degree shift, so no normalisation is needed */
     float dlat_h = 0.5f * (float)(lat2_e7 - lat1_e7) * REC_E7_TO_RAD;
-    float dlon_h = ((float)(lon2_e7 / 2 - lon1_e7 / 2) + 0.5f * (float)(lon2_e7 % 2 - lon1_e7 % 2)) *
-                   REC_E7_TO_RAD;
+    float dlon_h =
+        ((float)(lon2_e7 / 2 - lon1_e7 / 2) + 0.5f * (float)(lon2_e7 % 2 - lon1_e7 % 2)) *
+        REC_E7_TO_RAD;
     float s1 = sinf(dlat_h), s2 = sinf(dlon_h);
-    float a = s1 * s1 + cosf((float)lat1_e7 * REC_E7_TO_RAD) * cosf((float)lat2_e7 * REC_E7_TO_RAD) *
-                            s2 * s2;
-    float d = 2.0f * REC_EARTH_RADIUS_M * asinf(sqrtf(fminf(a, 1.0f))); /* a <= 1 despite rounding */
+    float a = s1 * s1 +
+              cosf((float)lat1_e7 * REC_E7_TO_RAD) * cosf((float)lat2_e7 * REC_E7_TO_RAD) * s2 * s2;
+    float d =
+        2.0f * REC_EARTH_RADIUS_M * asinf(sqrtf(fminf(a, 1.0f))); /* a <= 1 despite rounding */
     return (uint32_t)(d + 0.5f);
 }
 
@@ -57,12 +59,9 @@ uint16_t rec_batt_mv(const rec_params *p, uint16_t adc)
 int16_t rec_acc_mg(uint16_t adc, uint16_t zero, uint16_t cpg_x10)
 {
     int32_t mg;
-    if (cpg_x10 == 0)
-        return 0; /* unvalidated parameters: no division by zero */
+    if (cpg_x10 == 0) return 0; /* unvalidated parameters: no division by zero */
     mg = ((int32_t)adc - (int32_t)zero) * 10000L / (int32_t)cpg_x10;
-    if (mg > 32767L)
-        mg = 32767L;
-    if (mg < -32767L)
-        mg = -32767L;
+    if (mg > 32767L) mg = 32767L;
+    if (mg < -32767L) mg = -32767L;
     return (int16_t)mg;
 }

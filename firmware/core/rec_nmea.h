@@ -14,32 +14,32 @@ extern "C" {
 
 /* What a completed byte sequence turned out to be (return of rec_nmea_feed). */
 typedef enum {
-    REC_NMEA_NONE = 0,     /* sentence not complete yet (or idle bytes between sentences) */
-    REC_NMEA_GGA = 1,      /* valid GGA: fix fields in the output sentence */
-    REC_NMEA_RMC = 2,      /* valid RMC: status, position and speed in the output sentence */
-    REC_NMEA_IGNORED = 3,  /* checksum good but another sentence type or talker */
-    REC_NMEA_BAD_SUM = 4,  /* checksum mismatch or missing / non-hex checksum */
+    REC_NMEA_NONE = 0,      /* sentence not complete yet (or idle bytes between sentences) */
+    REC_NMEA_GGA = 1,       /* valid GGA: fix fields in the output sentence */
+    REC_NMEA_RMC = 2,       /* valid RMC: status, position and speed in the output sentence */
+    REC_NMEA_IGNORED = 3,   /* checksum good but another sentence type or talker */
+    REC_NMEA_BAD_SUM = 4,   /* checksum mismatch or missing / non-hex checksum */
     REC_NMEA_MALFORMED = 5, /* fields unparsable, or a control byte inside the sentence */
-    REC_NMEA_OVERLONG = 6  /* body longer than REC_NMEA_MAX_BODY */
+    REC_NMEA_OVERLONG = 6   /* body longer than REC_NMEA_MAX_BODY */
 } rec_nmea_result;
 
 /* One decoded sentence; fields not carried by the sentence type are left 0. */
 typedef struct {
-    uint8_t type;         /* REC_NMEA_GGA or REC_NMEA_RMC */
-    uint8_t has_pos;      /* 1 if latitude and longitude fields were present */
-    int32_t lat_e7;       /* latitude, 1e-7 degree, north positive */
-    int32_t lon_e7;       /* longitude, 1e-7 degree, east positive */
-    uint32_t utc_ms;      /* UTC time of day, ms (hhmmss.sss field) */
+    uint8_t type;    /* REC_NMEA_GGA or REC_NMEA_RMC */
+    uint8_t has_pos; /* 1 if latitude and longitude fields were present */
+    int32_t lat_e7;  /* latitude, 1e-7 degree, north positive */
+    int32_t lon_e7;  /* longitude, 1e-7 degree, east positive */
+    uint32_t utc_ms; /* UTC time of day, ms (hhmmss.sss field) */
     /* GGA */
-    uint8_t quality;      /* GGA fix quality: 0 invalid, 1 GPS, 2 DGPS, ... */
-    uint8_t sats;         /* GGA number of satellites in use */
-    uint16_t hdop_x10;    /* GGA HDOP x10 (999 if empty) */
-    uint8_t has_alt;      /* 1 if the GGA altitude field was present */
-    int32_t alt_cm;       /* GGA altitude above mean sea level, cm */
+    uint8_t quality;   /* GGA fix quality: 0 invalid, 1 GPS, 2 DGPS, ... */
+    uint8_t sats;      /* GGA number of satellites in use */
+    uint16_t hdop_x10; /* GGA HDOP x10 (999 if empty) */
+    uint8_t has_alt;   /* 1 if the GGA altitude field was present */
+    int32_t alt_cm;    /* GGA altitude above mean sea level, cm */
     /* RMC */
-    uint8_t rmc_valid;    /* RMC status 'A' */
-    uint8_t has_speed;    /* 1 if the RMC speed field was present */
-    uint16_t speed_cms;   /* RMC speed over ground, cm/s (from knots, x 0.514444) */
+    uint8_t rmc_valid;  /* RMC status 'A' */
+    uint8_t has_speed;  /* 1 if the RMC speed field was present */
+    uint16_t speed_cms; /* RMC speed over ground, cm/s (from knots, x 0.514444) */
 } rec_nmea_sentence;
 
 /* Caller-owned parser state (about 90 bytes). Zero it or call rec_nmea_init. */

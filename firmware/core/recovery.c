@@ -13,10 +13,8 @@ static void log_event(rec_state *st, uint32_t now, uint8_t from, uint8_t to, uin
     e->to = to;
     e->cause = cause;
     st->ev_head = (uint8_t)((st->ev_head + 1U) % REC_EVENT_CAP);
-    if (st->ev_count < REC_EVENT_CAP)
-        st->ev_count++;
-    if (st->ev_total < 0xFFFFU)
-        st->ev_total++;
+    if (st->ev_count < REC_EVENT_CAP) st->ev_count++;
+    if (st->ev_total < 0xFFFFU) st->ev_total++;
 }
 
 static void go(rec_state *st, uint32_t now, uint8_t to, uint8_t cause)
@@ -34,8 +32,7 @@ uint8_t rec_event_count(const rec_state *st)
 uint8_t rec_event_get(const rec_state *st, uint8_t i, rec_event *ev)
 {
     uint8_t idx;
-    if (i >= st->ev_count)
-        return 0;
+    if (i >= st->ev_count) return 0;
     idx = (uint8_t)((st->ev_head + REC_EVENT_CAP - st->ev_count + i) % REC_EVENT_CAP);
     *ev = st->events[idx];
     return 1;
@@ -243,8 +240,8 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
             st->home_alt_cm = st->gps.alt_cm;
             log_event(st, now, st->state, st->state, REC_CAUSE_HOME_SET);
         }
-        st->dist_m = rec_haversine_m(st->home_lat_e7, st->home_lon_e7, st->gps.lat_e7,
-                                     st->gps.lon_e7);
+        st->dist_m =
+            rec_haversine_m(st->home_lat_e7, st->home_lon_e7, st->gps.lat_e7, st->gps.lon_e7);
         if (p->geo_radius_m) {
             enter = st->dist_m > p->geo_radius_m;
             leave = st->dist_m + p->geo_hyst_m <= p->geo_radius_m;
@@ -297,7 +294,8 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
         st->batt_filt_q8 = (uint32_t)raw_mv << 8;
     } else {
         int32_t diff = (int32_t)((uint32_t)raw_mv << 8) - (int32_t)st->batt_filt_q8;
-        st->batt_filt_q8 = (uint32_t)((int32_t)st->batt_filt_q8 + diff / (1L << p->batt_filter_shift));
+        st->batt_filt_q8 =
+            (uint32_t)((int32_t)st->batt_filt_q8 + diff / (1L << p->batt_filter_shift));
     }
     st->batt_mv = (uint16_t)((st->batt_filt_q8 + 128U) >> 8);
 
@@ -305,14 +303,13 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
     ax = rec_acc_mg(in->adc[REC_ADC_ACC_X], p->acc_zero_x, p->acc_cpg_x10);
     ay = rec_acc_mg(in->adc[REC_ADC_ACC_Y], p->acc_zero_y, p->acc_cpg_x10);
     az = rec_acc_mg(in->adc[REC_ADC_ACC_Z], p->acc_zero_z, p->acc_cpg_x10);
-    st->acc_sq_mg2 = (uint32_t)((int32_t)ax * ax) + (uint32_t)((int32_t)ay * ay) +
-                     (uint32_t)((int32_t)az * az);
+    st->acc_sq_mg2 =
+        (uint32_t)((int32_t)ax * ax) + (uint32_t)((int32_t)ay * ay) + (uint32_t)((int32_t)az * az);
     st->rc_us = in->rc_pulse_us;
 
     if (st->gps.new_fix) {
         fix_ok = good_fix(p, &st->gps);
-        if (fix_ok)
-            st->gps.ever_fix = 1;
+        if (fix_ok) st->gps.ever_fix = 1;
     }
 
     switch (st->state) {
@@ -325,8 +322,7 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
         break;
     case REC_ST_ARMED:
         cause = check_triggers(p, st, now, fix_ok);
-        if (cause)
-            fire(st, now, cause);
+        if (cause) fire(st, now, cause);
         break;
     case REC_ST_MOTOR_CUT:
         if (rec_elapsed(now, st->state_since_ms, p->cut_delay_ms))

@@ -45,13 +45,13 @@ typedef struct {
 
 /* State machine states, in lifecycle order. */
 typedef enum {
-    REC_ST_BOOT = 0,     /* power-on settle, outputs safe */
-    REC_ST_DISARMED = 1, /* on the ground: no trigger can fire */
-    REC_ST_ARMED = 2,    /* take-off detected: triggers evaluated */
+    REC_ST_BOOT = 0,      /* power-on settle, outputs safe */
+    REC_ST_DISARMED = 1,  /* on the ground: no trigger can fire */
+    REC_ST_ARMED = 2,     /* take-off detected: triggers evaluated */
     REC_ST_TRIGGERED = 3, /* a trigger fired (transient, same loop) */
     REC_ST_MOTOR_CUT = 4, /* relay on, waiting cut_delay_ms */
-    REC_ST_DEPLOY = 5,   /* servo open commanded, waiting servo_travel_ms */
-    REC_ST_DEPLOYED = 6  /* latched until power-off */
+    REC_ST_DEPLOY = 5,    /* servo open commanded, waiting servo_travel_ms */
+    REC_ST_DEPLOYED = 6   /* latched until power-off */
 } rec_state_id;
 
 /* Causes attached to logged events. */
@@ -102,37 +102,37 @@ typedef struct {
 
 /* Caller-owned firmware state. Initialise with rec_init. */
 typedef struct {
-    uint8_t state;          /* rec_state_id */
-    uint8_t started;        /* first rec_update seen */
-    uint8_t first_cause;    /* first trigger cause (rec_cause), REC_CAUSE_NONE until triggered */
-    uint8_t home_set;       /* home position fixed */
-    uint8_t ground_set;     /* ground reference altitude fixed (disarmed) */
-    uint8_t batt_init;      /* battery filter initialised */
+    uint8_t state;           /* rec_state_id */
+    uint8_t started;         /* first rec_update seen */
+    uint8_t first_cause;     /* first trigger cause (rec_cause), REC_CAUSE_NONE until triggered */
+    uint8_t home_set;        /* home position fixed */
+    uint8_t ground_set;      /* ground reference altitude fixed (disarmed) */
+    uint8_t batt_init;       /* battery filter initialised */
     uint32_t state_since_ms; /* time of entry into the current state */
-    uint32_t boot_ms;       /* time of the first rec_update */
-    uint32_t last_fix_ms;   /* time of the last good fix, or of arming if later */
-    uint32_t batt_filt_q8;  /* filtered battery voltage, mV * 256 */
-    uint16_t batt_mv;       /* filtered battery voltage, mV (for logging) */
-    uint16_t ff_persist_ms; /* free-fall persistence derived from ff_height_cm */
-    uint16_t rc_us;         /* last RC pulse width, us */
-    uint32_t acc_sq_mg2;    /* last |a|^2, mg^2 */
-    uint32_t dist_m;        /* last distance from home, m */
+    uint32_t boot_ms;        /* time of the first rec_update */
+    uint32_t last_fix_ms;    /* time of the last good fix, or of arming if later */
+    uint32_t batt_filt_q8;   /* filtered battery voltage, mV * 256 */
+    uint16_t batt_mv;        /* filtered battery voltage, mV (for logging) */
+    uint16_t ff_persist_ms;  /* free-fall persistence derived from ff_height_cm */
+    uint16_t rc_us;          /* last RC pulse width, us */
+    uint32_t acc_sq_mg2;     /* last |a|^2, mg^2 */
+    uint32_t dist_m;         /* last distance from home, m */
     int32_t home_lat_e7, home_lon_e7, home_alt_cm; /* home (first good fix after arming) */
-    int32_t ground_alt_cm;  /* first good fix altitude while disarmed */
+    int32_t ground_alt_cm;                         /* first good fix altitude while disarmed */
     rec_persist p_batt, p_ff, p_geo, p_ceil, p_op, p_arm_acc, p_arm_speed, p_arm_climb;
-    rec_gps gps;            /* assembled GPS data */
-    rec_nmea nmea;          /* NMEA byte parser */
-    rec_nmea_sentence sent; /* scratch sentence for the parser */
+    rec_gps gps;                     /* assembled GPS data */
+    rec_nmea nmea;                   /* NMEA byte parser */
+    rec_nmea_sentence sent;          /* scratch sentence for the parser */
     rec_event events[REC_EVENT_CAP]; /* event ring */
-    uint8_t ev_head;        /* index of the next write */
-    uint8_t ev_count;       /* stored events (<= REC_EVENT_CAP) */
-    uint16_t ev_total;      /* events ever logged (saturating) */
+    uint8_t ev_head;                 /* index of the next write */
+    uint8_t ev_count;                /* stored events (<= REC_EVENT_CAP) */
+    uint16_t ev_total;               /* events ever logged (saturating) */
 } rec_state;
 
 /* Per-loop inputs, sampled by the HAL (or the simulator in SIL). */
 typedef struct {
-    uint32_t now_ms;    /* free-running millisecond counter (wraps at 2^32) */
-    uint16_t adc[4];    /* raw 10-bit counts A0..A3, 5 V reference: battery/4, acc X, Y, Z */
+    uint32_t now_ms;      /* free-running millisecond counter (wraps at 2^32) */
+    uint16_t adc[4];      /* raw 10-bit counts A0..A3, 5 V reference: battery/4, acc X, Y, Z */
     uint16_t rc_pulse_us; /* last RC pulse width on D2, us; 0 = no pulse seen recently */
 } rec_inputs;
 

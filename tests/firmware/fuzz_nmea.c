@@ -14,8 +14,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static void check(int ok)
 {
-    if (!ok)
-        abort();
+    if (!ok) abort();
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -69,11 +68,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             rec_update(&p, &st, &in, &out);
             check(st.state <= REC_ST_DEPLOYED);
             check(out.relay == (st.state >= REC_ST_TRIGGERED));
-            check(out.servo_pulse_us == (st.state >= REC_ST_DEPLOY ? p.servo_open_us
-                                                                     : p.servo_closed_us));
+            check(out.servo_pulse_us ==
+                  (st.state >= REC_ST_DEPLOY ? p.servo_open_us : p.servo_closed_us));
             check(rec_event_count(&st) <= REC_EVENT_CAP);
-            if (deployed)
-                check(st.state == REC_ST_DEPLOYED);
+            if (deployed) check(st.state == REC_ST_DEPLOYED);
             deployed = st.state == REC_ST_DEPLOYED;
         }
     }

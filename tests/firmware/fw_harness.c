@@ -8,20 +8,16 @@
 uint16_t fw_batt_adc(double v)
 {
     double c = floor(v / 4.0 * 1024.0 / 5.0);
-    if (c < 0)
-        c = 0;
-    if (c > 1023)
-        c = 1023;
+    if (c < 0) c = 0;
+    if (c > 1023) c = 1023;
     return (uint16_t)c;
 }
 
 uint16_t fw_acc_adc(double g)
 {
     double c = floor(512.0 + g * 1024.0 / 6.0 + 0.5);
-    if (c < 0)
-        c = 0;
-    if (c > 1023)
-        c = 1023;
+    if (c < 0) c = 0;
+    if (c > 1023) c = 1023;
     return (uint16_t)c;
 }
 
@@ -103,8 +99,7 @@ void fw_sim_step(fw_sim *s)
     for (i = 0; i < 3; i++)
         s->in.adc[1 + i] = fw_acc_adc(s->acc_g[i]);
     for (i = 0; i < 4; i++)
-        if (s->adc_force[i] >= 0)
-            s->in.adc[i] = (uint16_t)s->adc_force[i];
+        if (s->adc_force[i] >= 0) s->in.adc[i] = (uint16_t)s->adc_force[i];
     s->in.rc_pulse_us = s->rc_us;
     rec_update(&s->p, &s->st, &s->in, &s->out);
     if (s->out.relay && !s->relay_seen) {
@@ -130,8 +125,7 @@ int fw_sim_run_until(fw_sim *s, uint8_t state, uint32_t max_ms)
     uint32_t n = max_ms / REC_LOOP_MS, i;
     for (i = 0; i < n; i++) {
         fw_sim_step(s);
-        if (s->st.state == state)
-            return 1;
+        if (s->st.state == state) return 1;
     }
     return s->st.state == state;
 }
@@ -154,8 +148,7 @@ int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev)
         rec_event_get(st, (uint8_t)i, &e);
         if (e.to == to && e.from != e.to) {
             found = i;
-            if (ev)
-                *ev = e;
+            if (ev) *ev = e;
         }
     }
     return found;

@@ -13,18 +13,18 @@ typedef struct {
     rec_state st;
     rec_inputs in;
     rec_outputs out;
-    double batt_v;     /* main battery, V */
-    double acc_g[3];   /* proper acceleration X, Y, Z, g */
-    uint16_t rc_us;    /* RC pulse, us (0 = none) */
-    int adc_force[4];  /* >= 0: raw count fed instead of the physical value */
-    int gps_on;        /* feed GGA + RMC every gps_period_ms */
+    double batt_v;    /* main battery, V */
+    double acc_g[3];  /* proper acceleration X, Y, Z, g */
+    uint16_t rc_us;   /* RC pulse, us (0 = none) */
+    int adc_force[4]; /* >= 0: raw count fed instead of the physical value */
+    int gps_on;       /* feed GGA + RMC every gps_period_ms */
     uint32_t gps_period_ms;
     uint32_t gps_next_ms;
     double lat_deg, lon_deg, alt_m, speed_mps;
     int sats, quality;
     double hdop;
-    uint32_t relay_ms;  /* first time relay seen 1 (0 = never, valid when relay_seen) */
-    uint32_t servo_ms;  /* first time servo seen open */
+    uint32_t relay_ms; /* first time relay seen 1 (0 = never, valid when relay_seen) */
+    uint32_t servo_ms; /* first time servo seen open */
     int relay_seen, servo_seen;
 } fw_sim;
 

@@ -3,7 +3,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
-#include <cmocka.h>
+
+#include <cmocka.h> /* after the four headers it needs */
 
 #include <stdio.h>
 #include <string.h>
@@ -82,7 +83,8 @@ static void test_gga_fields(void **unused)
 /* Garbage, over-long and broken sentences never block the next good one. */
 static void test_recovers_after_garbage(void **unused)
 {
-    static const char good[] = "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n";
+    static const char good[] =
+        "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n";
     rec_nmea p;
     rec_nmea_sentence s;
     unsigned i, ok = 0;
@@ -96,8 +98,7 @@ static void test_recovers_after_garbage(void **unused)
         for (i = 0; i < 200; i++) /* over-long body */
             rec_nmea_feed(&p, 'X', &s);
         for (i = 0; good[i]; i++)
-            if (rec_nmea_feed(&p, (uint8_t)good[i], &s) == REC_NMEA_GGA)
-                ok++;
+            if (rec_nmea_feed(&p, (uint8_t)good[i], &s) == REC_NMEA_GGA) ok++;
     }
     assert_int_equal(ok, 3);
     assert_int_equal(p.n_ok, 3);
@@ -145,8 +146,9 @@ static void test_out_untouched_on_error(void **unused)
         rec_nmea_parse("$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*48", &s),
         REC_NMEA_BAD_SUM);
     assert_int_equal(s.lat_e7, 0x33333333);
-    assert_int_equal(rec_nmea_parse("$GPGGA,123519,48A7.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*20", &s),
-                     rec_nmea_parse("$GPGGA,123519,48A7.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*20", &s));
+    assert_int_equal(
+        rec_nmea_parse("$GPGGA,123519,48A7.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*20", &s),
+        rec_nmea_parse("$GPGGA,123519,48A7.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*20", &s));
     assert_int_equal(s.lat_e7, 0x33333333);
 }
 

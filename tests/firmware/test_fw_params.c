@@ -3,7 +3,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
-#include <cmocka.h>
+
+#include <cmocka.h> /* after the four headers it needs */
 
 #include <string.h>
 
@@ -44,9 +45,8 @@ static void test_table_matches_struct(void **u)
 static void set_param(rec_params *p, uint16_t idx, int32_t v)
 {
     uint16_t i = 0;
-#define REC_PARAM(type, name, def, lo, hi, unit, doc)                                            \
-    if (i++ == idx)                                                                              \
-        p->name = (type)v;
+#define REC_PARAM(type, name, def, lo, hi, unit, doc)                                              \
+    if (i++ == idx) p->name = (type)v;
 #include "rec_params.def"
 #undef REC_PARAM
 }
@@ -237,10 +237,10 @@ static void test_led_patterns(void **u)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_defaults_valid),   cmocka_unit_test(test_table_matches_struct),
-        cmocka_unit_test(test_validate_ranges),  cmocka_unit_test(test_checksum),
-        cmocka_unit_test(test_names),            cmocka_unit_test(test_acc_conversion),
-        cmocka_unit_test(test_event_log),        cmocka_unit_test(test_event_ring_wraps),
+        cmocka_unit_test(test_defaults_valid),  cmocka_unit_test(test_table_matches_struct),
+        cmocka_unit_test(test_validate_ranges), cmocka_unit_test(test_checksum),
+        cmocka_unit_test(test_names),           cmocka_unit_test(test_acc_conversion),
+        cmocka_unit_test(test_event_log),       cmocka_unit_test(test_event_ring_wraps),
         cmocka_unit_test(test_led_patterns),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -3,6 +3,7 @@
  * RC pulses on D2; D7 (relay) and the D9 servo pulse are observed. Checks: boots without a
  * GPS, never deploys on the ground, arms on a throw, operator command -> relay, then the
  * servo opens cut_delay_ms (500 ms) later, and the servo pulse is 1000 us / 2000 us. */
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,13 +19,14 @@
 
 static avr_t *avr;
 static uint16_t rc_us = 1000;    /* RC pulse width driven on D2 */
-static int relay;                 /* last D7 level */
-static double relay_on_s = -1.0;  /* first time D7 went high */
-static uint64_t pb1_rise;         /* cycle of the last D9 rising edge */
-static uint16_t pb1_width_us;     /* last measured D9 pulse */
+static int relay;                /* last D7 level */
+static double relay_on_s = -1.0; /* first time D7 went high */
+static uint64_t pb1_rise;        /* cycle of the last D9 rising edge */
+static uint16_t pb1_width_us;    /* last measured D9 pulse */
 static double servo_open_s = -1.0;
-static const char *uart_text;     /* NMEA bytes still to send */
+static const char *uart_text; /* NMEA bytes still to send */
 static int failures;
+static int rc_high; /* current D2 level */
 
 static double now_s(void)
 {
@@ -36,8 +38,7 @@ static void on_relay(struct avr_irq_t *irq, uint32_t value, void *param)
     (void)irq;
     (void)param;
     relay = value != 0;
-    if (relay && relay_on_s < 0)
-        relay_on_s = now_s();
+    if (relay && relay_on_s < 0) relay_on_s = now_s();
 }
 
 static void on_pb1(struct avr_irq_t *irq, uint32_t value, void *param)
@@ -48,8 +49,7 @@ static void on_pb1(struct avr_irq_t *irq, uint32_t value, void *param)
         pb1_rise = avr->cycle;
     } else if (pb1_rise) {
         pb1_width_us = (uint16_t)((avr->cycle - pb1_rise) * 1000000ULL / avr->frequency);
-        if (pb1_width_us > 1900 && servo_open_s < 0)
-            servo_open_s = now_s();
+        if (pb1_width_us > 1900 && servo_open_s < 0) servo_open_s = now_s();
     }
 }
 
@@ -61,12 +61,11 @@ static uint16_t ocr1a_us(void)
 
 static avr_cycle_count_t rc_edge(struct avr_t *a, avr_cycle_count_t when, void *param)
 {
-    static int high;
     avr_irq_t *pin = avr_io_getirq(a, AVR_IOCTL_IOPORT_GETIRQ('D'), 2);
     (void)param;
-    high = !high;
-    avr_raise_irq(pin, (uint32_t)high);
-    return when + avr_usec_to_cycles(a, high ? rc_us : 20000U - rc_us);
+    rc_high = !rc_high;
+    avr_raise_irq(pin, (uint32_t)rc_high);
+    return when + avr_usec_to_cycles(a, rc_high ? rc_us : 20000U - rc_us);
 }
 
 static avr_cycle_count_t uart_byte(struct avr_t *a, avr_cycle_count_t when, void *param)
@@ -77,7 +76,9 @@ static avr_cycle_count_t uart_byte(struct avr_t *a, avr_cycle_count_t when, void
                       (uint8_t)*uart_text);
         uart_text++;
     }
-    return when + avr_usec_to_cycles(a, 1100); /* a little slower than 9600 baud */
+    /* simavr 1.6 moves one UART byte per ~1.14 ms at 9600 baud (11 bit times) and drops
+       input beyond its 64-byte FIFO: pace the bytes at 1.2 ms */
+    return when + avr_usec_to_cycles(a, 1200);
 }
 
 /* simavr's default sleep callback usleep()s to keep real time: run as fast as possible. */
@@ -106,36 +107,33 @@ static void run_until(double t_s)
 static void expect(int ok, const char *what)
 {
     printf("%s: %s\n", ok ? "ok  " : "FAIL", what);
-    if (!ok)
-        failures++;
+    if (!ok) failures++;
 }
 
-int main(int argc, char **argv)
+/* A fresh simulated board running the ELF, with the pin hooks installed. */
+static void boot(const char *elf)
 {
-    elf_firmware_t f;
-    static const char gga[] =
-        "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n"
-        "$GPRMC,123519,A,4807.038,N,01131.000,E,000.0,084.4,230394,003.1,W*6C\r\n";
-    if (argc < 2) {
-        fprintf(stderr, "usage: %s recovery.elf\n", argv[0]);
-        return 2;
-    }
+    static elf_firmware_t f;
     memset(&f, 0, sizeof f);
-    if (elf_read_firmware(argv[1], &f) != 0) {
-        fprintf(stderr, "fw_pil_smoke: cannot read %s\n", argv[1]);
-        return 1;
+    if (elf_read_firmware(elf, &f) != 0) {
+        fprintf(stderr, "fw_pil_smoke: cannot read %s\n", elf);
+        exit(1);
     }
     avr = avr_make_mcu_by_name(f.mmcu[0] ? f.mmcu : "atmega328p");
-    if (!avr)
-        return 1;
+    if (!avr) exit(1);
     avr_init(avr);
     avr_load_firmware(avr, &f);
-    if (!avr->frequency)
-        avr->frequency = 16000000;
+    if (!avr->frequency) avr->frequency = 16000000;
     avr->sleep = no_sleep;
     expect(strcmp(f.mmcu, "atmega328p") == 0 && f.frequency == 16000000,
            ".mmcu section names atmega328p at 16 MHz");
-
+    relay = 0;
+    relay_on_s = servo_open_s = -1.0;
+    pb1_rise = 0;
+    pb1_width_us = 0;
+    rc_high = 0;
+    rc_us = 1000;
+    uart_text = NULL;
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), 7), on_relay, NULL);
     /* the OC1A waveform as the timer drives it (simavr 1.6 also re-raises the PB1 pin irq
        from the PORTB latch on unrelated PORTB writes, so the timer's irq is the clean one) */
@@ -143,6 +141,58 @@ int main(int argc, char **argv)
                             on_pb1, NULL);
     avr_cycle_timer_register_usec(avr, 1000, rc_edge, NULL);
     avr_cycle_timer_register_usec(avr, 1100, uart_byte, NULL);
+}
+
+/* Appends "$body*hh\r\n" to buf. */
+static void nmea_append(char *buf, size_t n, const char *body)
+{
+    unsigned sum = 0;
+    const char *b;
+    size_t len = strlen(buf);
+    for (b = body; *b; b++)
+        sum ^= (unsigned char)*b;
+    snprintf(buf + len, n - len, "$%s*%02X\r\n", body, sum);
+}
+
+/* Phase 2: NMEA through UART0 on the AVR: home fix, then 1 km east -> geofence. */
+static void geofence_phase(const char *elf)
+{
+    static char text[8192];
+    int i;
+    boot(elf);
+    text[0] = 0;
+    for (i = 0; i < 8; i++) /* 8 s of fixes at home while sitting, arming, climbing out */
+        nmea_append(text, sizeof text,
+                    "GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,");
+    for (i = 0; i < 40; i++) /* then 1 km east (01131.000 -> 01131.806 minutes) */
+        nmea_append(text, sizeof text,
+                    "GNGGA,123529.00,4807.03800,N,01131.80600,E,1,09,1.0,560.0,M,46.9,M,,");
+    set_adc(0, 3000);
+    set_adc(1, 2500);
+    set_adc(2, 2500);
+    set_adc(3, 3333);
+    run_until(2.0);
+    set_adc(1, 2500 + 2083); /* throw */
+    run_until(2.3);
+    set_adc(1, 2500);
+    uart_text = text; /* ~75 bytes per sentence at 1.2 ms per byte: one fix per ~90 ms */
+    run_until(8.0);
+    expect(relay == 1, "GGA over UART0: 1 km from home -> geofence, relay on");
+    run_until(9.0);
+    expect(ocr1a_us() == 2000, "geofence: servo open");
+    printf("geofence relay at %.3f s\n", relay_on_s);
+}
+
+int main(int argc, char **argv)
+{
+    static const char gga[] =
+        "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n"
+        "$GPRMC,123519,A,4807.038,N,01131.000,E,000.0,084.4,230394,003.1,W*6C\r\n";
+    if (argc < 2) {
+        fprintf(stderr, "usage: %s recovery.elf\n", argv[0]);
+        return 2;
+    }
+    boot(argv[1]);
 
     /* on the ground: 12.0 V battery (3.0 V on A0), 1 g on Z, no GPS, RC switch off */
     set_adc(0, 3000);
@@ -187,5 +237,6 @@ int main(int argc, char **argv)
     }
     printf("relay at %.3f s, servo open at %.3f s, D9 pulse %u us\n", relay_on_s, servo_open_s,
            pb1_width_us);
+    geofence_phase(argv[1]);
     return failures ? 1 : 0;
 }

@@ -4,7 +4,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
-#include <cmocka.h>
+
+#include <cmocka.h> /* after the four headers it needs */
 
 #include <math.h>
 
@@ -168,8 +169,7 @@ static void test_ground_never_arms(void **u)
 static double pack_v(double ocv, double amps, double t_in_step)
 {
     double v = ocv - 0.040 * amps;
-    if (t_in_step >= 0 && t_in_step < 0.1)
-        v -= 0.3;
+    if (t_in_step >= 0 && t_in_step < 0.1) v -= 0.3;
     return v;
 }
 
@@ -303,8 +303,8 @@ static void test_flyaway_mission(void **u)
     assert_int_equal(s.st.state, REC_ST_ARMED);
     for (i = 0; i < 3000 && s.st.state == REC_ST_ARMED; i++) {
         d += 12.0 * 0.02; /* 12 m/s east */
-        s.lon_deg = 11.5167 + d / (6371000.0 * cos(48.1173 * 3.14159265 / 180.0)) * 180.0 /
-                                  3.14159265;
+        s.lon_deg =
+            11.5167 + d / (6371000.0 * cos(48.1173 * 3.14159265 / 180.0)) * 180.0 / 3.14159265;
         s.speed_mps = 12.0;
         fw_sim_step(&s);
     }

@@ -4,7 +4,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
-#include <cmocka.h>
+
+#include <cmocka.h> /* after the four headers it needs */
 
 #include <math.h>
 #include <string.h>
@@ -186,7 +187,7 @@ static void test_freefall_threshold(void **u)
     fw_sim s;
     uint32_t start;
     (void)u;
-    ff_sim(&s, 154); /* persistence 560 ms */
+    ff_sim(&s, 154);      /* persistence 560 ms */
     ff_for(&s, 30, 2000); /* exactly 300 mg: not below */
     assert_int_equal(s.st.state, REC_ST_ARMED);
     ff_sim(&s, 154);
@@ -388,7 +389,7 @@ static void test_geofence(void **u)
     fw_sim_run(&s, 2000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
     s.lat_deg = lat0 + north_deg(301.0);
-    start = s.gps_next_ms; /* time of the next fix */
+    start = s.gps_next_ms;                      /* time of the next fix */
     fw_sim_run(&s, start - s.in.now_ms + 2000); /* last step at start + 1980 */
     assert_int_equal(s.st.state, REC_ST_ARMED);
     fw_sim_run(&s, 20);
@@ -525,7 +526,7 @@ static void test_sequence_order(void **u)
 {
     fw_sim s;
     uint32_t t;
-    static const uint8_t order[] = {REC_ST_DISARMED, REC_ST_ARMED, REC_ST_TRIGGERED,
+    static const uint8_t order[] = {REC_ST_DISARMED,  REC_ST_ARMED,  REC_ST_TRIGGERED,
                                     REC_ST_MOTOR_CUT, REC_ST_DEPLOY, REC_ST_DEPLOYED};
     rec_event ev;
     uint8_t i, k = 0;
@@ -555,8 +556,7 @@ static void test_sequence_order(void **u)
     /* event log: each transition once, in order, with its cause */
     for (i = 0; i < rec_event_count(&s.st); i++) {
         rec_event_get(&s.st, i, &ev);
-        if (ev.from == ev.to)
-            continue;
+        if (ev.from == ev.to) continue;
         assert_true(k < sizeof order);
         assert_int_equal(ev.to, order[k]);
         k++;
@@ -631,7 +631,6 @@ static void test_wrap(void **u)
     fw_sim_run(&s, 120000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
 }
-
 
 /* Triggers switched off (0 = off) never fire, whatever the inputs. */
 static void test_triggers_off(void **u)
