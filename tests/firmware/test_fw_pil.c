@@ -110,11 +110,25 @@ static void expect(int ok, const char *what)
     if (!ok) failures++;
 }
 
+static elf_firmware_t f;
+
+/* Frees the simulated board and the loaded image. */
+static void shutdown_board(void)
+{
+    if (avr) {
+        avr_terminate(avr);
+        free(avr);
+        avr = NULL;
+    }
+    free(f.flash);
+    free(f.eeprom);
+    memset(&f, 0, sizeof f);
+}
+
 /* A fresh simulated board running the ELF, with the pin hooks installed. */
 static void boot(const char *elf)
 {
-    static elf_firmware_t f;
-    memset(&f, 0, sizeof f);
+    shutdown_board();
     if (elf_read_firmware(elf, &f) != 0) {
         fprintf(stderr, "fw_pil_smoke: cannot read %s\n", elf);
         exit(1);
@@ -238,5 +252,6 @@ int main(int argc, char **argv)
     printf("relay at %.3f s, servo open at %.3f s, D9 pulse %u us\n", relay_on_s, servo_open_s,
            pb1_width_us);
     geofence_phase(argv[1]);
+    shutdown_board();
     return failures ? 1 : 0;
 }
