@@ -76,6 +76,11 @@ cs_fw *cs_fw_create(cs_fw_kind kind, const char *elf_path, char *err, size_t err
     fw->out.relay = 0;
     fw->out.servo_pulse_us = fw->p.servo_closed_us;
     fw->out.led = 0;
+    fw->rc_frame_s = CS_FW_RC_PHASE_S;
+    fw->rc_pend_end_s = -1.0;
+    fw->rc_meas_end_s = -1.0;
+    fw->servo_pin_us = fw->servo_cmd_us = fw->p.servo_closed_us;
+    fw->servo_frame_s = CS_FW_SERVO_PHASE_S;
     if (kind == CS_FW_PIL) {
         fw->pil = cs_fw_pil_create(fw, elf_path, err, errsz);
         if (!fw->pil) {
@@ -129,15 +134,50 @@ void cs_fw_set_rc_pulse_us(cs_fw *fw, double us)
     fw->rc_us = us;
 }
 
-/* HAL behaviour mirrored in SIL: the pulse is captured in whole us (0.5 us timer ticks,
- * truncated), 0 = none; the servo output is clamped to 500..2500 us by rec_hal_set_servo_us. */
-static uint16_t sil_rc_us(double us)
+/* The D2 waveform as SIL sees it, mirroring PIL: a pulse of the width set at each 50 Hz frame
+ * start (CS_FW_RC_PHASE_S + k * 20 ms); the HAL reports the last complete pulse, whole us,
+ * or 0 when none ended within REC_HAL_RC_TIMEOUT_MS. */
+static void sil_rc_run(cs_fw *fw, double t_s)
 {
-    if (!(us > 0.0))
+    const double eps = 1e-9;
+    for (;;) {
+        if (fw->rc_pend_end_s >= 0 && fw->rc_pend_end_s <= t_s + eps &&
+            (fw->rc_pend_end_s <= fw->rc_frame_s)) {
+            fw->rc_meas_us = fw->rc_pend_us;
+            fw->rc_meas_end_s = fw->rc_pend_end_s;
+            fw->rc_pend_end_s = -1.0;
+            continue;
+        }
+        if (fw->rc_frame_s > t_s + eps)
+            break;
+        if (fw->rc_us > 0.0) {
+            double us = fw->rc_us > 19000.0 ? 19000.0 : fw->rc_us;
+            fw->rc_pend_us = us;
+            fw->rc_pend_end_s = fw->rc_frame_s + us * 1e-6;
+        }
+        fw->rc_frame_s += CS_FW_RC_FRAME_S;
+    }
+}
+
+static uint16_t sil_rc_us(const cs_fw *fw, uint32_t now_ms)
+{
+    uint32_t end_ms;
+    if (fw->rc_meas_end_s < 0)
         return 0;
-    if (us > 60000.0)
-        us = 60000.0;
-    return (uint16_t)floor(us);
+    end_ms = (uint32_t)floor(fw->rc_meas_end_s * 1000.0 + 1e-9);
+    if ((uint32_t)(now_ms - end_ms) > (uint32_t)(CS_FW_RC_TIMEOUT_S * 1000.0 + 0.5))
+        return 0;
+    return (uint16_t)floor(fw->rc_meas_us + 1e-9);
+}
+
+/* D9 in SIL: the firmware's command (clamped 500..2500 us like rec_hal_set_servo_us) reaches
+ * the pin at the next Timer1 frame start (OCR1A is double-buffered to BOTTOM). */
+static void sil_servo_run(cs_fw *fw, double t_s)
+{
+    while (fw->servo_frame_s <= t_s + 1e-9) {
+        fw->servo_pin_us = fw->servo_cmd_us;
+        fw->servo_frame_s += CS_FW_SERVO_FRAME_S;
+    }
 }
 
 /* The AVR wakes on the millisecond tick of now_ms, drains the UART ring, then converts A0..A3
@@ -161,21 +201,24 @@ static int sil_advance(cs_fw *fw, double t_s)
             rec_gps_feed_byte(&fw->st, b.b);
             cs_fw_q_pop(fw);
         }
+        sil_rc_run(fw, t_loop);
+        sil_servo_run(fw, t_loop + CS_FW_SIL_SAMPLE_S);
         in.now_ms = (uint32_t)fw->next_loop_ms;
         for (ch = 0; ch < 4; ch++)
             in.adc[ch] = cs_fw_adc_counts(fw->adc_mv[ch]);
-        in.rc_pulse_us = sil_rc_us(fw->rc_us);
+        in.rc_pulse_us = sil_rc_us(fw, in.now_ms);
         rec_update(&fw->p, &fw->st, &in, &fw->out);
-        if (fw->out.servo_pulse_us < 500)
-            fw->out.servo_pulse_us = 500;
-        if (fw->out.servo_pulse_us > 2500)
-            fw->out.servo_pulse_us = 2500;
+        fw->servo_cmd_us = fw->out.servo_pulse_us < 500    ? 500
+                           : fw->out.servo_pulse_us > 2500 ? 2500
+                                                           : fw->out.servo_pulse_us;
         fw->next_loop_ms += REC_LOOP_MS;
     }
     while (cs_fw_q_peek(fw, &b) && b.t_s <= t_s + eps) {
         rec_gps_feed_byte(&fw->st, b.b);
         cs_fw_q_pop(fw);
     }
+    sil_rc_run(fw, t_s);
+    sil_servo_run(fw, t_s);
     return 0;
 }
 
@@ -197,7 +240,7 @@ void cs_fw_read_outputs(const cs_fw *fw, int *relay, double *servo_pulse_us, int
         cs_fw_pil_outputs(fw->pil, &r, &s, &l);
     } else {
         r = fw->out.relay != 0;
-        s = fw->out.servo_pulse_us;
+        s = fw->servo_pin_us;
         l = fw->out.led != 0;
     }
     if (relay)

@@ -7,6 +7,11 @@
 
 #define CS_FW_BAUD 9600.0
 #define CS_FW_BYTE_S (10.0 / CS_FW_BAUD) /* 8N1: start + 8 data + stop bits */
+#define CS_FW_RC_FRAME_S 0.020  /* RC receiver frame (50 Hz) */
+#define CS_FW_RC_PHASE_S 0.0005 /* first RC frame starts 0.5 ms after power-on (SIL and PIL) */
+#define CS_FW_SERVO_FRAME_S 0.020  /* Timer1 servo frame (50 Hz) */
+#define CS_FW_SERVO_PHASE_S 0.0003 /* Timer1 starts ~0.3 ms after power-on (measured in PIL) */
+#define CS_FW_RC_TIMEOUT_S 0.100   /* REC_HAL_RC_TIMEOUT_MS */
 
 typedef struct {
     uint8_t b;
@@ -28,6 +33,14 @@ struct cs_fw {
     rec_state st;
     rec_outputs out;
     uint64_t next_loop_ms;
+    double rc_frame_s;     /* next RC frame start on D2 */
+    double rc_pend_end_s;  /* end of the pulse in progress (< 0: none) */
+    double rc_pend_us;     /* its width */
+    double rc_meas_us;     /* last complete pulse, as the HAL captured it */
+    double rc_meas_end_s;  /* time it ended (< 0: never) */
+    double servo_pin_us;   /* servo width on the D9 pin (SIL: applied at frame starts) */
+    double servo_cmd_us;   /* width the firmware last commanded */
+    double servo_frame_s;  /* next servo PWM frame start (BOTTOM of Timer1) */
     /* PIL */
     cs_fw_pil *pil;
 };

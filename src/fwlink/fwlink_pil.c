@@ -18,8 +18,8 @@
 #include "sim_cycle_timers.h"
 #include "sim_elf.h"
 
-#define RC_FRAME_S 0.020
-#define RC_PHASE_S 0.0005 /* first RC frame starts 0.5 ms after power-on */
+#define RC_FRAME_S CS_FW_RC_FRAME_S
+#define RC_PHASE_S CS_FW_RC_PHASE_S
 
 struct cs_fw_pil {
     cs_fw *fw;

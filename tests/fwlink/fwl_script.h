@@ -34,14 +34,14 @@ typedef struct {
     double dt_s;        /* lockstep step */
 } fwl_script;
 
-static double fwl_wall(void)
+static inline double fwl_wall(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-static int fwl_run(cs_fw *fw, const fwl_script *sc, fwl_result *r)
+static inline int fwl_run(cs_fw *fw, const fwl_script *sc, fwl_result *r)
 {
     static cs_nmea_writer w;
     double next_fix = 0.0, t0 = fwl_wall();
@@ -101,7 +101,7 @@ static int fwl_run(cs_fw *fw, const fwl_script *sc, fwl_result *r)
     return 0;
 }
 
-static void fwl_print(const char *what, const fwl_result *r)
+static inline void fwl_print(const char *what, const fwl_result *r)
 {
     int i;
     printf("%s: relay %.3f s, servo open %.3f s, trigger %s, %d events, %.1f s MCU in %.3f s wall\n",
@@ -115,7 +115,7 @@ static void fwl_print(const char *what, const fwl_result *r)
  * (alpha = 1/8 per 20 ms loop, integer q8 arithmetic as in recovery.c) first reads below
  * batt_cut at loop n after the drop; relay at that loop + batt_persist_ms; servo open
  * cut_delay_ms later. Returns the relay time in s. */
-static double fwl_expected_batt_relay_s(double drop_s)
+static inline double fwl_expected_batt_relay_s(double drop_s)
 {
     long first = (long)ceil(drop_s * 1000.0 / 20.0) * 20; /* first loop that samples 9.6 V */
     /* rec_batt_mv: ((counts * 5000) >> 10) * 4000 / 1000, counts = floor(mV * 1024 / 5000) */
@@ -130,6 +130,13 @@ static double fwl_expected_batt_relay_s(double drop_s)
             break;
     }
     return (t + 3000) / 1000.0;
+}
+
+/* Time the D9 pin shows a servo width commanded by the loop of now_ms = cmd_s: first Timer1
+ * frame start (0.3 ms + k * 20 ms) after the update completes (~0.5 ms after the tick). */
+static inline double fwl_servo_pin_s(double cmd_s)
+{
+    return ceil((cmd_s + 0.0005 - 0.0003) / 0.020) * 0.020 + 0.0003;
 }
 
 #endif

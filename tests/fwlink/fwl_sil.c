@@ -1,4 +1,5 @@
-/* fwl_sil: SIL at the pin level. The scripted sequence of fwl_script.h gives the relay and
+/* fwl_sil: SIL at the pin level (pins as PIL shows them: RC pulses in 50 Hz frames, the servo
+ * width reaching D9 at the next 20 ms Timer1 frame after the command). The scripted sequence of fwl_script.h gives the relay and
  * then the servo open at the times the firmware's documented behaviour predicts (IIR filter
  * delay + batt_persist_ms 3000 ms, then cut_delay_ms 500 ms), within one loop period
  * (20 ms); trigger "battery"; events boot -> disarmed -> armed -> triggered -> motor_cut ->
@@ -61,9 +62,10 @@ static void test_battery_sequence(void **state)
     assert_non_null(fw);
     assert_int_equal(fwl_run(fw, &sc, &r), 0);
     fwl_print("sil battery", &r);
-    printf("expected: relay %.3f s, servo open %.3f s (tolerance 0.020 s)\n", exp_relay, exp_relay + 0.5);
+    printf("expected: relay %.3f s, servo open command %.3f s, on D9 %.4f s (tolerance 0.020 s)\n",
+           exp_relay, exp_relay + 0.5, fwl_servo_pin_s(exp_relay + 0.5));
     assert_true(fabs(r.relay_s - exp_relay) <= 0.020);
-    assert_true(fabs(r.servo_s - (exp_relay + 0.5)) <= 0.020);
+    assert_true(fabs(r.servo_s - fwl_servo_pin_s(exp_relay + 0.5)) <= 0.020);
     assert_string_equal(r.trigger, "battery");
     /* 7 events: the 6 transitions plus home_set (first good GPS fix after arming) */
     assert_int_equal(r.n_ev, 7);
@@ -94,9 +96,11 @@ static void test_operator_sequence(void **state)
     assert_non_null(fw);
     assert_int_equal(fwl_run(fw, &sc, &r), 0);
     fwl_print("sil operator", &r);
-    /* first 2000 us sample at the 4020 ms loop, persist 500 ms */
-    assert_true(fabs(r.relay_s - 4.520) <= 0.020);
-    assert_true(fabs(r.servo_s - 5.020) <= 0.020);
+    /* the command at 4.0101 s goes out with the RC frame starting 4.0305 s (frames every
+     * 20 ms from 0.5 ms); the pulse ends 4.0325 s, the 4040 ms loop samples it; persist
+     * op_persist_ms 500 ms -> relay 4.540 s; servo open cut_delay_ms later, next D9 frame */
+    assert_true(fabs(r.relay_s - 4.540) <= 0.020);
+    assert_true(fabs(r.servo_s - fwl_servo_pin_s(5.040)) <= 0.020);
     assert_string_equal(r.trigger, "operator");
     cs_fw_destroy(fw);
 }

@@ -1,0 +1,105 @@
+/* fwl_pil: PIL (simavr running build/firmware/recovery.elf) through the same pins as SIL.
+ * The scripted sequences of fwl_script.h (battery with a GPS stream; operator RC command)
+ * give the same relay / servo decisions, trigger name and event log (states and causes) as
+ * SIL, with pin times and event times within one firmware loop period (20 ms) of SIL.
+ * Prints the PIL speed (simulated MCU seconds per wall second; goal >= 2x, not asserted). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include <cmocka.h>
+
+#include "fwl_script.h"
+
+static double compare(const char *name, const fwl_script *sc, const char *trigger)
+{
+    double relay_pil;
+    char err[256];
+    cs_fw *sil = cs_fw_create(CS_FW_SIL, NULL, err, sizeof err);
+    cs_fw *pil = cs_fw_create(CS_FW_PIL, NULL, err, sizeof err);
+    fwl_result rs, rp;
+    int i;
+    if (!pil)
+        printf("PIL: %s\n", err);
+    assert_non_null(sil);
+    assert_non_null(pil);
+    assert_string_equal(cs_fw_kind_name(pil), "pil");
+    assert_int_equal(fwl_run(sil, sc, &rs), 0);
+    assert_int_equal(fwl_run(pil, sc, &rp), 0);
+    printf("[%s]\n", name);
+    fwl_print("sil", &rs);
+    fwl_print("pil", &rp);
+    printf("pil speed: %.1f s MCU time in %.3f s wall = %.1f x real time\n", rp.mcu_s, rp.wall_s,
+           rp.mcu_s / rp.wall_s);
+    printf("sil - pil: relay %+.3f s, servo %+.3f s (tolerance 0.020 s)\n", rs.relay_s - rp.relay_s,
+           rs.servo_s - rp.servo_s);
+    assert_true(fabs(rp.mcu_s - sc->end_s) < 1e-6);
+    assert_true(rs.relay_s > 0 && rp.relay_s > 0);
+    assert_true(rs.servo_s > 0 && rp.servo_s > 0);
+    assert_true(fabs(rs.relay_s - rp.relay_s) <= 0.020);
+    assert_true(fabs(rs.servo_s - rp.servo_s) <= 0.020);
+    assert_string_equal(rs.trigger, trigger);
+    assert_string_equal(rp.trigger, trigger);
+    assert_true(fabs(rp.servo_us_end - 2000.0) <= 1.0); /* measured D9 width, open */
+    assert_int_equal(rp.relay_on_at_end, 1);
+    assert_int_equal(rs.n_ev, rp.n_ev);
+    for (i = 0; i < rs.n_ev; i++) {
+        assert_int_equal(rs.ev[i].from, rp.ev[i].from);
+        assert_int_equal(rs.ev[i].to, rp.ev[i].to);
+        assert_int_equal(rs.ev[i].cause, rp.ev[i].cause);
+        assert_true(abs((int)rs.ev[i].time_ms - (int)rp.ev[i].time_ms) <= 20);
+    }
+    relay_pil = rp.relay_s;
+    cs_fw_destroy(sil);
+    cs_fw_destroy(pil);
+    return relay_pil;
+}
+
+static void test_battery_sil_vs_pil(void **state)
+{
+    fwl_script sc = {1, 5.003, -1, 10.5, 0.001};
+    double relay = compare("battery, GPS stream", &sc, "battery");
+    (void)state;
+    assert_true(fabs(relay - fwl_expected_batt_relay_s(5.003)) <= 0.020);
+}
+
+static void test_operator_sil_vs_pil(void **state)
+{
+    fwl_script sc = {1, -1, 4.0101, 6.0, 0.001};
+    (void)state;
+    compare("operator RC command", &sc, "operator");
+}
+
+static void test_idle_and_errors(void **state)
+{
+    char err[256];
+    cs_fw *fw = cs_fw_create(CS_FW_PIL, "/nonexistent/recovery.elf", err, sizeof err);
+    int relay = -1, led = -1;
+    double servo = 0;
+    (void)state;
+    assert_null(fw);
+    assert_non_null(strstr(err, "/nonexistent/recovery.elf"));
+    fw = cs_fw_create(CS_FW_PIL, NULL, err, sizeof err);
+    assert_non_null(fw);
+    assert_int_equal(cs_fw_advance_to(fw, 0.5), 0);
+    cs_fw_read_outputs(fw, &relay, &servo, &led);
+    assert_int_equal(relay, 0);
+    assert_true(fabs(servo - 1000.0) <= 1.0); /* closed pulses on D9 from power-on */
+    assert_string_equal(cs_fw_trigger(fw), "none");
+    assert_int_equal(cs_fw_events(fw, NULL, 0), 0); /* still in BOOT */
+    assert_true(fabs(cs_fw_mcu_seconds(fw) - 0.5) < 1e-6);
+    cs_fw_destroy(fw);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_idle_and_errors),
+        cmocka_unit_test(test_battery_sil_vs_pil),
+        cmocka_unit_test(test_operator_sil_vs_pil),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
