@@ -35,7 +35,7 @@ find_program(REC_CLANG NAMES clang clang-14)
 if(REC_CLANG)
   set(_probe ${CMAKE_CURRENT_BINARY_DIR}/fuzz_probe.c)
   file(WRITE ${_probe} "#include <stdint.h>\n#include <stddef.h>\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n);\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }\n")
-  execute_process(COMMAND ${REC_CLANG} -fsanitize=fuzzer,address ${_probe} -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_probe
+  execute_process(COMMAND ${REC_CLANG} -fsanitize=fuzzer,address,undefined ${_probe} -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_probe
     RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
   if(_rc EQUAL 0)
     set(REC_FUZZ_OK ON)
@@ -59,6 +59,7 @@ if(REC_FUZZ_OK)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
   add_test(NAME fw_fuzz_short
     COMMAND ${REC_FUZZ_BIN} -max_total_time=15 -timeout=5 -rss_limit_mb=1024 -print_final_stats=1
+      -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/
       ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_seeds)
   set_tests_properties(fw_fuzz_short PROPERTIES TIMEOUT 120)
 else()
