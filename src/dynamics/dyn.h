@@ -61,6 +61,7 @@ typedef struct {
     double energy_J;        /* kinetic + potential (structural mass) */
     double ang_mom[3];      /* angular momentum about the CG, ground frame [kg m^2/s] */
     int line_stretched;     /* set by models that detect line stretch physically */
+    const char *fault;      /* non-NULL: a force source went non-finite (named); not stepped */
 } cs_dyn_sample;
 
 /* Events the sim tells the dynamics about. */

@@ -9,7 +9,11 @@
  * 2 q S0 R0 [C_m(beta), C_m(alpha), 0] (eq. 7.28), drag area scaled by the inflation law.
  * Added mass: isotropic m_a = k rho (2/3) pi R^3 (R = Rp sqrt(inflation)) folded into the ODE
  * mass (gravity acts on the structural mass only), transverse inertia += m_a d_cp^2, and the
- * momentum term -dm_a/dt v_air at the centre of pressure. */
+ * momentum term -dm_a/dt v_air at the centre of pressure.
+ * Rotation: ODE's implicit gyroscopic term dissipates angular momentum (1.4 % in 10 s at
+ * 1 ms), so the body's angular momentum L (ground frame) is integrated here, dL/dt = sum of
+ * the torques ODE accumulated, and ODE rotates the body with omega = R I^-1 R^T L set before
+ * and after its step (gyroscopic mode off): torque-free motion conserves L to round-off. */
 #include <math.h>
 #include <ode/ode.h>
 #include <stdio.h>
@@ -31,11 +35,12 @@ typedef struct {
     int canopy;        /* 0 UAV flight, 1 parachute system */
     int ejected;
     double t_eject;
-    double m_struct, m_uav, ma, I_sys[3], I_uav[3], I_cur[3];
+    double m_struct, m_uav, ma, ma_cont, I_sys[3], I_uav[3], I_cur[3];
     double r_pl[3], r_sk[3], r_cp[3]; /* body-frame offsets from the CG */
     double R0, S0, Rp;
     double v_prev[3], w_prev[3];
     double F_mom[3];
+    double L_w[3]; /* angular momentum about the CG, ground frame */
     cs_dyn_sample s;
 } lumped;
 
@@ -59,6 +64,56 @@ static void cross(const double a[3], const double b[3], double c[3])
 static double dot(const double a[3], const double b[3])
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* omega (ground) = R I^-1 R^T L for the current orientation and inertia */
+static void omega_from_L(lumped *L, double w[3])
+{
+    const dReal *R = dBodyGetRotation(L->b);
+    double lb[3];
+    rotT(R, L->L_w, lb);
+    for (int i = 0; i < 3; i++) lb[i] /= L->I_cur[i];
+    rot(R, lb, w);
+}
+
+/* omega (ground) of the orientation reached by turning with w0 for dt/2 (Rodrigues) */
+static void mid_omega(const lumped *L, const double w0[3], double dt, double out[3])
+{
+    const dReal *R = dBodyGetRotation(L->b);
+    double th = sqrt(w0[0] * w0[0] + w0[1] * w0[1] + w0[2] * w0[2]) * 0.5 * dt;
+    double lg[3];
+    memcpy(lg, L->L_w, sizeof lg);
+    if (th < 1e-300) {
+        double lb[3];
+        rotT(R, lg, lb);
+        for (int i = 0; i < 3; i++) lb[i] /= L->I_cur[i];
+        rot(R, lb, out);
+        return;
+    }
+    double k[3] = {w0[0] * 0.5 * dt / th, w0[1] * 0.5 * dt / th, w0[2] * 0.5 * dt / th};
+    double c = cos(th), sn = sin(th);
+    /* body axes at mid-step: columns of Rot(k, th) R; b_i = Rot * column i */
+    double col[3][3];
+    for (int j = 0; j < 3; j++) {
+        double v[3] = {R[j], R[4 + j], R[8 + j]}, kv[3], kd = dot(k, v);
+        cross(k, v, kv);
+        for (int i = 0; i < 3; i++) col[j][i] = v[i] * c + kv[i] * sn + k[i] * kd * (1 - c);
+    }
+    for (int i = 0; i < 3; i++) out[i] = 0;
+    for (int j = 0; j < 3; j++) {
+        double lb = dot(col[j], lg) / L->I_cur[j];
+        for (int i = 0; i < 3; i++) out[i] += lb * col[j][i];
+    }
+}
+
+/* L = R I R^T omega from the body's current angular velocity */
+static void L_from_omega(lumped *L)
+{
+    const dReal *R = dBodyGetRotation(L->b), *wv = dBodyGetAngularVel(L->b);
+    double w[3] = {wv[0], wv[1], wv[2]}, wb[3];
+    rotT(R, w, wb);
+    for (int i = 0; i < 3; i++) wb[i] *= L->I_cur[i];
+    rot(R, wb, L->L_w);
 }
 
 static void set_mass(lumped *L, double mass, const double I[3])
@@ -99,7 +154,8 @@ static void *l_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_ini
     L->w = dWorldCreate();
     dWorldSetGravity(L->w, 0, 0, 0); /* gravity is a force source of its own */
     L->b = dBodyCreate(L->w);
-    dBodySetGyroscopicMode(L->b, 1);
+    dBodySetGyroscopicMode(L->b, 0); /* rotation from the angular momentum, see above */
+    dBodySetFiniteRotationMode(L->b, 1);
     L->m_struct = cs_model_total_mass(m);
     L->R0 = m->parachute_diameter_m / 2;
     L->S0 = cs_model_s0(m);
@@ -134,6 +190,9 @@ static void *l_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_ini
         double o[3];
         rot(R, L->r_pl, o);
         dBodySetPosition(L->b, in->pos[0] - o[0], in->pos[1] - o[1], in->pos[2] - o[2]);
+        if ((L->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5)
+            L->ma = L->ma_cont = m->parachute_added_mass_coeff * env->density(env, in->pos[2]) *
+                                 (2.0 / 3.0) * M_PI * L->Rp * L->Rp * L->Rp;
         sys_mass(L);
     } else {
         dBodySetPosition(L->b, in->pos[0], in->pos[1], in->pos[2]);
@@ -145,6 +204,7 @@ static void *l_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_ini
     dBodySetAngularVel(L->b, wg[0], wg[1], wg[2]);
     memcpy(L->v_prev, in->vel, sizeof L->v_prev);
     memcpy(L->w_prev, wg, sizeof L->w_prev);
+    L_from_omega(L);
     L->s.mass_kg = M;
     return L;
 }
@@ -167,8 +227,8 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
     const dReal *v = dBodyGetLinearVel(L->b), *wv = dBodyGetAngularVel(L->b);
     const dReal *q = dBodyGetQuaternion(L->b);
     double w[3] = {wv[0], wv[1], wv[2]}, vc[3] = {v[0], v[1], v[2]};
-    double rp[3], wxr[3], wwr[3];
-    rot(R, L->r_pl, rp);
+    double rp[3], wxr[3], wwr[3], zero[3] = {0, 0, 0};
+    rot(R, L->canopy ? L->r_pl : zero, rp); /* before line stretch the UAV CG is the origin */
     cross(w, rp, wxr);
     cross(w, wxr, wwr);
     for (int i = 0; i < 3; i++) {
@@ -227,7 +287,7 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
     }
     double Iw[3] = {L->I_cur[0] * s->omega_body[0], L->I_cur[1] * s->omega_body[1],
                     L->I_cur[2] * s->omega_body[2]};
-    rot(R, Iw, s->ang_mom);
+    rot(R, Iw, s->ang_mom); /* from the body's state, independent of L_w */
     s->mass_kg = L->m_struct;
     s->energy_J = 0.5 * (L->m_struct + L->ma) * dot(vc, vc) +
                   0.5 * dot(Iw, s->omega_body) + L->m_struct * L->m->env_gravity_mps2 * p[2];
@@ -254,6 +314,7 @@ static void l_step(void *d, const cs_dyn_input *in, double dt)
             dBodySetQuaternion(b, q);
             dBodySetAngularVel(b, 0, 0, 0);
             L->w_prev[0] = L->w_prev[1] = L->w_prev[2] = 0;
+            L->L_w[0] = L->L_w[1] = L->L_w[2] = 0;
         }
         if (L->mask & CS_F_PAYLOAD) {
             memcpy(s->F_payload, in->uav_force, sizeof s->F_payload);
@@ -307,17 +368,57 @@ static void l_step(void *d, const cs_dyn_input *in, double dt)
             double f = frac > 0 ? frac : 0;
             double R3 = L->Rp * L->Rp * L->Rp * f * sqrt(f);
             double ma = m->parachute_added_mass_coeff * rho * (2.0 / 3.0) * M_PI * R3;
-            if (fabs(ma - L->ma) > 1e-12) {
-                double dm = (ma - L->ma) / dt;
+            if (fabs(ma - L->ma_cont) > 1e-15) {
+                double dm = (ma - L->ma_cont) / dt;
                 for (int i = 0; i < 3; i++) L->F_mom[i] = -dm * va[i];
                 dBodyAddForceAtPos(b, L->F_mom[0], L->F_mom[1], L->F_mom[2], pcp[0], pcp[1],
                                    pcp[2]);
+                L->ma_cont = ma;
+            }
+            /* refresh the ODE mass only when it changed by > 0.1 % (dBodySetMass inverts the
+             * inertia: too dear for every step of a descent through a varying density) */
+            if (fabs(ma - L->ma) > 1e-3 * (L->m_struct + ma)) {
                 L->ma = ma;
                 sys_mass(L);
             }
         }
     }
-    dWorldQuickStep(L->w, dt);
+    /* a non-finite force must not reach ODE (it asserts on the quaternion): stop here */
+    s->fault = NULL;
+    const dReal *fa = dBodyGetForce(b), *ta = dBodyGetTorque(b);
+    if (!isfinite(fa[0] + fa[1] + fa[2] + ta[0] + ta[1] + ta[2])) {
+        struct {
+            const char *n;
+            const double *f;
+        } src[] = {{"canopy aerodynamics", s->F_canopy}, {"canopy moment", s->M_canopy},
+                   {"payload/airframe aerodynamics", s->F_payload}, {"gravity", s->F_gravity},
+                   {"added mass", L->F_mom}};
+        s->fault = "unknown force";
+        for (size_t i = 0; i < sizeof src / sizeof src[0]; i++)
+            if (!isfinite(src[i].f[0] + src[i].f[1] + src[i].f[2])) {
+                s->fault = src[i].n;
+                break;
+            }
+        dBodySetForce(b, 0, 0, 0);
+        dBodySetTorque(b, 0, 0, 0);
+        return;
+    }
+    /* rotation: dL/dt = torque (ground frame); ODE turns the body with omega(L) */
+    if (!(!L->canopy && in->kinematic)) {
+        double w[3];
+        for (int i = 0; i < 3; i++) L->L_w[i] += ta[i] * dt;
+        dBodySetTorque(b, 0, 0, 0);
+        omega_from_L(L, w);
+        /* second order: turn with the angular velocity of the half-step orientation */
+        mid_omega(L, w, dt, w);
+        dBodySetAngularVel(b, w[0], w[1], w[2]);
+        dWorldStep(L->w, dt);
+        omega_from_L(L, w);
+        dBodySetAngularVel(b, w[0], w[1], w[2]);
+    } else {
+        dBodySetTorque(b, 0, 0, 0);
+        dWorldStep(L->w, dt);
+    }
     fill(L, in, dt);
 }
 
@@ -345,6 +446,7 @@ static void l_event(void *d, int ev, const cs_dyn_input *in)
         rot(dBodyGetRotation(b), wb, wg);
         dBodySetAngularVel(b, wg[0], wg[1], wg[2]);
         memcpy(L->w_prev, wg, sizeof L->w_prev);
+        L_from_omega(L);
     } else if (ev == CS_DYN_EV_PACK_EJECT) {
         L->ejected = 1;
         L->t_eject = in->t_s;
@@ -386,7 +488,8 @@ static void l_event(void *d, int ev, const cs_dyn_input *in)
         dBodySetAngularVel(b, 0, 0, 0);
         L->w_prev[0] = L->w_prev[1] = L->w_prev[2] = 0;
         L->canopy = 1;
-        L->ma = 0;
+        L->ma = L->ma_cont = 0;
+        L->L_w[0] = L->L_w[1] = L->L_w[2] = 0;
         sys_mass(L);
     }
     (void)in;

@@ -25,8 +25,9 @@ const char *cs_phase_name(int ph) { return ph >= 0 && ph <= CS_PH_LANDED ? k_pha
 /* environment with caches (density, mean wind per altitude band) */
 typedef struct {
     cs_sim_env e; /* first: the dynamics see this */
-    double rho_alt, rho;
-    double w_alt, w_speed;
+    double rho_alt, rho, drho;
+    double w_alt[2], w_speed[2];
+    int w_next;
     double dir[2];  /* unit vector the wind blows TO */
     double gust_s;  /* (1-cos) gust speed this step */
 } sim_env;
@@ -76,11 +77,14 @@ static double env_density(const cs_sim_env *e, double alt)
 {
     sim_env *s = (sim_env *)e;
     if (e->m->env_atmosphere == CS_ATM_CONSTANT) return e->m->env_density_kgpm3;
-    if (fabs(alt - s->rho_alt) > 0.02) {
+    /* ISA linearised about a reference altitude refreshed beyond 10 m (relative error
+     * < 1e-6: the relative curvature of rho(h) is ~1.4e-8 per m^2) */
+    if (fabs(alt - s->rho_alt) > 10.0) {
         s->rho_alt = alt;
         s->rho = cs_atm_density(e->m, alt);
+        s->drho = (cs_atm_density(e->m, alt + 0.5) - cs_atm_density(e->m, alt - 0.5));
     }
-    return s->rho;
+    return s->rho + s->drho * (alt - s->rho_alt);
 }
 
 static void env_wind(const cs_sim_env *e, const double p[3], double out[3])
@@ -90,11 +94,15 @@ static void env_wind(const cs_sim_env *e, const double p[3], double out[3])
     if (e->m->wind_profile == CS_WIND_CONSTANT) {
         sp = e->m->wind_speed_mps;
     } else {
-        if (fabs(p[2] - s->w_alt) > 0.01) {
-            s->w_alt = p[2];
-            s->w_speed = cs_wind_mean_speed(e->m, p[2]);
+        /* two-slot cache: the canopy and the payload sit at two altitudes */
+        int k = fabs(p[2] - s->w_alt[0]) <= 0.01 ? 0 : fabs(p[2] - s->w_alt[1]) <= 0.01 ? 1 : -1;
+        if (k < 0) {
+            k = s->w_next;
+            s->w_next ^= 1;
+            s->w_alt[k] = p[2];
+            s->w_speed[k] = cs_wind_mean_speed(e->m, p[2]);
         }
-        sp = s->w_speed;
+        sp = s->w_speed[k];
     }
     sp += s->gust_s;
     out[0] = sp * s->dir[0] + e->gust[0];
@@ -184,7 +192,7 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     s->env.e.m = m;
     s->env.e.density = env_density;
     s->env.e.wind = env_wind;
-    s->env.rho_alt = s->env.w_alt = -1e9;
+    s->env.rho_alt = s->env.w_alt[0] = s->env.w_alt[1] = -1e9;
     double dir = m->wind_direction_deg * M_PI / 180;
     s->env.dir[0] = -sin(dir);
     s->env.dir[1] = -cos(dir);
@@ -291,7 +299,9 @@ static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) 
 static int guard(cs_sim *s, const cs_dyn_sample *d)
 {
     const char *bad = NULL;
-    if (!finite3(d->pos) || !finite3(d->vel) || !finite3(d->omega_body) || !isfinite(d->energy_J))
+    if (d->fault)
+        bad = "non-finite force";
+    else if (!finite3(d->pos) || !finite3(d->vel) || !finite3(d->omega_body) || !isfinite(d->energy_J))
         bad = "non-finite state";
     else if (d->energy_J > s->e_limit || norm3(d->vel) > 500 || norm3(d->omega_body) > 1000)
         bad = "runaway energy";
@@ -305,6 +315,10 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
                {"added mass", d->F_added}};
     const char *which = "none (state itself)";
     double big = -1;
+    if (d->fault) {
+        which = d->fault;
+        big = NAN;
+    } else
     for (size_t i = 0; i < sizeof src / sizeof src[0]; i++) {
         if (!finite3(src[i].f)) {
             which = src[i].name;
@@ -368,8 +382,8 @@ int cs_sim_step(cs_sim *s)
         s->next_log += 1.0 / m->sim_log_hz;
     }
     if (s->phase == CS_PH_LANDED) {
-        s->t = t + dt;
         s->step++;
+        s->t = s->step * dt;
         if (s->t >= s->td_t + m->sim_settle_s - 1e-9 || s->t >= s->t_end - 1e-9) {
             log_row(s, s->t, &s->st);
             s->finished = 1;
@@ -478,11 +492,13 @@ int cs_sim_step(cs_sim *s)
         in->inflation = s->o.start_under_canopy ? 1 : cs_inflation_fraction(m, ts, s->tf);
     }
     /* integrate */
-    cs_dyn_sample prev = s->st;
+    double prev_pos[3], prev_vel[3];
+    memcpy(prev_pos, s->st.pos, sizeof prev_pos);
+    memcpy(prev_vel, s->st.vel, sizeof prev_vel);
     s->ops->step(s->dyn, in, dt);
     s->ops->read(s->dyn, &s->st);
-    s->t = t + dt;
     s->step++;
+    s->t = s->step * dt;
     cs_dyn_sample *d = &s->st;
     if (guard(s, d)) {
         log_row(s, s->t, d);
@@ -512,10 +528,13 @@ int cs_sim_step(cs_sim *s)
             double sw = acos(c > 1 ? 1 : c < -1 ? -1 : c) * 180 / M_PI;
             if (sw > s->max_swing) s->max_swing = sw;
         }
-        /* last second of vertical speed, for the steady descent */
+        /* vertical speed over the last 0.5 s after full inflation, for the steady descent */
+        if (isnan(s->ev_t[CS_EV_FULL_INFLATION])) s->vz_n = s->vz_i = 0;
         int nh = (int)(sizeof s->vz_hist / sizeof s->vz_hist[0]);
-        int every = (int)ceil(1.0 / (dt * nh));
+        int every = (int)ceil(0.5 / (dt * nh));
         if (every < 1) every = 1;
+        int nw = (int)(0.5 / (dt * every) + 0.5);
+        if (nw < nh) nh = nw < 1 ? 1 : nw;
         if (s->step % every == 0) {
             s->vz_hist[s->vz_i] = -d->vel[2];
             s->vz_i = (s->vz_i + 1) % nh;
@@ -523,12 +542,12 @@ int cs_sim_step(cs_sim *s)
         }
     }
     /* touchdown within the step (interpolated) */
-    if (s->o.stop_at_touchdown && d->pos[2] <= 0 && prev.pos[2] > 0) {
-        double f = prev.pos[2] / (prev.pos[2] - d->pos[2]);
+    if (s->o.stop_at_touchdown && d->pos[2] <= 0 && prev_pos[2] > 0) {
+        double f = prev_pos[2] / (prev_pos[2] - d->pos[2]);
         s->td_t = t + f * dt;
         for (int i = 0; i < 3; i++) {
-            s->td_vel[i] = prev.vel[i] + f * (d->vel[i] - prev.vel[i]);
-            s->td_pos[i] = prev.pos[i] + f * (d->pos[i] - prev.pos[i]);
+            s->td_vel[i] = prev_vel[i] + f * (d->vel[i] - prev_vel[i]);
+            s->td_pos[i] = prev_pos[i] + f * (d->pos[i] - prev_pos[i]);
         }
         s->td_pos[2] = 0;
         s->td_v = norm3(s->td_vel);
@@ -637,6 +656,8 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
         double sum = 0;
         for (int i = 0; i < s->vz_n; i++) sum += s->vz_hist[i];
         o->steady_descent_mps = sum / s->vz_n;
+    } else if (!isnan(s->td_t)) {
+        o->steady_descent_mps = -s->td_vel[2]; /* touched down before full inflation */
     }
     o->landed = !isnan(s->td_t);
     if (o->landed) {

@@ -12,6 +12,11 @@ double cs_lipo_cell_voc(double soc)
     return 3.0 + 0.6 * soc + 0.6 * (1 - exp(-soc / 0.08));
 }
 
+static double uav_mass(const cs_model *m)
+{
+    return m->uav_mass_kg + m->parachute_mass_kg + m->parachute_lines_mass_kg;
+}
+
 void cs_battery_init(const cs_model *m, cs_battery *b)
 {
     memset(b, 0, sizeof *b);
@@ -33,11 +38,6 @@ void cs_battery_step(const cs_model *m, cs_battery *b, double I, double dt)
     if (b->v_term < 0) b->v_term = 0;
 }
 
-static double uav_mass(const cs_model *m)
-{
-    return m->uav_mass_kg + m->parachute_mass_kg + m->parachute_lines_mass_kg;
-}
-
 void cs_uav_init(const cs_model *m, cs_uav *u, double pos[3], double vel[3])
 {
     memset(u, 0, sizeof *u);
@@ -46,8 +46,13 @@ void cs_uav_init(const cs_model *m, cs_uav *u, double pos[3], double vel[3])
     double V = m->scenario_speed_mps, h = m->scenario_altitude_m;
     double gam = m->scenario_flight_path_deg * D2R;
     if (m->scenario_flight_state == CS_FS_HAND_LAUNCH) {
-        V = 8; /* thrown at ~8 m/s from shoulder height */
-        h = 1.5;
+        /* thrown from shoulder height; a wing that cannot fly at the throw speed would just
+         * fall, so the throw is raised to 1.1 x the stall speed (a stronger throw/bungee) */
+        double vs = sqrt(2 * uav_mass(m) * m->env_gravity_mps2 /
+                         (1.225 * m->uav_wing_area_m2 * m->uav_cl_max));
+        V = m->scenario_launch_speed_mps;
+        if (V < 1.1 * vs) V = 1.1 * vs;
+        h = m->scenario_launch_altitude_m;
         gam = 10 * D2R;
     }
     double psi = m->scenario_heading_deg * D2R;
