@@ -714,6 +714,20 @@ static void test_simultaneous(void **u)
     fw_sim_gps_now(&s);
     fw_sim_step(&s);
     assert_string_equal(rec_trigger_name(&s.st), "battery");
+    /* operator and free fall and GPS loss expiring in the same loop: operator wins */
+    fw_sim_init(&s, T0);
+    s.p.gps_loss_policy = 1;
+    fw_sim_reinit(&s);
+    fw_sim_arm_by_throw(&s);
+    fw_sim_run(&s, 2000);
+    s.rc_us = 2000;
+    s.acc_g[2] = 0.0;
+    fw_sim_step(&s);
+    s.st.p_op.since_ms = s.in.now_ms - 600; /* white-box: all expire in the next loop */
+    s.st.p_ff.since_ms = s.in.now_ms - 600;
+    s.st.last_fix_ms = s.in.now_ms - 20000;
+    fw_sim_step(&s);
+    assert_string_equal(rec_trigger_name(&s.st), "operator");
 }
 
 /* GGA without altitude, RMC without speed: not a good fix, no speed update. */
