@@ -72,7 +72,7 @@ size_t cs_nmea_gga(char *buf, size_t n, const cs_nmea_fix *f)
 
 size_t cs_nmea_rmc(char *buf, size_t n, const cs_nmea_fix *f)
 {
-    char tm[16], la[24], lo[24], dt[8];
+    char tm[16], la[24], lo[24], dt[16];
     int len;
     double kn, crs;
     fmt_time(tm, sizeof tm, f->utc_s);

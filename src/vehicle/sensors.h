@@ -1,0 +1,131 @@
+/* Sensor models of the recovery board (CONTRACT.md pin map, PHYSICS.md section 4): from the
+ * simulator's truth to pin-level values that go through the firmware link (fwlink.h).
+ *  - A1..A3: ratiometric analog accelerometer, +/-3 g, 0 g at mid-supply (2.5 V),
+ *    5 V / 6 g = 0.8333 V/g; bias, white noise (seeded GSL RNG), first-order bandwidth,
+ *    saturation at the rails. Axis map: A1 = body X (forward), A2 = Y (left), A3 = Z (up).
+ *  - D0: GPS at fix_hz with position / altitude noise, latency, random dropouts and total
+ *    loss (truth.gps_available = 0: GGA quality 0, RMC status V), written as NMEA GGA + RMC
+ *    bytes paced at 9600 baud (nmea_writer.h).
+ *  - A0: main battery (LiPo, cells in series): open-circuit voltage from the state of charge
+ *    (4.2 V/cell full, knee below ~3.5 V/cell), sag I * R_int, through the 4:1 divider.
+ *  - D2: the operator's RC channel pulse width, us (1000 idle ... 2000 deploy), 50 Hz frames.
+ * Only cs_model / cs_physics headers and GSL; no ODE, no firmware include. */
+#ifndef CS_SENSORS_H
+#define CS_SENSORS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include <gsl/gsl_rng.h>
+
+#include "nmea_writer.h"
+
+/* Standard gravity used for the accelerometer's calibration (1 g), m/s^2. */
+#define CS_SENSOR_G0 9.80665
+
+/* Truth the sensors see at one instant. Position is geodetic (WGS-84 latitude / longitude
+ * in degrees and altitude above MSL); cs_sensor_enu_to_geodetic converts the simulator's
+ * local east-north-up metres around a home point. */
+typedef struct {
+    double t_s;              /* simulation time, s */
+    double f_body_mps2[3];   /* specific force (a - g) in UAV body axes x fwd, y left, z up,
+                                m/s^2: what an accelerometer measures; +9.81 on z at rest level */
+    double lat_deg, lon_deg; /* position, deg (north / east positive) */
+    double alt_msl_m;        /* altitude above mean sea level, m */
+    double vel_enu_mps[3];   /* ground velocity east, north, up, m/s */
+    double batt_soc;         /* main battery open-circuit state of charge 0..1 */
+    double motor_current_A;  /* current drawn from the main battery (motor + avionics), A */
+    double batt_terminal_v;  /* > 0: battery terminal voltage given directly (V), overrides
+                                batt_soc / motor_current_A; <= 0: computed from them */
+    double rc_pulse_us;      /* operator RC channel pulse width, us (<= 0: no signal) */
+    int gps_available;       /* 0: the receiver has no fix at all (sky blocked, jammed) */
+} cs_sensor_truth;
+
+/* Sensor parameters (SI units unless named). Defaults: cs_sensor_params_default. */
+typedef struct {
+    /* accelerometer (ADXL335-class ratiometric analog) */
+    double acc_supply_mv;      /* supply = ADC reference, mV (5000) */
+    double acc_range_g;        /* full scale +/- g: sensitivity = supply / (2 range) per g (3) */
+    double acc_noise_mg;       /* white noise rms per sample, mg (4) */
+    double acc_bias_mg[3];     /* fixed bias X, Y, Z, mg (0) */
+    double acc_bias_sigma_mg;  /* random turn-on bias per axis (drawn once), 1-sigma mg (10) */
+    double acc_bandwidth_hz;   /* first-order low-pass corner, Hz (50); <= 0: none */
+    double acc_rail_margin_mv; /* output swing stops this far from the rails, mV (50) */
+    /* GPS */
+    double gps_fix_hz;         /* fix rate, Hz (5) */
+    double gps_latency_s;      /* fix time to first byte on the line, s (0.1) */
+    double gps_pos_sigma_m;    /* horizontal position noise 1-sigma per axis, m (1.5) */
+    double gps_alt_sigma_m;    /* altitude noise 1-sigma, m (3) */
+    double gps_noise_tau_s;    /* correlation time of the position / altitude error, s (2);
+                                  <= 0: white */
+    double gps_speed_sigma_mps; /* ground-speed noise 1-sigma, m/s (0.1) */
+    double gps_dropout_prob;   /* probability that one fix is lost (quality 0), 0..1 (0) */
+    int gps_sats;              /* satellites reported with a fix (9) */
+    double gps_hdop;           /* HDOP reported with a fix (0.9) */
+    double gps_baud;           /* serial rate, baud (9600) */
+    double gps_utc0_s;         /* UTC time of day at t = 0, s (43200 = 12:00:00) */
+    double geoid_m;            /* geoid separation in GGA, m (48) */
+    /* main battery */
+    int batt_cells;            /* LiPo cells in series (3) */
+    double batt_rint_ohm;      /* pack internal resistance, ohm (0.03) */
+    double batt_div_ratio;     /* divider V_batt / V_pin on A0 (4) */
+    /* noise seed */
+    unsigned long seed;        /* GSL RNG seed (1; use sim.seed) */
+} cs_sensor_params;
+
+/* Pin-level outputs of one sensor step (feed to cs_fw_set_adc_mv / set_rc_pulse_us). */
+typedef struct {
+    double adc_mv[4];    /* A0 battery / ratio, A1..A3 accelerometer X, Y, Z; mV */
+    double rc_pulse_us;  /* D2 pulse width, us (<= 0: none) */
+    double batt_v;       /* battery terminal voltage, V (diagnostic) */
+    int gps_fix_valid;   /* the last fix written had quality >= 1 (diagnostic) */
+} cs_sensor_pins;
+
+#define CS_GPS_PENDING 16
+
+typedef struct {
+    cs_sensor_params p;
+    gsl_rng *rng;
+    double acc_bias_mg[3];  /* fixed + turn-on bias */
+    double acc_filt_mv[3];  /* low-pass state (noise-free analog output) */
+    int acc_init;
+    double t_last_s;
+    double next_fix_s;      /* time of the next GPS solution */
+    double err_e_m, err_n_m, err_u_m; /* correlated GPS errors */
+    struct { double emit_s; cs_nmea_fix fix; } pend[CS_GPS_PENDING]; /* fixes awaiting latency */
+    int n_pend;
+    cs_nmea_writer nmea;
+    int gps_fix_valid;
+} cs_sensors;
+
+void cs_sensor_params_default(cs_sensor_params *p);
+
+/* Returns 0, or -1 with a message (bad parameter, no memory). */
+int cs_sensors_init(cs_sensors *s, const cs_sensor_params *p, char *err, size_t errsz);
+void cs_sensors_free(cs_sensors *s);
+
+/* Advances the sensors to truth->t_s (monotonic) and writes the pin values. New GPS bytes
+ * whose transmission has started by t_s are copied to nmea_out (at most cap); *n_nmea gets
+ * their count (pass them to cs_fw_uart_rx). nmea_out may be NULL when cap is 0. */
+void cs_sensors_step(cs_sensors *s, const cs_sensor_truth *truth, cs_sensor_pins *pins,
+                     uint8_t *nmea_out, size_t cap, size_t *n_nmea);
+
+/* Open-circuit voltage of one LiPo cell at state of charge soc (clamped 0..1), V:
+ * table 4.20 V full, 3.84 V at 50 %, 3.64 V at 10 %, 3.50 V at 6 %, then a steep knee to
+ * 3.00 V at 0 (3S: 12.6 V full, below ~10.5 V the pack collapses), linear in between. */
+double cs_sensor_cell_ocv(double soc);
+
+/* Battery terminal voltage of cells in series: cells * ocv(soc) - I * R (>= 0), V. */
+double cs_sensor_batt_v(int cells, double soc, double current_A, double rint_ohm);
+
+/* Accelerometer transfer function without noise, filter or bias: pin mV for a specific
+ * force f (m/s^2) on one axis, clamped to the rails less the margin. */
+double cs_sensor_acc_mv(const cs_sensor_params *p, double f_mps2);
+
+/* Local east-north-up metres around a home point to geodetic (spherical Earth, R = 6371 km,
+ * as the firmware's haversine): valid for the few-km ranges of a small UAV. */
+void cs_sensor_enu_to_geodetic(double home_lat_deg, double home_lon_deg, double home_alt_m,
+                               double e_m, double n_m, double u_m, double *lat_deg,
+                               double *lon_deg, double *alt_m);
+
+#endif

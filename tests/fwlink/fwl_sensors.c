@@ -1,0 +1,319 @@
+/* fwl_sensors: sensor models at the pins, each with its tolerance.
+ *  accelerometer: 0 g -> 2500 mV (mean within 4 sigma/sqrt(N), rms noise within 10 %),
+ *  +1 g -> 3333.3 mV (+/- 0.1 mV without noise), saturation at the rails less the margin,
+ *  first-order bandwidth (63.2 % +/- 1 % after one time constant), axis map A1/A2/A3 = X/Y/Z;
+ *  battery: 3S full 12.6 V -> A0 3150 mV (+/- 1e-9), sag = I * R exactly, knee below 3.5 V;
+ *  GPS: 5 Hz fixes as GGA + RMC accepted by the firmware parser, latency 0.1 s (+/- one byte
+ *  time), noise statistics, dropouts and total loss as quality 0 / status V, determinism. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "rec_nmea.h"
+#include "sensors.h"
+
+static cs_sensor_truth level(double t)
+{
+    cs_sensor_truth tr;
+    memset(&tr, 0, sizeof tr);
+    tr.t_s = t;
+    tr.f_body_mps2[2] = CS_SENSOR_G0;
+    tr.lat_deg = 47.3977;
+    tr.lon_deg = 8.5456;
+    tr.alt_msl_m = 410.0;
+    tr.batt_soc = 1.0;
+    tr.rc_pulse_us = 1000.0;
+    tr.gps_available = 1;
+    return tr;
+}
+
+static void quiet(cs_sensor_params *p)
+{
+    cs_sensor_params_default(p);
+    p->acc_noise_mg = 0;
+    p->acc_bias_sigma_mg = 0;
+    p->gps_pos_sigma_m = 0;
+    p->gps_alt_sigma_m = 0;
+    p->gps_speed_sigma_mps = 0;
+}
+
+static void test_acc_transfer(void **state)
+{
+    cs_sensor_params p;
+    cs_sensors s;
+    cs_sensor_pins pins;
+    cs_sensor_truth tr = level(0);
+    char err[128];
+    (void)state;
+    quiet(&p);
+    assert_true(fabs(cs_sensor_acc_mv(&p, 0.0) - 2500.0) < 1e-9);
+    assert_true(fabs(cs_sensor_acc_mv(&p, CS_SENSOR_G0) - 3333.333333) < 1e-3);
+    assert_true(fabs(cs_sensor_acc_mv(&p, -CS_SENSOR_G0) - 1666.666667) < 1e-3);
+    assert_true(fabs(cs_sensor_acc_mv(&p, 5 * CS_SENSOR_G0) - 4950.0) < 1e-9); /* rail - 50 mV */
+    assert_true(fabs(cs_sensor_acc_mv(&p, -5 * CS_SENSOR_G0) - 50.0) < 1e-9);
+    assert_int_equal(cs_sensors_init(&s, &p, err, sizeof err), 0);
+    tr.f_body_mps2[0] = 0.5 * CS_SENSOR_G0;
+    tr.f_body_mps2[1] = -0.25 * CS_SENSOR_G0;
+    cs_sensors_step(&s, &tr, &pins, NULL, 0, NULL);
+    assert_true(fabs(pins.adc_mv[1] - (2500.0 + 0.5 * 5000.0 / 6.0)) < 0.1);  /* A1 = X */
+    assert_true(fabs(pins.adc_mv[2] - (2500.0 - 0.25 * 5000.0 / 6.0)) < 0.1); /* A2 = Y */
+    assert_true(fabs(pins.adc_mv[3] - 3333.3333) < 0.1);                      /* A3 = Z */
+    cs_sensors_free(&s);
+}
+
+static void test_acc_noise_zero_g(void **state)
+{
+    cs_sensor_params p;
+    cs_sensors s;
+    cs_sensor_pins pins;
+    char err[128];
+    double sum = 0, sum2 = 0, sigma_mv;
+    int i, n = 20000;
+    (void)state;
+    cs_sensor_params_default(&p);
+    p.acc_bias_sigma_mg = 0;
+    sigma_mv = p.acc_noise_mg * 1e-3 * 5000.0 / 6.0;
+    assert_int_equal(cs_sensors_init(&s, &p, err, sizeof err), 0);
+    for (i = 0; i < n; i++) {
+        cs_sensor_truth tr = level(i * 0.001);
+        tr.f_body_mps2[2] = 0; /* free fall: 0 g on every axis */
+        cs_sensors_step(&s, &tr, &pins, NULL, 0, NULL);
+        sum += pins.adc_mv[3];
+        sum2 += pins.adc_mv[3] * pins.adc_mv[3];
+    }
+    sum /= n;
+    sum2 = sqrt(sum2 / n - sum * sum);
+    assert_true(fabs(sum - 2500.0) < 4 * sigma_mv / sqrt(n));
+    assert_true(fabs(sum2 - sigma_mv) < 0.1 * sigma_mv);
+    cs_sensors_free(&s);
+}
+
+static void test_acc_bandwidth_and_saturation(void **state)
+{
+    cs_sensor_params p;
+    cs_sensors s;
+    cs_sensor_pins pins;
+    char err[128];
+    double tau = 1.0 / (2 * M_PI * 50.0), dt = 1e-5, t;
+    (void)state;
+    quiet(&p);
+    assert_int_equal(cs_sensors_init(&s, &p, err, sizeof err), 0);
+    for (t = 0; t < 0.01; t += dt) {
+        cs_sensor_truth tr = level(t);
+        cs_sensors_step(&s, &tr, &pins, NULL, 0, NULL);
+    }
+    /* step of +1 g on X at t = 0.01 */
+    for (; t < 0.01 + tau - dt / 2; t += dt) {
+        cs_sensor_truth tr = level(t + dt);
+        tr.f_body_mps2[0] = CS_SENSOR_G0;
+        cs_sensors_step(&s, &tr, &pins, NULL, 0, NULL);
+    }
+    assert_true(fabs((pins.adc_mv[1] - 2500.0) / (5000.0 / 6.0) - (1 - exp(-1))) < 0.01);
+    /* 6 g for 50 ms: the output sticks at the rail less the margin */
+    for (; t < 0.1; t += dt) {
+        cs_sensor_truth tr = level(t + dt);
+        tr.f_body_mps2[0] = 6 * CS_SENSOR_G0;
+        tr.f_body_mps2[1] = -6 * CS_SENSOR_G0;
+        cs_sensors_step(&s, &tr, &pins, NULL, 0, NULL);
+    }
+    assert_true(fabs(pins.adc_mv[1] - 4950.0) < 1e-9);
+    assert_true(fabs(pins.adc_mv[2] - 50.0) < 1e-9);
+    cs_sensors_free(&s);
+}
+
+static void test_battery(void **state)
+{
+    cs_sensor_params p;
+    cs_sensors s;
+    cs_sensor_pins pins;
+    cs_sensor_truth tr = level(0);
+    char err[128];
+    double soc;
+    (void)state;
+    quiet(&p);
+    assert_int_equal(cs_sensors_init(&s, &p, err, sizeof err), 0);
+    cs_sensors_step(&s, &tr, &pins, NULL, 0, NULL);
+    assert_true(fabs(pins.batt_v - 12.6) < 1e-9);
+    assert_true(fabs(pins.adc_mv[0] - 3150.0) < 1e-9);
+    tr.t_s = 0.01;
+    tr.motor_current_A = 20.0; /* sag 20 A * 0.03 ohm = 0.6 V -> 150 mV on A0 */
+    cs_sensors_step(&s, &tr, &pins, NULL, 0, NULL);
+    assert_true(fabs(pins.batt_v - (12.6 - 0.6)) < 1e-9);
+    assert_true(fabs(pins.adc_mv[0] - (3150.0 - 150.0)) < 1e-9);
+    tr.t_s = 0.02;
+    tr.batt_terminal_v = 9.6; /* given directly */
+    cs_sensors_step(&s, &tr, &pins, NULL, 0, NULL);
+    assert_true(fabs(pins.adc_mv[0] - 2400.0) < 1e-9);
+    assert_true(fabs(pins.rc_pulse_us - 1000.0) < 1e-12);
+    /* curve: monotonic, 3.0 V empty, knee below 3.5 V/cell (3S 10.5 V) at ~6 % */
+    for (soc = 0.0; soc < 1.0; soc += 0.01)
+        assert_true(cs_sensor_cell_ocv(soc + 0.01) > cs_sensor_cell_ocv(soc));
+    assert_true(fabs(cs_sensor_cell_ocv(0.0) - 3.0) < 1e-12);
+    assert_true(fabs(cs_sensor_cell_ocv(0.06) - 3.5) < 1e-12);
+    assert_true((cs_sensor_cell_ocv(0.06) - cs_sensor_cell_ocv(0.0)) / 0.06 >
+                5 * (cs_sensor_cell_ocv(0.9) - cs_sensor_cell_ocv(0.2)) / 0.7);
+    assert_true(fabs(cs_sensor_batt_v(3, 0.5, 0, 0.03) - 11.52) < 1e-9);
+    cs_sensors_free(&s);
+}
+
+typedef struct {
+    int gga, rmc, gga_fix, gga_nofix, rmc_valid, bad;
+    double first_byte_s, sum_alt, sum_alt2, sum_lat, sum_lat2;
+    rec_nmea_sentence last;
+} gps_stats;
+
+static void run_gps(cs_sensor_params *p, double dur, int avail_until_s, gps_stats *g, uint32_t *hash)
+{
+    cs_sensors s;
+    cs_sensor_pins pins;
+    rec_nmea parser;
+    char err[128];
+    uint8_t b[512];
+    size_t n, i;
+    long k;
+    memset(g, 0, sizeof *g);
+    g->first_byte_s = -1;
+    rec_nmea_init(&parser);
+    assert_int_equal(cs_sensors_init(&s, p, err, sizeof err), 0);
+    *hash = 2166136261u;
+    for (k = 0; k <= lround(dur * 1000); k++) {
+        cs_sensor_truth tr = level(k * 0.001);
+        tr.gps_available = avail_until_s < 0 || tr.t_s < avail_until_s;
+        cs_sensors_step(&s, &tr, &pins, b, sizeof b, &n);
+        if (n && g->first_byte_s < 0)
+            g->first_byte_s = tr.t_s;
+        for (i = 0; i < n; i++) {
+            rec_nmea_sentence out;
+            rec_nmea_result r = rec_nmea_feed(&parser, b[i], &out);
+            *hash = (*hash ^ b[i]) * 16777619u;
+            if (r == REC_NMEA_GGA) {
+                g->gga++;
+                if (out.quality >= 1 && out.has_pos && out.has_alt) {
+                    double dn = (out.lat_e7 * 1e-7 - 47.3977) * M_PI / 180 * 6371000.0;
+                    g->gga_fix++;
+                    g->sum_alt += out.alt_cm * 0.01 - 410.0;
+                    g->sum_alt2 += pow(out.alt_cm * 0.01 - 410.0, 2);
+                    g->sum_lat += dn;
+                    g->sum_lat2 += dn * dn;
+                } else {
+                    g->gga_nofix++;
+                }
+                g->last = out;
+            } else if (r == REC_NMEA_RMC) {
+                g->rmc++;
+                g->rmc_valid += out.rmc_valid;
+            } else if (r != REC_NMEA_NONE) {
+                g->bad++;
+            }
+        }
+    }
+    cs_sensors_free(&s);
+}
+
+static void test_gps_stream(void **state)
+{
+    cs_sensor_params p;
+    gps_stats g, g2;
+    uint32_t h1, h2;
+    (void)state;
+    quiet(&p);
+    run_gps(&p, 10.0, -1, &g, &h1);
+    /* fixes at 0, 0.2, ..., 9.8 s emitted 0.1 s later; the 10.0 s fix is still pending and
+     * the RMC of the 9.8 s fix is still on the line at 10.0 s (GGA 9.9..9.976 s at 960 B/s) */
+    assert_int_equal(g.gga, 50);
+    assert_int_equal(g.rmc, 49);
+    assert_int_equal(g.gga_fix, 50);
+    assert_int_equal(g.rmc_valid, 49);
+    assert_int_equal(g.bad, 0);
+    assert_true(fabs(g.first_byte_s - 0.1) <= 0.0011); /* latency within one byte time / step */
+    assert_true(fabs(g.sum_alt / g.gga_fix) < 0.05 + 1e-9);
+    assert_int_equal(g.last.sats, 9);
+    assert_int_equal(g.last.hdop_x10, 9);
+
+    /* noise: correlated errors with the configured 1-sigma (loose: 500 fixes, tau 2 s) */
+    cs_sensor_params_default(&p);
+    p.gps_noise_tau_s = 0; /* white, for a tight statistic */
+    run_gps(&p, 100.0, -1, &g, &h1);
+    assert_int_equal(g.gga_fix, 500);
+    assert_true(fabs(sqrt(g.sum_alt2 / g.gga_fix) - p.gps_alt_sigma_m) < 0.15 * p.gps_alt_sigma_m);
+    assert_true(fabs(sqrt(g.sum_lat2 / g.gga_fix) - p.gps_pos_sigma_m) < 0.15 * p.gps_pos_sigma_m);
+    /* determinism: same seed, same bytes; another seed, other bytes */
+    run_gps(&p, 5.0, -1, &g, &h1);
+    run_gps(&p, 5.0, -1, &g2, &h2);
+    assert_int_equal(h1, h2);
+    p.seed = 2;
+    run_gps(&p, 5.0, -1, &g2, &h2);
+    assert_true(h1 != h2);
+}
+
+static void test_gps_loss_and_dropouts(void **state)
+{
+    cs_sensor_params p;
+    gps_stats g;
+    uint32_t h;
+    (void)state;
+    quiet(&p);
+    /* total loss from 4 s: GGA quality 0 without position, RMC status V */
+    run_gps(&p, 10.0, 4, &g, &h);
+    assert_int_equal(g.gga, 50);
+    assert_int_equal(g.gga_fix, 20);   /* fixes at 0 .. 3.8 s */
+    assert_int_equal(g.gga_nofix, 30);
+    assert_int_equal(g.rmc_valid, 20);
+    assert_int_equal(g.last.quality, 0);
+    assert_false(g.last.has_pos);
+    /* random dropouts: about p of the fixes lost (binomial, 500 fixes, 4 sigma) */
+    p.gps_dropout_prob = 0.2;
+    run_gps(&p, 100.0, -1, &g, &h);
+    assert_int_equal(g.gga, 500);
+    assert_true(fabs(g.gga_nofix - 100.0) < 4 * sqrt(500 * 0.2 * 0.8));
+    /* 1 Hz */
+    p.gps_dropout_prob = 0;
+    p.gps_fix_hz = 1;
+    run_gps(&p, 10.0, -1, &g, &h);
+    assert_int_equal(g.gga, 10);
+}
+
+static void test_bad_params(void **state)
+{
+    cs_sensor_params p;
+    cs_sensors s;
+    char err[128];
+    (void)state;
+    cs_sensor_params_default(&p);
+    p.gps_fix_hz = 0;
+    assert_int_equal(cs_sensors_init(&s, &p, err, sizeof err), -1);
+    assert_true(strlen(err) > 0);
+    cs_sensor_params_default(&p);
+    p.batt_cells = 0;
+    assert_int_equal(cs_sensors_init(&s, &p, err, sizeof err), -1);
+}
+
+static void test_enu(void **state)
+{
+    double lat, lon, alt;
+    (void)state;
+    cs_sensor_enu_to_geodetic(47.0, 8.0, 400.0, 1000.0, 2000.0, 50.0, &lat, &lon, &alt);
+    assert_true(fabs((lat - 47.0) * M_PI / 180 * 6371000.0 - 2000.0) < 1e-6);
+    assert_true(fabs((lon - 8.0) * M_PI / 180 * 6371000.0 * cos(47.0 * M_PI / 180) - 1000.0) < 1e-6);
+    assert_true(fabs(alt - 450.0) < 1e-12);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_acc_transfer),
+        cmocka_unit_test(test_acc_noise_zero_g),
+        cmocka_unit_test(test_acc_bandwidth_and_saturation),
+        cmocka_unit_test(test_battery),
+        cmocka_unit_test(test_gps_stream),
+        cmocka_unit_test(test_gps_loss_and_dropouts),
+        cmocka_unit_test(test_bad_params),
+        cmocka_unit_test(test_enu),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
