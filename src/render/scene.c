@@ -419,18 +419,20 @@ static void draw_ground(const double eye[3], const double target[3], double px_s
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
 
-    /* Grid: 10 m major lines over 2 km, 1 m minor lines near the target while the camera is
-     * low enough to resolve them. */
+    /* Grid: 10 m major lines out to 600 m, 1 m minor lines out to 40 m from the target
+     * while the camera is low enough to resolve them. Drawn without line smoothing: the
+     * grid is most of the line work, and smoothing it doubled the drawing and PNG cost. */
     glDisable(GL_LIGHTING);
+    glDisable(GL_LINE_SMOOTH);
     glEnable(GL_BLEND);
     glDepthMask(GL_FALSE);
     double cx = floor(target[0] / 10) * 10, cy = floor(target[1] / 10) * 10;
     double minor_a = clampd(1.5 - fabs(eye[2]) / 40, 0, 1) * 0.30;
     if (minor_a > 0.01) {
-        double M = 60;
+        const double M = 40;
         glLineWidth((float)(1.0 * px_scale));
         glBegin(GL_LINES);
-        for (int i = -60; i <= 60; i++) {
+        for (int i = -40; i <= 40; i++) {
             if (i % 10 == 0) continue;
             double x = cx + i, y = cy + i;
             /* Fade towards the ends: each line in two halves, opaque at the centre. */
@@ -476,6 +478,7 @@ static void draw_ground(const double eye[3], const double target[3], double px_s
     glEnd();
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
+    glEnable(GL_LINE_SMOOTH);
 }
 
 static void draw_trail(const cs_run_data *rd, const cs_frame_state *fs, double px_scale)
