@@ -9,13 +9,6 @@ static int todo(const char *cmd, const char *issue)
     return 2;
 }
 
-int cs_cmd_compare(int argc, char **argv)
-{
-    (void)argc;
-    (void)argv;
-    return todo("compare", "needs the multibody model");
-}
-
 int cs_cmd_scenarios(int argc, char **argv)
 {
     (void)argc;

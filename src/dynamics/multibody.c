@@ -175,8 +175,9 @@ static void set_payload_mass(mb *M, double mass)
     dBodySetMass(M->payload, &dm);
 }
 
-/* Stiffness and damping of an element of axial stiffness EA and rest length l0, with the
- * model's damping ratio against the lighter end mass. */
+/* Stiffness and damping of an element of axial stiffness EA and rest length l0. The damping
+ * gives the model's damping ratio to the mode that matters, the payload bouncing on its lines:
+ * c = 2 zeta sqrt(k m_end), m_end the payload's share carried by the element. */
 static void elem_kc(const mb *M, mb_elem *e, double EA, double m_end)
 {
     e->k = EA / e->l0;
@@ -238,7 +239,7 @@ static void build_system(mb *M, const double p_attach[3], const double v0[3], co
     e->b_attach = 1;
     e->line = -1;
     e->l0 = lr > 0.01 ? lr : 0.01;
-    elem_kc(M, e, EAr, M->m_conf + N * M->m_node);
+    elem_kc(M, e, EAr, M->m_uav);
     /* lines */
     for (int i = 0; i < N; i++) {
         double skp[3];
@@ -265,7 +266,7 @@ static void build_system(mb *M, const double p_attach[3], const double v0[3], co
             e = &M->el[M->n_el++];
             e->line = i;
             e->l0 = L / S;
-            elem_kc(M, e, m->parachute_line_ea_N, M->m_node);
+            elem_kc(M, e, m->parachute_line_ea_N, M->m_uav / N);
         }
     }
     M->deployed_bodies = 1;

@@ -1,0 +1,283 @@
+/* chutesim compare: the rigid-lumped and the multibody model on the same mission (same
+ * model, overrides, seed, wind realisation, failure and deployment), side by side. */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "csvread.h"
+#include "outdir.h"
+#include "plot.h"
+#include "run.h"
+#include "summary.h"
+#ifdef CS_HAVE_RENDER
+#include "render.h"
+#endif
+
+static const char *k_usage =
+    "usage: chutesim compare [MODEL] [--firmware none|sil|pil] [--out DIR] [--force] [--json]\n"
+    "                        [--render] [--seed N] [--set S.K=V]...\n"
+    "  Runs the lumped and the multibody model on the same mission and writes DIR (default\n"
+    "  renders/MODEL-compare): lumped/ and multibody/ (each a full run directory),\n"
+    "  compare.json, compare.txt, plots/ (every paper figure with both models) and, with\n"
+    "  --render, frames/ with lumped | multibody side by side. --json prints compare.json.\n";
+
+/* The quantities compared: summary key, label, unit, physical reason when they differ. */
+typedef struct {
+    const char *key, *label, *unit;
+} cmp_key;
+
+static const cmp_key k_keys[] = {
+    {"landing_speed_mps", "landing speed", "m/s"},
+    {"time_to_ground_s", "time to ground", "s"},
+    {"drift_m", "drift", "m"},
+    {"max_swing_deg", "maximum swing", "deg"},
+    {"peak_opening_force_N", "peak opening force", "N"},
+    {"peak_line_tension_N", "peak line tension", "N"},
+    {"peak_payload_accel_g", "peak payload accel.", "g"},
+    {"full_inflation_altitude_m", "full-inflation altitude", "m"},
+    {"impact_energy_J", "impact energy", "J"},
+    {"line_stretch_time_s", "line stretch time", "s"},
+    {"steady_descent_mps", "steady descent", "m/s"},
+    {"real_time_factor", "real-time factor", "x"},
+};
+#define N_KEYS (sizeof k_keys / sizeof k_keys[0])
+
+static double jnum(const cJSON *o, const char *k)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static const char *reason(const char *key, const cJSON *L, const cJSON *M)
+{
+    double lsL = jnum(L, "line_stretch_time_s"), lsM = jnum(M, "line_stretch_time_s");
+    double fiM = jnum(M, "full_inflation_altitude_m");
+    if (!strcmp(key, "peak_line_tension_N") || !strcmp(key, "peak_payload_accel_g"))
+        return "snatch: in the multibody model the elastic lines go taut at line stretch and "
+               "jerk the payload (dv sqrt(k m)); the lumped body has no line elasticity and "
+               "feels only the canopy drag";
+    if (!strcmp(key, "line_stretch_time_s"))
+        return "line payout: the multibody pack flies its own ballistic path after the spring "
+               "throws it (gravity, pack drag, the gliding aircraft) until the lines are taut; "
+               "the lumped model times payout as (lines + riser) / eject speed";
+    if (!strcmp(key, "full_inflation_altitude_m") || !strcmp(key, "time_to_ground_s"))
+        return isfinite(lsL) && isfinite(lsM) && lsM > lsL
+                   ? "later line stretch in the multibody model (physical payout) leaves less "
+                     "height for inflation"
+                   : "different payout and inflation timing";
+    if (!strcmp(key, "landing_speed_mps") || !strcmp(key, "impact_energy_J") ||
+        !strcmp(key, "steady_descent_mps"))
+        return !isfinite(fiM) || fiM < 1.0
+                   ? "the multibody canopy is not (or only just) fully inflated at touchdown, "
+                     "after its later line stretch; added mass and the payload's swing also "
+                     "change the descent"
+                   : "added mass and the payload pendulum swing under the canopy";
+    if (!strcmp(key, "max_swing_deg"))
+        return "pendulum swing: the multibody payload swings on elastic lines under the canopy; "
+               "the lumped system swings only as one rigid body";
+    if (!strcmp(key, "drift_m"))
+        return "a longer time aloft and the pack's separate trajectory change the horizontal "
+               "distance";
+    if (!strcmp(key, "peak_opening_force_N"))
+        return "inflation starts at a different speed (later stretch, separate pack path) and "
+               "the canopy decelerates alone against its lines, not as one rigid body";
+    if (!strcmp(key, "real_time_factor"))
+        return "cost: dozens of bodies and tension-only constraints against one rigid body";
+    return "";
+}
+
+/* Overlay plot of one column pair from both runs. */
+static void overlay(const char *dir, const char *file, const char *title, const cs_csv *a,
+                    const cs_csv *b, const char *xc, const char *yc, const char *zc,
+                    const char *xl, const char *yl, int equal)
+{
+    char path[1300];
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    double *ax = cs_csv_column(a, xc), *ay = cs_csv_column(a, yc);
+    double *bx = cs_csv_column(b, xc), *by = cs_csv_column(b, yc);
+    double *az = zc ? cs_csv_column(a, zc) : NULL, *bz = zc ? cs_csv_column(b, zc) : NULL;
+    if (ax && ay && bx && by && (!zc || (az && bz))) {
+        cs_series s[2] = {{ax, ay, az, a->nrows, "lumped"}, {bx, by, bz, b->nrows, "multibody"}};
+        if (zc)
+            cs_plot_3d(path, title, s, 2);
+        else
+            cs_plot_xy(path, title, xl, yl, s, 2, equal);
+    }
+    free(ax), free(ay), free(bx), free(by), free(az), free(bz);
+}
+
+static int run_one(const cs_model *m, const char *dyn, const char *fw, const cs_outdir *parent,
+                   cs_summary *s)
+{
+    cs_outdir sub = *parent;
+    snprintf(sub.stage_dir, sizeof sub.stage_dir, "%s/%s", parent->stage_dir, dyn);
+    if (cs_mkdirs(sub.stage_dir)) return -1;
+    cs_summary_init(s);
+    snprintf(s->model, sizeof s->model, "%s", m->name);
+    snprintf(s->dynamics, sizeof s->dynamics, "%s", dyn);
+    snprintf(s->firmware, sizeof s->firmware, "%s", fw);
+    s->seed = m->sim_seed;
+    int rc = cs_run_6dof(m, dyn, fw, &sub, s);
+    if (rc == 2 || rc < 0) return rc;
+    cs_write_model_ini(&sub, m);
+    char path[1300];
+    cs_outdir_path(&sub, "summary.json", path, sizeof path);
+    cJSON *j = cs_summary_json(s);
+    cs_json_write(path, j);
+    cJSON_Delete(j);
+    return rc;
+}
+
+int cs_cmd_compare(int argc, char **argv)
+{
+    cs_cli c;
+    int r = cs_cli_parse(&c, argc, argv, "compare",
+                         "firmware,render,out,force,json,seed,set,width,height,fps,video", k_usage);
+    if (r) return r == 3 ? 0 : r;
+    cs_model m;
+    if (cs_cli_load_model(&c, &m)) return 2;
+    char outd[1024];
+    if (c.out_dir)
+        snprintf(outd, sizeof outd, "%s", c.out_dir);
+    else
+        snprintf(outd, sizeof outd, "renders/%s-compare", m.name);
+    char err[1024];
+    cs_outdir o;
+    if (cs_outdir_begin(&o, outd, c.force, err, sizeof err)) {
+        fprintf(stderr, "chutesim compare: %s\n", err);
+        return 2;
+    }
+    cs_summary sl, sm;
+    int rl = run_one(&m, "lumped", c.firmware, &o, &sl);
+    if (rl == 2 || rl < 0) {
+        cs_outdir_abort(&o);
+        return rl == 2 ? 2 : 1;
+    }
+    int rm = run_one(&m, "multibody", c.firmware, &o, &sm);
+    if (rm == 2 || rm < 0) {
+        cs_outdir_abort(&o);
+        return rm == 2 ? 2 : 1;
+    }
+    cJSON *L = cs_summary_json(&sl), *M = cs_summary_json(&sm);
+    cJSON *doc = cJSON_CreateObject();
+    cJSON_AddItemToObject(doc, "lumped", L);
+    cJSON_AddItemToObject(doc, "multibody", M);
+    cJSON *diff = cJSON_AddObjectToObject(doc, "difference");
+    cJSON *verdict = cJSON_AddArrayToObject(doc, "verdict");
+    char table[8192];
+    size_t tl = 0;
+    tl += (size_t)snprintf(table + tl, sizeof table - tl, "%-26s %12s %12s %9s\n", "quantity",
+                           "lumped", "multibody", "diff");
+    int nbig = 0;
+    for (size_t k = 0; k < N_KEYS; k++) {
+        double a = jnum(L, k_keys[k].key), b = jnum(M, k_keys[k].key);
+        double d = (isfinite(a) && isfinite(b) && fabs(a) > 1e-12) ? (b - a) / fabs(a) : NAN;
+        if (isfinite(d))
+            cJSON_AddNumberToObject(diff, k_keys[k].key, d);
+        else
+            cJSON_AddNullToObject(diff, k_keys[k].key);
+        char da[32], db[32], dd[32];
+        snprintf(da, sizeof da, isfinite(a) ? "%.3f" : "n/a", a);
+        snprintf(db, sizeof db, isfinite(b) ? "%.3f" : "n/a", b);
+        snprintf(dd, sizeof dd, isfinite(d) ? "%+.1f %%" : "n/a", 100 * d);
+        char lab[64];
+        snprintf(lab, sizeof lab, "%s [%s]", k_keys[k].label, k_keys[k].unit);
+        tl += (size_t)snprintf(table + tl, sizeof table - tl, "%-26s %12s %12s %9s\n", lab, da, db,
+                               dd);
+        int big = isfinite(d) ? fabs(d) > 0.05 : (isfinite(a) != isfinite(b));
+        if (big && strcmp(k_keys[k].key, "real_time_factor") != 0) {
+            char v[1024];
+            snprintf(v, sizeof v, "%s differs by %s (lumped %s, multibody %s %s): %s",
+                     k_keys[k].label, dd, da, db, k_keys[k].unit,
+                     reason(k_keys[k].key, L, M));
+            cJSON_AddItemToArray(verdict, cJSON_CreateString(v));
+            nbig++;
+        }
+    }
+    if (!nbig)
+        cJSON_AddItemToArray(verdict, cJSON_CreateString(
+                                          "every compared quantity agrees within 5 %"));
+    /* files: compare.json, compare.txt, overlay plots */
+    char path[1300];
+    cs_outdir_path(&o, "compare.json", path, sizeof path);
+    cs_json_write(path, doc);
+    cs_outdir_path(&o, "compare.txt", path, sizeof path);
+    {
+        char tmp[1400];
+        FILE *f = cs_file_open(path, tmp, sizeof tmp);
+        if (f) {
+            fputs(table, f);
+            fputs("\nverdict:\n", f);
+            cJSON *it;
+            cJSON_ArrayForEach(it, verdict) fprintf(f, "- %s\n", it->valuestring);
+            cs_file_commit(f, tmp, path);
+        }
+    }
+    char la[1300], mb[1300], pd[1300];
+    snprintf(la, sizeof la, "%s/lumped/trajectory.csv", o.stage_dir);
+    snprintf(mb, sizeof mb, "%s/multibody/trajectory.csv", o.stage_dir);
+    cs_outdir_path(&o, "plots", pd, sizeof pd);
+    cs_mkdirs(pd);
+    cs_csv A, B;
+    if (cs_csv_read(la, &A, err, sizeof err) == 0 && cs_csv_read(mb, &B, err, sizeof err) == 0) {
+        overlay(pd, "speed.png", "speed", &A, &B, "t_s", "speed_mps", NULL, "time [s]", "speed [m/s]", 0);
+        overlay(pd, "top_view.png", "top view of the trajectory", &A, &B, "x_m", "y_m", NULL, "east x [m]", "north y [m]", 1);
+        overlay(pd, "trajectory_3d.png", "3-D trajectory", &A, &B, "x_m", "y_m", "z_m", NULL, NULL, 0);
+        overlay(pd, "front_view.png", "front view of the trajectory", &A, &B, "x_m", "z_m", NULL, "east x [m]", "altitude z [m]", 1);
+        overlay(pd, "vertical_velocity.png", "vertical velocity", &A, &B, "t_s", "vz_mps", NULL, "time [s]", "vertical velocity [m/s]", 0);
+        overlay(pd, "altitude.png", "altitude", &A, &B, "t_s", "z_m", NULL, "time [s]", "altitude [m]", 0);
+        overlay(pd, "roll.png", "roll angle", &A, &B, "t_s", "roll_deg", NULL, "time [s]", "roll [deg]", 0);
+        overlay(pd, "pitch.png", "pitch angle", &A, &B, "t_s", "pitch_deg", NULL, "time [s]", "pitch [deg]", 0);
+        overlay(pd, "yaw.png", "yaw angle", &A, &B, "t_s", "yaw_deg", NULL, "time [s]", "yaw [deg]", 0);
+        overlay(pd, "line_tension.png", "line (riser) tension", &A, &B, "t_s", "line_tension_N", NULL, "time [s]", "tension [N]", 0);
+        overlay(pd, "payload_accel.png", "payload acceleration", &A, &B, "t_s", "accel_g", NULL, "time [s]", "|specific force| [g]", 0);
+        overlay(pd, "inflation.png", "inflation (drag-area fraction)", &A, &B, "t_s", "inflation", NULL, "time [s]", "C_D S / (C_D S)_0 [-]", 0);
+        cs_csv_free(&A);
+        cs_csv_free(&B);
+    }
+    if (cs_outdir_commit(&o, err, sizeof err)) {
+        fprintf(stderr, "chutesim compare: %s\n", err);
+        cJSON_Delete(doc);
+        return 1;
+    }
+    if (c.json) {
+        char *t = cJSON_Print(doc);
+        puts(t);
+        free(t);
+    } else {
+        printf("chutesim compare: %s, firmware %s, seed %ld\n\n%s\nverdict:\n", m.name,
+               c.firmware, (long)m.sim_seed, table);
+        cJSON *it;
+        cJSON_ArrayForEach(it, verdict) printf("- %s\n", it->valuestring);
+        printf("\noutputs in %s/ (lumped/, multibody/, compare.json, plots/)\n", o.final_dir);
+    }
+    cJSON_Delete(doc);
+    int fail = (rl == 1 || rm == 1);
+    if (c.render) {
+#ifdef CS_HAVE_RENDER
+        cs_render_opts ro;
+        cs_render_opts_default(&ro);
+        ro.width = c.width;
+        ro.height = c.height;
+        ro.fps = c.fps;
+        ro.force = c.force;
+        ro.video = c.video;
+        char l2[1100], m2[1100];
+        snprintf(l2, sizeof l2, "%s/lumped", o.final_dir);
+        snprintf(m2, sizeof m2, "%s/multibody", o.final_dir);
+        int rr = cs_render_compare(l2, m2, o.final_dir, &ro, err, sizeof err);
+        if (rr) {
+            fprintf(stderr, "chutesim compare: render: %s\n", err);
+            return rr;
+        }
+        if (!c.json) printf("frames in %s/frames/\n", o.final_dir);
+#else
+        fprintf(stderr, "chutesim compare: built without the renderer\n");
+        return 2;
+#endif
+    }
+    return fail ? 1 : 0;
+}
