@@ -111,7 +111,7 @@ static void env_wind(const cs_sim_env *e, const double p[3], double out[3])
 }
 
 /* ---- the timer trigger ---- */
-static int timer_poll(void *ctx, const cs_sensor_truth *tr, double t, cs_actuators *out)
+static int timer_poll(void *ctx, const cs_sim_truth *tr, double t, cs_actuators *out)
 {
     cs_timer_trigger *c = ctx;
     (void)tr;
@@ -341,7 +341,7 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
     return -1;
 }
 
-static void fill_truth(const cs_sim *s, cs_sensor_truth *tr)
+static void fill_truth(const cs_sim *s, cs_sim_truth *tr)
 {
     memset(tr, 0, sizeof *tr);
     tr->t_s = s->t;
@@ -350,6 +350,7 @@ static void fill_truth(const cs_sim *s, cs_sensor_truth *tr)
     memcpy(tr->home, s->uav.home, sizeof tr->home);
     memcpy(tr->spec_force_body, s->st.spec_force_body, sizeof tr->spec_force_body);
     tr->battery_v = s->uav.bat.v_term;
+    tr->battery_soc = s->uav.bat.soc;
     tr->motor_current_A = s->uav.bat.current_A;
     tr->rc_deploy = s->uav.rc_deploy;
     tr->rc_pulse_us = s->uav.rc_deploy ? 2000 : 1000;
@@ -412,7 +413,7 @@ int cs_sim_step(cs_sim *s)
     int canopy = !isnan(s->ev_t[CS_EV_LINE_STRETCH]);
     /* trigger, actuators */
     if (!s->o.start_under_canopy) {
-        cs_sensor_truth tr;
+        cs_sim_truth tr;
         fill_truth(s, &tr);
         if (s->trig->poll(s->trig->ctx, &tr, t, &s->act) < 0) {
             snprintf(s->msg, sizeof s->msg, "trigger %s: firmware link error at t = %.3f s",
@@ -668,6 +669,13 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
         o->time_to_ground_s = s->td_t - t0;
         double dx = s->td_pos[0] - s->deploy_pos[0], dy = s->td_pos[1] - s->deploy_pos[1];
         if (o->deployed || s->o.start_under_canopy) o->drift_m = sqrt(dx * dx + dy * dy);
+    }
+    o->n_events = 0;
+    for (size_t i = 0; i < s->n_events && o->n_events < CS_SUMMARY_MAX_EVENTS; i++) {
+        cs_summary_event *e = &o->events[o->n_events++];
+        e->t_s = s->events[i].t_s;
+        snprintf(e->name, sizeof e->name, "%s", cs_event_name(s->events[i].ev));
+        snprintf(e->detail, sizeof e->detail, "%s", s->events[i].detail);
     }
     o->sim_time_s = s->t;
     o->wall_time_s = s->wall_s;

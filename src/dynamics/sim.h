@@ -11,19 +11,22 @@
 #include "outdir.h"
 #include "summary.h"
 
-/* ---- what the recovery board can observe (truth; SIL/PIL add sensor models) ---- */
+/* ---- what the recovery board can observe: truth of one step (the sensor models in
+ * src/vehicle/sensors.h turn it into pin values; named cs_sim_truth so that it does not
+ * clash with their cs_sensor_truth) ---- */
 typedef struct {
     double t_s;
     double pos[3], vel[3];       /* UAV CG, ground frame (x east, y north, z up AGL) [m, m/s] */
     double home[3];              /* take-off point [m] */
     double spec_force_body[3];   /* accelerometer truth, UAV body axes [m/s^2] (1 g up when level) */
     double battery_v;            /* main battery terminal voltage (with sag) [V] */
+    double battery_soc;          /* main battery state of charge 0..1 */
     double motor_current_A;      /* main battery current [A] */
     int rc_deploy;               /* 1: the operator commands deployment (RC channel) */
     int rc_pulse_us;             /* RC channel pulse width: 1000 idle, 2000 deploy [us] */
     int gps_valid;               /* 0 after a GPS loss */
     int on_ground;               /* 1 after touchdown */
-} cs_sensor_truth;
+} cs_sim_truth;
 
 /* ---- what the recovery board drives ---- */
 typedef struct {
@@ -39,7 +42,7 @@ typedef struct {
  * Returns 0, or -1 on a firmware-link error (the run stops with status "error"). */
 typedef struct cs_trigger {
     const char *name;
-    int (*poll)(void *ctx, const cs_sensor_truth *truth, double t_s, cs_actuators *out);
+    int (*poll)(void *ctx, const cs_sim_truth *truth, double t_s, cs_actuators *out);
     void *ctx;
 } cs_trigger;
 

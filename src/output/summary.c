@@ -48,6 +48,16 @@ cJSON *cs_summary_json(const cs_summary *s)
     cJSON_AddBoolToObject(o, "landed", s->landed);
     cJSON_AddStringToObject(o, "faa_category", s->faa_category[0] ? s->faa_category
                                                                    : cs_faa_category(s->impact_energy_J));
+    if (s->n_events > 0) {
+        cJSON *ev = cJSON_AddArrayToObject(o, "events");
+        for (int i = 0; i < s->n_events && i < CS_SUMMARY_MAX_EVENTS; i++) {
+            cJSON *e = cJSON_CreateObject();
+            cJSON_AddNumberToObject(e, "t_s", s->events[i].t_s);
+            cJSON_AddStringToObject(e, "event", s->events[i].name);
+            cJSON_AddStringToObject(e, "detail", s->events[i].detail);
+            cJSON_AddItemToArray(ev, e);
+        }
+    }
     cJSON_AddStringToObject(o, "status", s->status);
     if (s->message[0]) cJSON_AddStringToObject(o, "message", s->message);
     return o;

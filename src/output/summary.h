@@ -12,12 +12,22 @@
     X(drift_m) X(max_swing_deg) X(sim_time_s) X(wall_time_s) X(real_time_factor)             \
     X(mass_ratio) X(shock_factor) X(fill_time_s) X(snatch_force_N)
 
+/* One mission event (failure, detection, motor_cut, door_open, ...) for summary.json. */
+#define CS_SUMMARY_MAX_EVENTS 16
+typedef struct {
+    double t_s;
+    char name[24];
+    char detail[96];
+} cs_summary_event;
+
 typedef struct {
     char model[64], dynamics[16], firmware[8], deploy_trigger[16], status[16], faa_category[32];
     char message[512];   /* diagnostic when status is "diverged" */
     long seed;
     int deployed;        /* 1, 0 */
     int landed;
+    int n_events;        /* events[0..n_events) go into summary.json "events" (6-DOF runs) */
+    cs_summary_event events[CS_SUMMARY_MAX_EVENTS];
 #define CS_S_FIELD(k) double k;
     CS_SUMMARY_REALS(CS_S_FIELD)
 #undef CS_S_FIELD
