@@ -135,11 +135,12 @@ static void fill_hud(hud_info *hi, const view_ctx *v, const cs_frame_state *fs, 
     base = base && base[1] ? base + 1 : rd->dir;
     const char *model = rd->model[0] ? rd->model : base;
     if (compare)
-        snprintf(hi->title, sizeof hi->title, "%s | model %s", v->label, model);
+        snprintf(hi->title, sizeof hi->title, "%.31s | model %.100s", v->label, model);
     else if (rd->dynamics[0])
-        snprintf(hi->title, sizeof hi->title, "model %s | dynamics %s", model, rd->dynamics);
+        snprintf(hi->title, sizeof hi->title, "model %.100s | dynamics %.31s", model,
+                 rd->dynamics);
     else
-        snprintf(hi->title, sizeof hi->title, "model %s", model);
+        snprintf(hi->title, sizeof hi->title, "model %.100s", model);
     int n = 0;
     snprintf(hi->lines[n++], 64, "time     %8.2f s", fs->t);
     snprintf(hi->lines[n++], 64, "altitude %8.1f m", fs->pos[2]);
