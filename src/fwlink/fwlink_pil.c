@@ -141,6 +141,7 @@ void cs_fw_pil_uart_kick(cs_fw_pil *pil)
     avr_cycle_count_t at;
     if (pil->uart_pending || !cs_fw_q_peek(pil->fw, &b))
         return;
+    /* raised when its stop bit ends (simavr then takes ~0.2 ms to RXC, measured) */
     at = s_to_cycles(pil, b.t_s);
     pil->uart_pending = 1;
     avr_cycle_timer_register(pil->avr, at > pil->avr->cycle ? at - pil->avr->cycle : 1,

@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "fwl_script.h"
+#include "sensors.h"
 
 static double compare(const char *name, const fwl_script *sc, const char *trigger)
 {
@@ -94,12 +95,92 @@ static void test_idle_and_errors(void **state)
     cs_fw_destroy(fw);
 }
 
+/* Truth -> sensor models -> the same pins into SIL and PIL side by side: on the ground 3 s,
+ * hand launch (2.5 g forward for 0.3 s), level flight at 12 m/s east, free fall (0 g) from
+ * 6.0 s. GPS 5 Hz with noise, accelerometer noise and bias (seed 7): both firmwares see
+ * identical pin values; expected trigger "freefall" after the 553 ms persistence
+ * (sqrt(2 * 1.5 m / g)); SIL and PIL relay / servo within 20 ms of each other. */
+static void test_sensor_freefall_sil_vs_pil(void **state)
+{
+    char err[256];
+    cs_sensor_params sp;
+    cs_sensors sen;
+    cs_fw *fw[2];
+    double relay_s[2] = {-1, -1}, servo_s[2] = {-1, -1}, x = 0, t0 = fwl_wall(), wall;
+    uint8_t b[512];
+    size_t n;
+    long k;
+    int i;
+    (void)state;
+    cs_sensor_params_default(&sp);
+    sp.seed = 7;
+    assert_int_equal(cs_sensors_init(&sen, &sp, err, sizeof err), 0);
+    fw[0] = cs_fw_create(CS_FW_SIL, NULL, err, sizeof err);
+    fw[1] = cs_fw_create(CS_FW_PIL, NULL, err, sizeof err);
+    assert_non_null(fw[0]);
+    assert_non_null(fw[1]);
+    for (k = 0; k <= 8000; k++) {
+        cs_sensor_truth tr;
+        cs_sensor_pins pins;
+        double t = k * 0.001;
+        memset(&tr, 0, sizeof tr);
+        tr.t_s = t;
+        tr.f_body_mps2[2] = t < 6.0 ? CS_SENSOR_G0 : 0.0;
+        tr.f_body_mps2[0] = (t >= 3.0 && t < 3.3) ? 2.5 * CS_SENSOR_G0 : 0.0;
+        if (t >= 3.0)
+            tr.vel_enu_mps[0] = 12.0;
+        x += tr.vel_enu_mps[0] * 0.001;
+        cs_sensor_enu_to_geodetic(47.3977, 8.5456, 410.0, x, 0.0, t >= 3.0 ? 10.0 : 0.0,
+                                  &tr.lat_deg, &tr.lon_deg, &tr.alt_msl_m);
+        tr.batt_soc = 0.8;
+        tr.motor_current_A = t >= 3.0 && t < 6.0 ? 15.0 : 0.5;
+        tr.rc_pulse_us = 1000.0;
+        tr.gps_available = 1;
+        cs_sensors_step(&sen, &tr, &pins, b, sizeof b, &n);
+        for (i = 0; i < 2; i++) {
+            int relay, led, ch;
+            double servo;
+            for (ch = 0; ch < 4; ch++)
+                cs_fw_set_adc_mv(fw[i], ch, pins.adc_mv[ch]);
+            cs_fw_set_rc_pulse_us(fw[i], pins.rc_pulse_us);
+            cs_fw_uart_rx(fw[i], b, n);
+            assert_int_equal(cs_fw_advance_to(fw[i], t), 0);
+            cs_fw_read_outputs(fw[i], &relay, &servo, &led);
+            if (relay && relay_s[i] < 0)
+                relay_s[i] = t;
+            if (servo > 1500 && servo_s[i] < 0)
+                servo_s[i] = t;
+        }
+    }
+    wall = fwl_wall() - t0;
+    printf("[sensors -> pins, free fall from 6.000 s]\n");
+    for (i = 0; i < 2; i++) {
+        cs_fw_event ev[16];
+        int m = cs_fw_events(fw[i], ev, 16), j;
+        printf("%s: relay %.3f s, servo open %.3f s, trigger %s\n", cs_fw_kind_name(fw[i]),
+               relay_s[i], servo_s[i], cs_fw_trigger(fw[i]));
+        for (j = 0; j < m && j < 16; j++)
+            printf("  %6u ms %-9s -> %-9s %s\n", ev[j].time_ms, ev[j].from_name, ev[j].to_name,
+                   ev[j].cause_name);
+        assert_string_equal(cs_fw_trigger(fw[i]), "freefall");
+        /* first 0 g sample at the 6020 ms loop (sampled 0.5 ms after the tick), + 553 ms */
+        assert_true(relay_s[i] >= 6.553 && relay_s[i] <= 6.553 + 0.040);
+    }
+    printf("sil+pil lockstep: 8.0 s in %.3f s wall\n", wall);
+    assert_true(fabs(relay_s[0] - relay_s[1]) <= 0.020);
+    assert_true(fabs(servo_s[0] - servo_s[1]) <= 0.020);
+    cs_fw_destroy(fw[0]);
+    cs_fw_destroy(fw[1]);
+    cs_sensors_free(&sen);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_idle_and_errors),
         cmocka_unit_test(test_battery_sil_vs_pil),
         cmocka_unit_test(test_operator_sil_vs_pil),
+        cmocka_unit_test(test_sensor_freefall_sil_vs_pil),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
