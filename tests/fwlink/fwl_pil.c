@@ -7,12 +7,15 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include <cmocka.h>
 
 #include "fwl_script.h"
+#include "fwlink_layout_decl.h"
 #include "sensors.h"
 
 static double compare(const char *name, const fwl_script *sc, const char *trigger)
@@ -174,9 +177,39 @@ static void test_sensor_freefall_sil_vs_pil(void **state)
     cs_sensors_free(&sen);
 }
 
+/* The host's pack(1) copy of rec_state has the size avr-gcc gave the firmware's `state`
+ * (avr-nm -S); skipped when avr-nm is not installed. */
+static void test_avr_layout(void **state)
+{
+    const char *elf = getenv("CHUTESIM_FW_ELF");
+    char cmd[600], line[256];
+    unsigned long addr, size = 0;
+    char kind, name[64];
+    FILE *f;
+    (void)state;
+    if (!elf || !elf[0])
+        elf = "build/firmware/recovery.elf";
+    snprintf(cmd, sizeof cmd, "avr-nm -S '%s' 2>/dev/null", elf);
+    f = popen(cmd, "r");
+    if (!f)
+        skip();
+    while (fgets(line, sizeof line, f))
+        if (sscanf(line, "%lx %lx %c %63s", &addr, &size, &kind, name) == 4 &&
+            strcmp(name, "state") == 0)
+            break;
+        else
+            size = 0;
+    pclose(f);
+    if (!size)
+        skip();
+    printf("rec_state: AVR %lu bytes, host pack(1) %zu bytes\n", size, cs_fw_avr_rec_layout()->state_size);
+    assert_int_equal(size, cs_fw_avr_rec_layout()->state_size);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_avr_layout),
         cmocka_unit_test(test_idle_and_errors),
         cmocka_unit_test(test_battery_sil_vs_pil),
         cmocka_unit_test(test_operator_sil_vs_pil),
