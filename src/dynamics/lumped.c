@@ -39,6 +39,7 @@ typedef struct {
     double r_pl[3], r_sk[3], r_cp[3]; /* body-frame offsets from the CG */
     double R0, S0, Rp;
     double v_prev[3], w_prev[3];
+    double invI[3]; /* 1 / I_cur */
     double F_mom[3];
     double L_w[3]; /* angular momentum about the CG, ground frame */
     cs_dyn_sample s;
@@ -72,7 +73,7 @@ static void omega_from_L(lumped *L, double w[3])
     const dReal *R = dBodyGetRotation(L->b);
     double lb[3];
     rotT(R, L->L_w, lb);
-    for (int i = 0; i < 3; i++) lb[i] /= L->I_cur[i];
+    for (int i = 0; i < 3; i++) lb[i] *= L->invI[i];
     rot(R, lb, w);
 }
 
@@ -86,12 +87,20 @@ static void mid_omega(const lumped *L, const double w0[3], double dt, double out
     if (th < 1e-300) {
         double lb[3];
         rotT(R, lg, lb);
-        for (int i = 0; i < 3; i++) lb[i] /= L->I_cur[i];
+        for (int i = 0; i < 3; i++) lb[i] *= L->invI[i];
         rot(R, lb, out);
         return;
     }
     double k[3] = {w0[0] * 0.5 * dt / th, w0[1] * 0.5 * dt / th, w0[2] * 0.5 * dt / th};
-    double c = cos(th), sn = sin(th);
+    double c, sn;
+    if (th < 1e-3) { /* series: error < 1e-16 */
+        double t2 = th * th;
+        c = 1 - 0.5 * t2 + t2 * t2 / 24;
+        sn = th * (1 - t2 / 6);
+    } else {
+        c = cos(th);
+        sn = sin(th);
+    }
     /* body axes at mid-step: columns of Rot(k, th) R; b_i = Rot * column i */
     double col[3][3];
     for (int j = 0; j < 3; j++) {
@@ -101,7 +110,7 @@ static void mid_omega(const lumped *L, const double w0[3], double dt, double out
     }
     for (int i = 0; i < 3; i++) out[i] = 0;
     for (int j = 0; j < 3; j++) {
-        double lb = dot(col[j], lg) / L->I_cur[j];
+        double lb = dot(col[j], lg) * L->invI[j];
         for (int i = 0; i < 3; i++) out[i] += lb * col[j][i];
     }
 }
@@ -123,6 +132,7 @@ static void set_mass(lumped *L, double mass, const double I[3])
     dMassSetParameters(&dm, mass, 0, 0, 0, I[0], I[1], I[2], 0, 0, 0);
     dBodySetMass(L->b, &dm);
     memcpy(L->I_cur, I, sizeof L->I_cur);
+    for (int i = 0; i < 3; i++) L->invI[i] = 1 / I[i];
 }
 
 static void sys_mass(lumped *L)
@@ -238,10 +248,10 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
     for (int i = 0; i < 4; i++) s->quat[i] = q[i];
     rotT(R, w, s->omega_body);
     /* accelerations by difference over the step */
-    double a[3], al[3], axr[3];
+    double a[3], al[3], axr[3], idt = 1 / dt;
     for (int i = 0; i < 3; i++) {
-        a[i] = (vc[i] - L->v_prev[i]) / dt;
-        al[i] = (w[i] - L->w_prev[i]) / dt;
+        a[i] = (vc[i] - L->v_prev[i]) * idt;
+        al[i] = (w[i] - L->w_prev[i]) * idt;
         L->v_prev[i] = vc[i];
         L->w_prev[i] = w[i];
     }
@@ -250,8 +260,7 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
     if (!(L->mask & CS_F_GRAVITY)) g = 0;
     for (int i = 0; i < 3; i++) s->spec_force[i] = a[i] + axr[i] + wwr[i] + (i == 2 ? g : 0);
     rotT(R, s->spec_force, s->spec_force_body);
-    double zb[3] = {0, 0, 1};
-    rot(R, zb, s->canopy_axis);
+    s->canopy_axis[0] = R[2], s->canopy_axis[1] = R[6], s->canopy_axis[2] = R[10];
     if (L->canopy) {
         double sk[3];
         rot(R, L->r_sk, sk);
@@ -336,11 +345,9 @@ static void l_step(void *d, const cs_dyn_input *in, double dt)
         double rho = env->density(env, pcp[2]);
         double frac = in->inflation;
         if (L->mask & CS_F_CANOPY) {
-            double ax[3], ex[3], ey[3];
-            double zb[3] = {0, 0, 1}, xb[3] = {1, 0, 0}, yb[3] = {0, -1, 0};
-            rot(R, zb, ax);
-            rot(R, xb, ex);
-            rot(R, yb, ey);
+            /* columns of R: body z (axis), x, and -y (the paper's canopy frame) */
+            double ax[3] = {R[2], R[6], R[10]}, ex[3] = {R[0], R[4], R[8]};
+            double ey[3] = {-R[1], -R[5], -R[9]};
             cs_aero_canopy(m, L->aero, va, ax, ex, ey, rho, frac, L->R0, L->S0, s->F_canopy,
                            s->M_canopy, &s->alpha_sp_deg);
             dBodyAddForceAtPos(b, s->F_canopy[0], s->F_canopy[1], s->F_canopy[2], pcp[0], pcp[1],

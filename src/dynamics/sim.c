@@ -412,10 +412,13 @@ int cs_sim_step(cs_sim *s)
     }
     int canopy = !isnan(s->ev_t[CS_EV_LINE_STRETCH]);
     /* trigger, actuators */
-    if (!s->o.start_under_canopy) {
+    /* the timer has nothing left to decide once the door is open */
+    int poll = !s->o.start_under_canopy &&
+               !(s->trig == &s->timer && !isnan(s->ev_t[CS_EV_DOOR_OPEN]));
+    if (poll || (!s->o.start_under_canopy && !canopy)) {
         cs_sim_truth tr;
         fill_truth(s, &tr);
-        if (s->trig->poll(s->trig->ctx, &tr, t, &s->act) < 0) {
+        if (poll && s->trig->poll(s->trig->ctx, &tr, t, &s->act) < 0) {
             snprintf(s->msg, sizeof s->msg, "trigger %s: firmware link error at t = %.3f s",
                      s->trig->name ? s->trig->name : "?", t);
             s->status = -2;
@@ -488,7 +491,7 @@ int cs_sim_step(cs_sim *s)
     } else {
         in->kinematic = 0;
         memset(in->uav_force, 0, sizeof in->uav_force);
-        cs_battery_step(m, &s->uav.bat, 0, dt);
+        if (s->step % 10 == 0) cs_battery_step(m, &s->uav.bat, 0, 10 * dt); /* avionics only */
         double ts = t - s->ev_t[CS_EV_LINE_STRETCH];
         in->inflation = s->o.start_under_canopy ? 1 : cs_inflation_fraction(m, ts, s->tf);
     }

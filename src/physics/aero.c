@@ -13,6 +13,7 @@ struct cs_aero {
     int n;
     double x[CS_TABLE_MAX], y[T_N][CS_TABLE_MAX];
     gsl_interp *it[T_N];
+    gsl_interp_accel *acc[T_N]; /* lookup caches: mutable, so one cs_aero per thread */
     int have[T_N];
     double cd0;
 };
@@ -22,6 +23,8 @@ void cs_aero_free(cs_aero *a)
     if (!a) return;
     for (int k = 0; k < T_N; k++)
         if (a->it[k]) gsl_interp_free(a->it[k]);
+    for (int k = 0; k < T_N; k++)
+        if (a->acc[k]) gsl_interp_accel_free(a->acc[k]);
     free(a);
 }
 
@@ -56,7 +59,8 @@ cs_aero *cs_aero_create(const cs_model *m, char *err, size_t errsz)
         for (int i = 0; i < al->n; i++) a->y[k][i] = tb[k]->v[i];
         const gsl_interp_type *ty = al->n >= 3 ? gsl_interp_steffen : gsl_interp_linear;
         a->it[k] = gsl_interp_alloc(ty, (size_t)al->n);
-        if (!a->it[k] || gsl_interp_init(a->it[k], a->x, a->y[k], (size_t)al->n)) {
+        a->acc[k] = gsl_interp_accel_alloc();
+        if (!a->it[k] || !a->acc[k] || gsl_interp_init(a->it[k], a->x, a->y[k], (size_t)al->n)) {
             snprintf(err, errsz, "[parachute] %s: cannot build the interpolation", nm[k]);
             cs_aero_free(a);
             return NULL;
@@ -76,7 +80,7 @@ static double ev(const cs_aero *a, int k, double x, int odd)
     }
     if (x < a->x[0]) x = a->x[0];
     if (x > a->x[a->n - 1]) x = a->x[a->n - 1];
-    return s * gsl_interp_eval(a->it[k], a->x, a->y[k], x, NULL);
+    return s * gsl_interp_eval(a->it[k], a->x, a->y[k], x, a->acc[k]);
 }
 
 double cs_aero_cd(const cs_aero *a, double d) { return a->cd0 * ev(a, T_CD, d, 0); }

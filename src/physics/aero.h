@@ -6,7 +6,8 @@
 #include "model.h"
 
 /* Interpolators over parachute.alpha_deg for C_D/cd0, C_m and (optional) C_T, C_N.
- * Owned by the caller; cs_aero_free releases it. */
+ * Owned by the caller; cs_aero_free releases it. Holds GSL lookup caches: use one cs_aero
+ * per thread. */
 typedef struct cs_aero cs_aero;
 
 /* Build from the model (steffen interpolation, monotone, no overshoot). NULL on error
