@@ -59,11 +59,11 @@ struct cs_sim {
     double tf, v_stretch, q_stretch, rho_stretch;
     double deploy_pos[3];
     /* results */
-    double peak_F, peak_F_t, peak_F_v, peak_T, peak_g, max_swing;
+    double peak_F, peak_F_t, peak_F_v, peak_T, peak_a2, min_axis_z;
     double td_t, td_v, td_vel[3], td_pos[3];
     double vz_sum, vz_wsum; /* for the steady descent: last second before touchdown */
     double vz_hist[2048];
-    int vz_n, vz_i;
+    int vz_n, vz_i, vz_every, vz_len;
     double wall_s;
     double e_limit;
     /* log */
@@ -257,7 +257,14 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     double h0 = o->start_under_canopy ? o->pos[2] : pos[2];
     s->e_limit = mt * (0.5 * (v0 + 300) * (v0 + 300) + g * (h0 + 1000)) + 0.5 * 1e5;
     s->next_log = 0;
-    s->peak_F = s->peak_T = s->peak_g = s->max_swing = 0;
+    s->peak_F = s->peak_T = s->peak_a2 = 0;
+    s->min_axis_z = 1;
+    int nh = (int)(sizeof s->vz_hist / sizeof s->vz_hist[0]);
+    s->vz_every = (int)ceil(0.5 / (s->dt * nh));
+    if (s->vz_every < 1) s->vz_every = 1;
+    s->vz_len = (int)(0.5 / (s->dt * s->vz_every) + 0.5);
+    if (s->vz_len > nh) s->vz_len = nh;
+    if (s->vz_len < 1) s->vz_len = 1;
     return s;
 }
 
@@ -293,6 +300,11 @@ static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
 
 static double norm3(const double a[3]) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
 static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
 
 /* Divergence guard: 0 fine, -1 with the diagnostic in s->msg. */
@@ -303,7 +315,8 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
         bad = "non-finite force";
     else if (!finite3(d->pos) || !finite3(d->vel) || !finite3(d->omega_body) || !isfinite(d->energy_J))
         bad = "non-finite state";
-    else if (d->energy_J > s->e_limit || norm3(d->vel) > 500 || norm3(d->omega_body) > 1000)
+    else if (d->energy_J > s->e_limit || dot3(d->vel, d->vel) > 500 * 500 ||
+             dot3(d->omega_body, d->omega_body) > 1000 * 1000)
         bad = "runaway energy";
     if (!bad) return 0;
     struct {
@@ -518,31 +531,27 @@ int cs_sim_step(cs_sim *s)
                       norm3(d->vel));
             s->phase = CS_PH_DESCENT;
         }
-        double F = norm3(d->F_canopy);
-        if (F > s->peak_F) {
-            s->peak_F = F;
+        /* peaks compared squared (sqrt only when a new peak is found) */
+        const double *fc = d->F_canopy, *sf = d->spec_force;
+        double F2 = fc[0] * fc[0] + fc[1] * fc[1] + fc[2] * fc[2];
+        if (F2 > s->peak_F * s->peak_F) {
+            s->peak_F = sqrt(F2);
             s->peak_F_t = ts;
             s->peak_F_v = norm3(d->vel);
         }
         if (d->line_tension_N > s->peak_T) s->peak_T = d->line_tension_N;
-        double ag = norm3(d->spec_force) / m->env_gravity_mps2;
-        if (ag > s->peak_g) s->peak_g = ag;
+        double a2 = sf[0] * sf[0] + sf[1] * sf[1] + sf[2] * sf[2];
+        if (a2 > s->peak_a2) s->peak_a2 = a2;
         if (!isnan(s->ev_t[CS_EV_FULL_INFLATION])) {
-            double c = d->canopy_axis[2];
-            double sw = acos(c > 1 ? 1 : c < -1 ? -1 : c) * 180 / M_PI;
-            if (sw > s->max_swing) s->max_swing = sw;
+            if (d->canopy_axis[2] < s->min_axis_z) s->min_axis_z = d->canopy_axis[2];
+        } else {
+            s->vz_n = s->vz_i = 0; /* the steady descent starts at full inflation */
         }
         /* vertical speed over the last 0.5 s after full inflation, for the steady descent */
-        if (isnan(s->ev_t[CS_EV_FULL_INFLATION])) s->vz_n = s->vz_i = 0;
-        int nh = (int)(sizeof s->vz_hist / sizeof s->vz_hist[0]);
-        int every = (int)ceil(0.5 / (dt * nh));
-        if (every < 1) every = 1;
-        int nw = (int)(0.5 / (dt * every) + 0.5);
-        if (nw < nh) nh = nw < 1 ? 1 : nw;
-        if (s->step % every == 0) {
+        if (s->step % s->vz_every == 0) {
             s->vz_hist[s->vz_i] = -d->vel[2];
-            s->vz_i = (s->vz_i + 1) % nh;
-            if (s->vz_n < nh) s->vz_n++;
+            s->vz_i = (s->vz_i + 1) % s->vz_len;
+            if (s->vz_n < s->vz_len) s->vz_n++;
         }
     }
     /* touchdown within the step (interpolated) */
@@ -638,12 +647,13 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
         o->peak_opening_time_s = s->peak_F_t;
         o->speed_at_peak_mps = s->peak_F_v;
         o->peak_line_tension_N = s->peak_T;
-        o->peak_payload_accel_g = s->peak_g;
+        o->peak_payload_accel_g = sqrt(s->peak_a2) / m->env_gravity_mps2;
         o->mass_ratio = cs_mass_ratio(mt, s->rho_stretch, cs_model_cds0(m), s->v_stretch, s->tf);
         o->shock_factor = s->q_stretch > 0 ? s->peak_F / (s->q_stretch * cs_model_cds0(m)) : NAN;
     }
     if (!isnan(ev[CS_EV_FULL_INFLATION])) {
-        o->max_swing_deg = s->max_swing;
+        double c = s->min_axis_z > 1 ? 1 : s->min_axis_z < -1 ? -1 : s->min_axis_z;
+        o->max_swing_deg = acos(c) * 180 / M_PI;
         for (size_t i = 0; i < s->n_events; i++)
             if (s->events[i].ev == CS_EV_FULL_INFLATION) {
                 /* altitude at full inflation: from the log, nearest row */
