@@ -58,6 +58,7 @@ struct cs_sim {
     double servo_open_t; /* first time the servo commanded open (NaN) */
     double tf, v_stretch, q_stretch, rho_stretch;
     double deploy_pos[3];
+    double fi_alt; /* altitude at full inflation */
     /* results */
     double peak_F, peak_F_t, peak_F_v, peak_T, peak_a2, min_axis_z;
     double td_t, td_v, td_vel[3], td_pos[3];
@@ -223,6 +224,7 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
         s->phase = CS_PH_DESCENT;
         s->in.inflation = 1;
         memcpy(s->deploy_pos, o->pos, sizeof s->deploy_pos);
+        s->fi_alt = o->pos[2];
     } else {
         memcpy(di.pos, pos, sizeof di.pos);
         memcpy(di.vel, vel, sizeof di.vel);
@@ -529,6 +531,7 @@ int cs_sim_step(cs_sim *s)
         if (isnan(s->ev_t[CS_EV_FULL_INFLATION]) && ts >= s->tf - 1e-9) {
             add_event(s, CS_EV_FULL_INFLATION, s->t, "%.1f m altitude, %.2f m/s", d->pos[2],
                       norm3(d->vel));
+            s->fi_alt = d->pos[2];
             s->phase = CS_PH_DESCENT;
         }
         /* peaks compared squared (sqrt only when a new peak is found) */
@@ -654,17 +657,7 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
     if (!isnan(ev[CS_EV_FULL_INFLATION])) {
         double c = s->min_axis_z > 1 ? 1 : s->min_axis_z < -1 ? -1 : s->min_axis_z;
         o->max_swing_deg = acos(c) * 180 / M_PI;
-        for (size_t i = 0; i < s->n_events; i++)
-            if (s->events[i].ev == CS_EV_FULL_INFLATION) {
-                /* altitude at full inflation: from the log, nearest row */
-                size_t n;
-                const cs_sim_row *r = cs_sim_rows(s, &n);
-                for (size_t k = 0; k < n; k++)
-                    if (r[k].t_s >= ev[CS_EV_FULL_INFLATION] - 1e-9) {
-                        o->full_inflation_altitude_m = r[k].d.pos[2];
-                        break;
-                    }
-            }
+        o->full_inflation_altitude_m = s->fi_alt;
     }
     if (s->vz_n > 0) {
         double sum = 0;
