@@ -54,6 +54,9 @@ typedef struct {
     mb_elem *el;
     int n_el, n_lines, S;
     int ejected, stretched, deployed_bodies;
+    unsigned char *held; /* per node: 1 while still packed in the bag (line-first payout) */
+    int conf_held, n_held;
+    double riser_raw_N, riser_filt_N, peak_riser_raw_N; /* riser tension: per step, 100 Hz low-pass */
     double t_eject;
     double m_uav, m_pack, m_canopy, m_node, m_conf, ma, ma_prev;
     double R0, S0, Rp, zc_full, Ia_unit, It_unit; /* shell inertia per kg at full size */
@@ -149,9 +152,11 @@ static void end_point(const mb *M, const mb_elem *e, int which_b, double p[3], d
     }
 }
 
+static double held_mass(const mb *M);
+
 static void set_canopy_mass(mb *M, double f)
 {
-    double mt = M->m_canopy + M->ma;
+    double mt = M->m_canopy + M->ma + (M->held ? held_mass(M) : 0);
     double s = f > 0.05 ? f : 0.05; /* inertia grows with the radius squared ~ f */
     dMass dm;
     dMassSetParameters(&dm, mt, 0, 0, 0, mt * M->It_unit * s, mt * M->It_unit * s,
@@ -197,6 +202,7 @@ static void build_system(mb *M, const double p_attach[3], const double v0[3], co
     M->conf = dBodyCreate(M->w);
     set_point_mass(M->conf, M->m_conf);
     M->nodes = calloc((size_t)N * (S - 1), sizeof *M->nodes);
+    M->held = calloc((size_t)N * (S - 1), 1);
     M->el = calloc((size_t)N * S + 1, sizeof *M->el);
     M->n_el = 0;
     double Ltot = L + lr;
@@ -296,6 +302,88 @@ static void fix_topology(mb *M)
         }
 }
 
+/* Payout until line stretch (PHYSICS 2, deployment sequence): the bag (canopy body) flies
+ * on its own after the spring throws it; the lines leave the bag line-first and lie straight
+ * between the payload attachment and the bag, carrying no load (the small stripping force
+ * is neglected). Until the bag is stretch_fraction of (riser + lines) away, the riser and
+ * line nodes are placed kinematically (disabled bodies, their mass carried by the bag). At
+ * line stretch every node is released on the straight line at its station with the
+ * velocity varying linearly from the payload to the bag, so the snatch load builds up in
+ * the elastic elements as they take up the relative velocity. */
+static void hold_all(mb *M)
+{
+    int nn = M->n_lines * (M->S - 1);
+    M->conf_held = 1;
+    dBodyDisable(M->conf);
+    for (int i = 0; i < nn; i++) {
+        M->held[i] = 1;
+        dBodyDisable(M->nodes[i]);
+    }
+    M->n_held = nn;
+}
+
+static double held_mass(const mb *M)
+{
+    return M->n_held * M->m_node + (M->conf_held ? M->m_conf : 0);
+}
+
+static void place(dBodyID b, const double att[3], const double va[3], const double pb[3],
+                  const double vb[3], double f, double fp, int set_vel)
+{
+    /* position at fraction fp of the attach->bag segment, velocity at fraction f */
+    dBodySetPosition(b, att[0] + fp * (pb[0] - att[0]), att[1] + fp * (pb[1] - att[1]),
+                     att[2] + fp * (pb[2] - att[2]));
+    if (set_vel)
+        dBodySetLinearVel(b, va[0] + f * (vb[0] - va[0]), va[1] + f * (vb[1] - va[1]),
+                          va[2] + f * (vb[2] - va[2]));
+}
+
+/* Returns 1 at the step the lines are stretched. */
+static int payout(mb *M)
+{
+    if (M->stretched) return 0;
+    const cs_model *m = M->m;
+    double att[3], vatt[3], rel[3] = {0, 0, M->r_attach};
+    body_point(M->payload, rel, att);
+    body_point_vel(M->payload, rel, vatt);
+    const dReal *pc = dBodyGetPosition(M->canopy), *vc = dBodyGetLinearVel(M->canopy);
+    double pb[3] = {pc[0], pc[1], pc[2]}, vb[3] = {vc[0], vc[1], vc[2]};
+    double dv[3] = {pb[0] - att[0], pb[1] - att[1], pb[2] - att[2]};
+    double d = sqrt(dot3(dv, dv)), lr = m->parachute_riser_length_m;
+    double L = m->parachute_line_length_m, Lt = lr + L;
+    int S = M->S, go = d >= m->multibody_stretch_fraction * Lt;
+    double dd = d > 1e-9 ? d : 1e-9;
+    /* station s along riser + line; while paying out, nodes beyond d are in the bag */
+    double s0 = lr;
+    double f = (s0 < d ? s0 : d) / dd;
+    place(M->conf, att, vatt, pb, vb, go ? s0 / Lt : f, go ? s0 / Lt * (d / dd) : f, go);
+    for (int i = 0; i < M->n_lines; i++)
+        for (int j = 1; j < S; j++) {
+            double st = lr + L * j / S;
+            double fr = go ? st / Lt : (st < d ? st : d) / dd;
+            place(M->nodes[i * (S - 1) + j - 1], att, vatt, pb, vb, fr, fr, go);
+        }
+    if (!go) return 0;
+    /* release: every body joins the dynamics, the bag keeps only the canopy's mass */
+    M->conf_held = 0;
+    dBodyEnable(M->conf);
+    int nn = M->n_lines * (S - 1);
+    for (int k = 0; k < nn; k++) {
+        M->held[k] = 0;
+        dBodyEnable(M->nodes[k]);
+    }
+    M->n_held = 0;
+    M->stretched = 1;
+    M->s.line_stretched = 1;
+    return 1;
+}
+
+static int elem_held(const mb *M, const mb_elem *e)
+{
+    (void)e;
+    return !M->stretched;
+}
+
 static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_init *in, char *err,
                        size_t errsz)
 {
@@ -324,7 +412,8 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
     M->m_canopy = m->parachute_mass_kg;
     /* line mass: nodes carry it, the confluence a share of one segment per line */
     M->m_node = m->parachute_lines_mass_kg / (M->n_lines * M->S);
-    M->m_conf = M->m_node * M->n_lines * 0.5 + 0.005;
+    M->m_conf = M->m_node * M->n_lines * 0.5 + 0.005; /* half segments + a 5 g link */
+    M->m_canopy += M->m_node * M->n_lines * 0.5;          /* the skirt-end half segments */
     M->m_pack = M->m_canopy + m->parachute_lines_mass_kg;
     M->R0 = m->parachute_diameter_m / 2;
     M->S0 = cs_model_s0(m);
@@ -342,6 +431,9 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
 
     if (g_ode_users_mb++ == 0) dInitODE2(0);
     M->w = dWorldCreate();
+    /* QuickStep reorders constraints with ODE's global random generator: seed it per run so
+     * that a run is reproducible even after other runs in the same process */
+    dRandSetSeed((unsigned long)m->sim_seed);
     dWorldSetGravity(M->w, 0, 0, 0);
     dWorldSetQuickStepNumIterations(M->w, m->multibody_iterations);
     dWorldSetCFM(M->w, 1e-9);
@@ -387,6 +479,7 @@ static void mb_destroy(void *d)
     cs_aero_free(M->aero);
     free(M->nodes);
     free(M->el);
+    free(M->held);
     free(M);
 }
 
@@ -410,6 +503,7 @@ static void line_drag(mb *M, double Fsum[3])
     for (int i = 0; i < N; i++)
         for (int j = 1; j < S; j++) {
             dBodyID b = M->nodes[i * (S - 1) + j - 1];
+            if (M->held[i * (S - 1) + j - 1]) continue;
             const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b);
             const dReal *pa = j > 1 ? dBodyGetPosition(M->nodes[i * (S - 1) + j - 2])
                                     : dBodyGetPosition(M->conf);
@@ -463,13 +557,15 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
         dBodyAddForce(M->payload, s->F_payload[0], s->F_payload[1], s->F_payload[2]);
     }
     if (M->deployed_bodies) {
-        dBodyAddForce(M->conf, 0, 0, -M->m_conf * g);
+        payout(M);
+        if (!M->conf_held) dBodyAddForce(M->conf, 0, 0, -M->m_conf * g);
         int nn = M->n_lines * (M->S - 1);
-        for (int i = 0; i < nn; i++) dBodyAddForce(M->nodes[i], 0, 0, -M->m_node * g);
-        dBodyAddForce(M->canopy, 0, 0, -M->m_canopy * g);
+        for (int i = 0; i < nn; i++)
+            if (!M->held[i]) dBodyAddForce(M->nodes[i], 0, 0, -M->m_node * g);
+        dBodyAddForce(M->canopy, 0, 0, -(M->m_canopy + held_mass(M)) * g);
         s->F_gravity[2] -= (M->m_conf + nn * M->m_node + M->m_canopy) * g;
         double Fl[3] = {0, 0, 0};
-        if (M->mask & CS_F_PAYLOAD) line_drag(M, Fl);
+        if ((M->mask & CS_F_PAYLOAD) && M->stretched) line_drag(M, Fl);
         /* canopy aerodynamics at the centre of pressure */
         const dReal *R = dBodyGetRotation(M->canopy);
         double rel_cp[3] = {0, 0, m->multibody_canopy_cp_offset * M->Rp}, pcp[3], vcp[3], wd[3],
@@ -516,6 +612,7 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
             e->j = 0;
             e->tension_N = 0;
             if (e->line >= 0 && M->broken[e->line] == 2) continue;
+            if (elem_held(M, e)) continue;
             double pa[3], va_[3], pb[3], vb[3];
             end_point(M, e, 0, pa, va_);
             end_point(M, e, 1, pb, vb);
@@ -549,7 +646,7 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
     M->new_break = -1;
     memset(M->line_tension, 0, sizeof M->line_tension);
     memset(M->F_lines_payload, 0, sizeof M->F_lines_payload);
-    s->line_tension_N = 0;
+    double riser = 0;
     if (M->deployed_bodies) {
         for (int k = 0; k < M->n_el; k++) {
             mb_elem *e = &M->el[k];
@@ -558,12 +655,18 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
             double t = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
             e->tension_N = t;
             if (e->line < 0) {
-                s->line_tension_N = t;
+                riser = t;
                 for (int i = 0; i < 3; i++) M->F_lines_payload[i] = e->fb.f2[i];
             } else if (t > M->line_tension[e->line]) {
                 M->line_tension[e->line] = t;
             }
         }
+        /* reported tension: 100 Hz first-order low-pass, what a load cell would show; the
+         * per-step value carries the unresolved vibration of the light line nodes */
+        double a = dt / (dt + 1.0 / (2 * M_PI * 100.0));
+        M->riser_raw_N = riser;
+        if (riser > M->peak_riser_raw_N) M->peak_riser_raw_N = riser;
+        M->riser_filt_N += a * (riser - M->riser_filt_N);
         for (int i = 0; i < M->n_lines; i++) {
             if (M->line_tension[i] > M->peak_line_tension[i])
                 M->peak_line_tension[i] = M->line_tension[i];
@@ -572,19 +675,9 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
                 M->new_break = i;
             }
         }
-        /* line stretch: the canopy reaches the end of its lines */
-        if (!M->stretched) {
-            double att[3], rel[3] = {0, 0, M->r_attach};
-            body_point(M->payload, rel, att);
-            const dReal *pc = dBodyGetPosition(M->canopy);
-            double dv[3] = {pc[0] - att[0], pc[1] - att[1], pc[2] - att[2]};
-            double Ltot = m->parachute_line_length_m + m->parachute_riser_length_m;
-            if (sqrt(dot3(dv, dv)) >= m->multibody_stretch_fraction * Ltot) {
-                M->stretched = 1;
-                s->line_stretched = 1;
-            }
-        }
     }
+
+    s->line_tension_N = M->riser_filt_N;
 
     /* sample */
     const dReal *p = dBodyGetPosition(M->payload), *v = dBodyGetLinearVel(M->payload);
@@ -688,6 +781,11 @@ static void mb_event(void *d, int ev, const cs_dyn_input *in)
         /* pack leaves from the attachment point with everything packed at one place */
         build_system(M, att, vu, up, ve, 0.0, 0);
         fix_topology(M);
+        hold_all(M);
+        set_canopy_mass(M, 0);
+        /* the whole pack (canopy + packed lines) leaves at the eject speed */
+        const dReal *pc = dBodyGetPosition(M->canopy);
+        (void)pc;
         memcpy(M->v_prev, vu, sizeof M->v_prev);
     } else if (ev == CS_DYN_EV_LINE_STRETCH) {
         M->stretched = 1;
@@ -758,6 +856,11 @@ double cs_mb_peak_line_tension(const void *d, int *which)
 int cs_mb_new_break(const void *d)
 {
     return ((const mb *)d)->new_break;
+}
+
+double cs_mb_peak_riser_raw(const void *d)
+{
+    return ((const mb *)d)->peak_riser_raw_N;
 }
 
 double cs_mb_riser_stretch(const void *d)

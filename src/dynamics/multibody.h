@@ -14,6 +14,9 @@ int cs_mb_line_nodes(const void *d, int line, double *xyz);
 double cs_mb_line_tension(const void *d, int line);
 /* Peak over the run and over lines [N]; *which gets the line index. */
 double cs_mb_peak_line_tension(const void *d, int *which);
+/* Peak per-step (unfiltered) riser tension over the run [N]. The sample's line_tension_N
+ * is the riser tension through a 100 Hz first-order low-pass. */
+double cs_mb_peak_riser_raw(const void *d);
 /* Index of a line that passed its breaking strength in the last step, or -1. */
 int cs_mb_new_break(const void *d);
 /* Current stretch of the riser and of one whole line [m] (negative: slack). */
