@@ -1,27 +1,38 @@
 #!/usr/bin/env bash
-# chutesim benchmarks (machine: 2 cores). Prints real-time factors and throughput.
-#   scripts/bench.sh [REPEATS]   (default 5; medians reported)
+# chutesim benchmarks, machine: 2 cores. Medians over REPEATS runs of whole commands.
+#   scripts/bench.sh [REPEATS]   (default 5)
+# Prints real-time factors (simulated seconds per wall second of the simulation loop, logging
+# on, 1 ms step), PIL speed (simulated MCU seconds per wall second) and rendering throughput.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 N=${1:-5}
 [ -x build/chutesim ] || scripts/setup.sh >/dev/null
 CS=build/chutesim
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
-median() { sort -g | awk '{a[NR]=$1} END{print (NR%2)? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
-rtf() { # dynamics firmware
+median() { sort -g | awk '{a[NR]=$1} END{if (NR==0) print "n/a"; else print (NR%2)? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
+rtf() { # dynamics firmware [--set ...]
+  local dyn=$1 fw=$2; shift 2
   for i in $(seq "$N"); do
-    $CS run --dynamics "$1" --firmware "$2" --out "$T/r" --force --json 2>/dev/null \
-      | python3 -c 'import json,sys; d=json.load(sys.stdin); print(d["real_time_factor"] or 0)'
+    $CS run --dynamics "$dyn" --firmware "$fw" --out "$T/r" --force --json "$@" 2>/dev/null \
+      | python3 -c 'import json,sys; d=json.load(sys.stdin); print(round(d["real_time_factor"] or 0, 1))' || true
   done | median
 }
-echo "chutesim bench on $(nproc) cores, $N repeats, medians"
-echo "2dof      real-time factor: $(rtf 2dof none)x"
-if $CS run --dynamics lumped --firmware none --out "$T/p" --force >/dev/null 2>&1; then
-  echo "lumped    real-time factor: $(rtf lumped none)x (goal >= 2000x, 1 ms step, logging on)"
+echo "chutesim bench: $(nproc) cores, $(uname -m), $N repeats, medians; Slybird mission (models/slybird.ini)"
+printf "%-44s %s\n" "2-DOF real-time factor" "$(rtf 2dof none)x"
+printf "%-44s %s\n" "lumped real-time factor (goal >= 2000x)" "$(rtf lumped none)x"
+printf "%-44s %s\n" "multibody 16 lines x 4 segments (goal >= 50x)" "$(rtf multibody none --set multibody.segments=4)x"
+printf "%-44s %s\n" "multibody 16 lines x 8 segments (default)" "$(rtf multibody none --set multibody.segments=8)x"
+if $CS run --dynamics lumped --firmware sil --out "$T/s" --force >/dev/null 2>&1; then
+  printf "%-44s %s\n" "lumped + SIL firmware real-time factor" "$(rtf lumped sil)x"
 fi
-if $CS run --dynamics multibody --firmware none --out "$T/p2" --force >/dev/null 2>&1; then
-  echo "multibody real-time factor: $(rtf multibody none)x (goal >= 50x)"
+if [ -x build/src/fwlink/cs_pil_bench ]; then
+  for i in $(seq "$N"); do build/src/fwlink/cs_pil_bench 2>/dev/null | sed -n 's/.*= \([0-9.]*\) x real time.*/\1/p'; done \
+    | median | xargs printf "%-44s %sx real time (goal >= 2x)\n" "PIL: MCU seconds per wall second"
+fi
+if $CS run --dynamics lumped --firmware pil --out "$T/p" --force >/dev/null 2>&1; then
+  printf "%-44s %s\n" "lumped + PIL firmware real-time factor" "$(rtf lumped pil)x"
 fi
 if [ -x build/src/render/cs_render_bench ]; then
-  build/src/render/cs_render_bench
+  for i in $(seq "$N"); do build/src/render/cs_render_bench 2>/dev/null | sed -n 's/.*= \([0-9.]*\) frames\/s.*/\1/p'; done \
+    | median | xargs printf "%-44s %s frames/s (goal >= 30, PNG included)\n" "render 1280x720, 30 fps"
 fi
