@@ -1,0 +1,182 @@
+/* Firmware in the loop as a sim trigger. See fwlink_trigger.h. */
+#include "fwlink_trigger.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sensors.h"
+
+typedef struct {
+    cs_fw *fw;
+    cs_sensors sens;
+    double home_lat, home_lon, home_alt_msl;
+    int triggered;          /* the firmware's first trigger is known */
+    const char *reason;     /* static string from the firmware link */
+    double next_trig_check; /* next time the (PIL: RAM) trigger word is read */
+} fw_ctx;
+
+#define NMEA_CHUNK 512
+
+static int fw_poll(void *vctx, const cs_sim_truth *tr, double t_s, cs_actuators *out)
+{
+    fw_ctx *c = vctx;
+    cs_sensor_truth st;
+    cs_sensor_pins pins;
+    uint8_t nmea[NMEA_CHUNK];
+    size_t n = 0;
+    memset(&st, 0, sizeof st);
+    st.t_s = t_s;
+    memcpy(st.f_body_mps2, tr->spec_force_body, sizeof st.f_body_mps2);
+    cs_sensor_enu_to_geodetic(c->home_lat, c->home_lon, c->home_alt_msl, tr->pos[0], tr->pos[1],
+                              tr->pos[2], &st.lat_deg, &st.lon_deg, &st.alt_msl_m);
+    memcpy(st.vel_enu_mps, tr->vel, sizeof st.vel_enu_mps);
+    st.batt_soc = tr->battery_soc;
+    st.motor_current_A = tr->motor_current_A;
+    /* the sim's battery model gives the terminal voltage (with sag) directly */
+    st.batt_terminal_v = tr->battery_v > 0 ? tr->battery_v : 1e-6;
+    st.rc_pulse_us = tr->rc_pulse_us;
+    st.gps_available = tr->gps_valid;
+    cs_sensors_step(&c->sens, &st, &pins, nmea, sizeof nmea, &n);
+    for (int ch = 0; ch < 4; ch++) cs_fw_set_adc_mv(c->fw, ch, pins.adc_mv[ch]);
+    if (n) cs_fw_uart_rx(c->fw, nmea, n);
+    /* more bytes than a chunk cannot have started within one step, but drain anyway */
+    while (n == sizeof nmea) {
+        n = cs_nmea_writer_pull(&c->sens.nmea, t_s, nmea, sizeof nmea);
+        if (n) cs_fw_uart_rx(c->fw, nmea, n);
+    }
+    cs_fw_set_rc_pulse_us(c->fw, pins.rc_pulse_us);
+    if (cs_fw_advance_to(c->fw, t_s) < 0) return -1;
+    int relay = 0;
+    double servo = 0;
+    cs_fw_read_outputs(c->fw, &relay, &servo, NULL);
+    out->relay = relay;
+    out->servo_us = servo;
+    /* the trigger word: on every relay change and at the firmware's loop rate */
+    if (!c->triggered && (relay || t_s >= c->next_trig_check)) {
+        c->next_trig_check = t_s + 0.02;
+        const char *w = cs_fw_trigger(c->fw);
+        if (w && strcmp(w, "none") != 0) {
+            c->triggered = 1;
+            c->reason = w;
+        }
+    }
+    out->detected = c->triggered;
+    out->reason = c->triggered ? c->reason : NULL;
+    return 0;
+}
+
+int cs_fw_trigger_create(const cs_model *m, const char *firmware, cs_trigger *out, char *err,
+                         size_t errsz)
+{
+    cs_fw_kind kind;
+    memset(out, 0, sizeof *out);
+    if (firmware && !strcmp(firmware, "sil"))
+        kind = CS_FW_SIL;
+    else if (firmware && !strcmp(firmware, "pil"))
+        kind = CS_FW_PIL;
+    else {
+        snprintf(err, errsz, "unknown firmware '%s' (allowed: none|sil|pil)",
+                 firmware ? firmware : "");
+        return 2;
+    }
+    fw_ctx *c = calloc(1, sizeof *c);
+    if (!c) {
+        snprintf(err, errsz, "out of memory");
+        return 2;
+    }
+    cs_sensor_params p;
+    cs_sensor_params_default(&p);
+    p.acc_range_g = m->sensors_acc_range_g;
+    p.acc_noise_mg = m->sensors_acc_noise_mg;
+    p.acc_bias_sigma_mg = m->sensors_acc_bias_sigma_mg;
+    p.acc_bandwidth_hz = m->sensors_acc_bandwidth_hz;
+    p.gps_fix_hz = m->sensors_gps_fix_hz;
+    p.gps_latency_s = m->sensors_gps_latency_s;
+    p.gps_pos_sigma_m = m->sensors_gps_pos_sigma_m;
+    p.gps_alt_sigma_m = m->sensors_gps_alt_sigma_m;
+    p.gps_noise_tau_s = m->sensors_gps_noise_tau_s;
+    p.gps_dropout_prob = m->sensors_gps_dropout_prob;
+    p.gps_sats = m->sensors_gps_sats;
+    p.batt_cells = m->uav_battery_cells;
+    p.batt_rint_ohm = m->uav_battery_rint_ohm;
+    p.batt_div_ratio = m->sensors_battery_divider;
+    /* a stream of its own, derived from sim.seed (the turbulence uses sim.seed itself) */
+    p.seed = 1000003UL * (unsigned long)m->sim_seed + 7UL;
+    char e2[256];
+    if (cs_sensors_init(&c->sens, &p, e2, sizeof e2)) {
+        snprintf(err, errsz, "sensor model: %s", e2);
+        free(c);
+        return 2;
+    }
+    c->fw = cs_fw_create(kind, NULL, e2, sizeof e2);
+    if (!c->fw) {
+        snprintf(err, errsz, "%s%s", e2,
+                 kind == CS_FW_PIL ? " (build it with: cmake --build build --target recovery_avr,"
+                                     " or set CHUTESIM_FW_ELF)"
+                                   : "");
+        cs_sensors_free(&c->sens);
+        free(c);
+        return 2;
+    }
+    c->home_lat = m->sensors_home_lat_deg;
+    c->home_lon = m->sensors_home_lon_deg;
+    c->home_alt_msl = m->env_field_elevation_m;
+    out->name = kind == CS_FW_PIL ? "pil" : "sil";
+    out->poll = fw_poll;
+    out->ctx = c;
+    return 0;
+}
+
+void cs_fw_trigger_destroy(cs_trigger *t)
+{
+    if (!t || t->poll != fw_poll || !t->ctx) return;
+    fw_ctx *c = t->ctx;
+    cs_fw_destroy(c->fw);
+    cs_sensors_free(&c->sens);
+    free(c);
+    t->ctx = NULL;
+}
+
+cs_fw *cs_fw_trigger_fw(const cs_trigger *t)
+{
+    if (!t || t->poll != fw_poll || !t->ctx) return NULL;
+    return ((fw_ctx *)t->ctx)->fw;
+}
+
+int cs_fw_trigger_write_events(const cs_trigger *t, const char *path)
+{
+    cs_fw *fw = cs_fw_trigger_fw(t);
+    if (!fw) return -1;
+    cs_fw_event ev[16];
+    int n = cs_fw_events(fw, ev, 16);
+    if (n > 16) n = 16;
+    char tmp[1200];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "w");
+    if (!f) return -1;
+    fprintf(f, "t_s,from,to,cause\n");
+    for (int i = 0; i < n; i++)
+        fprintf(f, "%.3f,%s,%s,%s\n", ev[i].time_ms * 1e-3, ev[i].from_name, ev[i].to_name,
+                ev[i].cause_name);
+    if (fclose(f) != 0 || rename(tmp, path) != 0) {
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+double cs_fw_trigger_event_time(const cs_trigger *t, const char *name)
+{
+    cs_fw *fw = cs_fw_trigger_fw(t);
+    if (!fw) return NAN;
+    cs_fw_event ev[16];
+    int n = cs_fw_events(fw, ev, 16);
+    if (n > 16) n = 16;
+    for (int i = 0; i < n; i++)
+        if ((ev[i].to_name && !strcmp(ev[i].to_name, name) && ev[i].from != ev[i].to) ||
+            (ev[i].cause_name && !strcmp(ev[i].cause_name, name)))
+            return ev[i].time_ms * 1e-3;
+    return NAN;
+}
