@@ -9,6 +9,7 @@
 
 #include "atmosphere.h"
 #include "inflation.h"
+#include "multibody.h"
 #include "turbulence.h"
 #include "twodof.h"
 #include "uav.h"
@@ -16,7 +17,7 @@
 
 static const char *k_events[CS_EV_COUNT] = {"failure",   "detection",    "motor_cut",
                                             "door_open", "pack_ejection", "line_stretch",
-                                            "full_inflation", "touchdown"};
+                                            "full_inflation", "touchdown", "line_overload"};
 static const char *k_phases[] = {"cruise", "failure", "deploying", "inflating", "descent", "landed"};
 
 const char *cs_event_name(int ev) { return ev >= 0 && ev < CS_EV_COUNT ? k_events[ev] : "?"; }
@@ -70,6 +71,9 @@ struct cs_sim {
     /* log */
     cs_sim_row *rows;
     size_t n_rows, cap_rows;
+    double *lines_log; /* multibody: per row, lines x (segments + 1) x 3 node coordinates */
+    size_t lines_stride, lines_rows;
+    double peak_line1; /* multibody: most loaded single line */
     double next_log;
 };
 
@@ -276,6 +280,7 @@ void cs_sim_destroy(cs_sim *s)
     if (s->dyn) s->ops->destroy(s->dyn);
     cs_turb_free(&s->turb);
     free(s->rows);
+    free(s->lines_log);
     free(s);
 }
 
@@ -288,6 +293,19 @@ static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
         if (!r) return;
         s->rows = r;
         s->cap_rows = nc;
+    }
+    if (s->ops == &cs_dyn_multibody) {
+        int nl = cs_mb_line_count(s->dyn), ns = cs_mb_segments(s->dyn);
+        size_t stride = (size_t)nl * (ns + 1) * 3;
+        if (s->lines_rows < s->cap_rows || !s->lines_log) {
+            double *nlg = realloc(s->lines_log, s->cap_rows * stride * sizeof *nlg);
+            if (!nlg) return;
+            s->lines_log = nlg;
+        }
+        s->lines_stride = stride;
+        double *row = s->lines_log + s->n_rows * stride;
+        for (int i = 0; i < nl; i++) cs_mb_line_nodes(s->dyn, i, row + (size_t)i * (ns + 1) * 3);
+        s->lines_rows = s->n_rows + 1;
     }
     cs_sim_row *r = &s->rows[s->n_rows++];
     r->t_s = t;
@@ -543,6 +561,15 @@ int cs_sim_step(cs_sim *s)
             s->peak_F_v = norm3(d->vel);
         }
         if (d->line_tension_N > s->peak_T) s->peak_T = d->line_tension_N;
+        if (s->ops == &cs_dyn_multibody) {
+            int which = -1;
+            s->peak_line1 = cs_mb_peak_line_tension(s->dyn, &which);
+            int b = cs_mb_new_break(s->dyn);
+            if (b >= 0)
+                add_event(s, CS_EV_LINE_OVERLOAD, s->t,
+                          "line %d at %.0f N, above its %.0f N breaking strength", b,
+                          cs_mb_line_tension(s->dyn, b), m->parachute_line_strength_N);
+        }
         double a2 = sf[0] * sf[0] + sf[1] * sf[1] + sf[2] * sf[2];
         if (a2 > s->peak_a2) s->peak_a2 = a2;
         if (!isnan(s->ev_t[CS_EV_FULL_INFLATION])) {
@@ -650,6 +677,7 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
         o->peak_opening_time_s = s->peak_F_t;
         o->speed_at_peak_mps = s->peak_F_v;
         o->peak_line_tension_N = s->peak_T;
+        if (s->ops == &cs_dyn_multibody) o->peak_single_line_tension_N = s->peak_line1;
         o->peak_payload_accel_g = sqrt(s->peak_a2) / m->env_gravity_mps2;
         o->mass_ratio = cs_mass_ratio(mt, s->rho_stretch, cs_model_cds0(m), s->v_stretch, s->tf);
         o->shock_factor = s->q_stretch > 0 ? s->peak_F / (s->q_stretch * cs_model_cds0(m)) : NAN;
@@ -693,4 +721,13 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
         snprintf(o->status, sizeof o->status, "error");
         snprintf(o->message, sizeof o->message, "%s", s->msg);
     }
+}
+
+const double *cs_sim_lines_log(const cs_sim *s, size_t *stride, int *lines, int *segments)
+{
+    if (s->ops != &cs_dyn_multibody || !s->lines_log) return NULL;
+    if (stride) *stride = s->lines_stride;
+    if (lines) *lines = cs_mb_line_count(s->dyn);
+    if (segments) *segments = cs_mb_segments(s->dyn);
+    return s->lines_log;
 }

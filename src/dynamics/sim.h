@@ -57,7 +57,8 @@ void cs_trigger_timer(const cs_model *m, cs_timer_trigger *ctx, cs_trigger *out)
 
 /* ---- events, in mission order ---- */
 enum { CS_EV_FAILURE = 0, CS_EV_DETECTION, CS_EV_MOTOR_CUT, CS_EV_DOOR_OPEN, CS_EV_PACK_EJECT,
-       CS_EV_LINE_STRETCH, CS_EV_FULL_INFLATION, CS_EV_TOUCHDOWN, CS_EV_COUNT };
+       CS_EV_LINE_STRETCH, CS_EV_FULL_INFLATION, CS_EV_TOUCHDOWN,
+       CS_EV_LINE_OVERLOAD /* multibody: a line loaded past its breaking strength */, CS_EV_COUNT };
 const char *cs_event_name(int ev); /* "failure", "detection", "motor_cut", ... */
 
 typedef struct {
@@ -122,4 +123,9 @@ int cs_sim_write_trajectory(const cs_sim *s, const char *path);
 int cs_sim_write_events(const cs_sim *s, const char *path);
 int cs_sim_write_scene(const cs_model *m, const char *path);
 int cs_sim_write_plots(const cs_sim *s, const char *dir);
+/* Multibody runs: node positions of every line per log row (lines.csv). 0 ok or nothing to
+ * write, -1 I/O error. */
+int cs_sim_write_lines(const cs_sim *s, const char *path);
+/* Multibody runs: the line node log, rows x stride doubles (NULL for other models). */
+const double *cs_sim_lines_log(const cs_sim *s, size_t *stride, int *lines, int *segments);
 #endif

@@ -180,7 +180,35 @@ int cs_sim_write_outputs(const cs_sim *s, const cs_outdir *o)
     rc |= cs_sim_write_events(s, p);
     cs_outdir_path(o, "scene.json", p, sizeof p);
     rc |= cs_sim_write_scene(cs_sim_model(s), p);
+    if (cs_sim_lines_log(s, NULL, NULL, NULL)) {
+        cs_outdir_path(o, "lines.csv", p, sizeof p);
+        rc |= cs_sim_write_lines(s, p);
+    }
     cs_outdir_path(o, "plots", p, sizeof p);
     if (cs_mkdirs(p) == 0) cs_sim_write_plots(s, p); /* a failed plot is not a failed run */
     return rc ? -1 : 0;
+}
+
+int cs_sim_write_lines(const cs_sim *s, const char *path)
+{
+    size_t stride, n;
+    int nl, ns;
+    const double *L = cs_sim_lines_log(s, &stride, &nl, &ns);
+    if (!L) return 0;
+    const cs_sim_row *rows = cs_sim_rows(s, &n);
+    char tmp[1400];
+    FILE *f = cs_file_open(path, tmp, sizeof tmp);
+    if (!f) return -1;
+    fputs("t_s", f);
+    for (int i = 0; i < nl; i++)
+        for (int j = 0; j <= ns; j++)
+            fprintf(f, ",line%d_p%d_x_m,line%d_p%d_y_m,line%d_p%d_z_m", i, j, i, j, i, j);
+    fputc('\n', f);
+    for (size_t r = 0; r < n; r++) {
+        fprintf(f, "%.4f", rows[r].t_s);
+        const double *row = L + r * stride;
+        for (size_t k = 0; k < stride; k++) fprintf(f, ",%.4f", row[k]);
+        fputc('\n', f);
+    }
+    return cs_file_commit(f, tmp, path);
 }

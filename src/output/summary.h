@@ -10,7 +10,7 @@
     X(peak_opening_time_s) X(speed_at_peak_mps) X(peak_line_tension_N) X(peak_payload_accel_g) \
     X(steady_descent_mps) X(landing_speed_mps) X(impact_energy_J) X(time_to_ground_s)         \
     X(drift_m) X(max_swing_deg) X(sim_time_s) X(wall_time_s) X(real_time_factor)             \
-    X(mass_ratio) X(shock_factor) X(fill_time_s) X(snatch_force_N)
+    X(mass_ratio) X(shock_factor) X(fill_time_s) X(snatch_force_N) X(peak_single_line_tension_N)
 
 /* One mission event (failure, detection, motor_cut, door_open, ...) for summary.json. */
 #define CS_SUMMARY_MAX_EVENTS 16
