@@ -203,6 +203,13 @@ int cs_cmd_run(int argc, char **argv)
                "time to ground %.2f s\n",
                s.model, s.dynamics, s.landing_speed_mps, s.impact_energy_J,
                cs_faa_category(s.impact_energy_J), s.peak_opening_force_N, s.time_to_ground_s);
+        if (s.deployed && !isfinite(s.full_inflation_altitude_m) && s.landed)
+            printf("WARNING: the canopy was not fully inflated at touchdown (deployed at %.1f m); "
+                   "see chutesim design for the minimum deployment altitude\n",
+                   s.deploy_altitude_m);
+        if (!s.deployed && s.landed)
+            printf("WARNING: no deployment: the aircraft hit the ground at %.1f m/s\n",
+                   s.landing_speed_mps);
         printf("outputs in %s/\n", o.final_dir);
     }
     cJSON_Delete(j);
