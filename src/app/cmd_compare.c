@@ -39,7 +39,7 @@ static const cmp_key k_keys[] = {
     {"peak_payload_accel_g", "peak payload accel.", "g"},
     {"full_inflation_altitude_m", "full-inflation altitude", "m"},
     {"impact_energy_J", "impact energy", "J"},
-    {"line_stretch_time_s", "line stretch time", "s"},
+    {"payout_time_s", "payout (door to stretch)", "s"},
     {"steady_descent_mps", "steady descent", "m/s"},
     {"real_time_factor", "real-time factor", "x"},
 };
@@ -47,6 +47,8 @@ static const cmp_key k_keys[] = {
 
 static double jnum(const cJSON *o, const char *k)
 {
+    if (!strcmp(k, "payout_time_s")) /* derived: door open to line stretch */
+        return jnum(o, "line_stretch_time_s") - jnum(o, "deploy_time_s");
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
     return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
@@ -59,7 +61,7 @@ static const char *reason(const char *key, const cJSON *L, const cJSON *M)
         return "snatch: in the multibody model the elastic lines go taut at line stretch and "
                "jerk the payload (dv sqrt(k m)); the lumped body has no line elasticity and "
                "feels only the canopy drag";
-    if (!strcmp(key, "line_stretch_time_s"))
+    if (!strcmp(key, "payout_time_s"))
         return "line payout: the multibody pack flies its own ballistic path after the spring "
                "throws it (gravity, pack drag, the gliding aircraft) until the lines are taut; "
                "the lumped model times payout as (lines + riser) / eject speed";
