@@ -74,6 +74,7 @@ struct cs_sim {
     double *lines_log; /* multibody: per row, lines x (segments + 1) x 3 node coordinates */
     size_t lines_stride, lines_rows;
     double peak_line1; /* multibody: most loaded single line */
+    double snatch_T;   /* multibody: peak tension in the first 0.2 s after line stretch */
     double next_log;
 };
 
@@ -561,6 +562,8 @@ int cs_sim_step(cs_sim *s)
             s->peak_F_v = norm3(d->vel);
         }
         if (d->line_tension_N > s->peak_T) s->peak_T = d->line_tension_N;
+        if (s->ops == &cs_dyn_multibody && ts < 0.2 && d->line_tension_N > s->snatch_T)
+            s->snatch_T = d->line_tension_N;
         if (s->ops == &cs_dyn_multibody) {
             int which = -1;
             s->peak_line1 = cs_mb_peak_line_tension(s->dyn, &which);
@@ -677,7 +680,10 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
         o->peak_opening_time_s = s->peak_F_t;
         o->speed_at_peak_mps = s->peak_F_v;
         o->peak_line_tension_N = s->peak_T;
-        if (s->ops == &cs_dyn_multibody) o->peak_single_line_tension_N = s->peak_line1;
+        if (s->ops == &cs_dyn_multibody) {
+            o->peak_single_line_tension_N = s->peak_line1;
+            o->snatch_force_N = s->snatch_T;
+        }
         o->peak_payload_accel_g = sqrt(s->peak_a2) / m->env_gravity_mps2;
         o->mass_ratio = cs_mass_ratio(mt, s->rho_stretch, cs_model_cds0(m), s->v_stretch, s->tf);
         o->shock_factor = s->q_stretch > 0 ? s->peak_F / (s->q_stretch * cs_model_cds0(m)) : NAN;
