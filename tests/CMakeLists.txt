@@ -31,3 +31,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/CMakeLists.txt)
+  add_subdirectory(scenarios)
+endif()

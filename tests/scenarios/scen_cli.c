@@ -1,0 +1,127 @@
+/* scen_cli: the scenarios command line: --only with PIL for three rows (operator, geofence,
+ * free fall) through --json (the contract's ROW keys, one row, passed 1), the table on
+ * stdout without --json, the per-row outputs (summary.json with deploy_trigger from the
+ * firmware, firmware_events.csv), and the input errors (exit 2): an unknown --only name
+ * (the message lists the names), --firmware none, an existing output without --force. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <math.h>
+
+#include "scen_util.h"
+
+static char g_tmp[256];
+
+static void only_pil(const char *name, const char *trigger)
+{
+    char args[1024];
+    snprintf(args, sizeof args, "scenarios --firmware pil --json --force --only %s --out %s/%s", name,
+             g_tmp, name);
+    scen_cmd c = scen_run(g_tmp, args);
+    if (c.status != 0) print_message("exit %d\n%s\n%s\n", c.status, c.out, c.err);
+    assert_int_equal(c.status, 0);
+    cJSON *d = cJSON_Parse(c.out);
+    assert_non_null(d);
+    assert_string_equal(scen_str(d, "firmware"), "pil");
+    const cJSON *rows = cJSON_GetObjectItemCaseSensitive(d, "rows");
+    assert_int_equal(cJSON_GetArraySize(rows), 1);
+    const cJSON *r = cJSON_GetArrayItem(rows, 0);
+    for (size_t k = 0; k < SCEN_N_ROW_KEYS; k++)
+        assert_non_null(cJSON_GetObjectItemCaseSensitive(r, scen_row_keys[k]));
+    assert_string_equal(scen_str(r, "name"), name);
+    assert_string_equal(scen_str(r, "trigger"), trigger);
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItem(r, "deployed")));
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItem(r, "pass")));
+    double lat = scen_num(r, "latency_s");
+    assert_true(lat > 0.5 && lat < 60);
+    assert_true(isfinite(scen_num(r, "landing_speed_mps")));
+    assert_int_equal((int)scen_num(d, "passed"), 1);
+    assert_int_equal((int)scen_num(d, "failed"), 0);
+    cJSON_Delete(d);
+    scen_free(&c);
+    /* per-row outputs */
+    char path[1400];
+    snprintf(path, sizeof path, "%s/%s/scenarios.json", g_tmp, name);
+    assert_int_equal(access(path, R_OK), 0);
+    snprintf(path, sizeof path, "%s/%s/%s/summary.json", g_tmp, name, name);
+    char *sj = scen_slurp(path);
+    cJSON *s = cJSON_Parse(sj);
+    assert_non_null(s);
+    assert_string_equal(scen_str(s, "deploy_trigger"), trigger);
+    assert_string_equal(scen_str(s, "firmware"), "pil");
+    cJSON_Delete(s);
+    free(sj);
+    snprintf(path, sizeof path, "%s/%s/%s/firmware_events.csv", g_tmp, name, name);
+    char *ev = scen_slurp(path);
+    assert_true(strncmp(ev, "t_s,from,to,cause\n", 18) == 0);
+    assert_non_null(strstr(ev, ",armed,"));
+    assert_non_null(strstr(ev, ",deploy,"));
+    free(ev);
+}
+
+static void test_only_pil_three(void **state)
+{
+    (void)state;
+    only_pil("cruise_operator_calm_min", "operator");
+    only_pil("cruise_flyaway_calm_min", "geofence");
+    only_pil("cruise_drop_clean_max", "freefall");
+}
+
+static void test_table(void **state)
+{
+    (void)state;
+    char args[1024];
+    snprintf(args, sizeof args, "scenarios --only cruise_battery_calm_min --force --out %s/table", g_tmp);
+    scen_cmd c = scen_run(g_tmp, args);
+    assert_int_equal(c.status, 0);
+    assert_non_null(strstr(c.out, "cruise_battery_calm_min"));
+    assert_non_null(strstr(c.out, "PASS"));
+    assert_non_null(strstr(c.out, "battery"));
+    scen_free(&c);
+    /* the same directory again without --force: input error */
+    snprintf(args, sizeof args, "scenarios --only cruise_battery_calm_min --out %s/table", g_tmp);
+    c = scen_run(g_tmp, args);
+    assert_int_equal(c.status, 2);
+    scen_free(&c);
+}
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    char args[1024];
+    snprintf(args, sizeof args, "scenarios --json --only no_such_row --out %s/bad", g_tmp);
+    scen_cmd c = scen_run(g_tmp, args);
+    assert_int_equal(c.status, 2);
+    assert_string_equal(c.out, "");
+    assert_non_null(strstr(c.err, "no_such_row"));
+    assert_non_null(strstr(c.err, "cruise_battery_calm_min")); /* lists the names */
+    assert_non_null(strstr(c.err, "freefall_3s_calm_max"));
+    scen_free(&c);
+    snprintf(args, sizeof args, "scenarios --firmware none --out %s/bad2", g_tmp);
+    c = scen_run(g_tmp, args);
+    assert_int_equal(c.status, 2);
+    scen_free(&c);
+    snprintf(args, sizeof args, "scenarios --set scenario.nokey=1 --out %s/bad3", g_tmp);
+    c = scen_run(g_tmp, args);
+    assert_int_equal(c.status, 2);
+    scen_free(&c);
+}
+
+int main(void)
+{
+    snprintf(g_tmp, sizeof g_tmp, "/tmp/scen_cli.XXXXXX");
+    if (!mkdtemp(g_tmp)) return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_only_pil_three),
+        cmocka_unit_test(test_table),
+        cmocka_unit_test(test_bad_input),
+    };
+    int r = cmocka_run_group_tests(tests, NULL, NULL);
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
+    if (system(cmd)) r |= 0;
+    return r;
+}
