@@ -29,7 +29,9 @@ static const char *k_usage =
     "  the loop and the lumped dynamics. Writes DIR (default renders/MODEL-scenarios):\n"
     "  scenarios.json and one directory per row (summary.json, firmware_events.csv,\n"
     "  model.ini). --json prints scenarios.json. Rows run in $CHUTESIM_JOBS processes (2).\n"
-    "  Exit 1 if any row fails.\n";
+    "  --set changes the base model; each row then sets its flight state, failure, mass,\n"
+    "  wind and altitude. The firmware runs with its defaults: gps_loss_policy = 0 ignores a\n"
+    "  GPS loss, so the gps_loss rows expect no deployment. Exit 1 if any row fails.\n";
 
 enum { OUT_SAFE = 0, OUT_UNSAFE, OUT_FLYING };
 static const char *k_outcome[] = {"safe", "unsafe", "flying"};
