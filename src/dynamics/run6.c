@@ -54,6 +54,13 @@ int cs_run_6dof(const cs_model *m, const char *dynamics, const char *firmware, c
     int rc = cs_sim_run(sim);
     cs_sim_fill_summary(sim, s);
     int io = cs_sim_write_outputs(sim, o);
+#ifdef CS_HAVE_FW_TRIGGER
+    if (have_fw) {
+        char p[1300];
+        cs_outdir_path(o, "firmware_events.csv", p, sizeof p);
+        io |= cs_fw_trigger_write_events(&fw, p);
+    }
+#endif
     cs_sim_destroy(sim);
 #ifdef CS_HAVE_FW_TRIGGER
     if (have_fw) cs_fw_trigger_destroy(&fw);
