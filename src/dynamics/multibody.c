@@ -807,6 +807,23 @@ void cs_mb_kick_payload(void *d, const double dv[3])
     dBodySetLinearVel(M->payload, v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]);
 }
 
+void cs_mb_kick_canopy(void *d, const double dv[3])
+{
+    mb *M = d;
+    const dReal *v = dBodyGetLinearVel(M->canopy);
+    dBodySetLinearVel(M->canopy, v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]);
+}
+
+void cs_mb_set_damping(void *d, double zeta)
+{
+    mb *M = d;
+    for (int k = 0; k < M->n_el; k++) {
+        mb_elem *e = &M->el[k];
+        double m_end = e->line < 0 ? M->m_uav : M->m_uav / M->n_lines;
+        e->c = 2 * zeta * sqrt(e->k * m_end);
+    }
+}
+
 int cs_mb_line_count(const void *d)
 {
     return ((const mb *)d)->n_lines;
@@ -886,3 +903,30 @@ void cs_mb_line_tension_vertical(const void *d, double *sum_vertical_N)
 
 const cs_dyn_ops cs_dyn_multibody = {"multibody", 1, mb_create, mb_step, mb_read, mb_event,
                                      mb_destroy};
+
+void cs_mb_energy_parts(const void *d, double parts[6])
+{
+    const mb *M = d;
+    double g = M->m->env_gravity_mps2;
+    memset(parts, 0, 6 * sizeof(double));
+    const dReal *v = dBodyGetLinearVel(M->payload), *p = dBodyGetPosition(M->payload);
+    parts[0] = 0.5 * M->m_uav * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    parts[1] = M->m_uav * g * p[2];
+    dMass dm;
+    dBodyGetMass(M->payload, &dm);
+    const dReal *wb = dBodyGetAngularVel(M->payload), *Rb = dBodyGetRotation(M->payload);
+    double ww[3] = {wb[0], wb[1], wb[2]}, wl[3];
+    rotT(Rb, ww, wl);
+    for (int i = 0; i < 3; i++) parts[2] += 0.5 * dm.I[4 * i + i] * wl[i] * wl[i];
+    if (!M->deployed_bodies) return;
+    int nn = M->n_lines * (M->S - 1);
+    for (int k = 0; k <= nn; k++) {
+        dBodyID b = k < nn ? M->nodes[k] : M->conf;
+        double mm = k < nn ? M->m_node : M->m_conf;
+        const dReal *vb = dBodyGetLinearVel(b), *pb = dBodyGetPosition(b);
+        parts[3] += 0.5 * mm * (vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]);
+        parts[4] += mm * g * pb[2];
+    }
+    for (int k = 0; k < M->n_el; k++)
+        if (M->el[k].stretch_m > 0) parts[5] += 0.5 * M->el[k].k * M->el[k].stretch_m * M->el[k].stretch_m;
+}

@@ -28,4 +28,10 @@ void cs_mb_line_tension_vertical(const void *d, double *sum_vertical_N);
 void cs_mb_pin_canopy(void *d);
 /* Validation: add dv [m/s] to the payload velocity. */
 void cs_mb_kick_payload(void *d, const double dv[3]);
+void cs_mb_kick_canopy(void *d, const double dv[3]);
+/* Validation: set the damping ratio of every element (settle with damping, then measure). */
+void cs_mb_set_damping(void *d, double zeta);
+/* Validation: energy by part [J]: payload kinetic, payload potential, payload rotational,
+ * nodes+confluence kinetic, nodes+confluence potential, elastic. */
+void cs_mb_energy_parts(const void *d, double parts[6]);
 #endif
