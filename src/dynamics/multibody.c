@@ -183,10 +183,14 @@ static void set_payload_mass(mb *M, double mass)
 /* Stiffness and damping of an element of axial stiffness EA and rest length l0. The damping
  * gives the model's damping ratio to the mode that matters, the payload bouncing on its lines:
  * c = 2 zeta sqrt(k m_end), m_end the payload's share carried by the element. */
-static void elem_kc(const mb *M, mb_elem *e, double EA, double m_end)
+static void elem_kc(const mb *M, mb_elem *e, double EA, double m_end, double zeta)
 {
     e->k = EA / e->l0;
-    e->c = 2 * M->m->parachute_line_damping_ratio * sqrt(e->k * m_end);
+    /* a member of total length Lm cut into Lm/l0 elements in series: each element carries
+     * (Lm/l0) times the member's damping so that the member's damping does not depend on
+     * the number of segments: c_e = 2 zeta sqrt(k_member m) Lm/l0, k_member = EA/Lm */
+    double Lm = e->line < 0 ? e->l0 : M->m->parachute_line_length_m;
+    e->c = 2 * zeta * sqrt(EA / Lm * m_end) * (Lm / e->l0);
 }
 
 /* Create canopy, confluence, line nodes and elements. Positions: all at p0 offset along
@@ -245,7 +249,7 @@ static void build_system(mb *M, const double p_attach[3], const double v0[3], co
     e->b_attach = 1;
     e->line = -1;
     e->l0 = lr > 0.01 ? lr : 0.01;
-    elem_kc(M, e, EAr, M->m_uav);
+    elem_kc(M, e, EAr, M->m_uav, m->parachute_line_damping_ratio);
     /* lines */
     for (int i = 0; i < N; i++) {
         double skp[3];
@@ -272,7 +276,7 @@ static void build_system(mb *M, const double p_attach[3], const double v0[3], co
             e = &M->el[M->n_el++];
             e->line = i;
             e->l0 = L / S;
-            elem_kc(M, e, m->parachute_line_ea_N, M->m_uav / N);
+            elem_kc(M, e, m->parachute_line_ea_N, M->m_uav / N, m->parachute_line_damping_ratio);
         }
     }
     M->deployed_bodies = 1;
@@ -435,7 +439,10 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
      * that a run is reproducible even after other runs in the same process */
     dRandSetSeed((unsigned long)m->sim_seed);
     dWorldSetGravity(M->w, 0, 0, 0);
-    dWorldSetQuickStepNumIterations(M->w, m->multibody_iterations);
+    /* longer chains converge more slowly: scale the iterations with (segments/8)^2
+     * (measured: 16 segments need 80+ iterations where 8 need 25) */
+    double sc = m->multibody_segments > 8 ? (m->multibody_segments / 8.0) * (m->multibody_segments / 8.0) : 1;
+    dWorldSetQuickStepNumIterations(M->w, (int)(m->multibody_iterations * sc));
     dWorldSetCFM(M->w, 1e-9);
     dWorldSetERP(M->w, 0.2);
     M->jg = dJointGroupCreate(0);
@@ -526,9 +533,9 @@ static void line_drag(mb *M, double Fsum[3])
         }
 }
 
-static void mb_step(void *d, const cs_dyn_input *in, double dt)
+/* One integration substep: forces by source, tension-only elements, ODE step, tensions. */
+static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
 {
-    mb *M = d;
     const cs_model *m = M->m;
     const cs_sim_env *env = M->env;
     cs_dyn_sample *s = &M->s;
@@ -676,7 +683,23 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
             }
         }
     }
+}
 
+static void mb_step(void *d, const cs_dyn_input *in, double dt)
+{
+    mb *M = d;
+    const cs_model *m = M->m;
+    cs_dyn_sample *s = &M->s;
+    double g = (M->mask & CS_F_GRAVITY) ? m->env_gravity_mps2 : 0;
+    /* under canopy the stiff line system is integrated with multibody.substeps substeps */
+    int n = (M->deployed_bodies && M->stretched) ? m->multibody_substeps : 1;
+    double peak = 0;
+    for (int k = 0; k < n; k++) {
+        mb_substep(M, in, dt / n);
+        if (M->riser_filt_N > peak) peak = M->riser_filt_N;
+    }
+    double mp = M->deployed_bodies ? M->m_uav : M->m_uav + M->m_pack;
+    (void)peak;
     s->line_tension_N = M->riser_filt_N;
 
     /* sample */
@@ -820,7 +843,7 @@ void cs_mb_set_damping(void *d, double zeta)
     for (int k = 0; k < M->n_el; k++) {
         mb_elem *e = &M->el[k];
         double m_end = e->line < 0 ? M->m_uav : M->m_uav / M->n_lines;
-        e->c = 2 * zeta * sqrt(e->k * m_end);
+        elem_kc(M, e, e->k * e->l0, m_end, zeta);
     }
 }
 
