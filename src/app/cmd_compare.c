@@ -192,9 +192,17 @@ int cs_cmd_compare(int argc, char **argv)
         int big = isfinite(d) ? fabs(d) > 0.05 : (isfinite(a) != isfinite(b));
         if (big && strcmp(k_keys[k].key, "real_time_factor") != 0) {
             char v[1024];
-            snprintf(v, sizeof v, "%s differs by %s (lumped %s, multibody %s %s): %s",
-                     k_keys[k].label, dd, da, db, k_keys[k].unit,
-                     reason(k_keys[k].key, L, M));
+            if (isfinite(d))
+                snprintf(v, sizeof v, "%s differs by %s (lumped %s, multibody %s %s): %s",
+                         k_keys[k].label, dd, da, db, k_keys[k].unit,
+                         reason(k_keys[k].key, L, M));
+            else
+                snprintf(v, sizeof v, "%s: lumped %s, multibody %s %s (%s): %s", k_keys[k].label,
+                         da, db, k_keys[k].unit,
+                         !strcmp(k_keys[k].key, "full_inflation_altitude_m")
+                             ? "n/a = not fully inflated before touchdown"
+                             : "n/a = not reached",
+                         reason(k_keys[k].key, L, M));
             cJSON_AddItemToArray(verdict, cJSON_CreateString(v));
             nbig++;
         }
