@@ -92,6 +92,17 @@ static const char *reason(const char *key, const cJSON *L, const cJSON *M)
 }
 
 /* Overlay plot of one column pair from both runs. */
+static double g_t_from; /* time plots start here (a second before the door opens) */
+
+/* Drop the leading rows of a time series before g_t_from: returns the first index kept. */
+static size_t first_row(const double *x, size_t n, const char *xc)
+{
+    size_t i = 0;
+    if (strcmp(xc, "t_s") == 0 && isfinite(g_t_from))
+        while (i + 1 < n && x[i] < g_t_from) i++;
+    return i;
+}
+
 static void overlay(const char *dir, const char *file, const char *title, const cs_csv *a,
                     const cs_csv *b, const char *xc, const char *yc, const char *zc,
                     const char *xl, const char *yl, int equal)
@@ -102,7 +113,9 @@ static void overlay(const char *dir, const char *file, const char *title, const 
     double *bx = cs_csv_column(b, xc), *by = cs_csv_column(b, yc);
     double *az = zc ? cs_csv_column(a, zc) : NULL, *bz = zc ? cs_csv_column(b, zc) : NULL;
     if (ax && ay && bx && by && (!zc || (az && bz))) {
-        cs_series s[2] = {{ax, ay, az, a->nrows, "lumped"}, {bx, by, bz, b->nrows, "multibody"}};
+        size_t ia = first_row(ax, a->nrows, xc), ib = first_row(bx, b->nrows, xc);
+        cs_series s[2] = {{ax + ia, ay + ia, az ? az + ia : NULL, a->nrows - ia, "lumped"},
+                          {bx + ib, by + ib, bz ? bz + ib : NULL, b->nrows - ib, "multibody"}};
         if (zc)
             cs_plot_3d(path, title, s, 2);
         else
@@ -232,6 +245,7 @@ int cs_cmd_compare(int argc, char **argv)
     cs_outdir_path(&o, "plots", pd, sizeof pd);
     cs_mkdirs(pd);
     cs_csv A, B;
+    g_t_from = fmin(jnum(L, "deploy_time_s"), jnum(M, "deploy_time_s")) - 1.0;
     if (cs_csv_read(la, &A, err, sizeof err) == 0 && cs_csv_read(mb, &B, err, sizeof err) == 0) {
         overlay(pd, "speed.png", "speed", &A, &B, "t_s", "speed_mps", NULL, "time [s]", "speed [m/s]", 0);
         overlay(pd, "top_view.png", "top view of the trajectory", &A, &B, "x_m", "y_m", NULL, "east x [m]", "north y [m]", 1);
