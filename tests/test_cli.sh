@@ -55,6 +55,9 @@ expect_rc 0 "--force" "$CS" run --dynamics 2dof --out "$T/r1" --force
 expect_rc 0 "run --json" "$CS" run --dynamics 2dof --json --out "$T/r3"
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["dynamics"]=="2dof"; assert "landing_speed_mps" in d and "real_time_factor" in d' "$T/out" && ok || bad "run --json is not pure JSON"
 
+# every shipped model loads and validates
+for mf in models/*.ini; do expect_rc 0 "model $mf" "$CS" params "$mf"; done
+
 # params, and the README reference generated from the same table
 expect_rc 0 "params" "$CS" params
 grep -q "parachute.diameter_m" "$T/out" && ok || bad "params lists keys"
