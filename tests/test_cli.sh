@@ -55,6 +55,16 @@ expect_rc 0 "--force" "$CS" run --dynamics 2dof --out "$T/r1" --force
 expect_rc 0 "run --json" "$CS" run --dynamics 2dof --json --out "$T/r3"
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["dynamics"]=="2dof"; assert "landing_speed_mps" in d and "real_time_factor" in d' "$T/out" && ok || bad "run --json is not pure JSON"
 
+# the renderer reads recorded states only: a run's outputs are the same with or without
+# --render (trajectory, events; summary except the wall-clock keys)
+expect_rc 0 "run lumped" "$CS" run --dynamics lumped --firmware none --out "$T/nr" --set scenario.duration_s=12
+expect_rc 0 "run lumped --render" "$CS" run --dynamics lumped --firmware none --out "$T/wr" --set scenario.duration_s=12 --render --width 160 --height 90 --fps 2
+for f in trajectory.csv events.csv scene.json model.ini; do
+  cmp -s "$T/nr/$f" "$T/wr/$f" && ok || bad "$f differs with --render"
+done
+python3 -c 'import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); [d.pop(k) for d in (a,b) for k in ("wall_time_s","real_time_factor")]; assert a==b' "$T/nr/summary.json" "$T/wr/summary.json" && ok || bad "summary differs with --render"
+[ -s "$T/wr/frames/frame_00000.png" ] && ok || bad "no frames with --render"
+
 # every shipped model loads and validates
 for mf in models/*.ini; do expect_rc 0 "model $mf" "$CS" params "$mf"; done
 
