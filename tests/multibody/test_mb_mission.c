@@ -5,8 +5,9 @@
  *  - doubling the segments (8 -> 16) changes the landing speed by < 2 % and the peak line
  *    tension by < 10 %. NOT MET: the issue asks 2 % for the tension; the snatch peak (riser
  *    tension through a 100 Hz load-cell filter, solver-converged) grows with the segment
- *    count: about 375 / 391 / 426 N for 4 / 8 / 16 segments, so the light-node chain has not
- *    converged in segments at the 2 % level;
+ *    count: about 375 / 391 / 426 N for 4 / 8 / 16 segments at the default step; the gap
+ *    shrinks with the step (9 % at 0.5 ms internal, 3 % at 31 us), a time-step effect on
+ *    the light nodes' stiff modes;
  *  - no line tension is ever negative, and slack lines carry nothing;
  *  - the snatch at line stretch is the largest load and within 30 % of dv sqrt(k m_eff);
  *  - the same seed gives a bit-identical trajectory (determinism). */
