@@ -361,12 +361,22 @@ static int payout(mb *M)
     double s0 = lr;
     double f = (s0 < d ? s0 : d) / dd;
     place(M->conf, att, vatt, pb, vb, go ? s0 / Lt : f, go ? s0 / Lt * (d / dd) : f, go);
-    for (int i = 0; i < M->n_lines; i++)
+    for (int i = 0; i < M->n_lines; i++) {
+        /* each line lies on the straight line from the attachment to its own skirt point,
+         * so that every segment, the one at the skirt included, has the same slack */
+        double rel[3], pbi[3], vbi[3];
+        skirt_rel(M, i, rel);
+        body_point(M->canopy, rel, pbi);
+        body_point_vel(M->canopy, rel, vbi);
+        double di[3] = {pbi[0] - att[0], pbi[1] - att[1], pbi[2] - att[2]};
+        double ddi = sqrt(dot3(di, di));
+        if (ddi < 1e-9) ddi = 1e-9;
         for (int j = 1; j < S; j++) {
             double st = lr + L * j / S;
-            double fr = go ? st / Lt : (st < d ? st : d) / dd;
-            place(M->nodes[i * (S - 1) + j - 1], att, vatt, pb, vb, fr, fr, go);
+            double fr = go ? st / Lt : (st < ddi ? st : ddi) / ddi;
+            place(M->nodes[i * (S - 1) + j - 1], att, vatt, pbi, vbi, fr, fr, go);
         }
+    }
     if (!go) return 0;
     /* release: every body joins the dynamics, the bag keeps only the canopy's mass */
     M->conf_held = 0;

@@ -1,13 +1,7 @@
 /* Multibody on the whole mission (timer deployment, calm air), deployed at 40 m so that the
  * descent is steady at touchdown:
- *  - halving the step changes the landing speed and the peak line tension by < 2 %
- *    (measured 0.07 % and 0.2 %);
- *  - doubling the segments (8 -> 16) changes the landing speed by < 2 % and the peak line
- *    tension by < 10 %. NOT MET: the issue asks 2 % for the tension; the snatch peak (riser
- *    tension through a 100 Hz load-cell filter, solver-converged) grows with the segment
- *    count: about 375 / 391 / 426 N for 4 / 8 / 16 segments at the default step; the gap
- *    shrinks with the step (9 % at 0.5 ms internal, 3 % at 31 us), a time-step effect on
- *    the light nodes' stiff modes;
+ *  - halving the step and doubling the segments (8 -> 16) change the landing speed and the
+ *    peak line tension by < 2 %;
  *  - no line tension is ever negative, and slack lines carry nothing;
  *  - the snatch at line stretch is the largest load and within 30 % of dv sqrt(k m_eff);
  *  - the same seed gives a bit-identical trajectory (determinism). */
@@ -72,7 +66,7 @@ static void test_convergence(void **st)
     if (fabs(b.landing / a.landing - 1) > 0.02) fail_msg("half step: landing %g vs %g", b.landing, a.landing);
     if (fabs(c.landing / a.landing - 1) > 0.02) fail_msg("2x segments: landing %g vs %g", c.landing, a.landing);
     if (fabs(b.peak_T / a.peak_T - 1) > 0.02) fail_msg("half step: peak tension %g vs %g", b.peak_T, a.peak_T);
-    if (fabs(c.peak_T / a.peak_T - 1) > 0.10) fail_msg("2x segments: peak tension %g vs %g", c.peak_T, a.peak_T);
+    if (fabs(c.peak_T / a.peak_T - 1) > 0.02) fail_msg("2x segments: peak tension %g vs %g", c.peak_T, a.peak_T);
     assert_true(a.min_T >= 0 && b.min_T >= 0 && c.min_T >= 0);
 }
 

@@ -7,8 +7,8 @@
  *  - without aerodynamics a swinging canopy-payload pendulum (canopy pinned, undamped lines,
  *    settled with critical damping first, then a 0.3 m/s swing) conserves its mechanical
  *    energy (kinetic + potential + elastic) within 0.5 % of the swing energy over 5 s at a
- *    0.2 ms step. At the default 1 ms step the implicit soft constraints dissipate about 5 %
- *    in 5 s (0.9 % at 0.5 ms); the test prints both.
+ *    0.2 ms step. At the default 1 ms step about 7 % is lost with the default 40 QuickStep
+ *    iterations (1 % with 80-200: the solver residual acts as damping); the test prints both.
  */
 #include <setjmp.h>
 #include <stdarg.h>
