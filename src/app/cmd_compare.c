@@ -190,10 +190,7 @@ int cs_cmd_compare(int argc, char **argv)
     for (size_t k = 0; k < N_KEYS; k++) {
         double a = jnum(L, k_keys[k].key), b = jnum(M, k_keys[k].key);
         double d = (isfinite(a) && isfinite(b) && fabs(a) > 1e-12) ? (b - a) / fabs(a) : NAN;
-        if (isfinite(d))
-            cJSON_AddNumberToObject(diff, k_keys[k].key, d);
-        else
-            cJSON_AddNullToObject(diff, k_keys[k].key);
+        cs_json_add_real(diff, k_keys[k].key, d);
         char da[32], db[32], dd[32];
         snprintf(da, sizeof da, isfinite(a) ? "%.3f" : "n/a", a);
         snprintf(db, sizeof db, isfinite(b) ? "%.3f" : "n/a", b);

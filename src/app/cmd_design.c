@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "design.h"
+#include "summary.h"
 
 static const char *k_usage =
     "usage: chutesim design [MODEL] [--json] [--set S.K=V]...\n"
@@ -25,23 +26,15 @@ static void row(const char *q, double paper, double ours, const char *unit, cons
     if (note[0]) printf("  %-26s %s\n", "", note);
 }
 
-static void add(cJSON *o, const char *k, double v)
-{
-    if (isfinite(v))
-        cJSON_AddNumberToObject(o, k, v);
-    else
-        cJSON_AddNullToObject(o, k);
-}
-
 static cJSON *inertia_json(const cs_inertia *i)
 {
     cJSON *o = cJSON_CreateObject();
-    add(o, "Ixx_kgm2", i->Ixx_kgm2);
-    add(o, "Iyy_kgm2", i->Iyy_kgm2);
-    add(o, "Izz_kgm2", i->Izz_kgm2);
-    add(o, "cg_z_m", i->cg_z_m);
-    add(o, "Ixx_O_kgm2", i->Ixx_O_kgm2);
-    add(o, "Izz_O_kgm2", i->Izz_O_kgm2);
+    cs_json_add_real(o, "Ixx_kgm2", i->Ixx_kgm2);
+    cs_json_add_real(o, "Iyy_kgm2", i->Iyy_kgm2);
+    cs_json_add_real(o, "Izz_kgm2", i->Izz_kgm2);
+    cs_json_add_real(o, "cg_z_m", i->cg_z_m);
+    cs_json_add_real(o, "Ixx_O_kgm2", i->Ixx_O_kgm2);
+    cs_json_add_real(o, "Izz_O_kgm2", i->Izz_O_kgm2);
     return o;
 }
 
@@ -61,34 +54,34 @@ int cs_cmd_design(int argc, char **argv)
         cJSON *o = cJSON_CreateObject(), *p = cJSON_AddObjectToObject(o, "paper"),
               *k = cJSON_AddObjectToObject(o, "corrected"), *in = cJSON_AddObjectToObject(o, "inertia");
         cJSON_AddStringToObject(o, "model", m.name);
-        add(p, "cds0_m2", d.cds0_m2);
-        add(p, "d0_m", d.d0_m);
-        add(p, "line_length_m", d.line_length_m);
-        add(p, "fill_time_s", d.fill_time_s);
-        add(p, "dynamic_pressure_Pa", d.q_Pa);
-        add(p, "opening_force_N", d.paper_opening_force_N);
-        add(p, "line_strength_N", d.paper_line_strength_N);
-        add(p, "impact_force_N", d.paper_impact_force_N);
-        add(p, "opening_force_si_N", d.opening_force_si_N);
-        add(k, "opening_force_N", d.opening_force_N);
-        add(k, "opening_time_s", d.opening_time_s);
-        add(k, "opening_force_no_gravity_N", d.twodof_nograv_force_N);
-        add(k, "pflanz_opening_force_N", d.pflanz_force_N);
-        add(k, "knacke_flat_circular_force_N", d.knacke_cx_force_N);
-        add(k, "mass_ratio", d.mass_ratio);
-        add(k, "pflanz_x1", d.pflanz_x1);
-        add(k, "snatch_force_N", d.snatch_force_N);
-        add(k, "line_strength_N", d.line_strength_req_N);
-        add(k, "line_angle_deg", d.line_angle_deg);
-        add(k, "line_rated_strength_N", d.line_strength_N);
-        add(k, "steady_descent_mps", d.steady_descent_mps);
-        add(k, "impact_energy_J", d.impact_energy_J);
-        add(k, "impact_force_N", d.impact_force_N);
-        add(k, "faa_cat2_limit_J", CS_FAA_CAT2_J);
-        add(k, "faa_cat3_limit_J", CS_FAA_CAT3_J);
-        add(k, "full_inflation_altitude_m", d.full_inflation_altitude_m);
-        add(k, "min_deploy_altitude_m", d.min_deploy_altitude_m);
-        add(k, "d0_with_text_cd_m", d.d0_cd_text_m);
+        cs_json_add_real(p, "cds0_m2", d.cds0_m2);
+        cs_json_add_real(p, "d0_m", d.d0_m);
+        cs_json_add_real(p, "line_length_m", d.line_length_m);
+        cs_json_add_real(p, "fill_time_s", d.fill_time_s);
+        cs_json_add_real(p, "dynamic_pressure_Pa", d.q_Pa);
+        cs_json_add_real(p, "opening_force_N", d.paper_opening_force_N);
+        cs_json_add_real(p, "line_strength_N", d.paper_line_strength_N);
+        cs_json_add_real(p, "impact_force_N", d.paper_impact_force_N);
+        cs_json_add_real(p, "opening_force_si_N", d.opening_force_si_N);
+        cs_json_add_real(k, "opening_force_N", d.opening_force_N);
+        cs_json_add_real(k, "opening_time_s", d.opening_time_s);
+        cs_json_add_real(k, "opening_force_no_gravity_N", d.twodof_nograv_force_N);
+        cs_json_add_real(k, "pflanz_opening_force_N", d.pflanz_force_N);
+        cs_json_add_real(k, "knacke_flat_circular_force_N", d.knacke_cx_force_N);
+        cs_json_add_real(k, "mass_ratio", d.mass_ratio);
+        cs_json_add_real(k, "pflanz_x1", d.pflanz_x1);
+        cs_json_add_real(k, "snatch_force_N", d.snatch_force_N);
+        cs_json_add_real(k, "line_strength_N", d.line_strength_req_N);
+        cs_json_add_real(k, "line_angle_deg", d.line_angle_deg);
+        cs_json_add_real(k, "line_rated_strength_N", d.line_strength_N);
+        cs_json_add_real(k, "steady_descent_mps", d.steady_descent_mps);
+        cs_json_add_real(k, "impact_energy_J", d.impact_energy_J);
+        cs_json_add_real(k, "impact_force_N", d.impact_force_N);
+        cs_json_add_real(k, "faa_cat2_limit_J", CS_FAA_CAT2_J);
+        cs_json_add_real(k, "faa_cat3_limit_J", CS_FAA_CAT3_J);
+        cs_json_add_real(k, "full_inflation_altitude_m", d.full_inflation_altitude_m);
+        cs_json_add_real(k, "min_deploy_altitude_m", d.min_deploy_altitude_m);
+        cs_json_add_real(k, "d0_with_text_cd_m", d.d0_cd_text_m);
         cJSON_AddItemToObject(in, "table_7_1", inertia_json(&d.table_7_1));
         cJSON_AddItemToObject(in, "appendix", inertia_json(&d.appendix));
         cJSON *w = cJSON_AddArrayToObject(o, "warnings");

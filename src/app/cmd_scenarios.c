@@ -309,14 +309,6 @@ static int row_pass(const scen *r, const row_result *x)
     return x->outcome == r->expect_outcome;
 }
 
-static void add_num(cJSON *o, const char *k, double v)
-{
-    if (isfinite(v))
-        cJSON_AddNumberToObject(o, k, v);
-    else
-        cJSON_AddNullToObject(o, k);
-}
-
 static cJSON *row_json(const scen *r, const row_result *x, int pass)
 {
     cJSON *o = cJSON_CreateObject();
@@ -328,10 +320,10 @@ static cJSON *row_json(const scen *r, const row_result *x, int pass)
     cJSON_AddBoolToObject(o, "expect_deploy", r->expect_deploy);
     cJSON_AddBoolToObject(o, "deployed", x->deployed);
     cJSON_AddStringToObject(o, "trigger", x->ran ? x->trigger : "none");
-    add_num(o, "latency_s", x->latency_s);
-    add_num(o, "altitude_loss_m", x->altitude_loss_m);
-    add_num(o, "landing_speed_mps", x->landing_speed_mps);
-    add_num(o, "impact_energy_J", x->impact_energy_J);
+    cs_json_add_real(o, "latency_s", x->latency_s);
+    cs_json_add_real(o, "altitude_loss_m", x->altitude_loss_m);
+    cs_json_add_real(o, "landing_speed_mps", x->landing_speed_mps);
+    cs_json_add_real(o, "impact_energy_J", x->impact_energy_J);
     cJSON_AddBoolToObject(o, "pass", pass);
     char why[600];
     if (pass)
@@ -351,14 +343,14 @@ static cJSON *row_json(const scen *r, const row_result *x, int pass)
     cJSON_AddStringToObject(o, "outcome", k_outcome[x->outcome]);
     cJSON_AddStringToObject(o, "impact_category", x->faa);
     cJSON_AddNumberToObject(o, "altitude_m", r->alt_m);
-    add_num(o, "failure_time_s", x->fail_t_s);
-    add_num(o, "failure_altitude_m", x->fail_alt_m);
-    add_num(o, "servo_open_time_s", x->servo_open_s);
-    add_num(o, "deploy_time_s", x->deploy_time_s);
-    add_num(o, "full_inflation_altitude_m", x->full_inflation_alt_m);
-    add_num(o, "peak_opening_force_N", x->peak_force_N);
-    add_num(o, "sim_time_s", x->sim_time_s);
-    add_num(o, "wall_time_s", x->wall_s);
+    cs_json_add_real(o, "failure_time_s", x->fail_t_s);
+    cs_json_add_real(o, "failure_altitude_m", x->fail_alt_m);
+    cs_json_add_real(o, "servo_open_time_s", x->servo_open_s);
+    cs_json_add_real(o, "deploy_time_s", x->deploy_time_s);
+    cs_json_add_real(o, "full_inflation_altitude_m", x->full_inflation_alt_m);
+    cs_json_add_real(o, "peak_opening_force_N", x->peak_force_N);
+    cs_json_add_real(o, "sim_time_s", x->sim_time_s);
+    cs_json_add_real(o, "wall_time_s", x->wall_s);
     return o;
 }
 

@@ -17,7 +17,7 @@ void cs_summary_init(cs_summary *s)
     snprintf(s->firmware, sizeof s->firmware, "none");
 }
 
-static void add_real(cJSON *o, const char *k, double v)
+void cs_json_add_real(cJSON *o, const char *k, double v)
 {
     if (isfinite(v))
         cJSON_AddNumberToObject(o, k, v);
@@ -42,7 +42,7 @@ cJSON *cs_summary_json(const cs_summary *s)
     cJSON_AddNumberToObject(o, "seed", (double)s->seed);
     cJSON_AddBoolToObject(o, "deployed", s->deployed);
     cJSON_AddStringToObject(o, "deploy_trigger", s->deploy_trigger);
-#define CS_S_ADD(k) add_real(o, #k, s->k);
+#define CS_S_ADD(k) cs_json_add_real(o, #k, s->k);
     CS_SUMMARY_REALS(CS_S_ADD)
 #undef CS_S_ADD
     cJSON_AddBoolToObject(o, "landed", s->landed);

@@ -39,6 +39,8 @@ void cs_summary_init(cs_summary *s);
 cJSON *cs_summary_json(const cs_summary *s);
 /* FAA Part 107 category an impact energy meets: "category 2", "category 3", "none". */
 const char *cs_faa_category(double energy_J);
+/* Add a real to a JSON object: a number, or null when it is NaN or infinite. */
+void cs_json_add_real(cJSON *o, const char *key, double v);
 /* Write a cJSON document to PATH atomically (pretty). 0 ok. */
 int cs_json_write(const char *path, const cJSON *doc);
 #endif
