@@ -154,9 +154,10 @@ static int file_exists(const char *path)
     return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
-/* ---- trajectory.csv ------------------------------------------------------------------- */
-
-static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t errsz)
+/* Read PATH and its header row: 0 with *buf and *rp (caller frees both), or 2 / 1 with the
+ * message in err (unreadable or empty file / out of memory). */
+static int open_csv(const char *path, char **buf_out, csv_reader **rp_out, char *err,
+                    size_t errsz)
 {
     size_t len;
     char *buf = read_file(path, &len);
@@ -179,6 +180,19 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
         free(rp);
         return 2;
     }
+    *buf_out = buf;
+    *rp_out = rp;
+    return 0;
+}
+
+/* ---- trajectory.csv ------------------------------------------------------------------- */
+
+static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t errsz)
+{
+    char *buf;
+    csv_reader *rp;
+    int rc = open_csv(path, &buf, &rp, err, errsz);
+    if (rc) return rc;
     int header_line = rp->line_no;
     int nf = rp->nf;
     int *map = malloc(sizeof(int) * (size_t)nf);
@@ -316,27 +330,10 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
 
 static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz)
 {
-    size_t len;
-    char *buf = read_file(path, &len);
-    if (!buf) {
-        cs_set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
-        return 2;
-    }
-    csv_reader *rp = calloc(1, sizeof *rp);
-    if (!rp) {
-        free(buf);
-        cs_set_err(err, errsz, "%s: out of memory", path);
-        return 1;
-    }
-    rp->p = buf;
-    int rc = csv_next(rp);
-    if (rc <= 0) {
-        cs_set_err(err, errsz, "%s:%d: %s", path, rp->line_no,
-                   rc < 0 ? "too many columns" : "no header row (empty file)");
-        free(buf);
-        free(rp);
-        return 2;
-    }
+    char *buf;
+    csv_reader *rp;
+    int rc = open_csv(path, &buf, &rp, err, errsz);
+    if (rc) return rc;
     int header_line = rp->line_no, nf = rp->nf;
     int t_field = -1, max_i = -1, max_j = -1;
     int *fi = malloc(sizeof(int) * (size_t)nf), *fj = malloc(sizeof(int) * (size_t)nf),
