@@ -23,6 +23,7 @@
 #include "aero.h"
 #include "design.h"
 #include "dyn.h"
+#include "ode_math.h"
 #include "uav.h"
 
 typedef struct {
@@ -46,26 +47,6 @@ typedef struct {
 } lumped;
 
 static int g_ode_users;
-
-static void rot(const dReal *R, const double v[3], double o[3])
-{
-    /* ODE matrices are 3x4 row-major */
-    for (int i = 0; i < 3; i++) o[i] = R[4 * i] * v[0] + R[4 * i + 1] * v[1] + R[4 * i + 2] * v[2];
-}
-static void rotT(const dReal *R, const double v[3], double o[3])
-{
-    for (int i = 0; i < 3; i++) o[i] = R[i] * v[0] + R[4 + i] * v[1] + R[8 + i] * v[2];
-}
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-static double dot(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
 
 /* omega (ground) = R I^-1 R^T L for the current orientation and inertia */
 static void omega_from_L(lumped *L, double w[3])
@@ -104,13 +85,13 @@ static void mid_omega(const lumped *L, const double w0[3], double dt, double out
     /* body axes at mid-step: columns of Rot(k, th) R; b_i = Rot * column i */
     double col[3][3];
     for (int j = 0; j < 3; j++) {
-        double v[3] = {R[j], R[4 + j], R[8 + j]}, kv[3], kd = dot(k, v);
-        cross(k, v, kv);
+        double v[3] = {R[j], R[4 + j], R[8 + j]}, kv[3], kd = dot3(k, v);
+        cross3(k, v, kv);
         for (int i = 0; i < 3; i++) col[j][i] = v[i] * c + kv[i] * sn + k[i] * kd * (1 - c);
     }
     for (int i = 0; i < 3; i++) out[i] = 0;
     for (int j = 0; j < 3; j++) {
-        double lb = dot(col[j], lg) * L->invI[j];
+        double lb = dot3(col[j], lg) * L->invI[j];
         for (int i = 0; i < 3; i++) out[i] += lb * col[j][i];
     }
 }
@@ -239,8 +220,8 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
     double w[3] = {wv[0], wv[1], wv[2]}, vc[3] = {v[0], v[1], v[2]};
     double rp[3], wxr[3], wwr[3], zero[3] = {0, 0, 0};
     rot(R, L->canopy ? L->r_pl : zero, rp); /* before line stretch the UAV CG is the origin */
-    cross(w, rp, wxr);
-    cross(w, wxr, wwr);
+    cross3(w, rp, wxr);
+    cross3(w, wxr, wwr);
     for (int i = 0; i < 3; i++) {
         s->pos[i] = p[i] + rp[i];
         s->vel[i] = vc[i] + wxr[i];
@@ -255,7 +236,7 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
         L->v_prev[i] = vc[i];
         L->w_prev[i] = w[i];
     }
-    cross(al, rp, axr);
+    cross3(al, rp, axr);
     double g = L->m->env_gravity_mps2;
     if (!(L->mask & CS_F_GRAVITY)) g = 0;
     for (int i = 0; i < 3; i++) s->spec_force[i] = a[i] + axr[i] + wwr[i] + (i == 2 ? g : 0);
@@ -270,7 +251,7 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
         /* payload equation: m4 (a_p) = m4 g + F_payload + T -> T = m4 f - F_payload */
         double T[3];
         for (int i = 0; i < 3; i++) T[i] = L->m->uav_mass_kg * s->spec_force[i] - s->F_payload[i];
-        s->line_tension_N = sqrt(dot(T, T));
+        s->line_tension_N = sqrt(dot3(T, T));
         for (int i = 0; i < 3; i++) s->F_added[i] = L->F_mom[i] - L->ma * a[i];
     } else {
         s->inflation = 0;
@@ -282,7 +263,7 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
             double va[3], wd[3], n;
             L->env->wind(L->env, s->pos, wd);
             for (int i = 0; i < 3; i++) va[i] = s->vel[i] - wd[i];
-            n = sqrt(dot(va, va));
+            n = sqrt(dot3(va, va));
             double dist = L->m->parachute_eject_speed_mps * (in->t_s + dt - L->t_eject);
             double lmax = L->m->parachute_line_length_m + L->m->parachute_riser_length_m;
             if (dist > lmax) dist = lmax;
@@ -298,8 +279,8 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
                     L->I_cur[2] * s->omega_body[2]};
     rot(R, Iw, s->ang_mom); /* from the body's state, independent of L_w */
     s->mass_kg = L->m_struct;
-    s->energy_J = 0.5 * (L->m_struct + L->ma) * dot(vc, vc) +
-                  0.5 * dot(Iw, s->omega_body) + L->m_struct * L->m->env_gravity_mps2 * p[2];
+    s->energy_J = 0.5 * (L->m_struct + L->ma) * dot3(vc, vc) +
+                  0.5 * dot3(Iw, s->omega_body) + L->m_struct * L->m->env_gravity_mps2 * p[2];
 }
 
 static void l_step(void *d, const cs_dyn_input *in, double dt)
@@ -335,7 +316,7 @@ static void l_step(void *d, const cs_dyn_input *in, double dt)
         double w[3] = {wv[0], wv[1], wv[2]};
         double rc[3], vcp[3], pcp[3], wd[3], va[3];
         rot(R, L->r_cp, rc);
-        cross(w, rc, vcp);
+        cross3(w, rc, vcp);
         for (int i = 0; i < 3; i++) {
             pcp[i] = p[i] + rc[i];
             vcp[i] += v[i];
@@ -357,14 +338,14 @@ static void l_step(void *d, const cs_dyn_input *in, double dt)
         if ((L->mask & CS_F_PAYLOAD) && m->sim_payload_drag > 0.5) {
             double rp[3], vp[3], pp[3], wp[3], vap[3];
             rot(R, L->r_pl, rp);
-            cross(w, rp, vp);
+            cross3(w, rp, vp);
             for (int i = 0; i < 3; i++) {
                 pp[i] = p[i] + rp[i];
                 vp[i] += v[i];
             }
             env->wind(env, pp, wp);
             for (int i = 0; i < 3; i++) vap[i] = vp[i] - wp[i];
-            double V = sqrt(dot(vap, vap));
+            double V = sqrt(dot3(vap, vap));
             double k = -0.5 * env->density(env, pp[2]) * V * m->uav_payload_cd *
                        m->uav_payload_area_m2;
             for (int i = 0; i < 3; i++) s->F_payload[i] = k * vap[i];
@@ -464,14 +445,14 @@ static void l_event(void *d, int ev, const cs_dyn_input *in)
         double pc[3] = {p[0], p[1], p[2]}, wd[3], va[3], zb[3] = {0, 0, 1}, z[3];
         L->env->wind(L->env, pc, wd);
         for (int i = 0; i < 3; i++) va[i] = v[i] - wd[i];
-        double n = sqrt(dot(va, va));
+        double n = sqrt(dot3(va, va));
         double a[3] = {0, 0, 1};
         if (n > 1e-6)
             for (int i = 0; i < 3; i++) a[i] = -va[i] / n;
         rot(R, zb, z);
-        double c = dot(z, a), ax[3], qr[4], qo[4], qn[4];
-        cross(z, a, ax);
-        double sn = sqrt(dot(ax, ax));
+        double c = dot3(z, a), ax[3], qr[4], qo[4], qn[4];
+        cross3(z, a, ax);
+        double sn = sqrt(dot3(ax, ax));
         if (sn < 1e-9 && c < 0) { /* opposite: turn about the body x axis */
             double xb[3] = {1, 0, 0};
             rot(R, xb, ax);

@@ -27,6 +27,7 @@
 #include "design.h"
 #include "dyn.h"
 #include "multibody.h"
+#include "ode_math.h"
 
 #define MB_MAX_LINES 64
 
@@ -72,28 +73,6 @@ typedef struct {
 } mb;
 
 static int g_ode_users_mb;
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static void rot(const dReal *R, const double v[3], double o[3])
-{
-    for (int i = 0; i < 3; i++) o[i] = R[4 * i] * v[0] + R[4 * i + 1] * v[1] + R[4 * i + 2] * v[2];
-}
-
-static void rotT(const dReal *R, const double v[3], double o[3])
-{
-    for (int i = 0; i < 3; i++) o[i] = R[i] * v[0] + R[4 + i] * v[1] + R[8 + i] * v[2];
-}
 
 static void body_point(dBodyID b, const double rel[3], double out[3])
 {

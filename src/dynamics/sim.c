@@ -13,6 +13,7 @@
 #include "turbulence.h"
 #include "twodof.h"
 #include "uav.h"
+#include "vec3.h"
 #include "wind.h"
 
 static const char *k_events[CS_EV_COUNT] = {"failure",   "detection",    "motor_cut",
@@ -319,12 +320,6 @@ static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
     r->battery_A = s->uav.bat.current_A;
 }
 
-static double norm3(const double a[3]) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
 
 static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
 

@@ -1,4 +1,5 @@
 #include "aero.h"
+#include "vec3.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_interp.h>
@@ -88,10 +89,6 @@ double cs_aero_cm(const cs_aero *a, double d) { return ev(a, T_CM, d, 1); }
 double cs_aero_ct(const cs_aero *a, double d) { return ev(a, T_CT, d, 0); }
 double cs_aero_cn(const cs_aero *a, double d) { return ev(a, T_CN, d, 1); }
 
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
 
 void cs_aero_canopy(const cs_model *m, const cs_aero *a, const double va[3], const double axis[3],
                     const double ex[3], const double ey[3], double rho, double frac, double R0,
