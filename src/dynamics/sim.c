@@ -73,7 +73,7 @@ struct cs_sim {
     cs_sim_row *rows;
     size_t n_rows, cap_rows;
     double *lines_log; /* multibody: per row, lines x (segments + 1) x 3 node coordinates */
-    size_t lines_stride, lines_rows;
+    size_t lines_stride, lines_rows, lines_cap;
     double peak_line1; /* multibody: most loaded single line */
     double snatch_T;   /* multibody: peak tension in the first 0.2 s after line stretch */
     double next_log;
@@ -299,10 +299,11 @@ static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
     if (s->ops == &cs_dyn_multibody) {
         int nl = cs_mb_line_count(s->dyn), ns = cs_mb_segments(s->dyn);
         size_t stride = (size_t)nl * (ns + 1) * 3;
-        if (s->lines_rows < s->cap_rows || !s->lines_log) {
+        if (s->lines_cap < s->cap_rows) { /* grow with the row buffer, not every row */
             double *nlg = realloc(s->lines_log, s->cap_rows * stride * sizeof *nlg);
             if (!nlg) return;
             s->lines_log = nlg;
+            s->lines_cap = s->cap_rows;
         }
         s->lines_stride = stride;
         double *row = s->lines_log + s->n_rows * stride;
