@@ -80,6 +80,15 @@ typedef struct cs_dyn_ops {
     /* ev: CS_DYN_EV_*; in: the input of the current step. */
     void (*on_event)(void *d, int ev, const cs_dyn_input *in);
     void (*destroy)(void *d);
+    /* Optional, for models with suspension lines (NULL otherwise): line count and segments
+     * per line; node positions of one line, confluence to skirt (3*(segments+1) doubles);
+     * a line's tension after the last step and the peak over the run and lines [N]; the
+     * index of a line that passed its breaking strength in the last step, or -1. */
+    int (*line_count)(const void *d, int *segments);
+    int (*line_nodes)(const void *d, int line, double *xyz);
+    double (*line_tension)(const void *d, int line);
+    double (*peak_line_tension)(const void *d, int *which);
+    int (*new_overload)(const void *d);
 } cs_dyn_ops;
 
 /* The models. NULL for an unknown name. */

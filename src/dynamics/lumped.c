@@ -483,5 +483,12 @@ static void l_event(void *d, int ev, const cs_dyn_input *in)
     (void)in;
 }
 
-const cs_dyn_ops cs_dyn_lumped = {"lumped", 0, l_create, l_step, l_read, l_event, l_destroy};
+/* no suspension lines of its own: the line hooks stay NULL */
+const cs_dyn_ops cs_dyn_lumped = {.name = "lumped",
+                                  .detects_line_stretch = 0,
+                                  .create = l_create,
+                                  .step = l_step,
+                                  .read = l_read,
+                                  .on_event = l_event,
+                                  .destroy = l_destroy};
 

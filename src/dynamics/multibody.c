@@ -913,8 +913,18 @@ void cs_mb_line_tension_vertical(const void *d, double *sum_vertical_N)
     *sum_vertical_N = M->F_lines_payload[2];
 }
 
-const cs_dyn_ops cs_dyn_multibody = {"multibody", 1, mb_create, mb_step, mb_read, mb_event,
-                                     mb_destroy};
+static int mb_lines(const void *d, int *segments)
+{
+    if (segments) *segments = cs_mb_segments(d);
+    return cs_mb_line_count(d);
+}
+
+const cs_dyn_ops cs_dyn_multibody = {"multibody",        1,
+                                     mb_create,          mb_step,
+                                     mb_read,            mb_event,
+                                     mb_destroy,         mb_lines,
+                                     cs_mb_line_nodes,   cs_mb_line_tension,
+                                     cs_mb_peak_line_tension, cs_mb_new_break};
 
 void cs_mb_energy_parts(const void *d, double parts[6])
 {

@@ -9,7 +9,6 @@
 
 #include "atmosphere.h"
 #include "inflation.h"
-#include "multibody.h"
 #include "turbulence.h"
 #include "twodof.h"
 #include "uav.h"
@@ -296,8 +295,8 @@ static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
         s->rows = r;
         s->cap_rows = nc;
     }
-    if (s->ops == &cs_dyn_multibody) {
-        int nl = cs_mb_line_count(s->dyn), ns = cs_mb_segments(s->dyn);
+    if (s->ops->line_nodes) {
+        int ns, nl = s->ops->line_count(s->dyn, &ns);
         size_t stride = (size_t)nl * (ns + 1) * 3;
         if (s->lines_cap < s->cap_rows) { /* grow with the row buffer, not every row */
             double *nlg = realloc(s->lines_log, s->cap_rows * stride * sizeof *nlg);
@@ -307,7 +306,7 @@ static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
         }
         s->lines_stride = stride;
         double *row = s->lines_log + s->n_rows * stride;
-        for (int i = 0; i < nl; i++) cs_mb_line_nodes(s->dyn, i, row + (size_t)i * (ns + 1) * 3);
+        for (int i = 0; i < nl; i++) s->ops->line_nodes(s->dyn, i, row + (size_t)i * (ns + 1) * 3);
         s->lines_rows = s->n_rows + 1;
     }
     cs_sim_row *r = &s->rows[s->n_rows++];
@@ -558,16 +557,16 @@ int cs_sim_step(cs_sim *s)
             s->peak_F_v = norm3(d->vel);
         }
         if (d->line_tension_N > s->peak_T) s->peak_T = d->line_tension_N;
-        if (s->ops == &cs_dyn_multibody && ts < 0.2 && d->line_tension_N > s->snatch_T)
+        if (s->ops->line_nodes && ts < 0.2 && d->line_tension_N > s->snatch_T)
             s->snatch_T = d->line_tension_N;
-        if (s->ops == &cs_dyn_multibody) {
+        if (s->ops->peak_line_tension) {
             int which = -1;
-            s->peak_line1 = cs_mb_peak_line_tension(s->dyn, &which);
-            int b = cs_mb_new_break(s->dyn);
+            s->peak_line1 = s->ops->peak_line_tension(s->dyn, &which);
+            int b = s->ops->new_overload(s->dyn);
             if (b >= 0)
                 add_event(s, CS_EV_LINE_OVERLOAD, s->t,
                           "line %d at %.0f N, above its %.0f N breaking strength", b,
-                          cs_mb_line_tension(s->dyn, b), m->parachute_line_strength_N);
+                          s->ops->line_tension(s->dyn, b), m->parachute_line_strength_N);
         }
         double a2 = sf[0] * sf[0] + sf[1] * sf[1] + sf[2] * sf[2];
         if (a2 > s->peak_a2) s->peak_a2 = a2;
@@ -676,7 +675,7 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
         o->peak_opening_time_s = s->peak_F_t;
         o->speed_at_peak_mps = s->peak_F_v;
         o->peak_line_tension_N = s->peak_T;
-        if (s->ops == &cs_dyn_multibody) {
+        if (s->ops->peak_line_tension) {
             o->peak_single_line_tension_N = s->peak_line1;
             o->snatch_force_N = s->snatch_T;
         }
@@ -727,9 +726,10 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
 
 const double *cs_sim_lines_log(const cs_sim *s, size_t *stride, int *lines, int *segments)
 {
-    if (s->ops != &cs_dyn_multibody || !s->lines_log) return NULL;
+    if (!s->ops->line_count || !s->lines_log) return NULL;
     if (stride) *stride = s->lines_stride;
-    if (lines) *lines = cs_mb_line_count(s->dyn);
-    if (segments) *segments = cs_mb_segments(s->dyn);
+    int ns, nl = s->ops->line_count(s->dyn, &ns);
+    if (lines) *lines = nl;
+    if (segments) *segments = ns;
     return s->lines_log;
 }
