@@ -21,42 +21,35 @@ add_library(cs_output STATIC ${CS_OUTPUT_SRC})
 target_include_directories(cs_output PUBLIC output)
 target_link_libraries(cs_output PUBLIC PkgConfig::CJSON PkgConfig::PLPLOT m)
 
-# vehicle (UAV flight, failures, sensors)
+# vehicle: UAV flight and failures, sensors, the board interface (board.h)
 file(GLOB CS_VEHICLE_SRC CONFIGURE_DEPENDS vehicle/*.c)
-if(CS_VEHICLE_SRC)
-  add_library(cs_vehicle STATIC ${CS_VEHICLE_SRC})
-  target_include_directories(cs_vehicle PUBLIC vehicle)
-  target_link_libraries(cs_vehicle PUBLIC cs_physics)
-endif()
+add_library(cs_vehicle STATIC ${CS_VEHICLE_SRC})
+target_include_directories(cs_vehicle PUBLIC vehicle)
+target_link_libraries(cs_vehicle PUBLIC cs_physics)
 
 # dynamics: the only code that includes <ode/ode.h>
 file(GLOB CS_DYN_SRC CONFIGURE_DEPENDS dynamics/*.c)
 add_library(cs_dynamics STATIC ${CS_DYN_SRC})
-target_include_directories(cs_dynamics PUBLIC dynamics app)
-target_link_libraries(cs_dynamics PUBLIC cs_physics cs_output PkgConfig::ODE)
-if(TARGET cs_vehicle)
-  target_link_libraries(cs_dynamics PUBLIC cs_vehicle)
-endif()
+target_include_directories(cs_dynamics PUBLIC dynamics)
+target_link_libraries(cs_dynamics PUBLIC cs_vehicle cs_physics cs_output PkgConfig::ODE)
 
-# firmware-in-the-loop (SIL links rec_core, PIL runs the AVR ELF in simavr): own CMakeLists
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fwlink/CMakeLists.txt)
-  add_subdirectory(fwlink)
-  if(TARGET cs_fwlink)
-    target_link_libraries(cs_dynamics PUBLIC cs_fwlink)
-    target_compile_definitions(cs_dynamics PUBLIC CS_HAVE_FWLINK=1)
-  endif()
-endif()
+# firmware-in-the-loop: cs_fwlink (SIL links rec_core, PIL runs the AVR ELF in simavr) and
+# cs_fwtrigger (the firmware as a board trigger); they depend on vehicle, never on dynamics
+add_subdirectory(fwlink)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
-  add_subdirectory(render)
-endif()
+# renderer (OSMesa/GL stay inside src/render)
+add_subdirectory(render)
 
+# mission: the runner above the engines (run, compare, scenarios, batch drivers)
+file(GLOB CS_MISSION_SRC CONFIGURE_DEPENDS mission/*.c)
+add_library(cs_mission STATIC ${CS_MISSION_SRC})
+target_include_directories(cs_mission PUBLIC mission)
+target_link_libraries(cs_mission PUBLIC cs_dynamics cs_fwtrigger cs_vehicle cs_physics cs_output
+                      cs_model)
+
+# the command-line program: parses arguments and prints
 file(GLOB CS_APP_SRC CONFIGURE_DEPENDS app/*.c)
 add_executable(chutesim ${CS_APP_SRC})
 set_target_properties(chutesim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_compile_definitions(chutesim PRIVATE CS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(chutesim PRIVATE cs_dynamics cs_physics cs_output cs_model)
-if(TARGET cs_render)
-  target_link_libraries(chutesim PRIVATE cs_render)
-  target_compile_definitions(chutesim PRIVATE CS_HAVE_RENDER=1)
-endif()
+target_compile_definitions(chutesim PRIVATE CS_VERSION="${PROJECT_VERSION}" CS_HAVE_RENDER=1)
+target_link_libraries(chutesim PRIVATE cs_mission cs_render cs_physics cs_output cs_model)

@@ -1,7 +1,10 @@
 /* Command-line options shared by the commands. */
 #ifndef CS_CLI_H
 #define CS_CLI_H
+#include <cjson/cJSON.h>
+
 #include "model.h"
+#include "outdir.h"
 
 typedef struct {
     const char *model_path;
@@ -27,6 +30,17 @@ int cs_cli_parse(cs_cli *c, int argc, char **argv, const char *cmd, const char *
 int cs_cli_load_model(const cs_cli *c, cs_model *m);
 /* Progress bar on stderr when it is a terminal. */
 void cs_progress(const char *what, double frac, int done);
+
+/* Output directory of a command: --out, or renders/MODEL-SUFFIX; begins staging.
+ * 0, or 2 (printed). */
+int cs_app_begin(const char *cmd, const cs_cli *c, const char *model_name, const char *suffix,
+                 cs_outdir *o);
+/* The common ending: commit the staging directory (io_err: abort it instead), then print
+ * doc with --json, else call text. 0 ok, 1 error (printed). */
+int cs_app_finish(const char *cmd, cs_outdir *o, int io_err, const cJSON *doc, int json,
+                  void (*text)(void *ctx, const char *final_dir), void *ctx);
+/* Render a run directory (chutesim render); 0 or the render's exit code (printed). */
+int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera);
 
 int cs_cmd_design(int argc, char **argv);
 int cs_cmd_run(int argc, char **argv);

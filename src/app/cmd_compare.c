@@ -9,8 +9,8 @@
 #include "cli.h"
 #include "csvread.h"
 #include "outdir.h"
+#include "mission.h"
 #include "plot.h"
-#include "run.h"
 #include "summary.h"
 #ifdef CS_HAVE_RENDER
 #include "render.h"
@@ -127,65 +127,35 @@ static void overlay(const char *dir, const char *file, const char *title, const 
 static int run_one(const cs_model *m, const char *dyn, const char *fw, const cs_outdir *parent,
                    cs_summary *s)
 {
-    cs_outdir sub = *parent;
-    snprintf(sub.stage_dir, sizeof sub.stage_dir, "%s/%s", parent->stage_dir, dyn);
-    if (cs_mkdirs(sub.stage_dir)) return -1;
-    cs_summary_init(s);
-    snprintf(s->model, sizeof s->model, "%s", m->name);
-    snprintf(s->dynamics, sizeof s->dynamics, "%s", dyn);
-    snprintf(s->firmware, sizeof s->firmware, "%s", fw);
-    s->seed = m->sim_seed;
-    int rc = cs_run_6dof(m, dyn, fw, &sub, s);
-    if (rc == 2 || rc < 0) return rc;
-    cs_write_model_ini(&sub, m);
-    char path[1300];
-    cs_outdir_path(&sub, "summary.json", path, sizeof path);
-    cJSON *j = cs_summary_json(s);
-    cs_json_write(path, j);
-    cJSON_Delete(j);
+    char dir[1200];
+    snprintf(dir, sizeof dir, "%s/%s", parent->stage_dir, dyn);
+    if (cs_mkdirs(dir)) return -1;
+    cs_mission_opts o;
+    cs_mission_opts_default(&o);
+    o.dynamics = dyn;
+    o.firmware = fw;
+    o.out_dir = dir;
+    o.files = CS_MF_RUN;
+    o.progress = cs_progress;
+    cs_mission_result r;
+    int rc = cs_mission_run(m, &o, &r);
+    if (rc == 2) fprintf(stderr, "chutesim compare: %s\n", r.message);
+    *s = r.summary;
     return rc;
 }
 
-int cs_cmd_compare(int argc, char **argv)
+/* The differences, the verdicts and the text table of the two summaries. */
+static cJSON *compare_doc(const cs_summary *sl, const cs_summary *sm, char *table, size_t tsz)
 {
-    cs_cli c;
-    int r = cs_cli_parse(&c, argc, argv, "compare",
-                         "firmware,render,out,force,json,seed,set,width,height,fps,video", k_usage);
-    if (r) return r == 3 ? 0 : r;
-    cs_model m;
-    if (cs_cli_load_model(&c, &m)) return 2;
-    char outd[1024];
-    if (c.out_dir)
-        snprintf(outd, sizeof outd, "%s", c.out_dir);
-    else
-        snprintf(outd, sizeof outd, "renders/%s-compare", m.name);
-    char err[1024];
-    cs_outdir o;
-    if (cs_outdir_begin(&o, outd, c.force, err, sizeof err)) {
-        fprintf(stderr, "chutesim compare: %s\n", err);
-        return 2;
-    }
-    cs_summary sl, sm;
-    int rl = run_one(&m, "lumped", c.firmware, &o, &sl);
-    if (rl == 2 || rl < 0) {
-        cs_outdir_abort(&o);
-        return rl == 2 ? 2 : 1;
-    }
-    int rm = run_one(&m, "multibody", c.firmware, &o, &sm);
-    if (rm == 2 || rm < 0) {
-        cs_outdir_abort(&o);
-        return rm == 2 ? 2 : 1;
-    }
-    cJSON *L = cs_summary_json(&sl), *M = cs_summary_json(&sm);
+    cJSON *L = cs_summary_json(sl), *M = cs_summary_json(sm);
     cJSON *doc = cJSON_CreateObject();
     cJSON_AddItemToObject(doc, "lumped", L);
     cJSON_AddItemToObject(doc, "multibody", M);
     cJSON *diff = cJSON_AddObjectToObject(doc, "difference");
     cJSON *verdict = cJSON_AddArrayToObject(doc, "verdict");
-    char table[8192];
     size_t tl = 0;
-    tl += (size_t)snprintf(table + tl, sizeof table - tl, "%-26s %12s %12s %9s\n", "quantity",
-                           "lumped", "multibody", "diff");
+    tl += (size_t)snprintf(table + tl, tsz - tl, "%-26s %12s %12s %9s\n", "quantity", "lumped",
+                           "multibody", "diff");
     int nbig = 0;
     for (size_t k = 0; k < N_KEYS; k++) {
         double a = jnum(L, k_keys[k].key), b = jnum(M, k_keys[k].key);
@@ -197,108 +167,158 @@ int cs_cmd_compare(int argc, char **argv)
         snprintf(dd, sizeof dd, isfinite(d) ? "%+.1f %%" : "n/a", 100 * d);
         char lab[64];
         snprintf(lab, sizeof lab, "%s [%s]", k_keys[k].label, k_keys[k].unit);
-        tl += (size_t)snprintf(table + tl, sizeof table - tl, "%-26s %12s %12s %9s\n", lab, da, db,
-                               dd);
+        tl += (size_t)snprintf(table + tl, tsz - tl, "%-26s %12s %12s %9s\n", lab, da, db, dd);
         int big = isfinite(d) ? fabs(d) > 0.05 : (isfinite(a) != isfinite(b));
-        if (big && strcmp(k_keys[k].key, "real_time_factor") != 0) {
-            char v[1024];
-            if (isfinite(d))
-                snprintf(v, sizeof v, "%s differs by %s (lumped %s, multibody %s %s): %s",
-                         k_keys[k].label, dd, da, db, k_keys[k].unit,
-                         reason(k_keys[k].key, L, M));
-            else
-                snprintf(v, sizeof v, "%s: lumped %s, multibody %s %s (%s): %s", k_keys[k].label,
-                         da, db, k_keys[k].unit,
-                         !strcmp(k_keys[k].key, "full_inflation_altitude_m")
-                             ? "n/a = not fully inflated before touchdown"
-                             : "n/a = not reached",
-                         reason(k_keys[k].key, L, M));
-            cJSON_AddItemToArray(verdict, cJSON_CreateString(v));
-            nbig++;
-        }
+        if (!big || !strcmp(k_keys[k].key, "real_time_factor")) continue;
+        char v[1024];
+        if (isfinite(d))
+            snprintf(v, sizeof v, "%s differs by %s (lumped %s, multibody %s %s): %s",
+                     k_keys[k].label, dd, da, db, k_keys[k].unit, reason(k_keys[k].key, L, M));
+        else
+            snprintf(v, sizeof v, "%s: lumped %s, multibody %s %s (%s): %s", k_keys[k].label, da,
+                     db, k_keys[k].unit,
+                     !strcmp(k_keys[k].key, "full_inflation_altitude_m")
+                         ? "n/a = not fully inflated before touchdown"
+                         : "n/a = not reached",
+                     reason(k_keys[k].key, L, M));
+        cJSON_AddItemToArray(verdict, cJSON_CreateString(v));
+        nbig++;
     }
     if (!nbig)
         cJSON_AddItemToArray(verdict, cJSON_CreateString(
                                           "every compared quantity agrees within 5 %"));
-    /* files: compare.json, compare.txt, overlay plots */
-    char path[1300];
-    cs_outdir_path(&o, "compare.json", path, sizeof path);
+    return doc;
+}
+
+/* The overlay figures: file, title, x, y, z columns, axis labels, equal axes. */
+static const struct {
+    const char *file, *title, *x, *y, *z, *xl, *yl;
+    int equal;
+} k_overlays[] = {
+    {"speed.png", "speed", "t_s", "speed_mps", NULL, "time [s]", "speed [m/s]", 0},
+    {"top_view.png", "top view of the trajectory", "x_m", "y_m", NULL, "east x [m]", "north y [m]", 1},
+    {"trajectory_3d.png", "3-D trajectory", "x_m", "y_m", "z_m", NULL, NULL, 0},
+    {"front_view.png", "front view of the trajectory", "x_m", "z_m", NULL, "east x [m]", "altitude z [m]", 1},
+    {"vertical_velocity.png", "vertical velocity", "t_s", "vz_mps", NULL, "time [s]", "vertical velocity [m/s]", 0},
+    {"altitude.png", "altitude", "t_s", "z_m", NULL, "time [s]", "altitude [m]", 0},
+    {"roll.png", "roll angle", "t_s", "roll_deg", NULL, "time [s]", "roll [deg]", 0},
+    {"pitch.png", "pitch angle", "t_s", "pitch_deg", NULL, "time [s]", "pitch [deg]", 0},
+    {"yaw.png", "yaw angle", "t_s", "yaw_deg", NULL, "time [s]", "yaw [deg]", 0},
+    {"line_tension.png", "line (riser) tension", "t_s", "line_tension_N", NULL, "time [s]", "tension [N]", 0},
+    {"payload_accel.png", "payload acceleration", "t_s", "accel_g", NULL, "time [s]", "|specific force| [g]", 0},
+    {"inflation.png", "inflation (drag-area fraction)", "t_s", "inflation", NULL, "time [s]", "C_D S / (C_D S)_0 [-]", 0},
+};
+
+/* compare.json, compare.txt and the overlay plots into the staging directory. */
+static void write_compare(const cs_outdir *o, const cJSON *doc, const char *table)
+{
+    char path[1300], err[1024];
+    cs_outdir_path(o, "compare.json", path, sizeof path);
     cs_json_write(path, doc);
-    cs_outdir_path(&o, "compare.txt", path, sizeof path);
-    {
-        char tmp[1400];
-        FILE *f = cs_file_open(path, tmp, sizeof tmp);
-        if (f) {
-            fputs(table, f);
-            fputs("\nverdict:\n", f);
-            cJSON *it;
-            cJSON_ArrayForEach(it, verdict) fprintf(f, "- %s\n", it->valuestring);
-            cs_file_commit(f, tmp, path);
-        }
+    const cJSON *verdict = cJSON_GetObjectItemCaseSensitive(doc, "verdict");
+    cs_outdir_path(o, "compare.txt", path, sizeof path);
+    char tmp[1400];
+    FILE *f = cs_file_open(path, tmp, sizeof tmp);
+    if (f) {
+        fputs(table, f);
+        fputs("\nverdict:\n", f);
+        const cJSON *it;
+        cJSON_ArrayForEach(it, verdict) fprintf(f, "- %s\n", it->valuestring);
+        cs_file_commit(f, tmp, path);
     }
     char la[1300], mb[1300], pd[1300];
-    snprintf(la, sizeof la, "%s/lumped/trajectory.csv", o.stage_dir);
-    snprintf(mb, sizeof mb, "%s/multibody/trajectory.csv", o.stage_dir);
-    cs_outdir_path(&o, "plots", pd, sizeof pd);
+    snprintf(la, sizeof la, "%s/lumped/trajectory.csv", o->stage_dir);
+    snprintf(mb, sizeof mb, "%s/multibody/trajectory.csv", o->stage_dir);
+    cs_outdir_path(o, "plots", pd, sizeof pd);
     cs_mkdirs(pd);
     cs_csv A, B;
+    const cJSON *L = cJSON_GetObjectItemCaseSensitive(doc, "lumped");
+    const cJSON *M = cJSON_GetObjectItemCaseSensitive(doc, "multibody");
     g_t_from = fmin(jnum(L, "deploy_time_s"), jnum(M, "deploy_time_s")) - 1.0;
-    if (cs_csv_read(la, &A, err, sizeof err) == 0 && cs_csv_read(mb, &B, err, sizeof err) == 0) {
-        overlay(pd, "speed.png", "speed", &A, &B, "t_s", "speed_mps", NULL, "time [s]", "speed [m/s]", 0);
-        overlay(pd, "top_view.png", "top view of the trajectory", &A, &B, "x_m", "y_m", NULL, "east x [m]", "north y [m]", 1);
-        overlay(pd, "trajectory_3d.png", "3-D trajectory", &A, &B, "x_m", "y_m", "z_m", NULL, NULL, 0);
-        overlay(pd, "front_view.png", "front view of the trajectory", &A, &B, "x_m", "z_m", NULL, "east x [m]", "altitude z [m]", 1);
-        overlay(pd, "vertical_velocity.png", "vertical velocity", &A, &B, "t_s", "vz_mps", NULL, "time [s]", "vertical velocity [m/s]", 0);
-        overlay(pd, "altitude.png", "altitude", &A, &B, "t_s", "z_m", NULL, "time [s]", "altitude [m]", 0);
-        overlay(pd, "roll.png", "roll angle", &A, &B, "t_s", "roll_deg", NULL, "time [s]", "roll [deg]", 0);
-        overlay(pd, "pitch.png", "pitch angle", &A, &B, "t_s", "pitch_deg", NULL, "time [s]", "pitch [deg]", 0);
-        overlay(pd, "yaw.png", "yaw angle", &A, &B, "t_s", "yaw_deg", NULL, "time [s]", "yaw [deg]", 0);
-        overlay(pd, "line_tension.png", "line (riser) tension", &A, &B, "t_s", "line_tension_N", NULL, "time [s]", "tension [N]", 0);
-        overlay(pd, "payload_accel.png", "payload acceleration", &A, &B, "t_s", "accel_g", NULL, "time [s]", "|specific force| [g]", 0);
-        overlay(pd, "inflation.png", "inflation (drag-area fraction)", &A, &B, "t_s", "inflation", NULL, "time [s]", "C_D S / (C_D S)_0 [-]", 0);
-        cs_csv_free(&A);
+    if (cs_csv_read(la, &A, err, sizeof err) != 0) return;
+    if (cs_csv_read(mb, &B, err, sizeof err) == 0) {
+        for (size_t k = 0; k < sizeof k_overlays / sizeof k_overlays[0]; k++)
+            overlay(pd, k_overlays[k].file, k_overlays[k].title, &A, &B, k_overlays[k].x,
+                    k_overlays[k].y, k_overlays[k].z, k_overlays[k].xl, k_overlays[k].yl,
+                    k_overlays[k].equal);
         cs_csv_free(&B);
     }
-    if (cs_outdir_commit(&o, err, sizeof err)) {
-        fprintf(stderr, "chutesim compare: %s\n", err);
-        cJSON_Delete(doc);
-        return 1;
-    }
-    if (c.json) {
-        char *t = cJSON_Print(doc);
-        puts(t);
-        free(t);
-    } else {
-        printf("chutesim compare: %s, firmware %s, seed %ld\n\n%s\nverdict:\n", m.name,
-               c.firmware, (long)m.sim_seed, table);
-        cJSON *it;
-        cJSON_ArrayForEach(it, verdict) printf("- %s\n", it->valuestring);
-        printf("\noutputs in %s/ (lumped/, multibody/, compare.json, plots/)\n", o.final_dir);
-    }
-    cJSON_Delete(doc);
-    int fail = (rl == 1 || rm == 1);
-    if (c.render) {
+    cs_csv_free(&A);
+}
+
+typedef struct {
+    const char *model, *firmware;
+    long seed;
+    const char *table;
+    const cJSON *doc;
+} cmp_print;
+
+static void print_compare(void *ctx, const char *final_dir)
+{
+    const cmp_print *p = ctx;
+    printf("chutesim compare: %s, firmware %s, seed %ld\n\n%s\nverdict:\n", p->model, p->firmware,
+           p->seed, p->table);
+    const cJSON *it;
+    cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(p->doc, "verdict"))
+        printf("- %s\n", it->valuestring);
+    printf("\noutputs in %s/ (lumped/, multibody/, compare.json, plots/)\n", final_dir);
+}
+
+static int render_compare(const cs_cli *c, const char *final_dir)
+{
 #ifdef CS_HAVE_RENDER
-        cs_render_opts ro;
-        cs_render_opts_default(&ro);
-        ro.width = c.width;
-        ro.height = c.height;
-        ro.fps = c.fps;
-        ro.force = c.force;
-        ro.video = c.video;
-        char l2[1100], m2[1100];
-        snprintf(l2, sizeof l2, "%s/lumped", o.final_dir);
-        snprintf(m2, sizeof m2, "%s/multibody", o.final_dir);
-        int rr = cs_render_compare(l2, m2, o.final_dir, &ro, err, sizeof err);
-        if (rr) {
-            fprintf(stderr, "chutesim compare: render: %s\n", err);
-            return rr;
-        }
-        if (!c.json) printf("frames in %s/frames/\n", o.final_dir);
-#else
-        fprintf(stderr, "chutesim compare: built without the renderer\n");
-        return 2;
-#endif
+    cs_render_opts ro;
+    cs_render_opts_default(&ro);
+    ro.width = c->width;
+    ro.height = c->height;
+    ro.fps = c->fps;
+    ro.force = c->force;
+    ro.video = c->video;
+    char l2[1100], m2[1100], err[1024];
+    snprintf(l2, sizeof l2, "%s/lumped", final_dir);
+    snprintf(m2, sizeof m2, "%s/multibody", final_dir);
+    int rr = cs_render_compare(l2, m2, final_dir, &ro, err, sizeof err);
+    if (rr) {
+        fprintf(stderr, "chutesim compare: render: %s\n", err);
+        return rr;
     }
-    return fail ? 1 : 0;
+    if (!c->json) printf("frames in %s/frames/\n", final_dir);
+    return 0;
+#else
+    (void)c;
+    (void)final_dir;
+    fprintf(stderr, "chutesim compare: built without the renderer\n");
+    return 2;
+#endif
+}
+
+int cs_cmd_compare(int argc, char **argv)
+{
+    cs_cli c;
+    int r = cs_cli_parse(&c, argc, argv, "compare",
+                         "firmware,render,out,force,json,seed,set,width,height,fps,video", k_usage);
+    if (r) return r == 3 ? 0 : r;
+    cs_model m;
+    if (cs_cli_load_model(&c, &m)) return 2;
+    cs_outdir o;
+    if (cs_app_begin("compare", &c, m.name, "compare", &o)) return 2;
+    cs_summary sl, sm;
+    int rl = run_one(&m, "lumped", c.firmware, &o, &sl);
+    int rm = rl == 2 || rl < 0 ? rl : run_one(&m, "multibody", c.firmware, &o, &sm);
+    if (rl == 2 || rl < 0 || rm == 2 || rm < 0) {
+        cs_outdir_abort(&o);
+        return rl == 2 || rm == 2 ? 2 : 1;
+    }
+    char table[8192];
+    cJSON *doc = compare_doc(&sl, &sm, table, sizeof table);
+    write_compare(&o, doc, table);
+    cmp_print pr = {m.name, c.firmware, (long)m.sim_seed, table, doc};
+    int fin = cs_app_finish("compare", &o, 0, doc, c.json, print_compare, &pr);
+    cJSON_Delete(doc);
+    if (fin) return 1;
+    if (c.render) {
+        int rr = render_compare(&c, o.final_dir);
+        if (rr) return rr;
+    }
+    return (rl == 1 || rm == 1) ? 1 : 0;
 }

@@ -2,6 +2,7 @@
 #include "sim.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +10,8 @@
 
 #include "atmosphere.h"
 #include "inflation.h"
+#include "seed.h"
+#include "summary.h"
 #include "turbulence.h"
 #include "twodof.h"
 #include "uav.h"
@@ -52,29 +55,16 @@ struct cs_sim {
     int phase, finished, status; /* status 0 ok, -1 diverged, -2 trigger error */
     char msg[512];
     /* events */
-    double ev_t[CS_EV_COUNT];
     cs_sim_event events[32];
     size_t n_events;
-    const char *reason;
     double servo_open_t; /* first time the servo commanded open (NaN) */
-    double tf, v_stretch, q_stretch, rho_stretch;
-    double deploy_pos[3];
-    double fi_alt; /* altitude at full inflation */
-    /* results */
-    double peak_F, peak_F_t, peak_F_v, peak_T, peak_a2, min_axis_z;
-    double td_t, td_v, td_vel[3], td_pos[3];
-    double vz_sum, vz_wsum; /* for the steady descent: last second before touchdown */
-    double vz_hist[2048];
-    int vz_n, vz_i, vz_every, vz_len;
-    double wall_s;
+    cs_sim_results r;    /* event times, peaks, touchdown */
     double e_limit;
     /* log */
     cs_sim_row *rows;
     size_t n_rows, cap_rows;
     double *lines_log; /* multibody: per row, lines x (segments + 1) x 3 node coordinates */
     size_t lines_stride, lines_rows, lines_cap;
-    double peak_line1; /* multibody: most loaded single line */
-    double snatch_T;   /* multibody: peak tension in the first 0.2 s after line stretch */
     double next_log;
 };
 
@@ -152,11 +142,10 @@ void cs_sim_options_default(cs_sim_options *o)
 
 static void add_event(cs_sim *s, int ev, double t, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
-#include <stdarg.h>
 static void add_event(cs_sim *s, int ev, double t, const char *fmt, ...)
 {
-    if (!isnan(s->ev_t[ev])) return;
-    s->ev_t[ev] = t;
+    if (!isnan(s->r.ev_t[ev])) return;
+    s->r.ev_t[ev] = t;
     if (s->n_events < sizeof s->events / sizeof s->events[0]) {
         cs_sim_event *e = &s->events[s->n_events++];
         e->t_s = t;
@@ -190,10 +179,10 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     s->ops = ops;
     s->dt = m->sim_step_s;
     s->t_end = o->t_max_s > 0 ? o->t_max_s : m->scenario_duration_s;
-    for (int i = 0; i < CS_EV_COUNT; i++) s->ev_t[i] = NAN;
+    for (int i = 0; i < CS_EV_COUNT; i++) s->r.ev_t[i] = NAN;
     s->servo_open_t = NAN;
-    s->td_t = NAN;
-    s->peak_F_t = s->peak_F_v = NAN;
+    s->r.td_t = NAN;
+    s->r.peak_F_t = s->r.peak_F_v = NAN;
     /* environment */
     s->env.e.m = m;
     s->env.e.density = env_density;
@@ -205,7 +194,8 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     double hd = m->scenario_heading_deg * M_PI / 180;
     double de = m->wind_speed_mps > 0.1 ? s->env.dir[0] : sin(hd);
     double dn = m->wind_speed_mps > 0.1 ? s->env.dir[1] : cos(hd);
-    if (cs_turb_init(&s->turb, m->wind_turbulence, (unsigned long)m->sim_seed, de, dn)) {
+    if (cs_turb_init(&s->turb, m->wind_turbulence, cs_seed_stream(m->sim_seed, CS_SEED_TURBULENCE), de,
+                     dn)) {
         free(s);
         snprintf(err, errsz, "out of memory");
         return NULL;
@@ -228,8 +218,8 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
         di.under_canopy = 1;
         s->phase = CS_PH_DESCENT;
         s->in.inflation = 1;
-        memcpy(s->deploy_pos, o->pos, sizeof s->deploy_pos);
-        s->fi_alt = o->pos[2];
+        memcpy(s->r.deploy_pos, o->pos, sizeof s->r.deploy_pos);
+        s->r.fi_alt = o->pos[2];
     } else {
         memcpy(di.pos, pos, sizeof di.pos);
         memcpy(di.vel, vel, sizeof di.vel);
@@ -253,8 +243,8 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     s->st.spec_force[2] = m->env_gravity_mps2;
     s->st.spec_force_body[2] = m->env_gravity_mps2;
     if (o->start_under_canopy) {
-        s->ev_t[CS_EV_DOOR_OPEN] = s->ev_t[CS_EV_LINE_STRETCH] = s->ev_t[CS_EV_FULL_INFLATION] = 0;
-        s->ev_t[CS_EV_PACK_EJECT] = 0;
+        s->r.ev_t[CS_EV_DOOR_OPEN] = s->r.ev_t[CS_EV_LINE_STRETCH] = s->r.ev_t[CS_EV_FULL_INFLATION] = 0;
+        s->r.ev_t[CS_EV_PACK_EJECT] = 0;
     }
     /* energy guard: far beyond anything the mission can reach */
     double mt = cs_model_total_mass(m), g = m->env_gravity_mps2;
@@ -264,14 +254,15 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     double h0 = o->start_under_canopy ? o->pos[2] : pos[2];
     s->e_limit = mt * (0.5 * (v0 + 300) * (v0 + 300) + g * (h0 + 1000)) + 0.5 * 1e5;
     s->next_log = 0;
-    s->peak_F = s->peak_T = s->peak_a2 = 0;
-    s->min_axis_z = 1;
-    int nh = (int)(sizeof s->vz_hist / sizeof s->vz_hist[0]);
-    s->vz_every = (int)ceil(0.5 / (s->dt * nh));
-    if (s->vz_every < 1) s->vz_every = 1;
-    s->vz_len = (int)(0.5 / (s->dt * s->vz_every) + 0.5);
-    if (s->vz_len > nh) s->vz_len = nh;
-    if (s->vz_len < 1) s->vz_len = 1;
+    s->r.peak_F = s->r.peak_T = s->r.peak_a2 = 0;
+    s->r.min_axis_z = 1;
+    s->r.line_peaks = ops->peak_line_tension != NULL;
+    int nh = (int)(sizeof s->r.vz_hist / sizeof s->r.vz_hist[0]);
+    s->r.vz_every = (int)ceil(0.5 / (s->dt * nh));
+    if (s->r.vz_every < 1) s->r.vz_every = 1;
+    s->r.vz_len = (int)(0.5 / (s->dt * s->r.vz_every) + 0.5);
+    if (s->r.vz_len > nh) s->r.vz_len = nh;
+    if (s->r.vz_len < 1) s->r.vz_len = 1;
     return s;
 }
 
@@ -360,7 +351,7 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
             which = src[i].name;
         }
     }
-    const char *body = s->ev_t[CS_EV_LINE_STRETCH] <= s->t ? "parachute system (lumped body)"
+    const char *body = s->r.ev_t[CS_EV_LINE_STRETCH] <= s->t ? "parachute system (lumped body)"
                                                            : "UAV (lumped body)";
     snprintf(s->msg, sizeof s->msg,
              "diverged at t = %.4f s (%s, phase %s): %s; body: %s; largest force: %s (%.3g N); "
@@ -391,7 +382,7 @@ static void fill_truth(const cs_sim *s, cs_sim_truth *tr)
 static void landed_sample(cs_sim *s)
 {
     cs_dyn_sample *d = &s->st;
-    memcpy(d->pos, s->td_pos, sizeof d->pos);
+    memcpy(d->pos, s->r.td_pos, sizeof d->pos);
     memset(d->vel, 0, sizeof d->vel);
     memset(d->omega_body, 0, sizeof d->omega_body);
     memset(d->F_canopy, 0, sizeof d->F_canopy);
@@ -402,28 +393,35 @@ static void landed_sample(cs_sim *s)
     d->spec_force[2] = s->m->env_gravity_mps2;
 }
 
-int cs_sim_step(cs_sim *s)
+/* ---- the step, stage by stage ---- */
+
+/* Logging at sim.log_hz and the landed state (frozen until touchdown + sim.settle_s).
+ * Returns 0 to go on with the flight stages, or the step's result (0 running, 1 finished)
+ * with *done set. */
+static int stage_log_landed(cs_sim *s, int *done)
 {
-    if (s->finished) return s->status ? s->status : 1;
     const cs_model *m = s->m;
-    double t = s->t, dt = s->dt;
-    if (t >= s->next_log - 1e-9) {
-        log_row(s, t, &s->st);
+    *done = 0;
+    if (s->t >= s->next_log - 1e-9) {
+        log_row(s, s->t, &s->st);
         s->next_log += 1.0 / m->sim_log_hz;
     }
-    if (s->phase == CS_PH_LANDED) {
-        s->step++;
-        s->t = s->step * dt;
-        if (s->t >= s->td_t + m->sim_settle_s - 1e-9 || s->t >= s->t_end - 1e-9) {
-            log_row(s, s->t, &s->st);
-            s->finished = 1;
-            return 1;
-        }
-        return 0;
+    if (s->phase != CS_PH_LANDED) return 0;
+    *done = 1;
+    s->step++;
+    s->t = s->step * s->dt;
+    if (s->t >= s->r.td_t + m->sim_settle_s - 1e-9 || s->t >= s->t_end - 1e-9) {
+        log_row(s, s->t, &s->st);
+        s->finished = 1;
+        return 1;
     }
-    cs_dyn_input *in = &s->in;
-    in->t_s = t;
-    /* environment of this step */
+    return 0;
+}
+
+/* Environment of the step at time t: the (1-cos) gust and the turbulence. */
+static void stage_environment(cs_sim *s, double t)
+{
+    const cs_model *m = s->m;
     s->env.e.t_s = t;
     double gs = 0;
     if (m->wind_gust_mps > 0) {
@@ -437,176 +435,228 @@ int cs_sim_step(cs_sim *s)
         memcpy(s->env.e.gust, zero, sizeof zero);
         env_wind(&s->env.e, s->st.pos, wm);
         double va[3] = {s->st.vel[0] - wm[0], s->st.vel[1] - wm[1], s->st.vel[2] - wm[2]};
-        cs_turb_step(&s->turb, dt, s->st.pos[2], norm3(va), s->env.e.gust);
+        cs_turb_step(&s->turb, s->dt, s->st.pos[2], norm3(va), s->env.e.gust);
     }
-    int canopy = !isnan(s->ev_t[CS_EV_LINE_STRETCH]);
-    /* trigger, actuators */
+}
+
+/* Air speed, fill time and dynamic pressure at line stretch; the canopy takes over. */
+static void line_stretch(cs_sim *s, double t)
+{
+    double wd[3];
+    env_wind(&s->env.e, s->st.pos, wd);
+    double va[3] = {s->st.vel[0] - wd[0], s->st.vel[1] - wd[1], s->st.vel[2] - wd[2]};
+    s->r.v_stretch = norm3(va);
+    s->r.tf = cs_fill_time(s->m, s->r.v_stretch);
+    s->r.rho_stretch = env_density(&s->env.e, s->st.pos[2]);
+    s->r.q_stretch = 0.5 * s->r.rho_stretch * s->r.v_stretch * s->r.v_stretch;
+    add_event(s, CS_EV_LINE_STRETCH, t, "%.2f m/s air speed, fill time %.2f s, %.1f m",
+              s->r.v_stretch, s->r.tf, s->st.pos[2]);
+    s->ops->on_event(s->dyn, CS_DYN_EV_LINE_STRETCH, &s->in);
+    s->phase = CS_PH_INFLATING;
+}
+
+/* The actuators' effect: detection, motor cut, door open (servo held open for
+ * parachute.door_time_s), pack ejection, line stretch. Returns the canopy flag. */
+static int apply_actuators(cs_sim *s, double t, int canopy)
+{
+    const cs_model *m = s->m;
+    if (s->act.detected && isnan(s->r.ev_t[CS_EV_DETECTION])) {
+        s->r.reason = s->act.reason ? s->act.reason : "timer";
+        add_event(s, CS_EV_DETECTION, t, "trigger %s decided: %s", s->trig->name, s->r.reason);
+    }
+    if (s->act.relay && !s->uav.relay_cut) {
+        s->uav.relay_cut = 1;
+        add_event(s, CS_EV_MOTOR_CUT, t, "relay energised, motor power cut");
+    }
+    int open_cmd = fabs(s->act.servo_us - m->parachute_servo_open_us) <
+                   fabs(s->act.servo_us - m->parachute_servo_closed_us);
+    if (open_cmd && isnan(s->servo_open_t)) s->servo_open_t = t;
+    if (!open_cmd && isnan(s->r.ev_t[CS_EV_DOOR_OPEN])) s->servo_open_t = NAN;
+    if (!isnan(s->servo_open_t) && isnan(s->r.ev_t[CS_EV_DOOR_OPEN]) &&
+        t >= s->servo_open_t + m->parachute_door_time_s - 1e-9) {
+        add_event(s, CS_EV_DOOR_OPEN, t, "servo %.0f us since %.3f s, door open at %.1f m",
+                  s->act.servo_us, s->servo_open_t, s->st.pos[2]);
+        add_event(s, CS_EV_PACK_EJECT, t, "pack ejected at %.1f m/s", m->parachute_eject_speed_mps);
+        memcpy(s->r.deploy_pos, s->st.pos, sizeof s->r.deploy_pos);
+        s->phase = CS_PH_DEPLOYING;
+        s->ops->on_event(s->dyn, CS_DYN_EV_DOOR_OPEN, &s->in);
+        s->ops->on_event(s->dyn, CS_DYN_EV_PACK_EJECT, &s->in);
+    }
+    /* line stretch: timed payout, or detected by the model */
+    if (!canopy && !isnan(s->r.ev_t[CS_EV_PACK_EJECT])) {
+        int ls = s->ops->detects_line_stretch
+                     ? s->st.line_stretched
+                     : t >= s->r.ev_t[CS_EV_PACK_EJECT] + cs_payout_time(m) - 1e-9;
+        if (ls) {
+            line_stretch(s, t);
+            canopy = 1;
+        }
+    }
+    return canopy;
+}
+
+/* The recovery board: truth -> trigger -> actuators. Returns 0, or -2 on a trigger error. */
+static int stage_board(cs_sim *s, double t, int *canopy)
+{
     /* the timer has nothing left to decide once the door is open */
     int poll = !s->o.start_under_canopy &&
-               !(s->trig == &s->timer && !isnan(s->ev_t[CS_EV_DOOR_OPEN]));
-    if (poll || (!s->o.start_under_canopy && !canopy)) {
-        cs_sim_truth tr;
-        fill_truth(s, &tr);
-        if (poll && s->trig->poll(s->trig->ctx, &tr, t, &s->act) < 0) {
-            snprintf(s->msg, sizeof s->msg, "trigger %s: firmware link error at t = %.3f s",
-                     s->trig->name ? s->trig->name : "?", t);
-            s->status = -2;
-            s->finished = 1;
-            return -2;
-        }
-        if (s->act.detected && isnan(s->ev_t[CS_EV_DETECTION])) {
-            s->reason = s->act.reason ? s->act.reason : "timer";
-            add_event(s, CS_EV_DETECTION, t, "trigger %s decided: %s", s->trig->name, s->reason);
-        }
-        if (s->act.relay && !s->uav.relay_cut) {
-            s->uav.relay_cut = 1;
-            add_event(s, CS_EV_MOTOR_CUT, t, "relay energised, motor power cut");
-        }
-        int open_cmd = fabs(s->act.servo_us - m->parachute_servo_open_us) <
-                       fabs(s->act.servo_us - m->parachute_servo_closed_us);
-        if (open_cmd && isnan(s->servo_open_t)) s->servo_open_t = t;
-        if (!open_cmd && isnan(s->ev_t[CS_EV_DOOR_OPEN])) s->servo_open_t = NAN;
-        if (!isnan(s->servo_open_t) && isnan(s->ev_t[CS_EV_DOOR_OPEN]) &&
-            t >= s->servo_open_t + m->parachute_door_time_s - 1e-9) {
-            add_event(s, CS_EV_DOOR_OPEN, t, "servo %.0f us since %.3f s, door open at %.1f m",
-                      s->act.servo_us, s->servo_open_t, s->st.pos[2]);
-            add_event(s, CS_EV_PACK_EJECT, t, "pack ejected at %.1f m/s",
-                      m->parachute_eject_speed_mps);
-            memcpy(s->deploy_pos, s->st.pos, sizeof s->deploy_pos);
-            s->phase = CS_PH_DEPLOYING;
-            s->ops->on_event(s->dyn, CS_DYN_EV_DOOR_OPEN, in);
-            s->ops->on_event(s->dyn, CS_DYN_EV_PACK_EJECT, in);
-        }
-        /* line stretch: timed payout, or detected by the model */
-        if (!canopy && !isnan(s->ev_t[CS_EV_PACK_EJECT])) {
-            int ls = s->ops->detects_line_stretch
-                         ? s->st.line_stretched
-                         : t >= s->ev_t[CS_EV_PACK_EJECT] + cs_payout_time(m) - 1e-9;
-            if (ls) {
-                double wd[3];
-                env_wind(&s->env.e, s->st.pos, wd);
-                double va[3] = {s->st.vel[0] - wd[0], s->st.vel[1] - wd[1], s->st.vel[2] - wd[2]};
-                s->v_stretch = norm3(va);
-                s->tf = cs_fill_time(m, s->v_stretch);
-                s->rho_stretch = env_density(&s->env.e, s->st.pos[2]);
-                s->q_stretch = 0.5 * s->rho_stretch * s->v_stretch * s->v_stretch;
-                add_event(s, CS_EV_LINE_STRETCH, t, "%.2f m/s air speed, fill time %.2f s, %.1f m",
-                          s->v_stretch, s->tf, s->st.pos[2]);
-                s->ops->on_event(s->dyn, CS_DYN_EV_LINE_STRETCH, in);
-                s->phase = CS_PH_INFLATING;
-                canopy = 1;
-            }
-        }
+               !(s->trig == &s->timer && !isnan(s->r.ev_t[CS_EV_DOOR_OPEN]));
+    if (!poll && (s->o.start_under_canopy || *canopy)) return 0;
+    cs_sim_truth tr;
+    fill_truth(s, &tr);
+    if (poll && s->trig->poll(s->trig->ctx, &tr, t, &s->act) < 0) {
+        snprintf(s->msg, sizeof s->msg, "trigger %s: firmware link error at t = %.3f s",
+                 s->trig->name ? s->trig->name : "?", t);
+        s->status = -2;
+        s->finished = 1;
+        return -2;
     }
-    /* UAV flight (until the canopy takes over) */
-    if (!canopy) {
-        double wd[3];
-        env_wind(&s->env.e, s->st.pos, wd);
-        int was_failed = s->uav.failed;
-        in->kinematic = cs_uav_update(m, &s->uav, t, dt, s->st.pos, s->st.vel, wd,
-                                      env_density(&s->env.e, s->st.pos[2]), in->uav_force,
-                                      in->quat);
-        if (s->uav.failed && !was_failed) {
-            static const char *fw[] = {"none", "battery", "motor", "flyaway", "operator", "gps_loss"};
-            add_event(s, CS_EV_FAILURE, t, "%s failure at %.1f m, %.1f m/s",
-                      fw[m->scenario_failure], s->st.pos[2], norm3(s->st.vel));
-            if (s->phase == CS_PH_CRUISE) s->phase = CS_PH_FAILURE;
-        }
-        if (s->uav.tumble_started) {
-            s->uav.tumble_started = 0;
-            s->ops->on_event(s->dyn, CS_DYN_EV_TUMBLE, in);
-        }
-        in->inflation = 0;
-    } else {
+    *canopy = apply_actuators(s, t, *canopy);
+    return 0;
+}
+
+/* The vehicle's forces on the dynamics: the UAV flies (and fails) until the canopy takes
+ * over; under canopy only the inflation fraction and the avionics' battery drain. */
+static void stage_vehicle(cs_sim *s, double t, int canopy)
+{
+    const cs_model *m = s->m;
+    cs_dyn_input *in = &s->in;
+    double dt = s->dt;
+    if (canopy) {
         in->kinematic = 0;
         memset(in->uav_force, 0, sizeof in->uav_force);
         if (s->step % 10 == 0) cs_battery_step(m, &s->uav.bat, 0, 10 * dt); /* avionics only */
-        double ts = t - s->ev_t[CS_EV_LINE_STRETCH];
-        in->inflation = s->o.start_under_canopy ? 1 : cs_inflation_fraction(m, ts, s->tf);
+        double ts = t - s->r.ev_t[CS_EV_LINE_STRETCH];
+        in->inflation = s->o.start_under_canopy ? 1 : cs_inflation_fraction(m, ts, s->r.tf);
+        return;
     }
-    /* integrate */
+    double wd[3];
+    env_wind(&s->env.e, s->st.pos, wd);
+    int was_failed = s->uav.failed;
+    in->kinematic = cs_uav_update(m, &s->uav, t, dt, s->st.pos, s->st.vel, wd,
+                                  env_density(&s->env.e, s->st.pos[2]), in->uav_force, in->quat);
+    if (s->uav.failed && !was_failed) {
+        static const char *fw[] = {"none", "battery", "motor", "flyaway", "operator", "gps_loss"};
+        add_event(s, CS_EV_FAILURE, t, "%s failure at %.1f m, %.1f m/s",
+                  fw[m->scenario_failure], s->st.pos[2], norm3(s->st.vel));
+        if (s->phase == CS_PH_CRUISE) s->phase = CS_PH_FAILURE;
+    }
+    if (s->uav.tumble_started) {
+        s->uav.tumble_started = 0;
+        s->ops->on_event(s->dyn, CS_DYN_EV_TUMBLE, in);
+    }
+    in->inflation = 0;
+}
+
+/* Integrate one step and guard the new state. 0, or -1 diverged. */
+static int stage_integrate(cs_sim *s)
+{
+    s->ops->step(s->dyn, &s->in, s->dt);
+    s->ops->read(s->dyn, &s->st);
+    s->step++;
+    s->t = s->step * s->dt;
+    if (!guard(s, &s->st)) return 0;
+    log_row(s, s->t, &s->st);
+    s->status = -1;
+    s->finished = 1;
+    return -1;
+}
+
+/* Full inflation and the peaks under canopy (after the step). */
+static void stage_results(cs_sim *s)
+{
+    const cs_model *m = s->m;
+    const cs_dyn_sample *d = &s->st;
+    cs_sim_results *r = &s->r;
+    double ts = s->t - r->ev_t[CS_EV_LINE_STRETCH];
+    if (isnan(r->ev_t[CS_EV_FULL_INFLATION]) && ts >= r->tf - 1e-9) {
+        add_event(s, CS_EV_FULL_INFLATION, s->t, "%.1f m altitude, %.2f m/s", d->pos[2],
+                  norm3(d->vel));
+        r->fi_alt = d->pos[2];
+        s->phase = CS_PH_DESCENT;
+    }
+    /* peaks compared squared (sqrt only when a new peak is found) */
+    const double *fc = d->F_canopy, *sf = d->spec_force;
+    double F2 = fc[0] * fc[0] + fc[1] * fc[1] + fc[2] * fc[2];
+    if (F2 > r->peak_F * r->peak_F) {
+        r->peak_F = sqrt(F2);
+        r->peak_F_t = ts;
+        r->peak_F_v = norm3(d->vel);
+    }
+    if (d->line_tension_N > r->peak_T) r->peak_T = d->line_tension_N;
+    if (s->ops->line_nodes && ts < 0.2 && d->line_tension_N > r->snatch_T)
+        r->snatch_T = d->line_tension_N;
+    if (s->ops->peak_line_tension) {
+        int which = -1;
+        r->peak_line1 = s->ops->peak_line_tension(s->dyn, &which);
+        int b = s->ops->new_overload(s->dyn);
+        if (b >= 0)
+            add_event(s, CS_EV_LINE_OVERLOAD, s->t,
+                      "line %d at %.0f N, above its %.0f N breaking strength", b,
+                      s->ops->line_tension(s->dyn, b), m->parachute_line_strength_N);
+    }
+    double a2 = sf[0] * sf[0] + sf[1] * sf[1] + sf[2] * sf[2];
+    if (a2 > r->peak_a2) r->peak_a2 = a2;
+    if (!isnan(r->ev_t[CS_EV_FULL_INFLATION])) {
+        if (d->canopy_axis[2] < r->min_axis_z) r->min_axis_z = d->canopy_axis[2];
+    } else {
+        r->vz_n = r->vz_i = 0; /* the steady descent starts at full inflation */
+    }
+    /* vertical speed over the last 0.5 s after full inflation, for the steady descent */
+    if (s->step % r->vz_every == 0) {
+        r->vz_hist[r->vz_i] = -d->vel[2];
+        r->vz_i = (r->vz_i + 1) % r->vz_len;
+        if (r->vz_n < r->vz_len) r->vz_n++;
+    }
+}
+
+/* Touchdown within the step (interpolated from the step's start t, prev_pos, prev_vel). */
+static void stage_touchdown(cs_sim *s, double t, const double prev_pos[3], const double prev_vel[3])
+{
+    const cs_dyn_sample *d = &s->st;
+    cs_sim_results *r = &s->r;
+    double f = prev_pos[2] / (prev_pos[2] - d->pos[2]);
+    r->td_t = t + f * s->dt;
+    for (int i = 0; i < 3; i++) {
+        r->td_vel[i] = prev_vel[i] + f * (d->vel[i] - prev_vel[i]);
+        r->td_pos[i] = prev_pos[i] + f * (d->pos[i] - prev_pos[i]);
+    }
+    r->td_pos[2] = 0;
+    r->td_v = norm3(r->td_vel);
+    double E = 0.5 * cs_model_total_mass(s->m) * r->td_v * r->td_v;
+    add_event(s, CS_EV_TOUCHDOWN, r->td_t, "%.2f m/s, %.1f J (%s)", r->td_v, E, cs_faa_category(E));
+    s->phase = CS_PH_LANDED;
+    s->ops->on_event(s->dyn, CS_DYN_EV_TOUCHDOWN, &s->in);
+    /* log the touchdown itself */
+    cs_dyn_sample td = *d;
+    memcpy(td.pos, r->td_pos, sizeof td.pos);
+    memcpy(td.vel, r->td_vel, sizeof td.vel);
+    log_row(s, r->td_t, &td);
+    landed_sample(s);
+}
+
+int cs_sim_step(cs_sim *s)
+{
+    if (s->finished) return s->status ? s->status : 1;
+    int done, rc = stage_log_landed(s, &done);
+    if (done) return rc;
+    double t = s->t;
+    s->in.t_s = t;
+    stage_environment(s, t);
+    int canopy = !isnan(s->r.ev_t[CS_EV_LINE_STRETCH]);
+    if (stage_board(s, t, &canopy)) return -2;
+    stage_vehicle(s, t, canopy);
     double prev_pos[3], prev_vel[3];
     memcpy(prev_pos, s->st.pos, sizeof prev_pos);
     memcpy(prev_vel, s->st.vel, sizeof prev_vel);
-    s->ops->step(s->dyn, in, dt);
-    s->ops->read(s->dyn, &s->st);
-    s->step++;
-    s->t = s->step * dt;
-    cs_dyn_sample *d = &s->st;
-    if (guard(s, d)) {
-        log_row(s, s->t, d);
-        s->status = -1;
-        s->finished = 1;
-        return -1;
-    }
-    /* results under canopy */
-    if (canopy) {
-        double ts = s->t - s->ev_t[CS_EV_LINE_STRETCH];
-        if (isnan(s->ev_t[CS_EV_FULL_INFLATION]) && ts >= s->tf - 1e-9) {
-            add_event(s, CS_EV_FULL_INFLATION, s->t, "%.1f m altitude, %.2f m/s", d->pos[2],
-                      norm3(d->vel));
-            s->fi_alt = d->pos[2];
-            s->phase = CS_PH_DESCENT;
-        }
-        /* peaks compared squared (sqrt only when a new peak is found) */
-        const double *fc = d->F_canopy, *sf = d->spec_force;
-        double F2 = fc[0] * fc[0] + fc[1] * fc[1] + fc[2] * fc[2];
-        if (F2 > s->peak_F * s->peak_F) {
-            s->peak_F = sqrt(F2);
-            s->peak_F_t = ts;
-            s->peak_F_v = norm3(d->vel);
-        }
-        if (d->line_tension_N > s->peak_T) s->peak_T = d->line_tension_N;
-        if (s->ops->line_nodes && ts < 0.2 && d->line_tension_N > s->snatch_T)
-            s->snatch_T = d->line_tension_N;
-        if (s->ops->peak_line_tension) {
-            int which = -1;
-            s->peak_line1 = s->ops->peak_line_tension(s->dyn, &which);
-            int b = s->ops->new_overload(s->dyn);
-            if (b >= 0)
-                add_event(s, CS_EV_LINE_OVERLOAD, s->t,
-                          "line %d at %.0f N, above its %.0f N breaking strength", b,
-                          s->ops->line_tension(s->dyn, b), m->parachute_line_strength_N);
-        }
-        double a2 = sf[0] * sf[0] + sf[1] * sf[1] + sf[2] * sf[2];
-        if (a2 > s->peak_a2) s->peak_a2 = a2;
-        if (!isnan(s->ev_t[CS_EV_FULL_INFLATION])) {
-            if (d->canopy_axis[2] < s->min_axis_z) s->min_axis_z = d->canopy_axis[2];
-        } else {
-            s->vz_n = s->vz_i = 0; /* the steady descent starts at full inflation */
-        }
-        /* vertical speed over the last 0.5 s after full inflation, for the steady descent */
-        if (s->step % s->vz_every == 0) {
-            s->vz_hist[s->vz_i] = -d->vel[2];
-            s->vz_i = (s->vz_i + 1) % s->vz_len;
-            if (s->vz_n < s->vz_len) s->vz_n++;
-        }
-    }
-    /* touchdown within the step (interpolated) */
-    if (s->o.stop_at_touchdown && d->pos[2] <= 0 && prev_pos[2] > 0) {
-        double f = prev_pos[2] / (prev_pos[2] - d->pos[2]);
-        s->td_t = t + f * dt;
-        for (int i = 0; i < 3; i++) {
-            s->td_vel[i] = prev_vel[i] + f * (d->vel[i] - prev_vel[i]);
-            s->td_pos[i] = prev_pos[i] + f * (d->pos[i] - prev_pos[i]);
-        }
-        s->td_pos[2] = 0;
-        s->td_v = norm3(s->td_vel);
-        double E = 0.5 * cs_model_total_mass(m) * s->td_v * s->td_v;
-        add_event(s, CS_EV_TOUCHDOWN, s->td_t, "%.2f m/s, %.1f J (%s)", s->td_v, E,
-                  cs_faa_category(E));
-        s->phase = CS_PH_LANDED;
-        s->ops->on_event(s->dyn, CS_DYN_EV_TOUCHDOWN, in);
-        /* log the touchdown itself */
-        cs_dyn_sample td = *d;
-        memcpy(td.pos, s->td_pos, sizeof td.pos);
-        memcpy(td.vel, s->td_vel, sizeof td.vel);
-        log_row(s, s->td_t, &td);
-        landed_sample(s);
+    if (stage_integrate(s)) return -1;
+    if (canopy) stage_results(s);
+    if (s->o.stop_at_touchdown && s->st.pos[2] <= 0 && prev_pos[2] > 0) {
+        stage_touchdown(s, t, prev_pos, prev_vel);
         return 0;
     }
     if (s->t >= s->t_end - 1e-9) {
-        log_row(s, s->t, d);
+        log_row(s, s->t, &s->st);
         s->finished = 1;
         return 1;
     }
@@ -625,6 +675,7 @@ int cs_sim_run(cs_sim *s)
     double w0 = wall_now(), last = w0;
     int shown = 0, r = 0;
     while ((r = cs_sim_step(s)) == 0) {
+        if (s->o.on_step) s->o.on_step(s->o.step_ctx, s);
         if (s->o.progress && (s->step & 4095) == 0) {
             double now = wall_now();
             if (now - w0 > 1.0 && now - last > 0.1) {
@@ -634,7 +685,7 @@ int cs_sim_run(cs_sim *s)
             }
         }
     }
-    s->wall_s = wall_now() - w0;
+    s->r.wall_s = wall_now() - w0;
     if (shown) s->o.progress("simulating", 1, 1);
     return r < 0 ? 1 : 0;
 }
@@ -655,74 +706,9 @@ const cs_sim_event *cs_sim_events(const cs_sim *s, size_t *n)
     return s->events;
 }
 
-void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
-{
-    const cs_model *m = s->m;
-    const double *ev = s->ev_t;
-    o->deployed = !isnan(ev[CS_EV_DOOR_OPEN]);
-    snprintf(o->deploy_trigger, sizeof o->deploy_trigger, "%s",
-             o->deployed && s->reason ? s->reason : "none");
-    o->failure_time_s = ev[CS_EV_FAILURE];
-    o->deploy_time_s = ev[CS_EV_DOOR_OPEN];
-    o->line_stretch_time_s = ev[CS_EV_LINE_STRETCH];
-    o->full_inflation_time_s = ev[CS_EV_FULL_INFLATION];
-    o->deploy_altitude_m = o->deployed ? s->deploy_pos[2] : NAN;
-    o->full_inflation_altitude_m = NAN;
-    o->fill_time_s = s->tf > 0 ? s->tf : NAN;
-    double mt = cs_model_total_mass(m);
-    if (!isnan(ev[CS_EV_LINE_STRETCH]) && !s->o.start_under_canopy) {
-        o->peak_opening_force_N = s->peak_F;
-        o->peak_opening_time_s = s->peak_F_t;
-        o->speed_at_peak_mps = s->peak_F_v;
-        o->peak_line_tension_N = s->peak_T;
-        if (s->ops->peak_line_tension) {
-            o->peak_single_line_tension_N = s->peak_line1;
-            o->snatch_force_N = s->snatch_T;
-        }
-        o->peak_payload_accel_g = sqrt(s->peak_a2) / m->env_gravity_mps2;
-        o->mass_ratio = cs_mass_ratio(mt, s->rho_stretch, cs_model_cds0(m), s->v_stretch, s->tf);
-        o->shock_factor = s->q_stretch > 0 ? s->peak_F / (s->q_stretch * cs_model_cds0(m)) : NAN;
-    }
-    if (!isnan(ev[CS_EV_FULL_INFLATION])) {
-        double c = s->min_axis_z > 1 ? 1 : s->min_axis_z < -1 ? -1 : s->min_axis_z;
-        o->max_swing_deg = acos(c) * 180 / M_PI;
-        o->full_inflation_altitude_m = s->fi_alt;
-    }
-    if (s->vz_n > 0) {
-        double sum = 0;
-        for (int i = 0; i < s->vz_n; i++) sum += s->vz_hist[i];
-        o->steady_descent_mps = sum / s->vz_n;
-    } else if (!isnan(s->td_t)) {
-        o->steady_descent_mps = -s->td_vel[2]; /* touched down before full inflation */
-    }
-    o->landed = !isnan(s->td_t);
-    if (o->landed) {
-        o->landing_speed_mps = s->td_v;
-        o->impact_energy_J = 0.5 * mt * s->td_v * s->td_v;
-        snprintf(o->faa_category, sizeof o->faa_category, "%s", cs_faa_category(o->impact_energy_J));
-        double t0 = o->deployed ? ev[CS_EV_DOOR_OPEN] : 0;
-        o->time_to_ground_s = s->td_t - t0;
-        double dx = s->td_pos[0] - s->deploy_pos[0], dy = s->td_pos[1] - s->deploy_pos[1];
-        if (o->deployed || s->o.start_under_canopy) o->drift_m = sqrt(dx * dx + dy * dy);
-    }
-    o->n_events = 0;
-    for (size_t i = 0; i < s->n_events && o->n_events < CS_SUMMARY_MAX_EVENTS; i++) {
-        cs_summary_event *e = &o->events[o->n_events++];
-        e->t_s = s->events[i].t_s;
-        snprintf(e->name, sizeof e->name, "%s", cs_event_name(s->events[i].ev));
-        snprintf(e->detail, sizeof e->detail, "%s", s->events[i].detail);
-    }
-    o->sim_time_s = s->t;
-    o->wall_time_s = s->wall_s;
-    o->real_time_factor = s->wall_s > 0 ? s->t / s->wall_s : NAN;
-    if (s->status == -1) {
-        snprintf(o->status, sizeof o->status, "diverged");
-        snprintf(o->message, sizeof o->message, "%s", s->msg);
-    } else if (s->status == -2) {
-        snprintf(o->status, sizeof o->status, "error");
-        snprintf(o->message, sizeof o->message, "%s", s->msg);
-    }
-}
+const cs_sim_results *cs_sim_get_results(const cs_sim *s) { return &s->r; }
+int cs_sim_status(const cs_sim *s) { return s->status; }
+const cs_sim_options *cs_sim_get_options(const cs_sim *s) { return &s->o; }
 
 const double *cs_sim_lines_log(const cs_sim *s, size_t *stride, int *lines, int *segments)
 {

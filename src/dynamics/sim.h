@@ -6,45 +6,9 @@
 #define CS_SIM_H
 #include <stddef.h>
 
+#include "board.h"
 #include "dyn.h"
 #include "model.h"
-#include "outdir.h"
-#include "summary.h"
-
-/* ---- what the recovery board can observe: truth of one step (the sensor models in
- * src/vehicle/sensors.h turn it into pin values; named cs_sim_truth so that it does not
- * clash with their cs_sensor_truth) ---- */
-typedef struct {
-    double t_s;
-    double pos[3], vel[3];       /* UAV CG, ground frame (x east, y north, z up AGL) [m, m/s] */
-    double home[3];              /* take-off point [m] */
-    double spec_force_body[3];   /* accelerometer truth, UAV body axes [m/s^2] (1 g up when level) */
-    double battery_v;            /* main battery terminal voltage (with sag) [V] */
-    double battery_soc;          /* main battery state of charge 0..1 */
-    double motor_current_A;      /* main battery current [A] */
-    int rc_deploy;               /* 1: the operator commands deployment (RC channel) */
-    int rc_pulse_us;             /* RC channel pulse width: 1000 idle, 2000 deploy [us] */
-    int gps_valid;               /* 0 after a GPS loss */
-    int on_ground;               /* 1 after touchdown */
-} cs_sim_truth;
-
-/* ---- what the recovery board drives ---- */
-typedef struct {
-    int relay;          /* 1 = relay energised: main motor power cut (active high) */
-    double servo_us;    /* deployment servo pulse width [us]; the door opens parachute.door_time_s
-                           after it moves nearer to parachute.servo_open_us than to servo_closed_us */
-    int detected;       /* 1 once the trigger has decided to deploy (for the detection event) */
-    const char *reason; /* deploy_trigger word: battery|freefall|geofence|operator|timer */
-} cs_actuators;
-
-/* A deployment trigger (firmware none = timer; SIL/PIL in src/fwlink). poll is called once
- * per sim step with the truth of the step's start; it updates *out (kept between calls).
- * Returns 0, or -1 on a firmware-link error (the run stops with status "error"). */
-typedef struct cs_trigger {
-    const char *name;
-    int (*poll)(void *ctx, const cs_sim_truth *truth, double t_s, cs_actuators *out);
-    void *ctx;
-} cs_trigger;
 
 /* The timer trigger of --firmware none: at scenario.deploy_time_s - parachute.door_time_s the
  * relay cuts the motor and the servo opens, so the door is open at deploy_time_s. ctx is a
@@ -80,6 +44,8 @@ typedef struct {
     double wind[3], rho, thrust_N, battery_v, battery_A;
 } cs_sim_row;
 
+typedef struct cs_sim cs_sim;
+
 typedef struct {
     const char *dynamics;      /* "lumped" (default) | "multibody" */
     const cs_trigger *trigger; /* NULL: the timer trigger */
@@ -91,11 +57,13 @@ typedef struct {
     int stop_at_touchdown;     /* 1 (default): end at touchdown + sim.settle_s */
     /* optional progress callback (frac 0..1), called only for runs longer than a second */
     void (*progress)(const char *what, double frac, int done);
+    /* optional observer, called by cs_sim_run after every step (NULL: none) */
+    void (*on_step)(void *ctx, const struct cs_sim *s);
+    void *step_ctx;
 } cs_sim_options;
 
 void cs_sim_options_default(cs_sim_options *o);
 
-typedef struct cs_sim cs_sim;
 
 /* Create a run. NULL on error with the message in err (unknown dynamics, bad tables). */
 cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, size_t errsz);
@@ -113,19 +81,34 @@ int cs_sim_phase(const cs_sim *s);
 const char *cs_sim_message(const cs_sim *s);
 const cs_sim_row *cs_sim_rows(const cs_sim *s, size_t *n);
 const cs_sim_event *cs_sim_events(const cs_sim *s, size_t *n);
-/* Fill the summary keys the run determines (leaves model/dynamics/firmware/seed alone). */
-void cs_sim_fill_summary(const cs_sim *s, cs_summary *out);
+/* What a run determined, filled as it goes: event times, the peaks under canopy and the
+ * touchdown figures (src/mission turns them into summary.json). NaN: not reached. */
+typedef struct {
+    double ev_t[CS_EV_COUNT];      /* time of each event [s] */
+    const char *reason;            /* deploy_trigger word of the detection (NULL: none) */
+    double tf, v_stretch, q_stretch, rho_stretch; /* fill time, air speed, dynamic pressure
+                                                     and density at line stretch */
+    double deploy_pos[3];          /* position at door open (or at the validation start) */
+    double fi_alt;                 /* altitude at full inflation [m] */
+    double peak_F, peak_F_t, peak_F_v; /* peak canopy force [N], its time after stretch, speed */
+    double peak_T, peak_a2;        /* peak line tension [N], peak |specific force|^2 */
+    double min_axis_z;             /* lowest vertical component of the canopy axis (swing) */
+    double peak_line1;             /* multibody: most loaded single line [N] */
+    double snatch_T;               /* multibody: peak tension in the first 0.2 s after stretch */
+    int line_peaks;                /* 1: peak_line1 and snatch_T are meaningful (multibody) */
+    double td_t, td_v, td_vel[3], td_pos[3]; /* touchdown (interpolated within the step) */
+    /* vertical speed samples over the last 0.5 s after full inflation (steady descent) */
+    double vz_hist[2048];
+    int vz_n, vz_i, vz_every, vz_len;
+    double wall_s;                 /* wall time of cs_sim_run [s] */
+} cs_sim_results;
 
-/* Outputs into the staging directory: trajectory.csv, events.csv, scene.json, plots/.
- * 0 ok, -1 I/O error. */
-int cs_sim_write_outputs(const cs_sim *s, const cs_outdir *o);
-int cs_sim_write_trajectory(const cs_sim *s, const char *path);
-int cs_sim_write_events(const cs_sim *s, const char *path);
-int cs_sim_write_scene(const cs_model *m, const char *path);
-int cs_sim_write_plots(const cs_sim *s, const char *dir);
-/* Multibody runs: node positions of every line per log row (lines.csv). 0 ok or nothing to
- * write, -1 I/O error. */
-int cs_sim_write_lines(const cs_sim *s, const char *path);
+const cs_sim_results *cs_sim_get_results(const cs_sim *s);
+/* 0 ok, -1 diverged, -2 trigger error (diagnostic in cs_sim_message) */
+int cs_sim_status(const cs_sim *s);
+/* The options the run was created with. */
+const cs_sim_options *cs_sim_get_options(const cs_sim *s);
+
 /* Multibody runs: the line node log, rows x stride doubles (NULL for other models). */
 const double *cs_sim_lines_log(const cs_sim *s, size_t *stride, int *lines, int *segments);
 #endif

@@ -18,15 +18,11 @@ endif()
 target_sources(cs_pil_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/vehicle/nmea_writer.c)
 target_include_directories(cs_pil_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/vehicle)
 
-# the firmware as a sim trigger (--firmware sil|pil): sensors -> pins -> firmware -> actuators.
-# It uses only the types of sim.h, so cs_dynamics links it without a cycle.
-if(TARGET cs_vehicle AND TARGET cs_dynamics)
-  add_library(cs_fwtrigger STATIC fwlink_trigger.c)
-  target_include_directories(cs_fwtrigger PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                             ${PROJECT_SOURCE_DIR}/src/dynamics ${PROJECT_SOURCE_DIR}/src/output)
-  target_link_libraries(cs_fwtrigger PUBLIC cs_fwlink cs_vehicle cs_model PkgConfig::CJSON m)
-  target_link_libraries(cs_dynamics PUBLIC cs_fwtrigger)
-  if(TARGET recovery_avr)
-    add_dependencies(cs_fwtrigger recovery_avr)
-  endif()
+# the firmware as a board trigger (--firmware sil|pil): sensors -> pins -> firmware ->
+# actuators, through the types of src/vehicle/board.h only
+add_library(cs_fwtrigger STATIC fwlink_trigger.c)
+target_include_directories(cs_fwtrigger PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cs_fwtrigger PUBLIC cs_fwlink cs_vehicle cs_model cs_physics m)
+if(TARGET recovery_avr)
+  add_dependencies(cs_fwtrigger recovery_avr)
 endif()

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "seed.h"
 #include "sensors.h"
 
 typedef struct {
@@ -103,7 +104,7 @@ int cs_fw_trigger_create(const cs_model *m, const char *firmware, cs_trigger *ou
     p.batt_rint_ohm = m->uav_battery_rint_ohm;
     p.batt_div_ratio = m->sensors_battery_divider;
     /* a stream of its own, derived from sim.seed (the turbulence uses sim.seed itself) */
-    p.seed = 1000003UL * (unsigned long)m->sim_seed + 7UL;
+    p.seed = cs_seed_stream(m->sim_seed, CS_SEED_SENSORS);
     char e2[256];
     if (cs_sensors_init(&c->sens, &p, e2, sizeof e2)) {
         snprintf(err, errsz, "sensor model: %s", e2);

@@ -6,15 +6,15 @@
  * trigger (cs_fw_trigger), never the scenario's failure.
  * Sensor parameters come from the model ([sensors], uav.battery_cells, uav.battery_rint_ohm,
  * env.field_elevation_m as the home altitude MSL) and the noise is seeded from sim.seed, so a
- * run is bit-reproducible. Uses only the types of sim.h (no cs_dynamics function), so that
- * cs_dynamics can link it without a cycle. */
+ * run is bit-reproducible. Uses only the board interface (src/vehicle/board.h): fwlink
+ * depends on vehicle, never on dynamics. */
 #ifndef CS_FWLINK_TRIGGER_H
 #define CS_FWLINK_TRIGGER_H
 #include <stddef.h>
 
+#include "board.h"
 #include "fwlink.h"
 #include "model.h"
-#include "sim.h"
 
 /* Creates the trigger for firmware "sil" or "pil" (PIL: the ELF from $CHUTESIM_FW_ELF,
  * build/firmware/recovery.elf or the build tree's image). Returns 0, or 2 with a message in

@@ -3,7 +3,7 @@ set(CS_DYN_TESTS dyn_steady dyn_planar dyn_wind dyn_torque_free dyn_step dyn_dry
                  dyn_mission dyn_aero)
 foreach(t ${CS_DYN_TESTS})
   add_executable(${t} ${t}.c)
-  target_link_libraries(${t} PRIVATE cs_dynamics cs_physics cs_output cs_model PkgConfig::CMOCKA m)
+  target_link_libraries(${t} PRIVATE cs_mission cs_dynamics cs_physics cs_output cs_model PkgConfig::CMOCKA m)
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()

@@ -3,7 +3,6 @@
 #include "aero.h"
 #include "dyn_util.h"
 
-void cs_progress(const char *what, double frac, int done) { (void)what, (void)frac, (void)done; }
 
 static void test_tables(void **st)
 {

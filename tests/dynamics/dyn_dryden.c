@@ -4,7 +4,6 @@
 #include "dyn_util.h"
 #include "turbulence.h"
 
-void cs_progress(const char *what, double frac, int done) { (void)what, (void)frac, (void)done; }
 
 #define N 2000000
 

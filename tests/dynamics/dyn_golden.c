@@ -7,7 +7,6 @@
 
 #include "dyn_util.h"
 
-void cs_progress(const char *what, double frac, int done) { (void)what, (void)frac, (void)done; }
 
 static uint64_t fnv_file(const char *path)
 {

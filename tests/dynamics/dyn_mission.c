@@ -1,12 +1,10 @@
 /* Mission matrix (flight state x failure) with the timer trigger, the divergence guard, and
- * the files cs_run_6dof writes. */
+ * the files the mission runner writes. */
 #include <unistd.h>
 
 #include "dyn_util.h"
+#include "mission.h"
 #include "outdir.h"
-#include "run.h"
-
-void cs_progress(const char *what, double frac, int done) { (void)what, (void)frac, (void)done; }
 
 static void test_matrix(void **st)
 {
@@ -127,10 +125,15 @@ static void test_outputs(void **st)
     snprintf(dir, sizeof dir, "/tmp/dyn_mission_%d", (int)getpid());
     cs_outdir o;
     assert_int_equal(cs_outdir_begin(&o, dir, 1, err, sizeof err), 0);
-    cs_summary s;
-    cs_summary_init(&s);
-    assert_int_equal(cs_run_6dof(&m, "lumped", "none", &o, &s), 0);
-    assert_int_equal(cs_run_6dof(&m, "multibody-x", "none", &o, &s), 2);
+    cs_mission_opts mo;
+    cs_mission_opts_default(&mo);
+    mo.out_dir = o.stage_dir;
+    mo.files = CS_MF_TRAJECTORY | CS_MF_PLOTS;
+    cs_mission_result res;
+    assert_int_equal(cs_mission_run(&m, &mo, &res), 0);
+    const cs_summary s = res.summary;
+    mo.dynamics = "multibody-x";
+    assert_int_equal(cs_mission_run(&m, &mo, &res), 2);
     char p[1300];
     cs_outdir_path(&o, "trajectory.csv", p, sizeof p);
     FILE *f = fopen(p, "r");

@@ -1,7 +1,6 @@
 /* Zero wind, zero initial sideslip: the motion stays in its plane (lateral drift < 1 mm). */
 #include "dyn_util.h"
 
-void cs_progress(const char *what, double frac, int done) { (void)what, (void)frac, (void)done; }
 
 static void planar(int failure, int state)
 {

@@ -2,7 +2,6 @@
  * payload drag off. */
 #include "dyn_util.h"
 
-void cs_progress(const char *what, double frac, int done) { (void)what, (void)frac, (void)done; }
 
 static void steady_at(double h)
 {

@@ -1,7 +1,6 @@
 /* Halving the step changes landing speed, time to ground and drift by < 0.5 %. */
 #include "dyn_util.h"
 
-void cs_progress(const char *what, double frac, int done) { (void)what, (void)frac, (void)done; }
 
 static void run(const cs_model *m, cs_summary *out)
 {

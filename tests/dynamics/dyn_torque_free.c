@@ -4,7 +4,6 @@
 #include "design.h"
 #include "dyn_util.h"
 
-void cs_progress(const char *what, double frac, int done) { (void)what, (void)frac, (void)done; }
 
 /* L = R diag(I) R^T omega (ground frame) and 1/2 omega.I.omega from the logged state, with
  * the Table 7.1 inertia computed here (independent of the model's own bookkeeping) */

@@ -14,9 +14,7 @@
 #include "atmosphere.h"
 #include "model.h"
 #include "sim.h"
-
-/* cs_run_6dof calls the CLI's progress bar; tests link without the CLI */
-void cs_progress(const char *what, double frac, int done);
+#include "sim_report.h"
 
 static inline cs_sim *dyn_make(const cs_model *m, const cs_sim_options *o)
 {

@@ -1,7 +1,6 @@
 /* Steady wind: under canopy the horizontal velocity converges to the wind within 1 %. */
 #include "dyn_util.h"
 
-void cs_progress(const char *what, double frac, int done) { (void)what, (void)frac, (void)done; }
 
 static void test_wind(void **st)
 {

@@ -15,6 +15,7 @@
 
 #include "multibody.h"
 #include "sim.h"
+#include "sim_report.h"
 
 typedef struct {
     double landing, peak_T, min_T, t_stretch, hash;

@@ -11,7 +11,7 @@ function(scen_test name)
                        TIMEOUT 600)
 endfunction()
 
-scen_test(scen_nominal cs_dynamics cs_physics cs_output cs_model)
+scen_test(scen_nominal cs_mission cs_dynamics cs_physics cs_output cs_model)
 if(REC_AVR_BUILT)
   # run the whole matrix with SIL and with PIL through the CLI and compare the decisions
   scen_test(scen_sil_pil PkgConfig::CJSON)

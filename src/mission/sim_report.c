@@ -1,4 +1,5 @@
-/* Outputs of a sim run: trajectory.csv, events.csv, scene.json, plots/. */
+/* A sim run's report: the summary (summary.json keys) and the outputs trajectory.csv,
+ * events.csv, scene.json, lines.csv, plots/. */
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
@@ -6,7 +7,9 @@
 #include <string.h>
 
 #include "plot.h"
-#include "sim.h"
+#include "sim_report.h"
+#include "inflation.h"
+#include "twodof.h"
 
 #define R2D (180.0 / M_PI)
 
@@ -211,4 +214,76 @@ int cs_sim_write_lines(const cs_sim *s, const char *path)
         fputc('\n', f);
     }
     return cs_file_commit(f, tmp, path);
+}
+
+void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
+{
+    const cs_model *m = cs_sim_model(s);
+    const cs_sim_results *r = cs_sim_get_results(s);
+    int under = cs_sim_get_options(s)->start_under_canopy;
+    const double *ev = r->ev_t;
+    o->deployed = !isnan(ev[CS_EV_DOOR_OPEN]);
+    snprintf(o->deploy_trigger, sizeof o->deploy_trigger, "%s",
+             o->deployed && r->reason ? r->reason : "none");
+    o->failure_time_s = ev[CS_EV_FAILURE];
+    o->deploy_time_s = ev[CS_EV_DOOR_OPEN];
+    o->line_stretch_time_s = ev[CS_EV_LINE_STRETCH];
+    o->full_inflation_time_s = ev[CS_EV_FULL_INFLATION];
+    o->deploy_altitude_m = o->deployed ? r->deploy_pos[2] : NAN;
+    o->full_inflation_altitude_m = NAN;
+    o->fill_time_s = r->tf > 0 ? r->tf : NAN;
+    double mt = cs_model_total_mass(m);
+    if (!isnan(ev[CS_EV_LINE_STRETCH]) && !under) {
+        o->peak_opening_force_N = r->peak_F;
+        o->peak_opening_time_s = r->peak_F_t;
+        o->speed_at_peak_mps = r->peak_F_v;
+        o->peak_line_tension_N = r->peak_T;
+        if (r->line_peaks) {
+            o->peak_single_line_tension_N = r->peak_line1;
+            o->snatch_force_N = r->snatch_T;
+        }
+        o->peak_payload_accel_g = sqrt(r->peak_a2) / m->env_gravity_mps2;
+        o->mass_ratio = cs_mass_ratio(mt, r->rho_stretch, cs_model_cds0(m), r->v_stretch, r->tf);
+        o->shock_factor = r->q_stretch > 0 ? r->peak_F / (r->q_stretch * cs_model_cds0(m)) : NAN;
+    }
+    if (!isnan(ev[CS_EV_FULL_INFLATION])) {
+        double c = r->min_axis_z > 1 ? 1 : r->min_axis_z < -1 ? -1 : r->min_axis_z;
+        o->max_swing_deg = acos(c) * 180 / M_PI;
+        o->full_inflation_altitude_m = r->fi_alt;
+    }
+    if (r->vz_n > 0) {
+        double sum = 0;
+        for (int i = 0; i < r->vz_n; i++) sum += r->vz_hist[i];
+        o->steady_descent_mps = sum / r->vz_n;
+    } else if (!isnan(r->td_t)) {
+        o->steady_descent_mps = -r->td_vel[2]; /* touched down before full inflation */
+    }
+    o->landed = !isnan(r->td_t);
+    if (o->landed) {
+        o->landing_speed_mps = r->td_v;
+        o->impact_energy_J = 0.5 * mt * r->td_v * r->td_v;
+        snprintf(o->faa_category, sizeof o->faa_category, "%s", cs_faa_category(o->impact_energy_J));
+        double t0 = o->deployed ? ev[CS_EV_DOOR_OPEN] : 0;
+        o->time_to_ground_s = r->td_t - t0;
+        double dx = r->td_pos[0] - r->deploy_pos[0], dy = r->td_pos[1] - r->deploy_pos[1];
+        if (o->deployed || under) o->drift_m = sqrt(dx * dx + dy * dy);
+    }
+    size_t ne;
+    const cs_sim_event *evs = cs_sim_events(s, &ne);
+    o->n_events = 0;
+    for (size_t i = 0; i < ne && o->n_events < CS_SUMMARY_MAX_EVENTS; i++) {
+        cs_summary_event *e = &o->events[o->n_events++];
+        e->t_s = evs[i].t_s;
+        snprintf(e->name, sizeof e->name, "%s", cs_event_name(evs[i].ev));
+        snprintf(e->detail, sizeof e->detail, "%s", evs[i].detail);
+    }
+    double t = cs_sim_time(s);
+    o->sim_time_s = t;
+    o->wall_time_s = r->wall_s;
+    o->real_time_factor = r->wall_s > 0 ? t / r->wall_s : NAN;
+    int st = cs_sim_status(s);
+    if (st == -1 || st == -2) {
+        snprintf(o->status, sizeof o->status, "%s", st == -1 ? "diverged" : "error");
+        snprintf(o->message, sizeof o->message, "%s", cs_sim_message(s));
+    }
 }

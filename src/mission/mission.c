@@ -1,0 +1,190 @@
+/* The mission runner: model + options -> environment, vehicle, firmware link, dynamics ->
+ * result (and, on request, the run's files). See mission.h. */
+#include "mission.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "fwlink_trigger.h"
+#include "mission_internal.h"
+#include "outdir.h"
+#include "sim.h"
+#include "sim_report.h"
+
+double cs_wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+void cs_mission_opts_default(cs_mission_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->dynamics = "lumped";
+    o->firmware = "none";
+    o->seed = -1;
+    o->operator_at_s = NAN;
+    o->probe_t_s = NAN;
+}
+
+static void dir_path(const char *dir, const char *name, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s/%s", dir, name);
+}
+
+int cs_mission_write_model_ini(const char *dir, const cs_model *m)
+{
+    char path[1300], tmp[1400];
+    dir_path(dir, "model.ini", path, sizeof path);
+    FILE *f = cs_file_open(path, tmp, sizeof tmp);
+    if (!f) return -1;
+    cs_model_write_ini(f, m);
+    return cs_file_commit(f, tmp, path);
+}
+
+int cs_mission_write_summary(const char *dir, const cs_summary *s)
+{
+    char path[1300];
+    dir_path(dir, "summary.json", path, sizeof path);
+    cJSON *j = cs_summary_json(s);
+    int rc = cs_json_write(path, j);
+    cJSON_Delete(j);
+    return rc ? -1 : 0;
+}
+
+int cs_mission_check_firmware(const cs_model *m, const char *firmware, char *err, size_t errsz)
+{
+    cs_trigger fw;
+    if (cs_fw_trigger_create(m, firmware, &fw, err, errsz)) return 2;
+    cs_fw_trigger_destroy(&fw);
+    return 0;
+}
+
+/* The operator: a wrapper around the firmware trigger that moves the RC switch (the operator
+ * is an input of the test, like the failure; the firmware still decides). */
+typedef struct {
+    cs_trigger *inner;
+    double switch_s; /* RC switch to deploy at this time (NaN: never) */
+} op_ctx;
+
+static int op_poll(void *vctx, const cs_sim_truth *tr, double t_s, cs_actuators *out)
+{
+    op_ctx *c = vctx;
+    cs_sim_truth t2 = *tr;
+    if (!isnan(c->switch_s) && t_s >= c->switch_s) {
+        t2.rc_deploy = 1;
+        t2.rc_pulse_us = 2000;
+    }
+    return c->inner->poll(c->inner->ctx, &t2, t_s, out);
+}
+
+typedef struct {
+    double t_s, *alt;
+} probe_ctx;
+
+static void probe_step(void *vctx, const cs_sim *s)
+{
+    probe_ctx *p = vctx;
+    if (isnan(*p->alt) && cs_sim_time(s) >= p->t_s - 1e-9) *p->alt = cs_sim_state(s)->pos[2];
+}
+
+/* The 6-DOF mission's files. 0 ok, -1 I/O error. */
+static int write_6dof(const cs_sim *sim, const cs_trigger *fw, const cs_mission_opts *o)
+{
+    char p[1300];
+    int io = 0;
+    if (o->files & CS_MF_TRAJECTORY) {
+        dir_path(o->out_dir, "trajectory.csv", p, sizeof p);
+        io |= cs_sim_write_trajectory(sim, p);
+        dir_path(o->out_dir, "events.csv", p, sizeof p);
+        io |= cs_sim_write_events(sim, p);
+        dir_path(o->out_dir, "scene.json", p, sizeof p);
+        io |= cs_sim_write_scene(cs_sim_model(sim), p);
+        if (cs_sim_lines_log(sim, NULL, NULL, NULL)) {
+            dir_path(o->out_dir, "lines.csv", p, sizeof p);
+            io |= cs_sim_write_lines(sim, p);
+        }
+    }
+    if (o->files & CS_MF_PLOTS) {
+        dir_path(o->out_dir, "plots", p, sizeof p);
+        if (cs_mkdirs(p) == 0) cs_sim_write_plots(sim, p); /* a failed plot is not a failed run */
+    }
+    if (fw && (o->files & CS_MF_FW_EVENTS)) {
+        dir_path(o->out_dir, "firmware_events.csv", p, sizeof p);
+        io |= cs_fw_trigger_write_events(fw, p);
+    }
+    return io ? -1 : 0;
+}
+
+/* Lumped or multibody 6-DOF, with the timer or the firmware in the loop. */
+static int run_6dof(const cs_model *m, const cs_mission_opts *o, cs_mission_result *r)
+{
+    char err[512];
+    cs_trigger fw, op;
+    int have_fw = strcmp(o->firmware, "none") != 0;
+    op_ctx oc;
+    if (have_fw) {
+        if (cs_fw_trigger_create(m, o->firmware, &fw, err, sizeof err)) {
+            snprintf(r->message, sizeof r->message, "--firmware %s: %s", o->firmware, err);
+            return 2;
+        }
+        oc = (op_ctx){&fw, o->operator_at_s};
+        op = (cs_trigger){fw.name, op_poll, &oc};
+    }
+    cs_sim_options so;
+    cs_sim_options_default(&so);
+    so.dynamics = o->dynamics;
+    so.trigger = have_fw ? &op : NULL;
+    so.keep_log = o->keep_log || (o->out_dir && (o->files & (CS_MF_TRAJECTORY | CS_MF_PLOTS)));
+    so.progress = o->progress;
+    probe_ctx pc = {o->probe_t_s, &r->probe_alt_m};
+    if (!isnan(o->probe_t_s)) {
+        so.on_step = probe_step;
+        so.step_ctx = &pc;
+    }
+    cs_sim *sim = cs_sim_create(m, &so, err, sizeof err);
+    if (!sim) {
+        snprintf(r->message, sizeof r->message, "%s", err);
+        if (have_fw) cs_fw_trigger_destroy(&fw);
+        return 2;
+    }
+    int rc = cs_sim_run(sim);
+    cs_sim_fill_summary(sim, &r->summary);
+    int io = o->out_dir ? write_6dof(sim, have_fw ? &fw : NULL, o) : 0;
+    if (have_fw) {
+        snprintf(r->fw_trigger, sizeof r->fw_trigger, "%s", cs_fw_trigger(cs_fw_trigger_fw(&fw)));
+        r->fw_deploy_cmd_s = cs_fw_trigger_event_time(&fw, "deploy");
+    }
+    cs_sim_destroy(sim);
+    if (have_fw) cs_fw_trigger_destroy(&fw);
+    if (io) return -1;
+    return rc ? 1 : 0;
+}
+
+int cs_mission_run(const cs_model *m0, const cs_mission_opts *o, cs_mission_result *r)
+{
+    cs_model m = *m0;
+    if (o->seed >= 0) m.sim_seed = (int)o->seed;
+    memset(r, 0, sizeof *r);
+    r->fw_deploy_cmd_s = NAN;
+    r->probe_alt_m = NAN;
+    cs_summary *s = &r->summary;
+    cs_summary_init(s);
+    snprintf(s->model, sizeof s->model, "%s", m.name);
+    snprintf(s->dynamics, sizeof s->dynamics, "%s", o->dynamics);
+    snprintf(s->firmware, sizeof s->firmware, "%s", o->firmware);
+    s->seed = m.sim_seed;
+    int rc;
+    if (!strcmp(o->dynamics, "2dof"))
+        rc = cs_mission_run_2dof(&m, o, r);
+    else
+        rc = run_6dof(&m, o, r);
+    if (rc == 2 || rc < 0 || !o->out_dir) return r->rc = rc;
+    if ((o->files & CS_MF_MODEL_INI) && cs_mission_write_model_ini(o->out_dir, &m)) rc = -1;
+    if ((o->files & CS_MF_SUMMARY) && cs_mission_write_summary(o->out_dir, s)) rc = -1;
+    if (rc < 0) snprintf(r->message, sizeof r->message, "cannot write outputs in %s", o->out_dir);
+    return r->rc = rc;
+}
