@@ -1,4 +1,4 @@
-/* Private to src/fwlink: the common state of SIL and PIL and the PIL back end. */
+/* Private to src/fwlink: the shared pins, the UART queue and the back-end operations. */
 #ifndef CS_FWLINK_INTERNAL_H
 #define CS_FWLINK_INTERNAL_H
 
@@ -18,48 +18,44 @@ typedef struct {
     double t_s; /* time the byte's stop bit ends on the line */
 } cs_fw_byte;
 
-typedef struct cs_fw_pil cs_fw_pil;
+/* One firmware back end behind the pins (as cs_dyn_ops is for the dynamics): SIL
+ * (fwlink_sil.c, the portable core in this process) or PIL (fwlink_pil.c, simavr). be is
+ * the back end's own state; it reads the shared pins and the UART queue of its cs_fw. */
+typedef struct {
+    const char *name; /* "sil" | "pil" */
+    void *(*create)(cs_fw *fw, const char *elf_path, char *err, size_t errsz);
+    void (*destroy)(void *be);
+    void (*set_adc)(void *be, int ch, double mv); /* pin changed (NULL: sampled at advance) */
+    void (*uart_kick)(void *be);                  /* bytes queued (NULL: drained at advance) */
+    int (*advance)(void *be, double t_s);         /* 0, -1 firmware stopped */
+    void (*outputs)(const void *be, int *relay, double *servo_us, int *led);
+    int (*first_cause)(const void *be);           /* rec_cause of the first trigger */
+    int (*events)(const void *be, cs_fw_event *out, int max);
+    double (*seconds)(const void *be);            /* MCU time run so far */
+} cs_fw_ops;
 
+extern const cs_fw_ops cs_fw_sil_ops, cs_fw_pil_ops;
+
+/* The shared pins and UART queue (fwlink_pins.c) and the back end behind them. */
 struct cs_fw {
     cs_fw_kind kind;
+    const cs_fw_ops *ops;
+    void *be;
     double t_s;        /* simulated time reached */
     double adc_mv[4];  /* pin voltages A0..A3 */
     double rc_us;      /* operator pulse width, <= 0 none */
+    double servo_closed_us; /* the firmware's default closed pulse (before the first pulse) */
     cs_fw_byte *q;     /* UART RX queue (ring) */
     size_t q_head, q_len, q_cap;
     double line_free_s; /* end of the last queued byte on the line */
-    /* SIL */
-    rec_params p;
-    rec_state st;
-    rec_outputs out;
-    uint64_t next_loop_ms;
-    double rc_frame_s;     /* next RC frame start on D2 */
-    double rc_pend_end_s;  /* end of the pulse in progress (< 0: none) */
-    double rc_pend_us;     /* its width */
-    double rc_meas_us;     /* last complete pulse, as the HAL captured it */
-    double rc_meas_end_s;  /* time it ended (< 0: never) */
-    double servo_pin_us;   /* servo width on the D9 pin (SIL: applied at frame starts) */
-    double servo_cmd_us;   /* width the firmware last commanded */
-    double servo_frame_s;  /* next servo PWM frame start (BOTTOM of Timer1) */
-    /* PIL */
-    cs_fw_pil *pil;
 };
 
-/* UART queue helpers (fwlink.c). */
+/* UART queue (fwlink_pins.c). */
 int cs_fw_q_peek(const cs_fw *fw, cs_fw_byte *b);
 void cs_fw_q_pop(cs_fw *fw);
-
-/* PIL back end (fwlink_pil.c). */
-cs_fw_pil *cs_fw_pil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz);
-void cs_fw_pil_destroy(cs_fw_pil *pil);
-void cs_fw_pil_set_adc(cs_fw_pil *pil, int ch, double mv);
-void cs_fw_pil_uart_kick(cs_fw_pil *pil);
-int cs_fw_pil_advance(cs_fw_pil *pil, double t_s);
-void cs_fw_pil_outputs(const cs_fw_pil *pil, int *relay, double *servo_us, int *led);
-double cs_fw_pil_seconds(const cs_fw_pil *pil);
-/* Copies the firmware's rec_state fields that the link reports out of AVR RAM. */
-int cs_fw_pil_first_cause(const cs_fw_pil *pil);
-int cs_fw_pil_events(const cs_fw_pil *pil, cs_fw_event *out, int max);
+int cs_fw_q_push(cs_fw *fw, uint8_t b, double t_s);
+/* One entry of the firmware's event log with its names. */
+void cs_fw_event_fill(cs_fw_event *out, uint32_t time_ms, int from, int to, int cause);
 
 #include "fwlink_layout_decl.h"
 

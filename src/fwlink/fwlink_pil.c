@@ -21,6 +21,9 @@
 #define RC_FRAME_S CS_FW_RC_FRAME_S
 #define RC_PHASE_S CS_FW_RC_PHASE_S
 
+typedef struct cs_fw_pil cs_fw_pil;
+static void pil_destroy(void *be);
+
 struct cs_fw_pil {
     cs_fw *fw;
     avr_t *avr;
@@ -135,8 +138,9 @@ static avr_cycle_count_t uart_timer(avr_t *avr, avr_cycle_count_t when, void *pa
     return next > when ? next : when + 1;
 }
 
-void cs_fw_pil_uart_kick(cs_fw_pil *pil)
+static void pil_uart_kick(void *be)
 {
+    cs_fw_pil *pil = be;
     cs_fw_byte b;
     avr_cycle_count_t at;
     if (pil->uart_pending || !cs_fw_q_peek(pil->fw, &b))
@@ -173,8 +177,9 @@ static avr_cycle_count_t rc_frame(avr_t *avr, avr_cycle_count_t when, void *para
 }
 
 /* --- ADC: simavr converts with 1023 / Vref; pre-compensate to the chip's 1024 / Vref --- */
-void cs_fw_pil_set_adc(cs_fw_pil *pil, int ch, double mv)
+static void pil_set_adc(void *be, int ch, double mv)
 {
+    cs_fw_pil *pil = be;
     uint32_t counts = cs_fw_adc_counts(mv);
     /* smallest integer mV that simavr's floor(mv * 1023 / 5000) maps to `counts` */
     uint32_t mv_sim = (counts * 5000U + 1022U) / 1023U;
@@ -190,8 +195,9 @@ static avr_cycle_count_t stop_timer(avr_t *avr, avr_cycle_count_t when, void *pa
     return 0;
 }
 
-int cs_fw_pil_advance(cs_fw_pil *pil, double t_s)
+static int pil_advance(void *be, double t_s)
 {
+    cs_fw_pil *pil = be;
     avr_t *avr = pil->avr;
     pil->target = s_to_cycles(pil, t_s);
     if (pil->target <= avr->cycle)
@@ -209,15 +215,17 @@ int cs_fw_pil_advance(cs_fw_pil *pil, double t_s)
     return 0;
 }
 
-void cs_fw_pil_outputs(const cs_fw_pil *pil, int *relay, double *servo_us, int *led)
+static void pil_outputs(const void *be, int *relay, double *servo_us, int *led)
 {
+    const cs_fw_pil *pil = be;
     *relay = pil->relay;
     *servo_us = pil->servo_us;
     *led = pil->led;
 }
 
-double cs_fw_pil_seconds(const cs_fw_pil *pil)
+static double pil_seconds(const void *be)
 {
+    const cs_fw_pil *pil = be;
     return (double)pil->avr->cycle / (double)pil->avr->frequency;
 }
 
@@ -232,13 +240,15 @@ static uint32_t rd32(const uint8_t *p)
     return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
 
-int cs_fw_pil_first_cause(const cs_fw_pil *pil)
+static int pil_first_cause(const void *be)
 {
+    const cs_fw_pil *pil = be;
     return ram(pil)[cs_fw_avr_rec_layout()->first_cause];
 }
 
-int cs_fw_pil_events(const cs_fw_pil *pil, cs_fw_event *out, int max)
+static int pil_events(const void *be, cs_fw_event *out, int max)
 {
+    const cs_fw_pil *pil = be;
     const cs_fw_avr_layout *l = cs_fw_avr_rec_layout();
     const uint8_t *st = ram(pil);
     int head = st[l->ev_head], count = st[l->ev_count], i;
@@ -247,13 +257,8 @@ int cs_fw_pil_events(const cs_fw_pil *pil, cs_fw_event *out, int max)
     for (i = 0; i < count && i < max; i++) {
         int idx = (head + REC_EVENT_CAP - count + i) % REC_EVENT_CAP;
         const uint8_t *e = st + l->events + (size_t)idx * l->event_size;
-        out[i].time_ms = rd32(e + l->ev_time_ms);
-        out[i].from = e[l->ev_from];
-        out[i].to = e[l->ev_to];
-        out[i].cause = e[l->ev_cause];
-        out[i].from_name = rec_state_name((uint8_t)out[i].from);
-        out[i].to_name = rec_state_name((uint8_t)out[i].to);
-        out[i].cause_name = rec_cause_name((uint8_t)out[i].cause);
+        cs_fw_event_fill(&out[i], rd32(e + l->ev_time_ms), e[l->ev_from], e[l->ev_to],
+                         e[l->ev_cause]);
     }
     return count;
 }
@@ -271,7 +276,7 @@ static int find_symbol(const elf_firmware_t *elf, const char *name, uint32_t *ad
     return 0;
 }
 
-cs_fw_pil *cs_fw_pil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz)
+static void *pil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz)
 {
     cs_fw_pil *pil;
     const char *path = elf_path;
@@ -332,7 +337,7 @@ cs_fw_pil *cs_fw_pil_create(cs_fw *fw, const char *elf_path, char *err, size_t e
     pil->avr->sleep = no_sleep;
     if (pil->state_addr + cs_fw_avr_rec_layout()->state_size > (uint32_t)pil->avr->ramend + 1U) {
         snprintf(err, errsz, "%s: symbol 'state' outside RAM", path);
-        cs_fw_pil_destroy(pil);
+        pil_destroy(pil);
         return NULL;
     }
 
@@ -351,16 +356,17 @@ cs_fw_pil *cs_fw_pil_create(cs_fw *fw, const char *elf_path, char *err, size_t e
     avr_irq_register_notify(avr_io_getirq(pil->avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 1), on_servo, pil);
     if (!pil->uart_in || !pil->rc_pin || !pil->adc_irq[0]) {
         snprintf(err, errsz, "%s: simavr MCU '%s' lacks UART0 / port D / ADC", path, pil->elf.mmcu);
-        cs_fw_pil_destroy(pil);
+        pil_destroy(pil);
         return NULL;
     }
-    pil->servo_us = fw->p.servo_closed_us; /* until the first complete pulse */
+    pil->servo_us = fw->servo_closed_us; /* until the first complete pulse */
     avr_cycle_timer_register(pil->avr, s_to_cycles(pil, RC_PHASE_S), rc_frame, pil);
     return pil;
 }
 
-void cs_fw_pil_destroy(cs_fw_pil *pil)
+static void pil_destroy(void *be)
 {
+    cs_fw_pil *pil = be;
     if (!pil)
         return;
     if (pil->avr) {
@@ -379,3 +385,8 @@ void cs_fw_pil_destroy(cs_fw_pil *pil)
     }
     free(pil);
 }
+
+const cs_fw_ops cs_fw_pil_ops = {
+    "pil", pil_create, pil_destroy, pil_set_adc, pil_uart_kick, pil_advance, pil_outputs,
+    pil_first_cause, pil_events, pil_seconds,
+};
