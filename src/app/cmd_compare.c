@@ -12,6 +12,7 @@
 #include "mission.h"
 #include "plot.h"
 #include "summary.h"
+#include "traj_schema.h"
 #ifdef CS_HAVE_RENDER
 #include "render.h"
 #endif
@@ -98,7 +99,7 @@ static double g_t_from; /* time plots start here (a second before the door opens
 static size_t first_row(const double *x, size_t n, const char *xc)
 {
     size_t i = 0;
-    if (strcmp(xc, "t_s") == 0 && isfinite(g_t_from))
+    if (strcmp(xc, cs_traj_names[CS_TC_T]) == 0 && isfinite(g_t_from))
         while (i + 1 < n && x[i] < g_t_from) i++;
     return i;
 }
@@ -192,21 +193,23 @@ static cJSON *compare_doc(const cs_summary *sl, const cs_summary *sm, char *tabl
 
 /* The overlay figures: file, title, x, y, z columns, axis labels, equal axes. */
 static const struct {
-    const char *file, *title, *x, *y, *z, *xl, *yl;
+    const char *file, *title;
+    int x, y, z; /* CS_TC_* columns (z -1: a 2-D plot) */
+    const char *xl, *yl;
     int equal;
 } k_overlays[] = {
-    {"speed.png", "speed", "t_s", "speed_mps", NULL, "time [s]", "speed [m/s]", 0},
-    {"top_view.png", "top view of the trajectory", "x_m", "y_m", NULL, "east x [m]", "north y [m]", 1},
-    {"trajectory_3d.png", "3-D trajectory", "x_m", "y_m", "z_m", NULL, NULL, 0},
-    {"front_view.png", "front view of the trajectory", "x_m", "z_m", NULL, "east x [m]", "altitude z [m]", 1},
-    {"vertical_velocity.png", "vertical velocity", "t_s", "vz_mps", NULL, "time [s]", "vertical velocity [m/s]", 0},
-    {"altitude.png", "altitude", "t_s", "z_m", NULL, "time [s]", "altitude [m]", 0},
-    {"roll.png", "roll angle", "t_s", "roll_deg", NULL, "time [s]", "roll [deg]", 0},
-    {"pitch.png", "pitch angle", "t_s", "pitch_deg", NULL, "time [s]", "pitch [deg]", 0},
-    {"yaw.png", "yaw angle", "t_s", "yaw_deg", NULL, "time [s]", "yaw [deg]", 0},
-    {"line_tension.png", "line (riser) tension", "t_s", "line_tension_N", NULL, "time [s]", "tension [N]", 0},
-    {"payload_accel.png", "payload acceleration", "t_s", "accel_g", NULL, "time [s]", "|specific force| [g]", 0},
-    {"inflation.png", "inflation (drag-area fraction)", "t_s", "inflation", NULL, "time [s]", "C_D S / (C_D S)_0 [-]", 0},
+    {"speed.png", "speed", CS_TC_T, CS_TC_SPEED, -1, "time [s]", "speed [m/s]", 0},
+    {"top_view.png", "top view of the trajectory", CS_TC_X, CS_TC_Y, -1, "east x [m]", "north y [m]", 1},
+    {"trajectory_3d.png", "3-D trajectory", CS_TC_X, CS_TC_Y, CS_TC_Z, NULL, NULL, 0},
+    {"front_view.png", "front view of the trajectory", CS_TC_X, CS_TC_Z, -1, "east x [m]", "altitude z [m]", 1},
+    {"vertical_velocity.png", "vertical velocity", CS_TC_T, CS_TC_VZ, -1, "time [s]", "vertical velocity [m/s]", 0},
+    {"altitude.png", "altitude", CS_TC_T, CS_TC_Z, -1, "time [s]", "altitude [m]", 0},
+    {"roll.png", "roll angle", CS_TC_T, CS_TC_ROLL, -1, "time [s]", "roll [deg]", 0},
+    {"pitch.png", "pitch angle", CS_TC_T, CS_TC_PITCH, -1, "time [s]", "pitch [deg]", 0},
+    {"yaw.png", "yaw angle", CS_TC_T, CS_TC_YAW, -1, "time [s]", "yaw [deg]", 0},
+    {"line_tension.png", "line (riser) tension", CS_TC_T, CS_TC_TENSION, -1, "time [s]", "tension [N]", 0},
+    {"payload_accel.png", "payload acceleration", CS_TC_T, CS_TC_ACCEL_G, -1, "time [s]", "|specific force| [g]", 0},
+    {"inflation.png", "inflation (drag-area fraction)", CS_TC_T, CS_TC_INFL, -1, "time [s]", "C_D S / (C_D S)_0 [-]", 0},
 };
 
 /* compare.json, compare.txt and the overlay plots into the staging directory. */
@@ -238,9 +241,10 @@ static void write_compare(const cs_outdir *o, const cJSON *doc, const char *tabl
     if (cs_csv_read(la, &A, err, sizeof err) != 0) return;
     if (cs_csv_read(mb, &B, err, sizeof err) == 0) {
         for (size_t k = 0; k < sizeof k_overlays / sizeof k_overlays[0]; k++)
-            overlay(pd, k_overlays[k].file, k_overlays[k].title, &A, &B, k_overlays[k].x,
-                    k_overlays[k].y, k_overlays[k].z, k_overlays[k].xl, k_overlays[k].yl,
-                    k_overlays[k].equal);
+            overlay(pd, k_overlays[k].file, k_overlays[k].title, &A, &B,
+                    cs_traj_names[k_overlays[k].x], cs_traj_names[k_overlays[k].y],
+                    k_overlays[k].z < 0 ? NULL : cs_traj_names[k_overlays[k].z], k_overlays[k].xl,
+                    k_overlays[k].yl, k_overlays[k].equal);
         cs_csv_free(&B);
     }
     cs_csv_free(&A);

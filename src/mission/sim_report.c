@@ -34,37 +34,30 @@ int cs_sim_write_trajectory(const cs_sim *s, const char *path)
     char tmp[1400];
     FILE *f = cs_file_open(path, tmp, sizeof tmp);
     if (!f) return -1;
-    fputs("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,roll_deg,pitch_deg,yaw_deg,p_dps,q_dps,"
-          "r_dps,qw,qx,qy,qz,canopy_x_m,canopy_y_m,canopy_z_m,canopy_ax,canopy_ay,canopy_az,"
-          "inflation,canopy_radius_m,phase,line_tension_N,F_canopy_x_N,F_canopy_y_N,"
-          "F_canopy_z_N,F_payload_x_N,F_payload_y_N,F_payload_z_N,F_gravity_z_N,F_added_x_N,"
-          "F_added_y_N,F_added_z_N,accel_g,ax_body_mps2,ay_body_mps2,az_body_mps2,alpha_sp_deg,"
-          "wind_x_mps,wind_y_mps,wind_z_mps,rho_kgpm3,thrust_N,battery_V,battery_A,energy_J\n",
-          f);
+#define CS_TRAJ(id, sep, name, fmt, value, use) sep name
+    fputs(
+#include "traj_schema.def"
+        "\n", f);
+#undef CS_TRAJ
     size_t n;
-    const cs_sim_row *r = cs_sim_rows(s, &n);
+    const cs_sim_row *rows = cs_sim_rows(s, &n);
     for (size_t i = 0; i < n; i++) {
-        const cs_dyn_sample *d = &r[i].d;
+        const cs_sim_row *row = &rows[i];
+        const cs_dyn_sample *d = &row->d;
         double ro, pi, ya;
         euler(d->quat, &ro, &pi, &ya);
         double sp = sqrt(d->vel[0] * d->vel[0] + d->vel[1] * d->vel[1] + d->vel[2] * d->vel[2]);
         double sf = sqrt(d->spec_force[0] * d->spec_force[0] + d->spec_force[1] * d->spec_force[1] +
                          d->spec_force[2] * d->spec_force[2]);
+#define CS_TRAJ(id, sep, name, fmt, value, use) sep fmt
         fprintf(f,
-                "%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.7f,%.7f,"
-                "%.7f,%.7f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.5f,%.5f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,"
-                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.4f,"
-                "%.4f,%.4f,%.4f\n",
-                r[i].t_s, d->pos[0], d->pos[1], d->pos[2], d->vel[0], d->vel[1], d->vel[2], sp, ro,
-                pi, ya, d->omega_body[0] * R2D, d->omega_body[1] * R2D, d->omega_body[2] * R2D,
-                d->quat[0], d->quat[1], d->quat[2], d->quat[3], d->canopy_pos[0], d->canopy_pos[1],
-                d->canopy_pos[2], d->canopy_axis[0], d->canopy_axis[1], d->canopy_axis[2],
-                d->inflation, d->canopy_radius_m, cs_phase_name(r[i].phase), d->line_tension_N,
-                d->F_canopy[0], d->F_canopy[1], d->F_canopy[2], d->F_payload[0], d->F_payload[1],
-                d->F_payload[2], d->F_gravity[2], d->F_added[0], d->F_added[1], d->F_added[2],
-                sf / 9.80665, d->spec_force_body[0], d->spec_force_body[1], d->spec_force_body[2],
-                d->alpha_sp_deg, r[i].wind[0], r[i].wind[1], r[i].wind[2], r[i].rho, r[i].thrust_N,
-                r[i].battery_v, r[i].battery_A, d->energy_J);
+#include "traj_schema.def"
+                "\n"
+#undef CS_TRAJ
+#define CS_TRAJ(id, sep, name, fmt, value, use) , value
+#include "traj_schema.def"
+#undef CS_TRAJ
+        );
     }
     return cs_file_commit(f, tmp, path);
 }

@@ -1,88 +1,199 @@
+/* The CSV reader of chutesim: a tokenizer with line/column numbers and the whole-file
+ * numeric reader on top of it. See csvread.h. */
 #include "csvread.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static char *read_line(FILE *f)
+static void set_err(char *err, size_t errsz, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void set_err(char *err, size_t errsz, const char *fmt, ...)
 {
-    size_t cap = 256, n = 0;
-    char *b = malloc(cap);
-    if (!b) return NULL;
-    int ch;
-    while ((ch = fgetc(f)) != EOF && ch != '\n') {
-        if (n + 1 >= cap) {
-            cap *= 2;
-            char *nb = realloc(b, cap);
-            if (!nb) {
-                free(b);
-                return NULL;
-            }
-            b = nb;
-        }
-        b[n++] = (char)ch;
-    }
-    if (ch == EOF && n == 0) {
-        free(b);
+    if (!err || errsz == 0) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errsz, fmt, ap);
+    va_end(ap);
+}
+
+char *cs_read_whole_file(const char *path, size_t *len_out)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 1 << 16, len = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        fclose(f);
+        errno = ENOMEM;
         return NULL;
     }
-    if (n && b[n - 1] == '\r') n--;
-    b[n] = 0;
-    return b;
+    for (;;) {
+        if (len + 1 >= cap) {
+            cap *= 2;
+            char *nb = realloc(buf, cap);
+            if (!nb) {
+                free(buf);
+                fclose(f);
+                errno = ENOMEM;
+                return NULL;
+            }
+            buf = nb;
+        }
+        size_t n = fread(buf + len, 1, cap - len - 1, f);
+        if (n == 0) break;
+        len += n;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        errno = EIO;
+        return NULL;
+    }
+    buf[len] = '\0';
+    if (len_out) *len_out = len;
+    return buf;
+}
+
+static char *trim(char *s)
+{
+    while (*s == ' ' || *s == '\t')
+        s++;
+    size_t n = strlen(s);
+    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r'))
+        s[--n] = '\0';
+    return s;
+}
+
+int cs_csv_next(cs_csv_reader *r)
+{
+    while (*r->p) {
+        char *line = r->p;
+        char *nl = strchr(line, '\n');
+        if (nl) {
+            *nl = '\0';
+            r->p = nl + 1;
+        } else {
+            r->p = line + strlen(line);
+        }
+        r->line_no++;
+        char *s = line;
+        while (*s == ' ' || *s == '\t' || *s == '\r')
+            s++;
+        if (*s == '\0' || *s == '#') continue;
+        r->nf = 0;
+        char *f = line;
+        for (;;) {
+            if (r->nf >= CS_CSV_MAX_FIELDS) return -1;
+            char *c = strchr(f, ',');
+            if (c) *c = '\0';
+            r->cols[r->nf] = (int)(f - line) + 1;
+            r->fields[r->nf] = trim(f);
+            r->nf++;
+            if (!c) break;
+            f = c + 1;
+        }
+        return 1;
+    }
+    return 0;
+}
+
+int cs_csv_number(const char *s, double *out)
+{
+    if (*s == '\0') return 0;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0') return 0;
+    *out = v;
+    return 1;
+}
+
+void cs_csv_close(cs_csv_reader *r)
+{
+    free(r->buf);
+    free(r->fields);
+    free(r->cols);
+    memset(r, 0, sizeof *r);
+}
+
+int cs_csv_open(const char *path, cs_csv_reader *r, char *err, size_t errsz)
+{
+    size_t len;
+    memset(r, 0, sizeof *r);
+    r->buf = cs_read_whole_file(path, &len);
+    if (!r->buf) {
+        set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
+        return 2;
+    }
+    r->fields = malloc(CS_CSV_MAX_FIELDS * sizeof *r->fields);
+    r->cols = malloc(CS_CSV_MAX_FIELDS * sizeof *r->cols);
+    if (!r->fields || !r->cols) {
+        cs_csv_close(r);
+        set_err(err, errsz, "%s: out of memory", path);
+        return 1;
+    }
+    r->p = r->buf;
+    int rc = cs_csv_next(r);
+    if (rc <= 0) {
+        set_err(err, errsz, "%s:%d: %s", path, r->line_no,
+                rc < 0 ? "too many columns" : "no header row (empty file)");
+        cs_csv_close(r);
+        return 2;
+    }
+    return 0;
+}
+
+/* ---- the whole file as numbers ---- */
+
+static double cell(const char *s)
+{
+    char *end;
+    double v = strtod(s, &end);
+    return end == s ? NAN : v;
 }
 
 int cs_csv_read(const char *path, cs_csv *c, char *err, size_t errsz)
 {
     memset(c, 0, sizeof *c);
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(err, errsz, "%s: cannot open", path);
-        return -1;
-    }
-    char *h = read_line(f);
-    if (!h) {
-        snprintf(err, errsz, "%s:1: empty file", path);
-        fclose(f);
-        return -1;
-    }
-    c->ncols = 1;
-    for (char *p = h; *p; p++) c->ncols += *p == ',';
+    cs_csv_reader r;
+    if (cs_csv_open(path, &r, err, errsz)) return -1;
+    c->ncols = r.nf;
     c->names = calloc((size_t)c->ncols, sizeof *c->names);
-    int k = 0;
-    for (char *tok = strtok(h, ","); tok && k < c->ncols; tok = strtok(NULL, ",")) c->names[k++] = strdup(tok);
-    c->ncols = k;
-    free(h);
     size_t cap = 1024;
     c->data = malloc(cap * (size_t)c->ncols * sizeof(double));
-    char *line;
-    while ((line = read_line(f))) {
-        if (!line[0] || line[0] == '#') {
-            free(line);
-            continue;
-        }
+    if (!c->names || !c->data) goto oom;
+    for (int k = 0; k < c->ncols; k++)
+        if (!(c->names[k] = strdup(r.fields[k]))) goto oom;
+    int rc;
+    while ((rc = cs_csv_next(&r)) > 0) {
         if (c->nrows == cap) {
+            double *nd = realloc(c->data, 2 * cap * (size_t)c->ncols * sizeof(double));
+            if (!nd) goto oom;
+            c->data = nd;
             cap *= 2;
-            c->data = realloc(c->data, cap * (size_t)c->ncols * sizeof(double));
         }
         double *row = c->data + c->nrows * (size_t)c->ncols;
-        char *p = line;
-        for (int j = 0; j < c->ncols; j++) {
-            char *end;
-            double v = strtod(p, &end);
-            row[j] = (end == p) ? NAN : v;
-            char *comma = strchr(p, ',');
-            if (!comma) {
-                for (int q = j + 1; q < c->ncols; q++) row[q] = NAN;
-                break;
-            }
-            p = comma + 1;
-        }
+        for (int j = 0; j < c->ncols; j++) row[j] = j < r.nf ? cell(r.fields[j]) : NAN;
         c->nrows++;
-        free(line);
     }
-    fclose(f);
+    if (rc < 0) {
+        set_err(err, errsz, "%s:%d: too many columns", path, r.line_no);
+        cs_csv_close(&r);
+        cs_csv_free(c);
+        return -1;
+    }
+    cs_csv_close(&r);
     return 0;
+oom:
+    set_err(err, errsz, "%s: out of memory", path);
+    cs_csv_close(&r);
+    cs_csv_free(c);
+    return -1;
 }
 
 int cs_csv_col(const cs_csv *c, const char *name)
@@ -97,13 +208,15 @@ double *cs_csv_column(const cs_csv *c, const char *name)
     int j = cs_csv_col(c, name);
     if (j < 0) return NULL;
     double *v = malloc((c->nrows + 1) * sizeof *v);
+    if (!v) return NULL;
     for (size_t i = 0; i < c->nrows; i++) v[i] = c->data[i * (size_t)c->ncols + j];
     return v;
 }
 
 void cs_csv_free(cs_csv *c)
 {
-    for (int j = 0; j < c->ncols; j++) free(c->names[j]);
+    if (c->names)
+        for (int j = 0; j < c->ncols; j++) free(c->names[j]);
     free(c->names);
     free(c->data);
     memset(c, 0, sizeof *c);

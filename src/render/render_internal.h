@@ -6,28 +6,18 @@
 
 #define CS_PI 3.14159265358979323846
 
-/* Numeric trajectory columns, in the order of cs_traj_col_names. */
+/* The trajectory columns the renderer reads (use R in src/output/traj_schema.def), in file
+ * order. */
 enum {
-    CS_C_T,
-    CS_C_X,
-    CS_C_Y,
-    CS_C_Z,
-    CS_C_VX,
-    CS_C_VY,
-    CS_C_VZ,
-    CS_C_QW,
-    CS_C_QX,
-    CS_C_QY,
-    CS_C_QZ,
-    CS_C_CX,
-    CS_C_CY,
-    CS_C_CZ,
-    CS_C_AX,
-    CS_C_AY,
-    CS_C_AZ,
-    CS_C_INFL,
-    CS_C_RADIUS,
-    CS_C_TENSION,
+#define CS_RC_R(id) CS_C_##id,
+#define CS_RC_P(id)
+#define CS_RC__(id)
+#define CS_TRAJ(id, sep, name, fmt, value, use) CS_RC_##use(id)
+#include "traj_schema.def"
+#undef CS_TRAJ
+#undef CS_RC_R
+#undef CS_RC_P
+#undef CS_RC__
     CS_C_COUNT
 };
 

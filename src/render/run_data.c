@@ -1,6 +1,8 @@
 /* Loading a recorded run: trajectory.csv, lines.csv, scene.json, summary.json. */
 #include "render_internal.h"
 
+#include "csvread.h"
+
 #include <cJSON.h>
 #include <ctype.h>
 #include <errno.h>
@@ -20,133 +22,17 @@ void cs_set_err(char *err, size_t errsz, const char *fmt, ...)
     va_end(ap);
 }
 
-static const char *const traj_names[CS_C_COUNT] = {"t_s",
-                                                   "x_m",
-                                                   "y_m",
-                                                   "z_m",
-                                                   "vx_mps",
-                                                   "vy_mps",
-                                                   "vz_mps",
-                                                   "qw",
-                                                   "qx",
-                                                   "qy",
-                                                   "qz",
-                                                   "canopy_x_m",
-                                                   "canopy_y_m",
-                                                   "canopy_z_m",
-                                                   "canopy_ax",
-                                                   "canopy_ay",
-                                                   "canopy_az",
-                                                   "inflation",
-                                                   "canopy_radius_m",
-                                                   "line_tension_N"};
-
-/* Reads a whole file; returns NULL (errno set) on failure. */
-static char *read_file(const char *path, size_t *len_out)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    if (!buf) {
-        fclose(f);
-        errno = ENOMEM;
-        return NULL;
-    }
-    for (;;) {
-        if (len + 1 >= cap) {
-            cap *= 2;
-            char *nb = realloc(buf, cap);
-            if (!nb) {
-                free(buf);
-                fclose(f);
-                errno = ENOMEM;
-                return NULL;
-            }
-            buf = nb;
-        }
-        size_t n = fread(buf + len, 1, cap - len - 1, f);
-        if (n == 0) break;
-        len += n;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
-        errno = EIO;
-        return NULL;
-    }
-    buf[len] = '\0';
-    if (len_out) *len_out = len;
-    return buf;
-}
-
-/* ---- generic CSV tokenizer ---------------------------------------------------------- */
-
-#define CSV_MAX_FIELDS 16384
-
-typedef struct {
-    char *p;     /* cursor into the buffer */
-    int line_no; /* 1-based line number of the row returned last */
-    char *fields[CSV_MAX_FIELDS];
-    int cols[CSV_MAX_FIELDS]; /* 1-based character column of each field */
-    int nf;
-} csv_reader;
-
-static char *trim(char *s)
-{
-    while (*s == ' ' || *s == '\t')
-        s++;
-    size_t n = strlen(s);
-    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r'))
-        s[--n] = '\0';
-    return s;
-}
-
-/* Next non-comment, non-blank row; 1 if a row, 0 at end, -1 too many fields. */
-static int csv_next(csv_reader *r)
-{
-    while (*r->p) {
-        char *line = r->p;
-        char *nl = strchr(line, '\n');
-        if (nl) {
-            *nl = '\0';
-            r->p = nl + 1;
-        } else {
-            r->p = line + strlen(line);
-        }
-        r->line_no++;
-        char *s = line;
-        while (*s == ' ' || *s == '\t' || *s == '\r')
-            s++;
-        if (*s == '\0' || *s == '#') continue;
-        r->nf = 0;
-        char *f = line;
-        for (;;) {
-            if (r->nf >= CSV_MAX_FIELDS) return -1;
-            char *c = strchr(f, ',');
-            if (c) *c = '\0';
-            r->cols[r->nf] = (int)(f - line) + 1;
-            r->fields[r->nf] = trim(f);
-            r->nf++;
-            if (!c) break;
-            f = c + 1;
-        }
-        return 1;
-    }
-    return 0;
-}
-
-static int parse_number(const char *s, double *out)
-{
-    if (*s == '\0') return 0;
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end != '\0') return 0;
-    *out = v;
-    return 1;
-}
+static const char *const traj_names[CS_C_COUNT] = {
+#define CS_RN_R(name) name,
+#define CS_RN_P(name)
+#define CS_RN__(name)
+#define CS_TRAJ(id, sep, name, fmt, value, use) CS_RN_##use(name)
+#include "traj_schema.def"
+#undef CS_TRAJ
+#undef CS_RN_R
+#undef CS_RN_P
+#undef CS_RN__
+};
 
 static int file_exists(const char *path)
 {
@@ -154,44 +40,12 @@ static int file_exists(const char *path)
     return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
-/* Read PATH and its header row: 0 with *buf and *rp (caller frees both), or 2 / 1 with the
- * message in err (unreadable or empty file / out of memory). */
-static int open_csv(const char *path, char **buf_out, csv_reader **rp_out, char *err,
-                    size_t errsz)
-{
-    size_t len;
-    char *buf = read_file(path, &len);
-    if (!buf) {
-        cs_set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
-        return 2;
-    }
-    csv_reader *rp = calloc(1, sizeof *rp);
-    if (!rp) {
-        free(buf);
-        cs_set_err(err, errsz, "%s: out of memory", path);
-        return 1;
-    }
-    rp->p = buf;
-    int rc = csv_next(rp);
-    if (rc <= 0) {
-        cs_set_err(err, errsz, "%s:%d: %s", path, rp->line_no,
-                   rc < 0 ? "too many columns" : "no header row (empty file)");
-        free(buf);
-        free(rp);
-        return 2;
-    }
-    *buf_out = buf;
-    *rp_out = rp;
-    return 0;
-}
-
 /* ---- trajectory.csv ------------------------------------------------------------------- */
 
 static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t errsz)
 {
-    char *buf;
-    csv_reader *rp;
-    int rc = open_csv(path, &buf, &rp, err, errsz);
+    cs_csv_reader reader, *rp = &reader;
+    int rc = cs_csv_open(path, rp, err, errsz);
     if (rc) return rc;
     int header_line = rp->line_no;
     int nf = rp->nf;
@@ -206,8 +60,7 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
                     cs_set_err(err, errsz, "%s:%d:%d: duplicate column '%s'", path, header_line,
                                rp->cols[k], rp->fields[k]);
                     free(map);
-                    free(buf);
-                    free(rp);
+                    cs_csv_close(rp);
                     return 2;
                 }
                 map[k] = c;
@@ -221,8 +74,7 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
             cs_set_err(err, errsz, "%s:%d: missing column '%s' in the header", path, header_line,
                        traj_names[required[i]]);
             free(map);
-            free(buf);
-            free(rp);
+            cs_csv_close(rp);
             return 2;
         }
     rd->has_phase = phase_field >= 0;
@@ -232,7 +84,7 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
     rd->phase = malloc(sizeof *rd->phase * (size_t)cap);
     rd->nrows = 0;
     int status = 0;
-    while ((rc = csv_next(rp)) > 0) {
+    while ((rc = cs_csv_next(rp)) > 0) {
         if (rp->nf != nf) {
             cs_set_err(err, errsz, "%s:%d: %d fields, the header (line %d) has %d", path,
                        rp->line_no, rp->nf, header_line, nf);
@@ -250,7 +102,7 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
         int finite = 1;
         for (int k = 0; k < nf && !status; k++) {
             if (map[k] < 0) continue;
-            if (!parse_number(rp->fields[k], &row[map[k]])) {
+            if (!cs_csv_number(rp->fields[k], &row[map[k]])) {
                 cs_set_err(err, errsz, "%s:%d:%d: column '%s': '%s' is not a number", path,
                            rp->line_no, rp->cols[k], traj_names[map[k]], rp->fields[k]);
                 status = 2;
@@ -289,8 +141,7 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
         status = 2;
     }
     free(map);
-    free(buf);
-    free(rp);
+    cs_csv_close(rp);
     if (status) return status;
 
     /* Fill what the file did not give. */
@@ -330,9 +181,8 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
 
 static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz)
 {
-    char *buf;
-    csv_reader *rp;
-    int rc = open_csv(path, &buf, &rp, err, errsz);
+    cs_csv_reader reader, *rp = &reader;
+    int rc = cs_csv_open(path, rp, err, errsz);
     if (rc) return rc;
     int header_line = rp->line_no, nf = rp->nf;
     int t_field = -1, max_i = -1, max_j = -1;
@@ -388,7 +238,7 @@ static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz
         rd->lines_p = malloc(sizeof(float) * per_row * (size_t)cap);
         rd->lines_rows = 0;
     }
-    while (!status && (rc = csv_next(rp)) > 0) {
+    while (!status && (rc = cs_csv_next(rp)) > 0) {
         if (rp->nf != nf) {
             cs_set_err(err, errsz, "%s:%d: %d fields, the header (line %d) has %d", path,
                        rp->line_no, rp->nf, header_line, nf);
@@ -405,7 +255,7 @@ static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz
         for (int k = 0; k < nf; k++) {
             if (k != t_field && fi[k] < 0) continue;
             double v;
-            if (!parse_number(rp->fields[k], &v)) {
+            if (!cs_csv_number(rp->fields[k], &v)) {
                 cs_set_err(err, errsz, "%s:%d:%d: column '%s': '%s' is not a number", path,
                            rp->line_no, rp->cols[k], hdr[k], rp->fields[k]);
                 status = 2;
@@ -439,8 +289,7 @@ static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz
     free(fj);
     free(fc);
     free(hdr);
-    free(buf);
-    free(rp);
+    cs_csv_close(rp);
     if (!status && rd->lines_rows > 0) {
         rd->lines_n = nl;
         rd->lines_nodes = nn;
@@ -455,7 +304,7 @@ static int load_lines(cs_run_data *rd, const char *path, char *err, size_t errsz
 static cJSON *load_json(const char *path, int *status, char *err, size_t errsz)
 {
     size_t len;
-    char *buf = read_file(path, &len);
+    char *buf = cs_read_whole_file(path, &len);
     if (!buf) {
         cs_set_err(err, errsz, "%s: cannot read: %s", path, strerror(errno));
         *status = 2;

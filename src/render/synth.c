@@ -62,9 +62,18 @@ int cs_render_write_synthetic_run(const char *dir, double duration_s, double rat
         fprintf(fl, "\n");
     }
     fprintf(f, "# synthetic run written by cs_render_write_synthetic_run\n");
-    fprintf(f, "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,qw,qx,qy,qz,canopy_x_m,canopy_y_m,"
-               "canopy_z_m,canopy_ax,canopy_ay,canopy_az,inflation,canopy_radius_m,phase,"
-               "line_tension_N,extra_unknown\n");
+    /* the renderer's columns and the phase, from the trajectory table, and one unknown */
+#define CS_SY_R(name, sep) sep name
+#define CS_SY_P(name, sep) sep name
+#define CS_SY__(name, sep)
+#define CS_TRAJ(id, sep, name, fmt, value, use) CS_SY_##use(name, sep)
+    fputs(
+#include "traj_schema.def"
+        ",extra_unknown\n", f);
+#undef CS_TRAJ
+#undef CS_SY_R
+#undef CS_SY_P
+#undef CS_SY__
     int n = (int)floor(duration_s * rate_hz + 1e-9) + 1;
     double x = 0, y = 0, z = 120, vx = 18, vy = 0, vz = 0;
     /* Event times scale with the duration up to 10 s; longer runs just descend longer. */
@@ -121,10 +130,22 @@ int cs_render_write_synthetic_run(const char *dir, double duration_s, double rat
         double cx = x + ax * sep, cy = y + ay * sep, cz = z + az * sep;
         double r = sep > 0 ? 0.5 * d0 * sqrt(infl) : 0;
         double qw = cos(pitch / 2), qy = sin(pitch / 2);
-        fprintf(f,
-                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,0,%.6f,0,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,"
-                "%.4f,%.4f,%s,%.2f,7\n",
-                t, x, y, z, vx, vy, vz, qw, qy, cx, cy, cz, ax, ay, az, infl, r, phase, tension);
+        const double v[CS_C_COUNT] = {
+            [CS_C_T] = t,   [CS_C_X] = x,   [CS_C_Y] = y,       [CS_C_Z] = z,
+            [CS_C_VX] = vx, [CS_C_VY] = vy, [CS_C_VZ] = vz,     [CS_C_QW] = qw,
+            [CS_C_QY] = qy, [CS_C_CX] = cx, [CS_C_CY] = cy,     [CS_C_CZ] = cz,
+            [CS_C_AX] = ax, [CS_C_AY] = ay, [CS_C_AZ] = az,     [CS_C_INFL] = infl,
+            [CS_C_RADIUS] = r, [CS_C_TENSION] = tension};
+#define CS_SY_R(id, sep, fmt) fprintf(f, sep fmt, v[CS_C_##id]);
+#define CS_SY_P(id, sep, fmt) fprintf(f, sep fmt, phase);
+#define CS_SY__(id, sep, fmt)
+#define CS_TRAJ(id, sep, name, fmt, value, use) CS_SY_##use(id, sep, fmt)
+#include "traj_schema.def"
+#undef CS_TRAJ
+        fputs(",7\n", f);
+#undef CS_SY_R
+#undef CS_SY_P
+#undef CS_SY__
         if (fl) {
             fprintf(fl, "%.4f", t);
             double e1[3] = {0, 1, 0}, e2[3];
