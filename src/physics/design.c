@@ -136,13 +136,12 @@ static double zfi_of_h0(double h0, void *p)
     return r.full_inflation_altitude_m;
 }
 
-int cs_design_compute(const cs_model *m, cs_design *d)
+/* The paper's method (7.2), its own equations and units. */
+static void design_paper(const cs_model *m, cs_design *d)
 {
-    memset(d, 0, sizeof *d);
     double M = cs_model_total_mass(m), g = m->env_gravity_mps2;
     double rho = m->design_density_kgpm3, V = m->design_descent_speed_mps;
     double vd = m->design_deploy_speed_mps, cd = m->parachute_cd0;
-    /* ---- the paper's method (7.2) ---- */
     d->cds0_m2 = 2 * M * g / (rho * V * V);                 /* eq. 7.10 */
     d->cds0_ft2 = d->cds0_m2 / (FT * FT);
     d->d0_m = sqrt(4 * d->cds0_m2 / (M_PI * cd));
@@ -161,7 +160,13 @@ int cs_design_compute(const cs_model *m, cs_design *d)
     d->paper_line_strength_N = d->line_strength_lbf * LBF;
     d->paper_impact_force_N = M * V / m->design_impact_dt_s;      /* paper 1.2: dp/dt, no mg */
 
-    /* ---- corrected: the model's canopy, 2-DOF with and without gravity ---- */
+}
+
+/* Corrected opening load: the model's canopy, 2-DOF with and without gravity; the
+ * full-inflation altitude. 0, or -1 if an integration failed. */
+static int design_opening(const cs_model *m, cs_design *d, root_ctx *rc)
+{
+    double vd = m->design_deploy_speed_mps;
     double cds0 = cs_model_cds0(m);
     cs_2dof_input in;
     cs_2dof_result r;
@@ -198,8 +203,7 @@ int cs_design_compute(const cs_model *m, cs_design *d)
     d->full_inflation_reached = r.inflated_before_ground && r.full_inflation_time_s > 0;
     cs_2dof_free(&r);
     /* full-inflation altitude, letting the point fly through the ground plane */
-    root_ctx rc = {m};
-    d->full_inflation_altitude_m = zfi_of_h0(m->scenario_altitude_m, &rc);
+    d->full_inflation_altitude_m = zfi_of_h0(m->scenario_altitude_m, rc);
     d->full_inflation_time_s = in.payout_s + cs_fill_time(m, d->line_stretch_speed_mps);
     if (!d->full_inflation_reached) {
         /* inflation state at the ground */
@@ -213,12 +217,17 @@ int cs_design_compute(const cs_model *m, cs_design *d)
         }
         cs_2dof_free(&r);
     }
-    /* minimum deployment altitude: z_fullinflation(h0) = 0 (GSL Brent) */
+    return 0;
+}
+
+/* Minimum deployment altitude: z_fullinflation(h0) = 0 (GSL Brent). */
+static void design_min_altitude(cs_design *d, root_ctx *rc)
+{
     {
         gsl_set_error_handler_off();
-        gsl_function F = {zfi_of_h0, &rc};
+        gsl_function F = {zfi_of_h0, rc};
         double lo = 0.1, hi = 5000;
-        double flo = zfi_of_h0(lo, &rc), fhi = zfi_of_h0(hi, &rc);
+        double flo = zfi_of_h0(lo, rc), fhi = zfi_of_h0(hi, rc);
         d->min_deploy_altitude_m = NAN;
         if (flo < 0 && fhi > 0) {
             gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
@@ -233,6 +242,13 @@ int cs_design_compute(const cs_model *m, cs_design *d)
         }
     }
 
+}
+
+/* Snatch, line strength, descent and impact with the model's canopy. */
+static void design_loads(const cs_model *m, cs_design *d)
+{
+    double M = cs_model_total_mass(m), g = m->env_gravity_mps2;
+    double cds0 = cs_model_cds0(m);
     /* snatch: dv sqrt(k m_eff), k of the line bundle, m_eff = canopy+lines/3 against payload */
     double n = m->parachute_line_count;
     d->snatch_dv_mps = m->parachute_eject_speed_mps;
@@ -270,7 +286,12 @@ int cs_design_compute(const cs_model *m, cs_design *d)
     cs_inertia_table71(m, &d->table_7_1);
     cs_inertia_appendix(&d->appendix);
 
-    /* ---- warnings in a designer's words ---- */
+}
+
+/* The warnings, in a designer's words. */
+static void design_warnings(const cs_model *m, cs_design *d)
+{
+    double cd = m->parachute_cd0;
     if (fabs(m->design_cd_text - cd) > 1e-9)
         warn(d,
              "C_D inconsistency: the text takes C_D = %.2f for a flat circular canopy but sizes "
@@ -327,5 +348,16 @@ int cs_design_compute(const cs_model *m, cs_design *d)
          "parallel-axis transfer multiplies by z instead of z^2, and R0 = 2 m disagrees with "
          "D0 = %.2f m",
          m->parachute_diameter_m);
+}
+
+int cs_design_compute(const cs_model *m, cs_design *d)
+{
+    memset(d, 0, sizeof *d);
+    design_paper(m, d);
+    root_ctx rc = {m};
+    if (design_opening(m, d, &rc)) return -1;
+    design_min_altitude(d, &rc);
+    design_loads(m, d);
+    design_warnings(m, d);
     return 0;
 }

@@ -382,19 +382,10 @@ static int check_opts(const cs_render_opts *o, char *err, size_t errsz)
     return 0;
 }
 
-static int render_views(view_ctx *views, int nviews, const char *out_dir, const cs_render_opts *o,
-                        const char *video_name, cs_render_stats *st, double t_start, char *err,
-                        size_t errsz)
+/* First frame time and frame count of the views at o->fps. 0, or 2 (too many frames). */
+static int frame_span(const view_ctx *views, int nviews, const cs_render_opts *o, double *t0_out,
+                      int *nframes, char *err, size_t errsz)
 {
-    char frames[1200], tmpdir[1200], olddir[1200];
-    snprintf(frames, sizeof frames, "%s/frames", out_dir);
-    snprintf(tmpdir, sizeof tmpdir, "%s/frames.tmp-%ld", out_dir, (long)getpid());
-    snprintf(olddir, sizeof olddir, "%s/frames.old-%ld", out_dir, (long)getpid());
-    clean_stale(out_dir, frames);
-    if (path_exists(frames) && !o->force) {
-        cs_set_err(err, errsz, "%s exists (use --force)", frames);
-        return 2;
-    }
     double t0 = INFINITY, t1 = -INFINITY;
     for (int v = 0; v < nviews; v++) {
         const cs_run_data *rd = &views[v].rd;
@@ -408,7 +399,121 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
                    o->fps);
         return 2;
     }
-    int nframes = (int)nf;
+    *t0_out = t0;
+    *nframes = (int)nf;
+    return 0;
+}
+
+/* The frame slots, queues and font of a render. 0, or 1 out of memory for the pixels. */
+static int pool_init(pool *p, const cs_render_opts *o, int nviews, const char *tmpdir,
+                     cs_font **font)
+{
+    int w = o->width, h = o->height;
+    memset(p, 0, sizeof *p);
+    pthread_mutex_init(&p->mu, NULL);
+    pthread_cond_init(&p->cv_work, NULL);
+    pthread_cond_init(&p->cv_free, NULL);
+    p->nslots = o->threads + 2;
+    p->slots = calloc((size_t)p->nslots, sizeof(slot));
+    p->work_q = calloc((size_t)p->nslots, sizeof(int));
+    p->free_q = calloc((size_t)p->nslots, sizeof(int));
+    size_t bytes = ((size_t)w * (size_t)h * 4 + 63) / 64 * 64;
+    int rc = 0;
+    for (int i = 0; i < p->nslots; i++) {
+        p->slots[i].pixels = aligned_alloc(64, bytes);
+        if (!p->slots[i].pixels) rc = 1;
+        p->free_q[p->fq_count++] = i;
+    }
+    p->w = w;
+    p->h = h;
+    p->level = o->png_level;
+    snprintf(p->dir, sizeof p->dir, "%s", tmpdir);
+    char ferr[256];
+    int font_px = h / 36 > 9 ? h / 36 : 9;
+    if (nviews > 1 && w / nviews < 640 && font_px > 9)
+        font_px = font_px * 3 / 4 > 9 ? font_px * 3 / 4 : 9;
+    *font = cs_font_open(font_px, ferr, sizeof ferr);
+    p->font = *font;
+    if (!*font) fprintf(stderr, "render: %s: frames will have no text\n", ferr);
+    return rc;
+}
+
+static void pool_free(pool *p, cs_font *font)
+{
+    for (int i = 0; i < p->nslots; i++)
+        free(p->slots[i].pixels);
+    free(p->slots);
+    free(p->work_q);
+    free(p->free_q);
+    cs_font_close(font);
+    pthread_mutex_destroy(&p->mu);
+    pthread_cond_destroy(&p->cv_work);
+    pthread_cond_destroy(&p->cv_free);
+}
+
+/* Draws frame k (time t) of every view into the current context and fills the slot's HUD. */
+static void draw_frame(view_ctx *views, int nviews, slot *s, int k, double t, int w, int h)
+{
+    cs_frame_state fs;
+    s->frame = k;
+    s->nviews = nviews;
+    for (int v = 0; v < nviews; v++) {
+        int vx = v * w / nviews, vw = (v + 1) * w / nviews - vx;
+        memset(&fs, 0, sizeof fs);
+        fs.line_nodes = views[v].nodes;
+        cs_run_data_sample(&views[v].rd, t, &fs);
+        cs_scene_draw(&views[v].vs, &views[v].rd, &fs, vx, 0, vw, h);
+        fill_hud(&s->hud[v], &views[v], &fs, nviews > 1);
+        s->hud[v].x0 = vx;
+        s->hud[v].w = vw;
+    }
+    if (nviews > 1) {
+        /* Divider between the halves. */
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(w / 2 - 1, 0, 2, h);
+        glClearColor(0.1f, 0.1f, 0.1f, 1);
+        glClear(GL_COLOR_BUFFER_BIT);
+        glDisable(GL_SCISSOR_TEST);
+    }
+    glFinish();
+}
+
+/* Publish: tmp -> frames; an old frames/ (force) is moved aside and removed after. */
+static int publish_frames(const char *tmpdir, const char *frames, const char *olddir, char *err,
+                          size_t errsz)
+{
+    int had_old = path_exists(frames);
+    if (had_old && rename(frames, olddir) != 0) {
+        cs_set_err(err, errsz, "%s: cannot move aside: %s", frames, strerror(errno));
+        remove_flat_dir(tmpdir);
+        return 1;
+    }
+    if (rename(tmpdir, frames) != 0) {
+        cs_set_err(err, errsz, "%s: rename to %s failed: %s", tmpdir, frames, strerror(errno));
+        if (had_old) rename(olddir, frames);
+        remove_flat_dir(tmpdir);
+        return 1;
+    }
+    if (had_old) remove_flat_dir(olddir);
+    return 0;
+}
+
+static int render_views(view_ctx *views, int nviews, const char *out_dir, const cs_render_opts *o,
+                        const char *video_name, cs_render_stats *st, double t_start, char *err,
+                        size_t errsz)
+{
+    char frames[1200], tmpdir[1200], olddir[1200];
+    snprintf(frames, sizeof frames, "%s/frames", out_dir);
+    snprintf(tmpdir, sizeof tmpdir, "%s/frames.tmp-%ld", out_dir, (long)getpid());
+    snprintf(olddir, sizeof olddir, "%s/frames.old-%ld", out_dir, (long)getpid());
+    clean_stale(out_dir, frames);
+    if (path_exists(frames) && !o->force) {
+        cs_set_err(err, errsz, "%s exists (use --force)", frames);
+        return 2;
+    }
+    double t0;
+    int nframes;
+    if (frame_span(views, nviews, o, &t0, &nframes, err, errsz)) return 2;
 
     remove_flat_dir(tmpdir);
     if (mkdir(tmpdir, 0777) != 0) {
@@ -424,33 +529,9 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
         return 1;
     }
     pool p;
-    memset(&p, 0, sizeof p);
-    pthread_mutex_init(&p.mu, NULL);
-    pthread_cond_init(&p.cv_work, NULL);
-    pthread_cond_init(&p.cv_free, NULL);
     int nthreads = o->threads;
-    p.nslots = nthreads + 2;
-    p.slots = calloc((size_t)p.nslots, sizeof(slot));
-    p.work_q = calloc((size_t)p.nslots, sizeof(int));
-    p.free_q = calloc((size_t)p.nslots, sizeof(int));
-    size_t bytes = ((size_t)w * (size_t)h * 4 + 63) / 64 * 64;
-    int rc = 0;
-    for (int i = 0; i < p.nslots; i++) {
-        p.slots[i].pixels = aligned_alloc(64, bytes);
-        if (!p.slots[i].pixels) rc = 1;
-        p.free_q[p.fq_count++] = i;
-    }
-    p.w = w;
-    p.h = h;
-    p.level = o->png_level;
-    snprintf(p.dir, sizeof p.dir, "%s", tmpdir);
-    char ferr[256];
-    int font_px = h / 36 > 9 ? h / 36 : 9;
-    if (nviews > 1 && w / nviews < 640 && font_px > 9)
-        font_px = font_px * 3 / 4 > 9 ? font_px * 3 / 4 : 9;
-    cs_font *font = cs_font_open(font_px, ferr, sizeof ferr);
-    if (!font) fprintf(stderr, "render: %s: frames will have no text\n", ferr);
-    p.font = font;
+    cs_font *font;
+    int rc = pool_init(&p, o, nviews, tmpdir, &font);
 
     if (rc || !OSMesaMakeCurrent(ctx, p.slots[0].pixels, GL_UNSIGNED_BYTE, w, h)) {
         cs_set_err(err, errsz, rc ? "out of memory for %dx%d frames" : "OSMesaMakeCurrent failed",
@@ -465,7 +546,6 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
             if (pthread_create(&tids[started], NULL, worker, &p) != 0) break;
     }
     double load_end = now_s(), draw_s = 0, wait_s = 0, last_prog = 0;
-    cs_frame_state fs;
     for (int k = 0; k < nframes && !rc; k++) {
         double tw = now_s();
         int si = acquire_slot(&p);
@@ -477,28 +557,7 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
             rc = 1;
             break;
         }
-        double t = t0 + k / o->fps;
-        s->frame = k;
-        s->nviews = nviews;
-        for (int v = 0; v < nviews; v++) {
-            int vx = v * w / nviews, vw = (v + 1) * w / nviews - vx;
-            memset(&fs, 0, sizeof fs);
-            fs.line_nodes = views[v].nodes;
-            cs_run_data_sample(&views[v].rd, t, &fs);
-            cs_scene_draw(&views[v].vs, &views[v].rd, &fs, vx, 0, vw, h);
-            fill_hud(&s->hud[v], &views[v], &fs, nviews > 1);
-            s->hud[v].x0 = vx;
-            s->hud[v].w = vw;
-        }
-        if (nviews > 1) {
-            /* Divider between the halves. */
-            glEnable(GL_SCISSOR_TEST);
-            glScissor(w / 2 - 1, 0, 2, h);
-            glClearColor(0.1f, 0.1f, 0.1f, 1);
-            glClear(GL_COLOR_BUFFER_BIT);
-            glDisable(GL_SCISSOR_TEST);
-        }
-        glFinish();
+        draw_frame(views, nviews, s, k, t0 + k / o->fps, w, h);
         draw_s += now_s() - td;
         if (started > 0) {
             submit_slot(&p, si);
@@ -528,16 +587,8 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
     if (!rc && p.failed) rc = 1;
     if (p.failed) cs_set_err(err, errsz, "%s", p.err);
     OSMesaDestroyContext(ctx);
-    for (int i = 0; i < p.nslots; i++)
-        free(p.slots[i].pixels);
-    free(p.slots);
-    free(p.work_q);
-    free(p.free_q);
     free(tids);
-    cs_font_close(font);
-    pthread_mutex_destroy(&p.mu);
-    pthread_cond_destroy(&p.cv_work);
-    pthread_cond_destroy(&p.cv_free);
+    pool_free(&p, font);
     if (st) {
         st->frames = rc ? 0 : nframes;
         st->load_s = load_end - t_start;
@@ -552,20 +603,7 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
         remove_flat_dir(tmpdir);
         return rc;
     }
-    /* Publish: tmp -> frames; an old frames/ (force) is moved aside and removed after. */
-    int had_old = path_exists(frames);
-    if (had_old && rename(frames, olddir) != 0) {
-        cs_set_err(err, errsz, "%s: cannot move aside: %s", frames, strerror(errno));
-        remove_flat_dir(tmpdir);
-        return 1;
-    }
-    if (rename(tmpdir, frames) != 0) {
-        cs_set_err(err, errsz, "%s: rename to %s failed: %s", tmpdir, frames, strerror(errno));
-        if (had_old) rename(olddir, frames);
-        remove_flat_dir(tmpdir);
-        return 1;
-    }
-    if (had_old) remove_flat_dir(olddir);
+    if (publish_frames(tmpdir, frames, olddir, err, errsz)) return 1;
     if (o->video) return make_video(out_dir, video_name, o->fps, err, errsz);
     return 0;
 }
