@@ -42,6 +42,72 @@ static int file_exists(const char *path)
 
 /* ---- trajectory.csv ------------------------------------------------------------------- */
 
+/* Maps the header's fields to the renderer's columns (map[k] = CS_C_* or -1) and finds the
+ * phase field. 0, or 2 with the message (duplicate or missing required column). */
+static int map_header(cs_run_data *rd, const cs_csv_reader *rp, const char *path, int *map,
+                      int *phase_field, char *err, size_t errsz)
+{
+    int header_line = rp->line_no, nf = rp->nf;
+    memset(rd->has, 0, sizeof rd->has);
+    for (int k = 0; k < nf; k++) {
+        map[k] = -1;
+        for (int c = 0; c < CS_C_COUNT; c++)
+            if (strcmp(rp->fields[k], traj_names[c]) == 0) {
+                if (rd->has[c]) {
+                    cs_set_err(err, errsz, "%s:%d:%d: duplicate column '%s'", path, header_line,
+                               rp->cols[k], rp->fields[k]);
+                    return 2;
+                }
+                map[k] = c;
+                rd->has[c] = 1;
+            }
+        if (strcmp(rp->fields[k], "phase") == 0) *phase_field = k;
+    }
+    static const int required[] = {CS_C_T, CS_C_X, CS_C_Y, CS_C_Z};
+    for (size_t i = 0; i < sizeof required / sizeof required[0]; i++)
+        if (!rd->has[required[i]]) {
+            cs_set_err(err, errsz, "%s:%d: missing column '%s' in the header", path, header_line,
+                       traj_names[required[i]]);
+            return 2;
+        }
+    return 0;
+}
+
+/* Fill what the file did not give: velocities from positions, attitude from the heading;
+ * the running peak tension. */
+static void fill_missing(cs_run_data *rd)
+{
+    int n = rd->nrows;
+    for (int i = 0; i < n; i++) {
+        double *row = rd->v + (size_t)i * CS_C_COUNT;
+        if (!rd->has[CS_C_VX] || !rd->has[CS_C_VY] || !rd->has[CS_C_VZ]) {
+            int a = i > 0 ? i - 1 : i, b = i < n - 1 ? i + 1 : i;
+            double *ra = rd->v + (size_t)a * CS_C_COUNT, *rb = rd->v + (size_t)b * CS_C_COUNT;
+            double dt = rb[CS_C_T] - ra[CS_C_T];
+            for (int k = 0; k < 3; k++)
+                if (!rd->has[CS_C_VX + k])
+                    row[CS_C_VX + k] = dt > 0 ? (rb[CS_C_X + k] - ra[CS_C_X + k]) / dt : 0.0;
+        }
+        int hq = rd->has[CS_C_QW] && rd->has[CS_C_QX] && rd->has[CS_C_QY] && rd->has[CS_C_QZ];
+        double qn = sqrt(row[CS_C_QW] * row[CS_C_QW] + row[CS_C_QX] * row[CS_C_QX] +
+                         row[CS_C_QY] * row[CS_C_QY] + row[CS_C_QZ] * row[CS_C_QZ]);
+        if (!hq || qn < 1e-9) {
+            double yaw = atan2(row[CS_C_VY], row[CS_C_VX]);
+            row[CS_C_QW] = cos(yaw / 2);
+            row[CS_C_QX] = 0;
+            row[CS_C_QY] = 0;
+            row[CS_C_QZ] = sin(yaw / 2);
+        }
+    }
+    rd->peak_tension = malloc(sizeof(double) * (size_t)n);
+    double pk = 0;
+    for (int i = 0; i < n; i++) {
+        double tn = rd->v[(size_t)i * CS_C_COUNT + CS_C_TENSION];
+        if (tn > pk) pk = tn;
+        rd->peak_tension[i] = pk;
+    }
+}
+
 static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t errsz)
 {
     cs_csv_reader reader, *rp = &reader;
@@ -51,32 +117,11 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
     int nf = rp->nf;
     int *map = malloc(sizeof(int) * (size_t)nf);
     int phase_field = -1;
-    memset(rd->has, 0, sizeof rd->has);
-    for (int k = 0; k < nf; k++) {
-        map[k] = -1;
-        for (int c = 0; c < CS_C_COUNT; c++)
-            if (strcmp(rp->fields[k], traj_names[c]) == 0) {
-                if (rd->has[c]) {
-                    cs_set_err(err, errsz, "%s:%d:%d: duplicate column '%s'", path, header_line,
-                               rp->cols[k], rp->fields[k]);
-                    free(map);
-                    cs_csv_close(rp);
-                    return 2;
-                }
-                map[k] = c;
-                rd->has[c] = 1;
-            }
-        if (strcmp(rp->fields[k], "phase") == 0) phase_field = k;
+    if (!map || map_header(rd, rp, path, map, &phase_field, err, errsz)) {
+        free(map);
+        cs_csv_close(rp);
+        return map ? 2 : 1;
     }
-    static const int required[] = {CS_C_T, CS_C_X, CS_C_Y, CS_C_Z};
-    for (size_t i = 0; i < sizeof required / sizeof required[0]; i++)
-        if (!rd->has[required[i]]) {
-            cs_set_err(err, errsz, "%s:%d: missing column '%s' in the header", path, header_line,
-                       traj_names[required[i]]);
-            free(map);
-            cs_csv_close(rp);
-            return 2;
-        }
     rd->has_phase = phase_field >= 0;
 
     int cap = 1024;
@@ -144,36 +189,7 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
     cs_csv_close(rp);
     if (status) return status;
 
-    /* Fill what the file did not give. */
-    int n = rd->nrows;
-    for (int i = 0; i < n; i++) {
-        double *row = rd->v + (size_t)i * CS_C_COUNT;
-        if (!rd->has[CS_C_VX] || !rd->has[CS_C_VY] || !rd->has[CS_C_VZ]) {
-            int a = i > 0 ? i - 1 : i, b = i < n - 1 ? i + 1 : i;
-            double *ra = rd->v + (size_t)a * CS_C_COUNT, *rb = rd->v + (size_t)b * CS_C_COUNT;
-            double dt = rb[CS_C_T] - ra[CS_C_T];
-            for (int k = 0; k < 3; k++)
-                if (!rd->has[CS_C_VX + k])
-                    row[CS_C_VX + k] = dt > 0 ? (rb[CS_C_X + k] - ra[CS_C_X + k]) / dt : 0.0;
-        }
-        int hq = rd->has[CS_C_QW] && rd->has[CS_C_QX] && rd->has[CS_C_QY] && rd->has[CS_C_QZ];
-        double qn = sqrt(row[CS_C_QW] * row[CS_C_QW] + row[CS_C_QX] * row[CS_C_QX] +
-                         row[CS_C_QY] * row[CS_C_QY] + row[CS_C_QZ] * row[CS_C_QZ]);
-        if (!hq || qn < 1e-9) {
-            double yaw = atan2(row[CS_C_VY], row[CS_C_VX]);
-            row[CS_C_QW] = cos(yaw / 2);
-            row[CS_C_QX] = 0;
-            row[CS_C_QY] = 0;
-            row[CS_C_QZ] = sin(yaw / 2);
-        }
-    }
-    rd->peak_tension = malloc(sizeof(double) * (size_t)n);
-    double pk = 0;
-    for (int i = 0; i < n; i++) {
-        double tn = rd->v[(size_t)i * CS_C_COUNT + CS_C_TENSION];
-        if (tn > pk) pk = tn;
-        rd->peak_tension[i] = pk;
-    }
+    fill_missing(rd);
     return 0;
 }
 
