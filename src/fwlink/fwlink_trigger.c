@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "seed.h"
 #include "sensors.h"
 
 typedef struct {
@@ -88,23 +87,7 @@ int cs_fw_trigger_create(const cs_model *m, const char *firmware, cs_trigger *ou
         return 2;
     }
     cs_sensor_params p;
-    cs_sensor_params_default(&p);
-    p.acc_range_g = m->sensors_acc_range_g;
-    p.acc_noise_mg = m->sensors_acc_noise_mg;
-    p.acc_bias_sigma_mg = m->sensors_acc_bias_sigma_mg;
-    p.acc_bandwidth_hz = m->sensors_acc_bandwidth_hz;
-    p.gps_fix_hz = m->sensors_gps_fix_hz;
-    p.gps_latency_s = m->sensors_gps_latency_s;
-    p.gps_pos_sigma_m = m->sensors_gps_pos_sigma_m;
-    p.gps_alt_sigma_m = m->sensors_gps_alt_sigma_m;
-    p.gps_noise_tau_s = m->sensors_gps_noise_tau_s;
-    p.gps_dropout_prob = m->sensors_gps_dropout_prob;
-    p.gps_sats = m->sensors_gps_sats;
-    p.batt_cells = m->uav_battery_cells;
-    p.batt_rint_ohm = m->uav_battery_rint_ohm;
-    p.batt_div_ratio = m->sensors_battery_divider;
-    /* a stream of its own, derived from sim.seed (the turbulence uses sim.seed itself) */
-    p.seed = cs_seed_stream(m->sim_seed, CS_SEED_SENSORS);
+    cs_sensor_params_from_model(m, &p);
     char e2[256];
     if (cs_sensors_init(&c->sens, &p, e2, sizeof e2)) {
         snprintf(err, errsz, "sensor model: %s", e2);

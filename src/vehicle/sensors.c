@@ -1,6 +1,8 @@
 /* Sensor models of the recovery board. See sensors.h. */
 #include "sensors.h"
 
+#include "seed.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -10,30 +12,41 @@
 #define EARTH_R_M 6371000.0
 #define DEG (M_PI / 180.0)
 
-void cs_sensor_params_default(cs_sensor_params *p)
+void cs_sensor_params_from_model(const cs_model *m, cs_sensor_params *p)
 {
     memset(p, 0, sizeof *p);
+    /* the board's hardware, not parameters of the model */
     p->acc_supply_mv = 5000.0;
-    p->acc_range_g = 3.0;
-    p->acc_noise_mg = 4.0;
-    p->acc_bias_sigma_mg = 10.0;
-    p->acc_bandwidth_hz = 50.0;
     p->acc_rail_margin_mv = 50.0;
-    p->gps_fix_hz = 5.0;
-    p->gps_latency_s = 0.1;
-    p->gps_pos_sigma_m = 1.5;
-    p->gps_alt_sigma_m = 3.0;
-    p->gps_noise_tau_s = 2.0;
     p->gps_speed_sigma_mps = 0.1;
-    p->gps_dropout_prob = 0.0;
-    p->gps_sats = 9;
     p->gps_hdop = 0.9;
     p->gps_baud = 9600.0;
     p->gps_utc0_s = 43200.0;
     p->geoid_m = 48.0;
-    p->batt_cells = 3;
-    p->batt_rint_ohm = 0.03;
-    p->batt_div_ratio = 4.0;
+    /* [sensors], uav.battery_cells, uav.battery_rint_ohm, sim.seed */
+    p->acc_range_g = m->sensors_acc_range_g;
+    p->acc_noise_mg = m->sensors_acc_noise_mg;
+    p->acc_bias_sigma_mg = m->sensors_acc_bias_sigma_mg;
+    p->acc_bandwidth_hz = m->sensors_acc_bandwidth_hz;
+    p->gps_fix_hz = m->sensors_gps_fix_hz;
+    p->gps_latency_s = m->sensors_gps_latency_s;
+    p->gps_pos_sigma_m = m->sensors_gps_pos_sigma_m;
+    p->gps_alt_sigma_m = m->sensors_gps_alt_sigma_m;
+    p->gps_noise_tau_s = m->sensors_gps_noise_tau_s;
+    p->gps_dropout_prob = m->sensors_gps_dropout_prob;
+    p->gps_sats = m->sensors_gps_sats;
+    p->batt_cells = m->uav_battery_cells;
+    p->batt_rint_ohm = m->uav_battery_rint_ohm;
+    p->batt_div_ratio = m->sensors_battery_divider;
+    /* a stream of its own, derived from sim.seed (the turbulence uses sim.seed itself) */
+    p->seed = cs_seed_stream(m->sim_seed, CS_SEED_SENSORS);
+}
+
+void cs_sensor_params_default(cs_sensor_params *p)
+{
+    cs_model m;
+    cs_model_default(&m);
+    cs_sensor_params_from_model(&m, p);
     p->seed = 1;
 }
 

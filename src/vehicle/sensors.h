@@ -18,6 +18,7 @@
 
 #include <gsl/gsl_rng.h>
 
+#include "model.h"
 #include "nmea_writer.h"
 
 /* Standard gravity used for the accelerometer's calibration (1 g), m/s^2. */
@@ -98,6 +99,10 @@ typedef struct {
     int gps_fix_valid;
 } cs_sensors;
 
+/* The sensor parameters of model m ([sensors], uav.battery_cells, uav.battery_rint_ohm, the
+ * noise seed from sim.seed, see seed.h) and the board's fixed hardware values. */
+void cs_sensor_params_from_model(const cs_model *m, cs_sensor_params *p);
+/* The parameters of the default model (cs_model_default), noise seed 1. */
 void cs_sensor_params_default(cs_sensor_params *p);
 
 /* Returns 0, or -1 with a message (bad parameter, no memory). */

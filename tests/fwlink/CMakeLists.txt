@@ -13,7 +13,7 @@ function(fwl_test name)
   endif()
   add_executable(${name} ${name}.c ${FWL_SENSOR_SRC})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/vehicle)
-  target_link_libraries(${name} PRIVATE ${ARGN} PkgConfig::GSL PkgConfig::CMOCKA m)
+  target_link_libraries(${name} PRIVATE ${ARGN} cs_physics cs_model PkgConfig::GSL PkgConfig::CMOCKA m)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        ENVIRONMENT "CHUTESIM_FW_ELF=${REC_AVR_ELF}")

@@ -136,6 +136,7 @@ static void test_battery(void **state)
     double soc;
     (void)state;
     quiet(&p);
+    p.batt_cells = 3; /* a 3S pack (the default model flies 4S) */
     assert_int_equal(cs_sensors_init(&s, &p, err, sizeof err), 0);
     cs_sensors_step(&s, &tr, &pins, NULL, 0, NULL);
     assert_true(fabs(pins.batt_v - 12.6) < 1e-9);
