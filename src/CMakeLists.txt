@@ -51,5 +51,5 @@ target_link_libraries(cs_mission PUBLIC cs_dynamics cs_fwtrigger cs_vehicle cs_p
 file(GLOB CS_APP_SRC CONFIGURE_DEPENDS app/*.c)
 add_executable(chutesim ${CS_APP_SRC})
 set_target_properties(chutesim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_compile_definitions(chutesim PRIVATE CS_VERSION="${PROJECT_VERSION}" CS_HAVE_RENDER=1)
+target_compile_definitions(chutesim PRIVATE CS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(chutesim PRIVATE cs_mission cs_render cs_physics cs_output cs_model)

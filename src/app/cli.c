@@ -157,3 +157,11 @@ void cs_progress(const char *what, double frac, int done)
     if (done) fputc('\n', stderr);
     fflush(stderr);
 }
+
+int cs_cli_start(cs_cli *c, cs_model *m, int argc, char **argv, const char *cmd,
+                 const char *allowed, const char *usage)
+{
+    int r = cs_cli_parse(c, argc, argv, cmd, allowed, usage);
+    if (r) return r == 3 ? 0 : r;
+    return cs_cli_load_model(c, m) ? 2 : -1;
+}

@@ -5,6 +5,7 @@
 
 #include "model.h"
 #include "outdir.h"
+#include "render.h"
 
 typedef struct {
     const char *model_path;
@@ -28,6 +29,10 @@ int cs_cli_parse(cs_cli *c, int argc, char **argv, const char *cmd, const char *
                  const char *usage);
 /* Load MODEL (default models/slybird.ini) and apply --set overrides. 0 or 2 (printed). */
 int cs_cli_load_model(const cs_cli *c, cs_model *m);
+/* cs_cli_parse, then cs_cli_load_model: -1 to go on, else the command's exit code. */
+int cs_cli_start(cs_cli *c, cs_model *m, int argc, char **argv, const char *cmd,
+                 const char *allowed, const char *usage);
+/* Render options from the command line (width, height, fps, force, video). */
 /* Progress bar on stderr when it is a terminal. */
 void cs_progress(const char *what, double frac, int done);
 
@@ -39,6 +44,8 @@ int cs_app_begin(const char *cmd, const cs_cli *c, const char *model_name, const
  * doc with --json, else call text. 0 ok, 1 error (printed). */
 int cs_app_finish(const char *cmd, cs_outdir *o, int io_err, const cJSON *doc, int json,
                   void (*text)(void *ctx, const char *final_dir), void *ctx);
+/* Render options from the command line (width, height, fps, force, video) and camera. */
+void cs_cli_render_opts(const cs_cli *c, int camera, cs_render_opts *o);
 /* Render a run directory (chutesim render); 0 or the render's exit code (printed). */
 int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera);
 

@@ -13,9 +13,7 @@
 #include "plot.h"
 #include "summary.h"
 #include "traj_schema.h"
-#ifdef CS_HAVE_RENDER
 #include "render.h"
-#endif
 
 static const char *k_usage =
     "usage: chutesim compare [MODEL] [--firmware none|sil|pil] [--out DIR] [--force] [--json]\n"
@@ -270,14 +268,8 @@ static void print_compare(void *ctx, const char *final_dir)
 
 static int render_compare(const cs_cli *c, const char *final_dir)
 {
-#ifdef CS_HAVE_RENDER
     cs_render_opts ro;
-    cs_render_opts_default(&ro);
-    ro.width = c->width;
-    ro.height = c->height;
-    ro.fps = c->fps;
-    ro.force = c->force;
-    ro.video = c->video;
+    cs_cli_render_opts(c, 0, &ro);
     char l2[1100], m2[1100], err[1024];
     snprintf(l2, sizeof l2, "%s/lumped", final_dir);
     snprintf(m2, sizeof m2, "%s/multibody", final_dir);
@@ -288,22 +280,15 @@ static int render_compare(const cs_cli *c, const char *final_dir)
     }
     if (!c->json) printf("frames in %s/frames/\n", final_dir);
     return 0;
-#else
-    (void)c;
-    (void)final_dir;
-    fprintf(stderr, "chutesim compare: built without the renderer\n");
-    return 2;
-#endif
 }
 
 int cs_cmd_compare(int argc, char **argv)
 {
     cs_cli c;
-    int r = cs_cli_parse(&c, argc, argv, "compare",
-                         "firmware,render,out,force,json,seed,set,width,height,fps,video", k_usage);
-    if (r) return r == 3 ? 0 : r;
     cs_model m;
-    if (cs_cli_load_model(&c, &m)) return 2;
+    int r = cs_cli_start(&c, &m, argc, argv, "compare",
+                         "firmware,render,out,force,json,seed,set,width,height,fps,video", k_usage);
+    if (r >= 0) return r;
     cs_outdir o;
     if (cs_app_begin("compare", &c, m.name, "compare", &o)) return 2;
     cs_summary sl, sm;

@@ -41,10 +41,10 @@ static cJSON *inertia_json(const cs_inertia *i)
 int cs_cmd_design(int argc, char **argv)
 {
     cs_cli c;
-    int r = cs_cli_parse(&c, argc, argv, "design", "json,set", k_usage);
-    if (r) return r == 3 ? 0 : r;
     cs_model m;
-    if (cs_cli_load_model(&c, &m)) return 2;
+    int r = cs_cli_start(&c, &m, argc, argv, "design",
+                         "json,set", k_usage);
+    if (r >= 0) return r;
     cs_design d;
     if (cs_design_compute(&m, &d)) {
         fprintf(stderr, "chutesim design: numerical failure in the 2-DOF integration\n");

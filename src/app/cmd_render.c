@@ -3,9 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
-#ifdef CS_HAVE_RENDER
 #include "render.h"
-#endif
 
 static const char *k_usage =
     "usage: chutesim render RUN_DIR [--width W] [--height H] [--fps F] [--camera chase|ground]\n"
@@ -14,30 +12,25 @@ static const char *k_usage =
     "  off-screen into RUN_DIR/frames/frame_00000.png ... (default 1280x720 at 30 fps).\n"
     "  --video also assembles RUN_DIR/descent.mp4 when ffmpeg is installed.\n";
 
-int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera);
+void cs_cli_render_opts(const cs_cli *c, int camera, cs_render_opts *o)
+{
+    cs_render_opts_default(o);
+    o->width = c->width;
+    o->height = c->height;
+    o->fps = c->fps;
+    o->force = c->force;
+    o->video = c->video;
+    o->camera = camera;
+}
 
 int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera)
 {
-#ifdef CS_HAVE_RENDER
     cs_render_opts o;
-    cs_render_opts_default(&o);
-    o.width = c->width;
-    o.height = c->height;
-    o.fps = c->fps;
-    o.force = c->force;
-    o.video = c->video;
-    o.camera = camera;
+    cs_cli_render_opts(c, camera, &o);
     char err[1024] = "";
     int r = cs_render_run_dir(dir, &o, err, sizeof err);
     if (r) fprintf(stderr, "chutesim render: %s\n", err);
     return r;
-#else
-    (void)dir;
-    (void)c;
-    (void)camera;
-    fprintf(stderr, "chutesim render: built without the renderer (OSMesa missing)\n");
-    return 2;
-#endif
 }
 
 int cs_cmd_render(int argc, char **argv)

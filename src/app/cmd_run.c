@@ -36,11 +36,10 @@ static void print_run(void *ctx, const char *final_dir)
 int cs_cmd_run(int argc, char **argv)
 {
     cs_cli c;
-    int r = cs_cli_parse(&c, argc, argv, "run",
-                         "dynamics,firmware,render,out,force,json,seed,set,video,width,height,fps", k_usage);
-    if (r) return r == 3 ? 0 : r;
     cs_model m;
-    if (cs_cli_load_model(&c, &m)) return 2;
+    int r = cs_cli_start(&c, &m, argc, argv, "run",
+                         "dynamics,firmware,render,out,force,json,seed,set,video,width,height,fps", k_usage);
+    if (r >= 0) return r;
     int is2 = !strcmp(c.dynamics, "2dof");
     if (is2 && strcmp(c.firmware, "none") != 0) {
         /* the 2-DOF model starts at deployment: no firmware in the loop */
