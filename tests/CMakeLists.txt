@@ -23,3 +23,4 @@ add_subdirectory(fwlink)
 add_subdirectory(render)
 
 add_subdirectory(scenarios)
+add_subdirectory(mission)
