@@ -47,10 +47,23 @@ find "$T/r1" -name '*.tmp' | grep -q . && bad "tmp files left" || ok
 # the resolved model.ini reloads and reproduces the run bit for bit
 expect_rc 0 "run from model.ini" "$CS" run "$T/r1/model.ini" --dynamics 2dof --firmware none --out "$T/r2"
 cmp -s "$T/r1/trajectory.csv" "$T/r2/trajectory.csv" && ok || bad "determinism via model.ini"
-# existing directory without --force
-expect_rc 2 "existing out" "$CS" run --dynamics 2dof --out "$T/r1"
+# re-running into a directory chutesim wrote replaces it without --force
+[ -f "$T/r1/.chutesim-run" ] && ok || bad "no ownership marker in a run directory"
+expect_rc 0 "re-run into own out" "$CS" run --dynamics 2dof --out "$T/r1"
+[ -s "$T/r1/summary.json" ] && ok || bad "re-run lost summary.json"
+ls "$T" | grep -q 'r1\.\(tmp\|old\)-' && bad "staging or old dir left by re-run" || ok
+# an existing directory chutesim did not write needs --force
+mkdir "$T/foreign" && echo precious > "$T/foreign/notes.txt"
+expect_rc 2 "foreign out" "$CS" run --dynamics 2dof --out "$T/foreign"
 grep -q "exists (use --force" "$T/err" && ok || bad "exists message"
-expect_rc 0 "--force" "$CS" run --dynamics 2dof --out "$T/r1" --force
+[ -f "$T/foreign/notes.txt" ] && ok || bad "foreign directory touched without --force"
+expect_rc 0 "--force" "$CS" run --dynamics 2dof --out "$T/foreign" --force
+[ -f "$T/foreign/.chutesim-run" ] && [ ! -e "$T/foreign/notes.txt" ] && ok || bad "--force did not replace"
+# --out that cannot be a run directory: input errors, nothing created (no /.tmp-PID)
+for d in / . .. "$T/r1/.." "$(printf 'x%.0s' $(seq 1100))"; do
+  expect_rc 2 "--out ${d:0:20}" "$CS" run --dynamics 2dof --force --out "$d"
+done
+ls -a / | grep -q '^\.tmp-' && bad "staging dir in /" || ok
 # --json prints only JSON on stdout
 expect_rc 0 "run --json" "$CS" run --dynamics 2dof --json --out "$T/r3"
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["dynamics"]=="2dof"; assert "landing_speed_mps" in d and "real_time_factor" in d' "$T/out" && ok || bad "run --json is not pure JSON"
