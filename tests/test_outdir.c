@@ -615,7 +615,7 @@ static int race_child(int ready_fd, int go_fd)
 static void test_race_same_out(void **state)
 {
     (void)state;
-    for (int iter = 0; iter < 12; iter++) {
+    for (int iter = 0; iter < 100; iter++) {
         int ready[2], go[2];
         assert_int_equal(pipe(ready), 0);
         assert_int_equal(pipe(go), 0);
