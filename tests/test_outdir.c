@@ -174,6 +174,7 @@ static void test_commit_writes_marker(void **state)
     cs_outdir o;
     char err[1024];
     cs_outdir_set_command(3, (char *[]){"chutesim", "run", "--out=run1", NULL});
+    cs_outdir_set_version("chutesim 9.9.9");
     assert_int_equal(cs_outdir_begin(&o, "run1", 0, err, sizeof err), 0);
     assert_int_equal(o.existing, CS_OUT_NONE);
     assert_true(exists(o.stage_dir));
@@ -185,13 +186,15 @@ static void test_commit_writes_marker(void **state)
     assert_string_equal(slurp("run1/a.txt"), "one\n");
     assert_true(cs_outdir_is_run_dir("run1"));
     const char *m = slurp("run1/" CS_OUTDIR_MARKER);
-    assert_non_null(strstr(m, "command: chutesim run --out=run1"));
+    assert_non_null(strstr(m, "command: chutesim run --out=run1\n"));
+    assert_non_null(strstr(m, "version: chutesim 9.9.9\n"));
     assert_int_equal(count_prefix("run1."), 0);
     assert_int_equal(cs_outdir_live_count(), 0);
     /* abort after commit is harmless */
     cs_outdir_abort(&o);
     assert_true(cs_outdir_is_run_dir("run1"));
     cs_outdir_set_command(0, NULL);
+    cs_outdir_set_version(NULL);
 }
 
 static void test_replace_own_run(void **state)

@@ -322,6 +322,14 @@ int cs_file_write_string(const char *path, const char *s)
 /* ---- run directories ------------------------------------------------------------------ */
 
 static char g_command[2048];
+static char g_version[64];
+
+void cs_outdir_set_version(const char *version)
+{
+    snprintf(g_version, sizeof g_version, "%s", version ? version : "");
+    for (char *p = g_version; *p; p++)
+        if (*p == '\n' || *p == '\r') *p = ' ';
+}
 
 void cs_outdir_set_command(int argc, char **argv)
 {
@@ -595,7 +603,9 @@ int cs_outdir_commit(cs_outdir *o, char *err, size_t errsz)
              MARKER_MAGIC "\n"
              "Written by chutesim; a later chutesim run with the same --out replaces this "
              "directory.\n"
+             "version: %s\n"
              "command: %s\n",
+             g_version[0] ? g_version : "(not recorded)",
              g_command[0] ? g_command : "(not recorded)");
     if (cs_file_write_string(mark, text) != 0) {
         snprintf(err, errsz, "%s", cs_output_error());

@@ -60,8 +60,9 @@ void cs_outdir_abort(cs_outdir *o);
 int cs_outdir_replaced(const cs_outdir *o);
 /* 1 when DIR is a directory carrying the chutesim marker. */
 int cs_outdir_is_run_dir(const char *dir);
-/* Optional: the command line recorded in the marker (call once in main). */
+/* Optional: the command line and version recorded in the marker (call once in main). */
 void cs_outdir_set_command(int argc, char **argv);
+void cs_outdir_set_version(const char *version);
 /* Number of registered staging directories and .tmp files still alive (for tests). */
 int cs_outdir_live_count(void);
 /* Removes every registered staging directory and .tmp file (the atexit handler). */

@@ -10,6 +10,8 @@
 
 #include <cmocka.h>
 #include <math.h>
+#include <string.h>
+#include <sys/stat.h>
 
 #include "scen_util.h"
 
@@ -81,10 +83,19 @@ static void test_table(void **state)
     assert_non_null(strstr(c.out, "PASS"));
     assert_non_null(strstr(c.out, "battery"));
     scen_free(&c);
-    /* the same directory again without --force: input error */
+    /* the same directory again without --force: chutesim replaces its own earlier run */
     snprintf(args, sizeof args, "scenarios --only cruise_battery_calm_min --out %s/table", g_tmp);
     c = scen_run(g_tmp, args);
+    assert_int_equal(c.status, 0);
+    scen_free(&c);
+    /* a directory it did not write needs --force: input error */
+    char foreign[1024];
+    snprintf(foreign, sizeof foreign, "%s/foreign", g_tmp);
+    assert_int_equal(mkdir(foreign, 0777), 0);
+    snprintf(args, sizeof args, "scenarios --only cruise_battery_calm_min --out %s", foreign);
+    c = scen_run(g_tmp, args);
     assert_int_equal(c.status, 2);
+    assert_non_null(strstr(c.err, "exists (use --force"));
     scen_free(&c);
 }
 
