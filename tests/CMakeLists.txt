@@ -24,3 +24,4 @@ add_subdirectory(render)
 
 add_subdirectory(scenarios)
 add_subdirectory(mission)
+cs_test(test_outdir cs_output)
