@@ -12,7 +12,8 @@ static const char *k_usage =
     "                       [--force] [--video]\n"
     "  Draws the recorded run RUN_DIR (trajectory.csv, lines.csv, scene.json, summary.json)\n"
     "  off-screen into RUN_DIR/frames/frame_00000.png ... (default 1280x720 at 30 fps).\n"
-    "  --video also assembles RUN_DIR/descent.mp4 when ffmpeg is installed.\n";
+    "  --video also assembles RUN_DIR/descent.mp4 with ffmpeg (exit 2 before drawing if ffmpeg\n"
+    "  is not installed; scripts/setup.sh installs it).\n";
 
 int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera);
 

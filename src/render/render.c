@@ -314,12 +314,10 @@ static int on_path(const char *prog)
 
 static int make_video(const char *out_dir, const char *name, double fps, char *err, size_t errsz)
 {
-    if (!on_path("ffmpeg")) {
-        fprintf(stderr,
-                "render: ffmpeg is not on PATH: no video made (frames are in %s/frames; "
-                "install ffmpeg, e.g. scripts/setup.sh --with-video)\n",
-                out_dir);
-        return 0;
+    if (!on_path("ffmpeg")) { /* checked before drawing too (check_opts) */
+        cs_set_err(err, errsz, "ffmpeg is not on PATH: no video made (frames are in %s/frames)",
+                   out_dir);
+        return 2;
     }
     char rate[32], in[1200], tmp[1200], out[1200];
     snprintf(rate, sizeof rate, "%g", fps);
@@ -377,6 +375,12 @@ static int check_opts(const cs_render_opts *o, char *err, size_t errsz)
     }
     if (o->threads < 0 || o->threads > 64) {
         cs_set_err(err, errsz, "threads %d outside 0..64", o->threads);
+        return 2;
+    }
+    /* --video without ffmpeg fails before a frame is drawn. */
+    if (o->video && !on_path("ffmpeg")) {
+        cs_set_err(err, errsz,
+                   "--video needs ffmpeg, which is not on PATH (install it: scripts/setup.sh)");
         return 2;
     }
     return 0;

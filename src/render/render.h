@@ -16,7 +16,8 @@ typedef struct {
     int png_level;     /* zlib level 0..9 (1 = fast, the default) */
     int threads;       /* PNG encoder threads overlapping drawing (0 = encode inline) */
     int force;         /* replace an existing frames/ directory */
-    int video;         /* also assemble descent.mp4 (compare.mp4) with ffmpeg if on PATH */
+    int video;         /* also assemble descent.mp4 (compare.mp4) with ffmpeg (input error 2
+                          before any frame is drawn when ffmpeg is not on PATH) */
     int progress;      /* progress bar on stderr */
 } cs_render_opts;
 

@@ -6,7 +6,7 @@ target_link_libraries(test_render PRIVATE cs_render PkgConfig::CS_RENDER_TEST_PK
 
 foreach(t frame_structure ground_camera minimal_columns frame_count missing_dir missing_trajectory
           malformed_trajectory malformed_optional_files force_and_tmp compare
-          video_without_ffmpeg video_with_ffmpeg bad_options)
+          video_without_ffmpeg video_with_ffmpeg video_real_ffmpeg bad_options)
   add_test(NAME render_${t} COMMAND test_render test_${t})
   set_tests_properties(render_${t} PROPERTIES TIMEOUT 120 ENVIRONMENT
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")

@@ -419,10 +419,66 @@ static void test_video_without_ffmpeg(void **state)
         setenv("PATH", old, 1);
         free(old);
     }
-    assert_int_equal(rc, 0); /* no ffmpeg is said on stderr, not an error */
-    char mp4[700];
+    /* An input error before any frame is drawn, naming ffmpeg. */
+    assert_int_equal(rc, 2);
+    assert_non_null(strstr(err, "ffmpeg"));
+    char mp4[700], frames[700];
     snprintf(mp4, sizeof mp4, "%s/descent.mp4", dir);
     assert_int_equal(access(mp4, F_OK), -1);
+    snprintf(frames, sizeof frames, "%s/frames", dir);
+    assert_int_equal(access(frames, F_OK), -1);
+    assert_int_equal(count_entries(dir, "frames.tmp"), 0);
+}
+
+/* Runs cmd (through sh) and returns its first output line (trimmed) in out. */
+static int run_line(const char *cmd, char *out, size_t n)
+{
+    FILE *p = popen(cmd, "r");
+    if (!p) return -1;
+    out[0] = '\0';
+    if (!fgets(out, (int)n, p)) out[0] = '\0';
+    int st = pclose(p);
+    size_t l = strlen(out);
+    while (l > 0 && (out[l - 1] == '\n' || out[l - 1] == '\r' || out[l - 1] == ' '))
+        out[--l] = '\0';
+    return st;
+}
+
+/* The real ffmpeg (installed by scripts/setup.sh) makes descent.mp4: ffprobe reads back
+ * the frame count and size of the frames/ directory. */
+static void test_video_real_ffmpeg(void **state)
+{
+    (void)state;
+    char line[256];
+    if (run_line("command -v ffmpeg && command -v ffprobe", line, sizeof line) != 0)
+        fail_msg("ffmpeg/ffprobe not on PATH (scripts/setup.sh installs them)");
+    char dir[600], cmd[1400];
+    sub(dir, sizeof dir, "video_real");
+    assert_int_equal(cs_render_write_synthetic_run(dir, 1.0, 100.0, 0, NULL, 0), 0);
+    cs_render_opts o;
+    small_opts(&o); /* 320x180 at 10 fps */
+    o.video = 1;
+    char err[512] = "";
+    assert_int_equal(cs_render_run_dir(dir, &o, err, sizeof err), 0);
+    char frames[700];
+    snprintf(frames, sizeof frames, "%s/frames", dir);
+    int nframes = count_entries(frames, "frame_");
+    assert_true(nframes >= 11); /* 1.0 s at 10 fps */
+    snprintf(cmd, sizeof cmd,
+             "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+             "stream=nb_read_frames,width,height,codec_type -of csv=p=0 '%s/descent.mp4'",
+             dir);
+    assert_int_equal(run_line(cmd, line, sizeof line), 0);
+    /* csv order follows the stream's fields: codec_type,width,height,nb_read_frames */
+    char type[32] = "";
+    int w = 0, h = 0, n = 0;
+    assert_int_equal(sscanf(line, "%31[^,],%d,%d,%d", type, &w, &h, &n), 4);
+    assert_string_equal(type, "video");
+    assert_int_equal(w, 320);
+    assert_int_equal(h, 180);
+    assert_int_equal(n, nframes);
+    snprintf(cmd, sizeof cmd, "%s/descent.tmp.mp4", dir);
+    assert_int_equal(access(cmd, F_OK), -1);
 }
 
 /* A stand-in ffmpeg on PATH records its arguments and creates its output file. */
@@ -502,6 +558,7 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup_teardown(test_compare, setup, teardown),
         cmocka_unit_test_setup_teardown(test_video_without_ffmpeg, setup, teardown),
         cmocka_unit_test_setup_teardown(test_video_with_ffmpeg, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_video_real_ffmpeg, setup, teardown),
         cmocka_unit_test_setup_teardown(test_bad_options, setup, teardown),
     };
     if (argc > 1) cmocka_set_test_filter(argv[1]);
