@@ -4,6 +4,7 @@
 
 #include <ft2build.h>
 #include FT_FREETYPE_H
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -144,4 +145,30 @@ void cs_hud_panel(unsigned char *rgba, int w, int h, int x0, int y0, int x1, int
             p[2] = (unsigned char)(p[2] * keep / 255);
         }
     }
+}
+
+/* ---- HUD text -------------------------------------------------------------------------- */
+
+void cs_hud_trigger_text(char *buf, size_t n, const cs_run_data *rd, const cs_run_events *ev,
+                         double t)
+{
+    /* The trigger is shown from the moment it fired (the detection event), not before:
+     * the summary's deploy_trigger is the outcome of the whole run. */
+    const char *name = rd->trigger[0] && strcmp(rd->trigger, "none") ? rd->trigger : NULL;
+    int fired = name && (isnan(ev->detection) ? !rd->has_phase : t >= ev->detection);
+    if (fired && !isnan(ev->detection))
+        snprintf(buf, n, "trigger  %.20s at %.2f s", name, ev->detection);
+    else if (fired)
+        snprintf(buf, n, "trigger  %.20s", name);
+    else
+        snprintf(buf, n, "trigger  -");
+}
+
+void cs_hud_phase_text(char *buf, size_t n, const cs_frame_state *fs, const cs_run_events *ev)
+{
+    /* Past the end of the log after a touchdown the aircraft is on the ground: the frames
+     * go on while the canopy settles. */
+    int landed_tail = fs->past && !isnan(ev->touchdown) && fs->t >= ev->touchdown;
+    snprintf(buf, n, "phase    %.15s%s", fs->phase[0] ? fs->phase : "-",
+             fs->past && !landed_tail ? " (log ended)" : "");
 }

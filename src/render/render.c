@@ -146,9 +146,8 @@ static void fill_hud(hud_info *hi, const view_ctx *v, const cs_frame_state *fs, 
     snprintf(hi->lines[n++], 64, "altitude %8.1f m", fs->pos[2]);
     snprintf(hi->lines[n++], 64, "speed    %8.2f m/s", sp);
     snprintf(hi->lines[n++], 64, "descent  %8.2f m/s", 0.0 - fs->vel[2] + 0.0);
-    snprintf(hi->lines[n++], 64, "phase    %s%s", fs->phase[0] ? fs->phase : "-",
-             fs->past ? " (log ended)" : "");
-    snprintf(hi->lines[n++], 64, "trigger  %s", rd->trigger[0] ? rd->trigger : "-");
+    cs_hud_phase_text(hi->lines[n++], 64, fs, &v->vs.ev);
+    cs_hud_trigger_text(hi->lines[n++], 64, rd, &v->vs.ev, fs->t);
     if (fs->peak_tension_N >= 0)
         snprintf(hi->lines[n++], 64, "peak T   %8.0f N", fs->peak_tension_N);
     else
@@ -402,7 +401,8 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
     double t0 = INFINITY, t1 = -INFINITY;
     for (int v = 0; v < nviews; v++) {
         const cs_run_data *rd = &views[v].rd;
-        double a = rd->v[CS_C_T], b = rd->v[(size_t)(rd->nrows - 1) * CS_C_COUNT + CS_C_T];
+        double a = rd->v[CS_C_T], b = rd->v[(size_t)(rd->nrows - 1) * CS_C_COUNT + CS_C_T] +
+                                      cs_view_tail_s(&views[v].vs, rd);
         if (a < t0) t0 = a;
         if (b > t1) t1 = b;
     }

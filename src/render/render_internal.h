@@ -79,9 +79,24 @@ typedef struct {
     float *line_nodes; /* lines_n * lines_nodes * 3, caller-owned scratch */
     int past;          /* t beyond the end of the run (held last state) */
     int stowed;        /* the log's phase says the pack is still in the UAV */
+    double settle;     /* 0 until touchdown, rising to 1 as the canopy lies flat (settle.c) */
 } cs_frame_state;
 
 void cs_run_data_sample(const cs_run_data *rd, double t, cs_frame_state *fs);
+
+/* Event times of a run (run_events.c), absolute simulation time in s, NAN when the run
+ * has no such event. From RUN_DIR/events.csv; without it, detection falls back to the
+ * first logged row past cruise/failure and touchdown to the first "landed" row. */
+typedef struct {
+    double failure, detection, door_open, line_stretch, full_inflation, touchdown;
+} cs_run_events;
+void cs_run_events_load(cs_run_events *ev, const cs_run_data *rd);
+
+/* After touchdown the canopy deflates and settles on the ground downwind (settle.c).
+ * Seconds for the canopy to collapse, and the frames rendered past the end of the log so
+ * that the collapse is seen. */
+#define CS_SETTLE_S 1.5
+#define CS_SETTLE_TAIL_S 2.0
 
 /* Camera and per-view smoothing state. */
 typedef struct {
@@ -91,9 +106,44 @@ typedef struct {
     double dist_m;  /* chase: smoothed distance */
     double last_t;
     double ground_eye[3]; /* ground observer */
+    cs_run_events ev;     /* event times, for the HUD and the settling canopy */
+    double downwind[2];   /* unit horizontal direction the canopy settles towards */
 } cs_view_state;
 
 void cs_view_init(cs_view_state *vs, const cs_run_data *rd, int camera);
+
+/* Seconds to render past the end of the log (the settling canopy), 0 if it never landed. */
+double cs_view_tail_s(const cs_view_state *vs, const cs_run_data *rd);
+
+/* Moves the logged canopy (and the multibody line nodes' canopy ends) of fs towards its
+ * collapsed position on the ground once the run has touched down; sets fs->settle. */
+void cs_settle_frame(const cs_view_state *vs, const cs_run_data *rd, cs_frame_state *fs);
+/* Height scale of the canopy about the ground for a settle fraction (1 = inflated). */
+double cs_settle_squash(double settle);
+
+/* Airframe as boxes in the body frame (x forward, y left, z up), shared by the drawing and
+ * the line routing (airframe.c). */
+typedef struct {
+    double cl[3], cs[3]; /* centre = cl * length + cs * span, per axis */
+    double hl[3], hs[3]; /* half extents, likewise */
+    int part;            /* 0 body, 1 dark nose, 2 wing/tailplane, 3 left tip, 4 right tip, 5 fin */
+    int thin;            /* a plate: a point just inside may also leave through its top */
+} cs_airframe_box;
+int cs_airframe_boxes(const cs_airframe_box **boxes);
+/* Centre and half extents of box b in metres for length L and span S. */
+void cs_airframe_box_dims(const cs_airframe_box *b, double L, double S, double c[3], double h[3]);
+/* The lines' hard point on the airframe's top surface, ground frame. */
+void cs_airframe_hard_point(const cs_run_data *rd, const cs_frame_state *fs, double out[3]);
+/* Re-routes a polyline (ground frame, n points) around the airframe: resamples it near the
+ * aircraft and pushes every point that lies inside (or within margin_m of) an airframe box
+ * sideways out of it. Writes at most cap points to out; returns their count. */
+int cs_airframe_route(const cs_run_data *rd, const cs_frame_state *fs, const double *pts, int n,
+                      double margin_m, double *out, int cap);
+
+/* HUD text (hud.c): the trigger once it has fired, and the phase. */
+void cs_hud_trigger_text(char *buf, size_t n, const cs_run_data *rd, const cs_run_events *ev,
+                         double t);
+void cs_hud_phase_text(char *buf, size_t n, const cs_frame_state *fs, const cs_run_events *ev);
 
 /* GL drawing of one view into the current context's viewport (scene.c). */
 void cs_scene_gl_setup(void);

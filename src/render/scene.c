@@ -145,7 +145,23 @@ static void skirt_point(const cs_frame_state *fs, const canopy_geom *g, double t
         out[k] = fs->canopy[k] + (g->e1[k] * c + g->e2[k] * s) * r;
 }
 
+static void draw_canopy_shape(const cs_run_data *rd, const cs_frame_state *fs,
+                              const canopy_geom *g);
+
+/* The canopy, flattened about the ground while it settles after touchdown. */
 static void draw_canopy(const cs_run_data *rd, const cs_frame_state *fs, const canopy_geom *g)
+{
+    double sq = cs_settle_squash(fs->settle);
+    if (sq < 1) {
+        glPushMatrix();
+        glScaled(1, 1, sq);
+    }
+    draw_canopy_shape(rd, fs, g);
+    if (sq < 1) glPopMatrix();
+}
+
+static void draw_canopy_shape(const cs_run_data *rd, const cs_frame_state *fs,
+                              const canopy_geom *g)
 {
     const int gores = rd->scene.gore_count, sub = 3, rings = 10;
     const double *ax = fs->axis;
@@ -210,22 +226,29 @@ static void draw_canopy(const cs_run_data *rd, const cs_frame_state *fs, const c
     }
 }
 
-/* Attachment on top of the fuselage, and the confluence point a riser length from it
- * towards the canopy. */
-static void confluence_point(const cs_run_data *rd, const cs_frame_state *fs, double attach[3],
-                             double out[3])
+/* The confluence point a riser length from the hard point towards the canopy. */
+static void confluence_point(const cs_run_data *rd, const cs_frame_state *fs,
+                             const double attach[3], double out[3])
 {
-    const double *q = fs->q;
-    double up[3] = {2 * (q[1] * q[3] + q[0] * q[2]), 2 * (q[2] * q[3] - q[0] * q[1]),
-                    1 - 2 * (q[1] * q[1] + q[2] * q[2])};
-    double off = 0.07 * rd->scene.uav_length_m;
-    for (int k = 0; k < 3; k++)
-        attach[k] = fs->pos[k] + up[k] * off;
     double d[3] = {fs->canopy[0] - attach[0], fs->canopy[1] - attach[1], fs->canopy[2] - attach[2]};
     double n = sqrt(dot3(d, d)), riser = rd->scene.riser_length_m;
     if (riser > 0.5 * n) riser = 0.5 * n;
     for (int k = 0; k < 3; k++)
         out[k] = attach[k] + (n > 1e-9 ? d[k] / n * riser : 0);
+}
+
+#define ROUTE_CAP 1024
+
+/* One line (or riser) as a strip, routed around the airframe. */
+static void routed_strip(const cs_run_data *rd, const cs_frame_state *fs, const double *pts,
+                         int n)
+{
+    static double out[3 * ROUTE_CAP];
+    int m = cs_airframe_route(rd, fs, pts, n, 0.012, out, ROUTE_CAP);
+    glBegin(GL_LINE_STRIP);
+    for (int j = 0; j < m; j++)
+        glVertex3dv(out + 3 * j);
+    glEnd();
 }
 
 static void draw_lines(const cs_run_data *rd, const cs_frame_state *fs, const canopy_geom *g,
@@ -235,27 +258,35 @@ static void draw_lines(const cs_run_data *rd, const cs_frame_state *fs, const ca
     glDisable(GL_LIGHTING);
     glLineWidth(width);
     color3(line_col);
+    double hp[3], sq = cs_settle_squash(fs->settle);
+    cs_airframe_hard_point(rd, fs, hp);
+    double pts[2 * 3 + 3 * 64];
     if (fs->has_lines && !g->packed) {
-        int nn = rd->lines_nodes;
+        int nn = rd->lines_nodes < 64 ? rd->lines_nodes : 64;
+        /* Riser: hard point to the confluence (every line's first node). */
+        memcpy(pts, hp, sizeof hp);
+        for (int k = 0; k < 3; k++)
+            pts[3 + k] = fs->line_nodes[k];
+        routed_strip(rd, fs, pts, 2);
         for (int i = 0; i < rd->lines_n; i++) {
-            glBegin(GL_LINE_STRIP);
-            for (int j = 0; j < nn; j++)
-                glVertex3fv(fs->line_nodes + ((size_t)i * nn + j) * 3);
-            glEnd();
+            const float *ln = fs->line_nodes + (size_t)i * (size_t)rd->lines_nodes * 3;
+            for (int j = 0; j < nn * 3; j++)
+                pts[j] = ln[j];
+            routed_strip(rd, fs, pts, nn);
         }
     } else {
-        double at[3], cf[3], sk[3];
-        confluence_point(rd, fs, at, cf);
+        double cf[3];
+        confluence_point(rd, fs, hp, cf);
+        memcpy(pts, hp, sizeof hp);
+        memcpy(pts + 3, cf, sizeof cf);
+        routed_strip(rd, fs, pts, 2);
         int n = rd->scene.line_count;
-        glBegin(GL_LINES);
-        glVertex3dv(at);
-        glVertex3dv(cf);
         for (int i = 0; i < n; i++) {
-            skirt_point(fs, g, 2 * CS_PI * i / n, g->packed ? 0.05 : g->r, sk);
-            glVertex3dv(cf);
-            glVertex3dv(sk);
+            memcpy(pts, cf, sizeof cf);
+            skirt_point(fs, g, 2 * CS_PI * i / n, g->packed ? 0.05 : g->r, pts + 3);
+            pts[5] *= sq; /* the canopy is drawn flattened about the ground (settling) */
+            routed_strip(rd, fs, pts, 2);
         }
-        glEnd();
     }
     glEnable(GL_LIGHTING);
 }
@@ -304,21 +335,21 @@ static void uav_matrix(const cs_frame_state *fs, GLdouble m[16])
 
 static void draw_uav(const cs_run_data *rd, const cs_frame_state *fs)
 {
-    static const float body[3] = {0.86f, 0.86f, 0.89f}, dark[3] = {0.25f, 0.25f, 0.28f},
-                       wing[3] = {0.18f, 0.42f, 0.85f}, fin[3] = {0.85f, 0.15f, 0.12f},
-                       red[3] = {0.95f, 0.1f, 0.1f}, green[3] = {0.1f, 0.85f, 0.2f};
+    static const float cols[6][3] = {{0.86f, 0.86f, 0.89f}, {0.25f, 0.25f, 0.28f},
+                                     {0.18f, 0.42f, 0.85f}, {0.95f, 0.1f, 0.1f},
+                                     {0.1f, 0.85f, 0.2f},   {0.85f, 0.15f, 0.12f}};
     double L = rd->scene.uav_length_m, S = rd->scene.uav_span_m;
     GLdouble m[16];
     uav_matrix(fs, m);
     glPushMatrix();
     glMultMatrixd(m);
-    box(0, 0, 0, 0.5 * L, 0.06 * L, 0.065 * L, body);
-    box(0.54 * L, 0, 0, 0.04 * L, 0.04 * L, 0.045 * L, dark);
-    box(0.05 * L, 0, 0.035 * L, 0.11 * L, 0.5 * S, 0.012 * L, wing);
-    box(0.05 * L, 0.5 * S, 0.035 * L, 0.07 * L, 0.012 * L, 0.02 * L, red);    /* left tip */
-    box(0.05 * L, -0.5 * S, 0.035 * L, 0.07 * L, 0.012 * L, 0.02 * L, green); /* right tip */
-    box(-0.44 * L, 0, 0.02 * L, 0.06 * L, 0.18 * S, 0.01 * L, wing);
-    box(-0.44 * L, 0, 0.13 * L, 0.06 * L, 0.01 * L, 0.1 * L, fin);
+    const cs_airframe_box *bx;
+    int nb = cs_airframe_boxes(&bx);
+    for (int i = 0; i < nb; i++) {
+        double c[3], h[3];
+        cs_airframe_box_dims(&bx[i], L, S, c, h);
+        box(c[0], c[1], c[2], h[0], h[1], h[2], cols[bx[i].part]);
+    }
     glPopMatrix();
 }
 
@@ -346,6 +377,29 @@ void cs_view_init(cs_view_state *vs, const cs_run_data *rd, int camera)
     vs->ground_eye[0] = last[CS_C_X] + 30 * perp[0];
     vs->ground_eye[1] = last[CS_C_Y] + 30 * perp[1];
     vs->ground_eye[2] = 1.7;
+
+    /* Events, and the side the canopy settles on: where the logged canopy stood off the
+     * payload at touchdown (it drifts downwind of it), else the way the payload drifted
+     * just before, else east. */
+    cs_run_events_load(&vs->ev, rd);
+    vs->downwind[0] = 1;
+    vs->downwind[1] = 0;
+    if (!isnan(vs->ev.touchdown)) {
+        int i = 0;
+        while (i + 1 < rd->nrows && rd->v[(size_t)(i + 1) * CS_C_COUNT + CS_C_T] <= vs->ev.touchdown)
+            i++;
+        const double *r = rd->v + (size_t)i * CS_C_COUNT;
+        double w[2] = {r[CS_C_CX] - r[CS_C_X], r[CS_C_CY] - r[CS_C_Y]};
+        if (!(rd->has[CS_C_CX] && rd->has[CS_C_CY]) || hypot(w[0], w[1]) < 0.1) {
+            w[0] = r[CS_C_VX];
+            w[1] = r[CS_C_VY];
+        }
+        double wn = hypot(w[0], w[1]);
+        if (wn > 1e-3) {
+            vs->downwind[0] = w[0] / wn;
+            vs->downwind[1] = w[1] / wn;
+        }
+    }
 }
 
 static void look_at(const double eye[3], const double target[3])
@@ -535,10 +589,14 @@ static void draw_shadows(const cs_run_data *rd, const cs_frame_state *fs, const 
     glEnable(GL_LIGHTING);
 }
 
-void cs_scene_draw(cs_view_state *vs, const cs_run_data *rd, const cs_frame_state *fs, int vx,
-                   int vy, int vw, int vh)
+void cs_scene_draw(cs_view_state *vs, const cs_run_data *rd, const cs_frame_state *fs_logged,
+                   int vx, int vy, int vw, int vh)
 {
     const cs_scene_params *sc = &rd->scene;
+    /* After touchdown the canopy is drawn deflating onto the ground (settle.c). */
+    cs_frame_state fs_draw = *fs_logged;
+    cs_settle_frame(vs, rd, &fs_draw);
+    const cs_frame_state *fs = &fs_draw;
     canopy_geom g;
     canopy_geometry(rd, fs, &g);
 
