@@ -140,7 +140,7 @@ static void emit(router *r, const double p[3])
 /* Emits the points strictly between a and b that take the segment around the airframe. */
 static void refine(router *r, const double a[3], const double b[3], int depth)
 {
-    if (depth >= 7 || !seg_hits(r, a, b)) return;
+    if (depth >= 12 || !seg_hits(r, a, b)) return;
     double mid[3] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
     push_out(r, mid);
     refine(r, a, mid, depth + 1);

@@ -17,3 +17,13 @@ add_test(NAME render_bench_smoke COMMAND cs_render_bench --width 320 --height 18
 set_tests_properties(render_bench_smoke PROPERTIES TIMEOUT 120
   PASS_REGULAR_EXPRESSION "render: 101 frames 320x180 in [0-9.]+ s = [0-9.]+ frames/s"
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+
+# State tests (no pixels): HUD trigger time, the canopy settling after touchdown, lines
+# routed outside the airframe.
+add_executable(test_render_state test_render_state.c)
+target_link_libraries(test_render_state PRIVATE cs_render PkgConfig::CS_RENDER_TEST_PKG m)
+foreach(t hud_trigger_time canopy_settles lines_outside_airframe)
+  add_test(NAME render_state_${t} COMMAND test_render_state test_${t})
+  set_tests_properties(render_state_${t} PROPERTIES TIMEOUT 120 ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endforeach()
