@@ -5,9 +5,12 @@
 #include <stddef.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <cmocka.h>
 
 #include "design.h"
+#include "design_check.h"
 #include "twodof.h"
 
 static cs_model g_m;
@@ -110,12 +113,131 @@ static void test_min_deploy_root(void **st)
                      (15 - (g_d.min_deploy_altitude_m - 0))) < 0.3);
 }
 
+/* ---- design for any vehicle (design_check.c) ------------------------------------------ */
+
+static int warning_with(const cs_design *d, const char *text)
+{
+    for (int i = 0; i < d->n_warnings; i++)
+        if (strstr(d->warnings[i], text)) return i;
+    return -1;
+}
+
+/* ISA density at h (m) above a sea-level field, independent of atmosphere.c:
+ * rho0 (1 - L h / T0)^(g / (R L) - 1). */
+static double isa_rho(double h)
+{
+    return 1.225 * pow(1 - 0.0065 * h / 288.15, 9.80665 / (287.053 * 0.0065) - 1);
+}
+
+/* A 10 kg airframe with a 4 m canopy and the default 2.19 m lines and 0.32 m^2 wing: no
+ * paper remarks, warnings for the short lines and for the wing (C_L 2mg/(rho V^2 S) =
+ * 3.65 > cl_max 1.6 at 12 m/s, 15 m ISA). */
+static void test_other_vehicle(void **st)
+{
+    (void)st;
+    cs_model m;
+    cs_design d;
+    char err[512];
+    assert_int_equal(cs_model_load(&m, "models/test_10kg.ini", err, sizeof err), 0);
+    assert_int_equal(m.design_paper_case, 0);
+    assert_int_equal(cs_design_compute(&m, &d), 0);
+    for (int i = 0; i < d.n_warnings; i++) {
+        if (strstr(d.warnings[i], "paper") || strstr(d.warnings[i], "appendix") ||
+            strstr(d.warnings[i], "the text"))
+            fail_msg("remark about the paper for another vehicle: %s", d.warnings[i]);
+    }
+    assert_true(warning_with(&d, "suspension lines 2.19 m are shorter than the nominal diameter "
+                                 "D0 = 4.00 m") >= 0);
+    double M = 10.5, cl = 2 * M * 9.81 / (isa_rho(15) * 12 * 12 * 0.32);
+    NEAR_PCT(cs_design_required_cl(&m, 12, 15), cl, 0.1);
+    char want[64];
+    snprintf(want, sizeof want, "needs C_L = %.2f, above uav.cl_max = 1.60", cl);
+    assert_true(warning_with(&d, want) >= 0);
+    /* 87.8 J above the default [safety] limit 73 J; 15 m is below the minimum deployment
+     * altitude (said once, by the UNSAFE deployment warning) */
+    assert_true(warning_with(&d, "above the model's limit safety.impact_energy_max_J = 73.0 J") >=
+                0);
+    assert_true(warning_with(&d, "UNSAFE: deployed at 15.0 m") >= 0);
+    assert_true(warning_with(&d, "is below the minimum deployment altitude") < 0);
+
+    /* With lines as long as D0 and a wing that flies 12 m/s, those two warnings go. */
+    assert_int_equal(cs_model_set(&m, "parachute.line_length_m=4.2", err, sizeof err), 0);
+    assert_int_equal(cs_model_set(&m, "uav.wing_area_m2=1.0", err, sizeof err), 0);
+    assert_int_equal(cs_design_compute(&m, &d), 0);
+    assert_true(warning_with(&d, "suspension lines") < 0);
+    assert_true(warning_with(&d, "the wing cannot hold") < 0);
+}
+
+/* The paper's case keeps its remarks; its wing flies (C_L 0.91 < 1.6); its lines are short
+ * (2.19 m < 2.68 m); a [safety] limit below its 35.9 J makes the impact unsafe. */
+static void test_paper_case_checks(void **st)
+{
+    (void)st;
+    assert_int_equal(g_m.design_paper_case, 1);
+    assert_true(warning_with(&g_d, "Matlab appendix inertia is wrong") >= 0);
+    assert_true(warning_with(&g_d, "the paper's line strength") >= 0);
+    assert_true(warning_with(&g_d, "the wing cannot hold") < 0);
+    NEAR_PCT(cs_design_required_cl(&g_m, 12, 15), 2 * 4.5 * 9.81 / (isa_rho(15) * 144 * 0.55),
+             0.1);
+    assert_true(warning_with(&g_d, "suspension lines 2.19 m are shorter") >= 0);
+    assert_true(warning_with(&g_d, "safety.impact_energy_max_J") < 0); /* 35.9 J < 73 J */
+    assert_true(warning_with(&g_d, "design.paper_case = 1 but") < 0);
+    cs_model m = g_m;
+    cs_design d;
+    char err[256];
+    assert_int_equal(cs_model_set(&m, "safety.impact_energy_max_J=30", err, sizeof err), 0);
+    assert_int_equal(cs_design_compute(&m, &d), 0);
+    assert_true(warning_with(&d, "UNSAFE: impact energy 35.9 J") >= 0);
+    /* marked as the paper's case but a different canopy: said so */
+    assert_int_equal(cs_model_set(&m, "parachute.diameter_m=3.5", err, sizeof err), 0);
+    assert_int_equal(cs_design_compute(&m, &d), 0);
+    assert_true(warning_with(&d, "design.paper_case = 1 but the model is not") >= 0);
+}
+
+/* Reads the whole stdout of cmd into buf. */
+static void run_cmd(const char *cmd, char *buf, size_t n)
+{
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t len = fread(buf, 1, n - 1, p);
+    buf[len] = '\0';
+    assert_int_equal(pclose(p), 0);
+}
+
+/* The CLI: "paper" is null in design --json and the text has no paper column, no DIFF and
+ * no rounding note for another vehicle; the paper's case keeps them. */
+static void test_cli_paper_column(void **st)
+{
+    (void)st;
+    const char *cs = getenv("CHUTESIM");
+    if (!cs) fail_msg("CHUTESIM (path of the chutesim binary) not set");
+    static char out[1 << 16];
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "'%s' design models/test_10kg.ini --json", cs);
+    run_cmd(cmd, out, sizeof out);
+    assert_non_null(strstr(out, "\"paper\":\tnull"));
+    snprintf(cmd, sizeof cmd, "'%s' design models/test_10kg.ini", cs);
+    run_cmd(cmd, out, sizeof out);
+    assert_null(strstr(out, "DIFF"));
+    assert_null(strstr(out, "paper rounds"));
+    assert_null(strstr(out, "  ok"));
+    assert_non_null(strstr(out, "no paper column"));
+    snprintf(cmd, sizeof cmd, "'%s' design --json", cs);
+    run_cmd(cmd, out, sizeof out);
+    assert_non_null(strstr(out, "\"paper\":\t{"));
+    snprintf(cmd, sizeof cmd, "'%s' design", cs);
+    run_cmd(cmd, out, sizeof out);
+    assert_non_null(strstr(out, "paper rounds 1.785 s to 1.8 s"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_paper_figures),   cmocka_unit_test(test_corrected_are_larger),
         cmocka_unit_test(test_hemisphere_shell), cmocka_unit_test(test_appendix_as_coded),
         cmocka_unit_test(test_table71_parallel_axis), cmocka_unit_test(test_min_deploy_root),
+        cmocka_unit_test(test_other_vehicle),    cmocka_unit_test(test_paper_case_checks),
+        cmocka_unit_test(test_cli_paper_column),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

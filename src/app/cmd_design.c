@@ -18,8 +18,14 @@ static double pct(double a, double b)
     return 100.0 * (a - b) / b;
 }
 
+static int g_paper; /* design.paper_case: the paper's column beside the figures */
+
 static void row(const char *q, double paper, double ours, const char *unit, const char *note)
 {
+    if (!g_paper) {
+        printf("  %-26s %10.4g %-6s%s%s\n", q, ours, unit, note[0] ? "  " : "", note);
+        return;
+    }
     double p = pct(ours, paper);
     printf("  %-26s %10.4g %10.4g %-6s %+6.2f %%  %s%s\n", q, paper, ours, unit, p,
            fabs(p) <= 1.0 ? "ok" : "DIFF", note[0] ? "  " : "");
@@ -51,8 +57,12 @@ int cs_cmd_design(int argc, char **argv)
         return 1;
     }
     if (c.json) {
-        cJSON *o = cJSON_CreateObject(), *p = cJSON_AddObjectToObject(o, "paper"),
+        /* "paper" is null unless the model is the paper's case; the method's figures for
+         * any other vehicle are under "method_7_2". */
+        cJSON *o = cJSON_CreateObject(),
+              *p = cJSON_AddObjectToObject(o, m.design_paper_case ? "paper" : "method_7_2"),
               *k = cJSON_AddObjectToObject(o, "corrected"), *in = cJSON_AddObjectToObject(o, "inertia");
+        if (!m.design_paper_case) cJSON_AddNullToObject(o, "paper");
         cJSON_AddStringToObject(o, "model", m.name);
         cs_json_add_real(p, "cds0_m2", d.cds0_m2);
         cs_json_add_real(p, "d0_m", d.d0_m);
@@ -93,23 +103,33 @@ int cs_cmd_design(int argc, char **argv)
         cJSON_Delete(o);
         return 0;
     }
+    g_paper = m.design_paper_case;
     printf("chutesim design: %s (%s)\n\n", m.name, m.source);
     printf("PHASE I BY THE PAPER'S METHOD (paper section 7.2), m = %.2f kg, rho = %.3f kg/m^3\n",
            cs_model_total_mass(&m), m.design_density_kgpm3);
-    printf("  %-26s %10s %10s %-6s %8s\n", "quantity", "paper", "chutesim", "unit", "diff");
+    if (g_paper)
+        printf("  %-26s %10s %10s %-6s %8s\n", "quantity", "paper", "chutesim", "unit", "diff");
+    else
+        printf("  %-26s %10s %-6s (no paper column: design.paper_case = 0)\n", "quantity",
+               "chutesim", "unit");
     row("C_D*S0 (eq. 7.10)", 4.504, d.cds0_m2, "m^2", "");
     row("nominal diameter D0", 2.68, d.d0_m, "m", "");
     char note[256];
     snprintf(note, sizeof note,
-             "D0 = %.2f ft rounded up to %.0f ft, times C_D = %.1f (the paper's odd rule)",
+             "D0 = %.2f ft rounded up to %.0f ft, times C_D = %.2f (the paper's odd rule)",
              d.d0_ft, d.d0_ft_rounded, m.parachute_cd0);
     row("suspension line length", 7.2, d.line_length_ft, "ft", note);
     snprintf(note, sizeof note, "paper rounds %.3f s to 1.8 s", d.fill_time_s);
-    row("fill time t_f (eq. 7.12)", 1.8, d.fill_time_s, "s", fabs(pct(d.fill_time_s, 1.8)) > 0.5 ? note : "");
+    row("fill time t_f (eq. 7.12)", 1.8, d.fill_time_s, "s",
+        g_paper && fabs(pct(d.fill_time_s, 1.8)) > 0.5 ? note : "");
     row("dynamic pressure (7.15)", 88.2, d.q_Pa, "Pa", "");
-    snprintf(note, sizeof note,
-             "computed in psf and ft^2 as the paper does; in SI directly %.2f N (%.2f %%)",
-             d.opening_force_si_N, pct(d.opening_force_si_N, 43.9));
+    if (g_paper)
+        snprintf(note, sizeof note,
+                 "computed in psf and ft^2 as the paper does; in SI directly %.2f N (%.2f %%)",
+                 d.opening_force_si_N, pct(d.opening_force_si_N, 43.9));
+    else
+        snprintf(note, sizeof note, "computed in psf and ft^2 as the paper does; in SI directly %.2f N",
+                 d.opening_force_si_N);
     row("F_max (eq. 7.13)", 43.9, d.paper_opening_force_N, "N", note);
     row("line strength (eq. 7.17)", 16.45, d.paper_line_strength_N, "N", "");
     row("impact force (dp/dt)", 180, d.paper_impact_force_N, "N", "");
@@ -132,24 +152,29 @@ int cs_cmd_design(int argc, char **argv)
     printf("  line strength required, per line       %8.1f N  (max load %.0f N / (%d cos %.1f deg) x DF %.0f / eff %.2f); rated %.0f N\n",
            d.line_strength_req_N, d.governing_force_N, m.parachute_line_count, d.line_angle_deg,
            m.design_design_factor, m.parachute_joint_efficiency, d.line_strength_N);
-    printf("  steady descent at the ground           %8.2f m/s (with the text's C_D %.2f: %.2f m/s)\n",
-           d.steady_descent_mps, m.design_cd_text, d.steady_descent_cd_text_mps);
+    if (g_paper)
+        printf("  steady descent at the ground           %8.2f m/s (with the text's C_D %.2f: %.2f m/s)\n",
+               d.steady_descent_mps, m.design_cd_text, d.steady_descent_cd_text_mps);
+    else
+        printf("  steady descent at the ground           %8.2f m/s\n", d.steady_descent_mps);
     printf("  impact energy 1/2 m v^2                %8.1f J  (FAA cat. 2 <= %.1f J, cat. 3 <= %.1f J, F3389 %.0f J)\n",
            d.impact_energy_J, CS_FAA_CAT2_J, CS_FAA_CAT3_J, CS_F3389_J);
-    printf("  impact force m v/dt + m g              %8.1f N  (paper %.0f N)\n", d.impact_force_N,
-           d.paper_impact_force_N);
+    printf("  impact force m v/dt + m g              %8.1f N  (%s %.0f N)\n", d.impact_force_N,
+           g_paper ? "paper" : "without m g", d.paper_impact_force_N);
     printf("  full-inflation altitude                %8.1f m  (%s)\n", d.full_inflation_altitude_m,
            d.full_inflation_altitude_m > 0 ? "inflated before touchdown" : "NOT inflated before touchdown");
     printf("  minimum deployment altitude            %8.1f m  (full inflation at the ground; GSL Brent)\n",
            d.min_deploy_altitude_m);
-    printf("\nSYSTEM INERTIA (Table 7.1 shells, parallel-axis theorem) vs the Matlab appendix\n");
+    printf("\nSYSTEM INERTIA (Table 7.1 shells, parallel-axis theorem)%s\n",
+           g_paper ? " vs the Matlab appendix" : "");
     printf("  %-22s %10s %10s %10s %10s\n", "", "Ixx kgm^2", "Iyy kgm^2", "Izz kgm^2", "cg_z m");
     printf("  %-22s %10.4f %10.4f %10.4f %10.4f\n", "Table 7.1 about CG", d.table_7_1.Ixx_kgm2,
            d.table_7_1.Iyy_kgm2, d.table_7_1.Izz_kgm2, d.table_7_1.cg_z_m);
     printf("  %-22s %10.4f %10.4f %10.4f %10s\n", "Table 7.1 about O", d.table_7_1.Ixx_O_kgm2,
            d.table_7_1.Ixx_O_kgm2, d.table_7_1.Izz_O_kgm2, "0 (skirt)");
-    printf("  %-22s %10.4f %10.4f %10.4f %10.4f\n", "appendix (as coded)", d.appendix.Ixx_kgm2,
-           d.appendix.Iyy_kgm2, d.appendix.Izz_kgm2, d.appendix.cg_z_m);
+    if (g_paper)
+        printf("  %-22s %10.4f %10.4f %10.4f %10.4f\n", "appendix (as coded)", d.appendix.Ixx_kgm2,
+               d.appendix.Iyy_kgm2, d.appendix.Izz_kgm2, d.appendix.cg_z_m);
     printf("  (Rp = %.3f m, line half-angle gamma = %.1f deg from eq. 7.19)\n", d.rp_m, d.gamma_deg);
     printf("\nWARNINGS\n");
     for (int i = 0; i < d.n_warnings; i++) printf("  - %s\n", d.warnings[i]);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "atmosphere.h"
+#include "design_check.h"
 #include "inflation.h"
 #include "twodof.h"
 
@@ -327,5 +328,6 @@ int cs_design_compute(const cs_model *m, cs_design *d)
          "parallel-axis transfer multiplies by z instead of z^2, and R0 = 2 m disagrees with "
          "D0 = %.2f m",
          m->parachute_diameter_m);
+    cs_design_check(m, d); /* vehicle checks; paper remarks only for design.paper_case */
     return 0;
 }
