@@ -8,7 +8,7 @@
 
 #include "atmosphere.h"
 
-#define NWARN ((int)(sizeof ((cs_design *)0)->warnings / sizeof ((cs_design *)0)->warnings[0]))
+#define NWARN ((int)(sizeof((cs_design *)0)->warnings / sizeof((cs_design *)0)->warnings[0]))
 
 static void add(cs_design *d, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -124,8 +124,8 @@ void cs_design_check(const cs_model *m, cs_design *d)
             D0, d->steady_descent_mps, vdes, d->d0_m);
 
     /* The hand calculation's deployment speed is not the scenario's. */
-    if (!hand_launch && fabs(m->design_deploy_speed_mps - m->scenario_speed_mps) >
-                            0.1 * m->scenario_speed_mps)
+    if (!hand_launch &&
+        fabs(m->design_deploy_speed_mps - m->scenario_speed_mps) > 0.1 * m->scenario_speed_mps)
         add(d,
             "design.deploy_speed_mps = %.1f m/s (the Phase I fill time and opening force) "
             "differs from scenario.speed_mps = %.1f m/s (the run and the 2-DOF figures)",

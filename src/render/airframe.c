@@ -9,13 +9,13 @@
 
 /* x forward, y left, z up; the same boxes are drawn by scene.c. */
 static const cs_airframe_box k_boxes[] = {
-    {{0, 0, 0}, {0, 0, 0}, {0.5, 0.06, 0.065}, {0, 0, 0}, 0, 0},              /* fuselage */
-    {{0.54, 0, 0}, {0, 0, 0}, {0.04, 0.04, 0.045}, {0, 0, 0}, 1, 0},          /* nose */
-    {{0.05, 0, 0.035}, {0, 0, 0}, {0.11, 0, 0.012}, {0, 0.5, 0}, 2, 1},       /* wing */
-    {{0.05, 0, 0.035}, {0, 0.5, 0}, {0.07, 0.012, 0.02}, {0, 0, 0}, 3, 0},    /* left tip */
-    {{0.05, 0, 0.035}, {0, -0.5, 0}, {0.07, 0.012, 0.02}, {0, 0, 0}, 4, 0},   /* right tip */
-    {{-0.44, 0, 0.02}, {0, 0, 0}, {0.06, 0, 0.01}, {0, 0.18, 0}, 2, 1},       /* tailplane */
-    {{-0.44, 0, 0.13}, {0, 0, 0}, {0.06, 0.01, 0.1}, {0, 0, 0}, 5, 0},        /* fin */
+    {{0, 0, 0}, {0, 0, 0}, {0.5, 0.06, 0.065}, {0, 0, 0}, 0, 0},            /* fuselage */
+    {{0.54, 0, 0}, {0, 0, 0}, {0.04, 0.04, 0.045}, {0, 0, 0}, 1, 0},        /* nose */
+    {{0.05, 0, 0.035}, {0, 0, 0}, {0.11, 0, 0.012}, {0, 0.5, 0}, 2, 1},     /* wing */
+    {{0.05, 0, 0.035}, {0, 0.5, 0}, {0.07, 0.012, 0.02}, {0, 0, 0}, 3, 0},  /* left tip */
+    {{0.05, 0, 0.035}, {0, -0.5, 0}, {0.07, 0.012, 0.02}, {0, 0, 0}, 4, 0}, /* right tip */
+    {{-0.44, 0, 0.02}, {0, 0, 0}, {0.06, 0, 0.01}, {0, 0.18, 0}, 2, 1},     /* tailplane */
+    {{-0.44, 0, 0.13}, {0, 0, 0}, {0.06, 0.01, 0.1}, {0, 0, 0}, 5, 0},      /* fin */
 };
 #define NBOX ((int)(sizeof k_boxes / sizeof k_boxes[0]))
 
@@ -49,7 +49,8 @@ static void to_body(const cs_frame_state *fs, const double ax[3][3], const doubl
         b[k] = ax[k][0] * d[0] + ax[k][1] * d[1] + ax[k][2] * d[2];
 }
 
-static void to_ground(const cs_frame_state *fs, const double ax[3][3], const double b[3], double p[3])
+static void to_ground(const cs_frame_state *fs, const double ax[3][3], const double b[3],
+                      double p[3])
 {
     for (int k = 0; k < 3; k++)
         p[k] = fs->pos[k] + ax[0][k] * b[0] + ax[1][k] * b[1] + ax[2][k] * b[2];
@@ -68,8 +69,8 @@ void cs_airframe_hard_point(const cs_run_data *rd, const cs_frame_state *fs, dou
 
 typedef struct {
     double c[NBOX][3], h[NBOX][3]; /* boxes grown by the margin */
-    double hr[NBOX][3];            /* boxes grown by half the margin: what a segment may not cross */
-    double far_b[3];               /* the line's far end (body frame): the side it leaves by */
+    double hr[NBOX][3]; /* boxes grown by half the margin: what a segment may not cross */
+    double far_b[3];    /* the line's far end (body frame): the side it leaves by */
     double *out;
     int m, cap;
 } router;

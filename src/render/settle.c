@@ -41,7 +41,8 @@ static void rotate_between(const double a[3], const double b[3], const double v[
     }
     for (int i = 0; i < 3; i++)
         k[i] /= s;
-    double kv[3] = {k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]};
+    double kv[3] = {k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2],
+                    k[0] * v[1] - k[1] * v[0]};
     double kd = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
     for (int i = 0; i < 3; i++)
         out[i] = v[i] * c + kv[i] * s + k[i] * kd * (1 - c);

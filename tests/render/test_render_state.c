@@ -76,17 +76,20 @@ static void write_mission(const char *dir, int with_events)
     len += (size_t)snprintf(t + len, cap - len, "%s", header);
     for (int i = 0; i <= 193; i++) {
         double tt = 0.1 * i;
-        const char *ph = tt < 6 ? "cruise" : tt < 15.84 ? "failure" : tt < 16.3 ? "deploying"
-                                         : tt < 18.8 ? "descent" : "landed";
+        const char *ph = tt < 6       ? "cruise"
+                         : tt < 15.84 ? "failure"
+                         : tt < 16.3  ? "deploying"
+                         : tt < 18.8  ? "descent"
+                                      : "landed";
         double z = tt < 16.3 ? 15 : tt < 18.8 ? 15 - 6 * (tt - 16.3) : 0;
         if (z < 0) z = 0;
         double x = tt < 18.8 ? 12 * (tt < 16.3 ? tt : 16.3) : 195.6;
         double infl = tt < 16.3 ? 0 : 1;
         double cz = infl > 0 ? z + 2.11 : z, cx = infl > 0 ? x + 0.22 : x;
-        len += (size_t)snprintf(t + len, cap - len,
-                                "%.1f,%.3f,0,%.3f,0,0,%g,1,0,0,0,%.3f,0,%.3f,0.1,0,0.995,%g,%g,%s,%g\n",
-                                tt, x, z, tt >= 16.3 && tt < 18.8 ? -4.2 : 0.0, cx, cz, infl,
-                                infl * 0.89, ph, infl * 44.0);
+        len += (size_t)snprintf(
+            t + len, cap - len,
+            "%.1f,%.3f,0,%.3f,0,0,%g,1,0,0,0,%.3f,0,%.3f,0.1,0,0.995,%g,%g,%s,%g\n", tt, x, z,
+            tt >= 16.3 && tt < 18.8 ? -4.2 : 0.0, cx, cz, infl, infl * 0.89, ph, infl * 44.0);
     }
     write_file(dir, "trajectory.csv", t);
     free(t);
