@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "atmosphere.h"
+#include "design_check.h"
 #include "inflation.h"
 #include "twodof.h"
 
@@ -359,5 +360,6 @@ int cs_design_compute(const cs_model *m, cs_design *d)
     design_min_altitude(d, &rc);
     design_loads(m, d);
     design_warnings(m, d);
+    cs_design_check(m, d); /* vehicle checks; paper remarks only for design.paper_case */
     return 0;
 }

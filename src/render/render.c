@@ -146,9 +146,8 @@ static void fill_hud(hud_info *hi, const view_ctx *v, const cs_frame_state *fs, 
     snprintf(hi->lines[n++], 64, "altitude %8.1f m", fs->pos[2]);
     snprintf(hi->lines[n++], 64, "speed    %8.2f m/s", sp);
     snprintf(hi->lines[n++], 64, "descent  %8.2f m/s", 0.0 - fs->vel[2] + 0.0);
-    snprintf(hi->lines[n++], 64, "phase    %s%s", fs->phase[0] ? fs->phase : "-",
-             fs->past ? " (log ended)" : "");
-    snprintf(hi->lines[n++], 64, "trigger  %s", rd->trigger[0] ? rd->trigger : "-");
+    cs_hud_phase_text(hi->lines[n++], 64, fs, &v->vs.ev);
+    cs_hud_trigger_text(hi->lines[n++], 64, rd, &v->vs.ev, fs->t);
     if (fs->peak_tension_N >= 0)
         snprintf(hi->lines[n++], 64, "peak T   %8.0f N", fs->peak_tension_N);
     else
@@ -314,12 +313,10 @@ static int on_path(const char *prog)
 
 static int make_video(const char *out_dir, const char *name, double fps, char *err, size_t errsz)
 {
-    if (!on_path("ffmpeg")) {
-        fprintf(stderr,
-                "render: ffmpeg is not on PATH: no video made (frames are in %s/frames; "
-                "install ffmpeg, e.g. scripts/setup.sh --with-video)\n",
-                out_dir);
-        return 0;
+    if (!on_path("ffmpeg")) { /* checked before drawing too (check_opts) */
+        cs_set_err(err, errsz, "ffmpeg is not on PATH: no video made (frames are in %s/frames)",
+                   out_dir);
+        return 2;
     }
     char rate[32], in[1200], tmp[1200], out[1200];
     snprintf(rate, sizeof rate, "%g", fps);
@@ -379,6 +376,12 @@ static int check_opts(const cs_render_opts *o, char *err, size_t errsz)
         cs_set_err(err, errsz, "threads %d outside 0..64", o->threads);
         return 2;
     }
+    /* --video without ffmpeg fails before a frame is drawn. */
+    if (o->video && !on_path("ffmpeg")) {
+        cs_set_err(err, errsz,
+                   "--video needs ffmpeg, which is not on PATH (install it: scripts/setup.sh)");
+        return 2;
+    }
     return 0;
 }
 
@@ -389,7 +392,8 @@ static int frame_span(const view_ctx *views, int nviews, const cs_render_opts *o
     double t0 = INFINITY, t1 = -INFINITY;
     for (int v = 0; v < nviews; v++) {
         const cs_run_data *rd = &views[v].rd;
-        double a = rd->v[CS_C_T], b = rd->v[(size_t)(rd->nrows - 1) * CS_C_COUNT + CS_C_T];
+        double a = rd->v[CS_C_T], b = rd->v[(size_t)(rd->nrows - 1) * CS_C_COUNT + CS_C_T] +
+                                      cs_view_tail_s(&views[v].vs, rd);
         if (a < t0) t0 = a;
         if (b > t1) t1 = b;
     }
