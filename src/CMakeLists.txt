@@ -60,3 +60,11 @@ if(TARGET cs_render)
   target_link_libraries(chutesim PRIVATE cs_render)
   target_compile_definitions(chutesim PRIVATE CS_HAVE_RENDER=1)
 endif()
+
+# batch runs (montecarlo, sweep: cs_batch) and the MPI driver chutesim-mpi
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/batch/CMakeLists.txt)
+  add_subdirectory(batch)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/CMakeLists.txt)
+  add_subdirectory(mpi)
+endif()

@@ -34,4 +34,6 @@ int cs_cmd_params(int argc, char **argv);
 int cs_cmd_compare(int argc, char **argv);
 int cs_cmd_scenarios(int argc, char **argv);
 int cs_cmd_render(int argc, char **argv);
+int cs_cmd_montecarlo(int argc, char **argv);
+int cs_cmd_sweep(int argc, char **argv);
 #endif

@@ -20,6 +20,9 @@ static void usage(FILE *f)
           "  chutesim scenarios [MODEL] [--firmware sil|pil] [--out DIR] [--json] [--only NAME]\n"
           "  chutesim render    RUN_DIR [--width W] [--height H] [--fps F]\n"
           "  chutesim params    [MODEL]\n"
+          "  chutesim montecarlo [MODEL] [--samples N] [--jobs J] [--disperse KEY=SPEC]... [--until-ci W]\n"
+          "                             [--require P] [--firmware ...] [--out DIR] [--force] [--json] [--seed N]\n"
+          "  chutesim sweep     [MODEL] --grid KEY=LO:HI:STEP [--grid ...] [--jobs J] [--out DIR] [--json]\n"
           "  chutesim --help | --version;  chutesim COMMAND --help\n"
           "\n"
           "MODEL defaults to models/slybird.ini. Exit: 0 ok, 1 run failed, 2 usage/input error.\n",
@@ -46,11 +49,12 @@ int main(int argc, char **argv)
         int (*fn)(int, char **);
     } cmds[] = {{"design", cs_cmd_design},   {"run", cs_cmd_run},
                 {"params", cs_cmd_params},   {"compare", cs_cmd_compare},
-                {"scenarios", cs_cmd_scenarios}, {"render", cs_cmd_render}};
+                {"scenarios", cs_cmd_scenarios}, {"render", cs_cmd_render},
+                {"montecarlo", cs_cmd_montecarlo}, {"sweep", cs_cmd_sweep}};
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
         if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 2, argv + 2);
     fprintf(stderr, "chutesim: unknown command '%s' (allowed: design, run, compare, scenarios, "
-                    "render, params)\n",
+                    "render, params, montecarlo, sweep)\n",
             cmd);
     return 2;
 }

@@ -299,6 +299,8 @@ static int handler(void *user, const char *section, const char *name, const char
     if (c->failed) return 0;
     char why[256], allowed[256];
     if (!name) return 1; /* section start (INI_CALL_HANDLER_ON_NEW_SECTION) */
+    /* [dispersion] holds Monte Carlo specs, read by src/batch (cs_disp_load_file) */
+    if (strcmp(section, "dispersion") == 0) return 1;
     if (!section_known(section)) {
         known_sections(allowed, sizeof allowed);
         snprintf(c->err, c->errsz, "%s:%d: [%s] %s = %s: unknown section [%s] (allowed: %s)",

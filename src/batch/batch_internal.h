@@ -1,0 +1,63 @@
+/* Shared between the montecarlo and sweep commands (not a public API). */
+#ifndef CS_BATCH_INTERNAL_H
+#define CS_BATCH_INTERNAL_H
+#include "batch.h"
+
+#define CS_MC_MAX_ARGS 64
+#define CS_SWEEP_MAX_GRID 4
+
+typedef struct {
+    const char *model_path, *out_dir, *dynamics, *firmware;
+    int json, force;
+    long seed;                  /* -1: the model's sim.seed */
+    const char *sets[CS_MC_MAX_ARGS];
+    int nsets;
+    const char *disperse[CS_MC_MAX_ARGS];
+    int ndisperse;
+    const char *grid[CS_SWEEP_MAX_GRID];
+    int ngrid;
+    long samples;
+    int samples_given;
+    int jobs;
+    double until_ci, require;   /* NAN when not given */
+} cs_mc_args;
+
+/* Parse argv for cmd ("montecarlo" | "sweep"). 0 ok, 2 usage error (printed unless quiet),
+ * 3 --help printed. */
+int cs_mc_parse(cs_mc_args *a, int argc, char **argv, const char *cmd, const char *usage,
+                int quiet);
+/* Load the model and apply --set / --seed. 0 or 2 (printed unless quiet). */
+int cs_mc_load_model(const cs_mc_args *a, cs_model *m, int quiet);
+
+/* SIGINT/SIGTERM: sets the flag (the signal number), restored by cs_mc_signals_restore. */
+extern volatile sig_atomic_t cs_mc_stop;
+void cs_mc_signals_install(void);
+void cs_mc_signals_restore(void);
+
+/* progress bar on stderr when it is a terminal */
+void cs_mc_progress(const char *what, long done, long total, const char *extra, int final);
+
+double cs_mc_now(void);
+
+/* plots and KML of a Monte Carlo run (mc_plots.c) */
+typedef struct {
+    const double *x, *y;        /* landing points (ENU, m) */
+    const unsigned char *safe;
+    size_t n;
+    double cx, cy;              /* ellipse centre */
+    double a[3], b[3], ang[3];  /* sigma 1, 2, 3; a[0] NaN: no ellipse */
+    double geofence_m;          /* firmware geofence radius (0: none) */
+    const char *title;
+} cs_mc_landing_plot;
+int cs_mc_plot_landing(const char *path, const cs_mc_landing_plot *p);
+int cs_mc_plot_energy(const char *path, const double *e, size_t n, const char *title);
+int cs_mc_plot_sensitivity(const char *path, const char *const *keys, const double *r_energy,
+                           const double *r_dist, int nk, const char *title);
+/* safe region of a sweep: x, y grid values per row (y NULL for one key), safe per row,
+ * v = landing speed per row (for one key) */
+int cs_sweep_plot(const char *path, const char *xkey, const char *ykey, const double *x,
+                  const double *y, const unsigned char *safe, const double *v, size_t n,
+                  const char *title);
+/* geofence radius of the recovery firmware's defaults (m) */
+double cs_mc_geofence_m(void);
+#endif

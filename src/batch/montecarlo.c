@@ -1,0 +1,477 @@
+/* chutesim montecarlo: dispersed missions, streamed to samples.csv and landing.kml in index
+ * order; montecarlo.json and plots/ from the statistics at the end (docs/MONTECARLO.md). */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "batch_internal.h"
+#include "outdir.h"
+#include "sensors.h"
+#include "summary.h"
+
+static const char *k_usage =
+    "usage: chutesim montecarlo [MODEL] [--samples N] [--jobs J] [--dynamics lumped|multibody]\n"
+    "                           [--firmware none|sil|pil] [--disperse KEY=SPEC]... [--until-ci W]\n"
+    "                           [--require P] [--out DIR] [--force] [--json] [--seed N]\n"
+    "                           [--set S.K=V]...\n"
+    "  Runs N missions (default 1000; with --until-ci at most N, default 100000), each with\n"
+    "  the model's [dispersion] section and --disperse applied to a private copy of the model.\n"
+    "  SPEC: normal SIGMA (about the model's value) | normal MEAN SIGMA | uniform LO HI |\n"
+    "        choice WORD WORD ...   (normal draws are truncated to the key's allowed range)\n"
+    "  Sample i depends only on --seed (default sim.seed) and i: any --jobs gives the same\n"
+    "  samples.csv. --jobs defaults to the number of cores.\n"
+    "  --until-ci W  stop once the 95 % Wilson interval of the safe fraction is narrower than W\n"
+    "  --require P   exit 1 if the interval's lower bound is below P\n"
+    "  Writes DIR (default renders/MODEL-montecarlo): samples.csv, montecarlo.json,\n"
+    "  landing.kml, plots/landing.png, plots/impact_energy.png, plots/sensitivity.png.\n"
+    "  --json prints montecarlo.json on stdout. Ctrl-C keeps the finished samples (exit 130).\n";
+
+#define Z95 1.959963984540054
+#define MIN_SAMPLES_CI 20 /* --until-ci looks at the interval from this many samples on */
+
+typedef struct {
+    const cs_disp_set *ds;
+    uint64_t seed;
+} mc_ctx;
+
+static int make_mc(const cs_batch_job *j, int64_t i, cs_model *m, cs_batch_result *r,
+                   char *err, size_t errsz)
+{
+    const mc_ctx *c = j->ctx;
+    r->seed64 = cs_batch_sample_seed(c->seed, (uint64_t)i);
+    r->sim_seed = cs_batch_sim_seed(r->seed64);
+    return cs_disp_apply(c->ds, j->base, r->seed64, m, r->in, err, errsz);
+}
+
+/* growable arrays of the columns the rank statistics and plots need */
+typedef struct {
+    double *v;
+    size_t n, cap;
+} dvec;
+
+static int push(dvec *d, double x)
+{
+    if (d->n == d->cap) {
+        size_t c = d->cap ? 2 * d->cap : 1024;
+        double *p = realloc(d->v, c * sizeof *p);
+        if (!p) return -1;
+        d->v = p;
+        d->cap = c;
+    }
+    d->v[d->n++] = x;
+    return 0;
+}
+
+static const char *k_faa[4] = {"category 2", "category 3", "none (above category 3)", "n/a"};
+
+typedef struct {
+    const cs_model *base;
+    const cs_disp_set *ds;
+    FILE *csv, *kml;
+    char csv_path[1300], csv_tmp[1400], kml_path[1300], kml_tmp[1400];
+    long n, safe, deployed, landed, diverged, errors, faa[4];
+    double mx, my, sxx, syy, sxy; /* Welford over landed samples */
+    dvec lx, ly, energy, speed, dist, in[CS_BATCH_MAX_DISP];
+    unsigned char *safe_l;        /* per landed sample */
+    size_t safe_cap;
+    long total;
+    double until_ci;
+    int stopped_ci, oom;
+} mc_acc;
+
+static void num(FILE *f, double v, int prec)
+{
+    if (isfinite(v)) fprintf(f, "%.*f", prec, v);
+}
+
+static void write_header(mc_acc *a)
+{
+    fprintf(a->csv, "index,seed");
+    for (int k = 0; k < a->ds->n; k++) fprintf(a->csv, ",%s", a->ds->d[k].key);
+    fprintf(a->csv, ",status,deployed,trigger,landing_x_m,landing_y_m,landing_speed_mps,"
+                    "impact_energy_J,faa_category,full_inflation_altitude_m,verdict,reason\n");
+    fprintf(a->kml,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+            "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n"
+            "<name>chutesim montecarlo: %s</name>\n"
+            "<Style id=\"safe\"><IconStyle><color>ff00c000</color><scale>0.5</scale>"
+            "<Icon><href>http://maps.google.com/mapfiles/kml/shapes/shaded_dot.png</href></Icon>"
+            "</IconStyle></Style>\n"
+            "<Style id=\"unsafe\"><IconStyle><color>ff0000ff</color><scale>0.5</scale>"
+            "<Icon><href>http://maps.google.com/mapfiles/kml/shapes/shaded_dot.png</href></Icon>"
+            "</IconStyle></Style>\n"
+            "<Style id=\"ellipse\"><LineStyle><color>ffff8000</color><width>2</width></LineStyle>"
+            "</Style>\n"
+            "<Style id=\"fence\"><LineStyle><color>ff0080ff</color><width>2</width></LineStyle>"
+            "</Style>\n"
+            "<Placemark><name>home</name><Point><coordinates>%.7f,%.7f,0</coordinates></Point>"
+            "</Placemark>\n<Folder><name>landing points</name>\n",
+            a->base->name, a->base->sensors_home_lon_deg, a->base->sensors_home_lat_deg);
+}
+
+static void to_geo(const cs_model *m, double x, double y, double *lat, double *lon)
+{
+    double alt;
+    cs_sensor_enu_to_geodetic(m->sensors_home_lat_deg, m->sensors_home_lon_deg, 0, x, y, 0, lat,
+                              lon, &alt);
+}
+
+static int sink_mc(void *ctx, const cs_batch_result *r)
+{
+    mc_acc *a = ctx;
+    const cs_mission_outcome *o = &r->o;
+    char v[64];
+    fprintf(a->csv, "%lld,%d", (long long)r->index, r->sim_seed);
+    for (int k = 0; k < a->ds->n; k++) {
+        cs_disp_format(&a->ds->d[k], r->in[k], v, sizeof v);
+        fprintf(a->csv, ",%s", v);
+    }
+    static const char *st[] = {"ok", "diverged", "error"};
+    fprintf(a->csv, ",%s,%d,%s,", st[o->status], o->deployed, o->trigger);
+    num(a->csv, o->landing_x_m, 3);
+    fputc(',', a->csv);
+    num(a->csv, o->landing_y_m, 3);
+    fputc(',', a->csv);
+    num(a->csv, o->landing_speed_mps, 4);
+    fputc(',', a->csv);
+    num(a->csv, o->impact_energy_J, 3);
+    fprintf(a->csv, ",%s,", o->faa);
+    num(a->csv, o->full_inflation_altitude_m, 3);
+    fprintf(a->csv, ",%s,%s\n", o->safe ? "safe" : "unsafe", o->reason);
+
+    a->n++;
+    a->safe += o->safe;
+    a->deployed += o->deployed;
+    a->diverged += o->status == CS_MO_DIVERGED;
+    a->errors += o->status == CS_MO_ERROR;
+    int f = 3;
+    for (int q = 0; q < 3; q++)
+        if (!strcmp(o->faa, k_faa[q])) f = q;
+    a->faa[f]++;
+    double dist = NAN;
+    if (o->landed && isfinite(o->landing_x_m) && isfinite(o->landing_y_m)) {
+        double x = o->landing_x_m, y = o->landing_y_m;
+        a->landed++;
+        double dx = x - a->mx, dy = y - a->my;
+        a->mx += dx / a->landed;
+        a->my += dy / a->landed;
+        a->sxx += dx * (x - a->mx);
+        a->syy += dy * (y - a->my);
+        a->sxy += dx * (y - a->my);
+        dist = hypot(x, y);
+        a->oom |= push(&a->lx, x) | push(&a->ly, y);
+        if (a->lx.n > a->safe_cap) {
+            size_t c = a->lx.cap;
+            unsigned char *p = realloc(a->safe_l, c);
+            if (p) a->safe_l = p, a->safe_cap = c;
+            else a->oom = 1;
+        }
+        if (!a->oom) a->safe_l[a->lx.n - 1] = (unsigned char)o->safe;
+        double lat, lon;
+        to_geo(a->base, x, y, &lat, &lon);
+        fprintf(a->kml,
+                "<Placemark><name>%lld</name><styleUrl>#%s</styleUrl><Point><coordinates>"
+                "%.7f,%.7f,0</coordinates></Point></Placemark>\n",
+                (long long)r->index, o->safe ? "safe" : "unsafe", lon, lat);
+    }
+    a->oom |= push(&a->energy, o->impact_energy_J) | push(&a->speed, o->landing_speed_mps) |
+              push(&a->dist, dist);
+    for (int k = 0; k < a->ds->n; k++) a->oom |= push(&a->in[k], r->in[k]);
+    if (a->oom) return 1;
+
+    double lo, hi;
+    cs_wilson(a->safe, a->n, Z95, &lo, &hi);
+    char extra[96];
+    snprintf(extra, sizeof extra, "safe %.1f %% [%.1f, %.1f]", 100.0 * a->safe / a->n,
+             100 * lo, 100 * hi);
+    cs_mc_progress("montecarlo", a->n, a->total, extra, 0);
+    if (!isnan(a->until_ci) && a->n >= MIN_SAMPLES_CI && hi - lo < a->until_ci) {
+        a->stopped_ci = 1;
+        return 1;
+    }
+    return 0;
+}
+
+static int cmp_d(const void *x, const void *y)
+{
+    double a = *(const double *)x, b = *(const double *)y;
+    return a < b ? -1 : a > b;
+}
+
+static cJSON *pct_json(const dvec *d)
+{
+    double *s = malloc((d->n + 1) * sizeof *s);
+    size_t m = 0;
+    for (size_t i = 0; s && i < d->n; i++)
+        if (isfinite(d->v[i])) s[m++] = d->v[i];
+    cJSON *o = cJSON_CreateObject();
+    if (s) qsort(s, m, sizeof *s, cmp_d);
+    cs_json_add_real(o, "p50", s ? cs_percentile_sorted(s, m, 50) : NAN);
+    cs_json_add_real(o, "p95", s ? cs_percentile_sorted(s, m, 95) : NAN);
+    cs_json_add_real(o, "p99", s ? cs_percentile_sorted(s, m, 99) : NAN);
+    cs_json_add_real(o, "max", s && m ? s[m - 1] : NAN);
+    free(s);
+    return o;
+}
+
+static void spec_text(const cs_disp *d, char *b, size_t n)
+{
+    switch (d->kind) {
+    case CS_DS_NORMAL_ABOUT: snprintf(b, n, "normal %g (about %g)", d->sigma, d->mean); break;
+    case CS_DS_NORMAL: snprintf(b, n, "normal %g %g", d->mean, d->sigma); break;
+    case CS_DS_UNIFORM: snprintf(b, n, "uniform %g %g", d->lo, d->hi); break;
+    case CS_DS_CHOICE: {
+        size_t l = (size_t)snprintf(b, n, "choice");
+        for (int i = 0; i < d->nchoice && l < n; i++)
+            l += (size_t)snprintf(b + l, n - l, " %s", d->choice[i]);
+        break;
+    }
+    }
+}
+
+double cs_mc_geofence_m(void);
+
+/* Ellipse at k sigma of the accumulated landing points; a NaN when fewer than 2. */
+static void ellipse(const mc_acc *a, double k, double *ea, double *eb, double *ang)
+{
+    *ea = *eb = *ang = NAN;
+    if (a->landed < 2) return;
+    double nn = (double)(a->landed - 1);
+    cs_cov_ellipse(a->sxx / nn, a->sxy / nn, a->syy / nn, k, ea, eb, ang);
+}
+
+static void kml_ring(FILE *f, const cs_model *m, const char *name, const char *style, double cx,
+                     double cy, double a, double b, double ang_deg)
+{
+    fprintf(f, "<Placemark><name>%s</name><styleUrl>#%s</styleUrl><LineString><tessellate>1"
+               "</tessellate><coordinates>\n", name, style);
+    double c = cos(ang_deg * M_PI / 180), s = sin(ang_deg * M_PI / 180);
+    for (int i = 0; i <= 72; i++) {
+        double t = 2 * M_PI * i / 72, u = a * cos(t), v = b * sin(t);
+        double lat, lon;
+        to_geo(m, cx + c * u - s * v, cy + s * u + c * v, &lat, &lon);
+        fprintf(f, "%.7f,%.7f,0\n", lon, lat);
+    }
+    fprintf(f, "</coordinates></LineString></Placemark>\n");
+}
+
+int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
+{
+    int quiet = !ex->is_root;
+    cs_mc_args a;
+    int rc = cs_mc_parse(&a, argc, argv, "montecarlo", k_usage, quiet);
+    if (rc) return rc == 3 ? 0 : rc;
+    static cs_model base, tmp;
+    if (cs_mc_load_model(&a, &base, quiet)) return 2;
+    static cs_disp_set ds;
+    char err[2048];
+    if (cs_disp_load_file(&ds, a.model_path, &base, err, sizeof err)) {
+        if (!quiet) fprintf(stderr, "chutesim montecarlo: %s\n", err);
+        return 2;
+    }
+    for (int i = 0; i < a.ndisperse; i++)
+        if (cs_disp_add_arg(&ds, a.disperse[i], &base, err, sizeof err)) {
+            if (!quiet) fprintf(stderr, "chutesim montecarlo: %s\n", err);
+            return 2;
+        }
+    mc_ctx mc = {&ds, (uint64_t)base.sim_seed};
+    cs_batch_job job = {&base, a.dynamics, a.firmware, make_mc, &mc};
+    {   /* input errors before any output: sample 0's model and one mission setup */
+        cs_batch_result r;
+        memset(&r, 0, sizeof r);
+        if (make_mc(&job, 0, &tmp, &r, err, sizeof err)) {
+            if (!quiet) fprintf(stderr, "chutesim montecarlo: %s\n", err);
+            return 2;
+        }
+    }
+    if (!ex->is_root) {
+        ex->run(ex->self, &job, a.samples, a.jobs, NULL, NULL, &cs_mc_stop);
+        return 0;
+    }
+    char outd[1100];
+    if (a.out_dir)
+        snprintf(outd, sizeof outd, "%s", a.out_dir);
+    else
+        snprintf(outd, sizeof outd, "renders/%s-montecarlo", base.name);
+    cs_outdir o;
+    if (cs_outdir_begin(&o, outd, a.force, err, sizeof err)) {
+        fprintf(stderr, "chutesim montecarlo: %s\n", err);
+        return 2;
+    }
+    static mc_acc acc;
+    memset(&acc, 0, sizeof acc);
+    acc.base = &base;
+    acc.ds = &ds;
+    acc.total = a.samples;
+    acc.until_ci = a.until_ci;
+    cs_outdir_path(&o, "samples.csv", acc.csv_path, sizeof acc.csv_path);
+    cs_outdir_path(&o, "landing.kml", acc.kml_path, sizeof acc.kml_path);
+    acc.csv = cs_file_open(acc.csv_path, acc.csv_tmp, sizeof acc.csv_tmp);
+    acc.kml = cs_file_open(acc.kml_path, acc.kml_tmp, sizeof acc.kml_tmp);
+    if (!acc.csv || !acc.kml) {
+        fprintf(stderr, "chutesim montecarlo: cannot write in %s\n", o.stage_dir);
+        cs_outdir_abort(&o);
+        return 1;
+    }
+    write_header(&acc);
+    cs_mc_stop = 0;
+    cs_mc_signals_install();
+    double w0 = cs_mc_now();
+    int64_t got = ex->run(ex->self, &job, a.samples, a.jobs, sink_mc, &acc, &cs_mc_stop);
+    double wall = cs_mc_now() - w0;
+    int sig = (int)cs_mc_stop;
+    if (acc.n) cs_mc_progress("montecarlo", acc.n, acc.total, "", 1);
+    if (got < 0 || acc.oom) {
+        fprintf(stderr, "chutesim montecarlo: %s\n",
+                acc.oom ? "out of memory" : "the run failed; nothing written");
+        fclose(acc.csv);
+        fclose(acc.kml);
+        cs_outdir_abort(&o);
+        cs_mc_signals_restore();
+        return 1;
+    }
+
+    /* ---- statistics ---- */
+    double lo, hi;
+    cs_wilson(acc.safe, acc.n, Z95, &lo, &hi);
+    double ea[3], eb[3], eang[3];
+    for (int k = 0; k < 3; k++) ellipse(&acc, k + 1, &ea[k], &eb[k], &eang[k]);
+    double geofence = cs_mc_geofence_m();
+
+    /* KML: ellipses and geofence, then close */
+    fprintf(acc.kml, "</Folder>\n");
+    for (int k = 0; k < 3 && isfinite(ea[k]); k++) {
+        char nm[32];
+        snprintf(nm, sizeof nm, "%d-sigma landing ellipse", k + 1);
+        kml_ring(acc.kml, &base, nm, "ellipse", acc.mx, acc.my, ea[k], eb[k], eang[k]);
+    }
+    if (geofence > 0)
+        kml_ring(acc.kml, &base, "geofence", "fence", 0, 0, geofence, geofence, 0);
+    fprintf(acc.kml, "</Document>\n</kml>\n");
+    int io = cs_file_commit(acc.csv, acc.csv_tmp, acc.csv_path);
+    io |= cs_file_commit(acc.kml, acc.kml_tmp, acc.kml_path);
+
+    cJSON *doc = cJSON_CreateObject();
+    cJSON_AddStringToObject(doc, "model", base.name);
+    cJSON_AddStringToObject(doc, "dynamics", a.dynamics);
+    cJSON_AddStringToObject(doc, "firmware", a.firmware);
+    cJSON_AddNumberToObject(doc, "seed", base.sim_seed);
+    cJSON_AddNumberToObject(doc, "samples", (double)acc.n);
+    cJSON_AddNumberToObject(doc, "requested_samples", (double)a.samples);
+    cJSON_AddStringToObject(doc, "stopped_by", sig ? "interrupt" : acc.stopped_ci ? "until_ci"
+                                                                                : "samples");
+    cs_json_add_real(doc, "safe_fraction", acc.n ? (double)acc.safe / acc.n : NAN);
+    cJSON *ci = cJSON_AddArrayToObject(doc, "safe_ci95");
+    cJSON_AddItemToArray(ci, cJSON_CreateNumber(lo));
+    cJSON_AddItemToArray(ci, cJSON_CreateNumber(hi));
+    cs_json_add_real(doc, "deploy_fraction", acc.n ? (double)acc.deployed / acc.n : NAN);
+    cJSON_AddNumberToObject(doc, "diverged", (double)acc.diverged);
+    cJSON_AddNumberToObject(doc, "errors", (double)acc.errors);
+    cJSON *el = cJSON_AddArrayToObject(doc, "landing_ellipses");
+    for (int k = 0; k < 3 && isfinite(ea[k]); k++) {
+        cJSON *e = cJSON_CreateObject();
+        cJSON_AddNumberToObject(e, "sigma", k + 1);
+        cJSON_AddNumberToObject(e, "center_x_m", acc.mx);
+        cJSON_AddNumberToObject(e, "center_y_m", acc.my);
+        cJSON_AddNumberToObject(e, "semi_major_m", ea[k]);
+        cJSON_AddNumberToObject(e, "semi_minor_m", eb[k]);
+        cJSON_AddNumberToObject(e, "angle_deg", eang[k]);
+        cJSON_AddItemToArray(el, e);
+    }
+    cJSON_AddItemToObject(doc, "impact_energy_J", pct_json(&acc.energy));
+    cJSON_AddItemToObject(doc, "landing_speed_mps", pct_json(&acc.speed));
+    cJSON *ff = cJSON_AddObjectToObject(doc, "faa_category_fraction");
+    for (int q = 0; q < 4; q++)
+        cs_json_add_real(ff, k_faa[q], acc.n ? (double)acc.faa[q] / acc.n : NAN);
+    cJSON *sens = cJSON_AddObjectToObject(doc, "sensitivity");
+    double re[CS_BATCH_MAX_DISP], rd[CS_BATCH_MAX_DISP];
+    const char *keys[CS_BATCH_MAX_DISP];
+    for (int k = 0; k < ds.n; k++) {
+        re[k] = cs_spearman(acc.in[k].v, acc.energy.v, acc.n);
+        rd[k] = cs_spearman(acc.in[k].v, acc.dist.v, acc.n);
+        keys[k] = ds.d[k].key;
+        cJSON *s = cJSON_AddObjectToObject(sens, ds.d[k].key);
+        cs_json_add_real(s, "impact_energy_J", re[k]);
+        cs_json_add_real(s, "landing_distance_m", rd[k]);
+    }
+    cJSON *dj = cJSON_AddObjectToObject(doc, "dispersion");
+    for (int k = 0; k < ds.n; k++) {
+        char t[1024];
+        spec_text(&ds.d[k], t, sizeof t);
+        cJSON_AddStringToObject(dj, ds.d[k].key, t);
+    }
+    cJSON_AddNumberToObject(doc, "geofence_m", geofence);
+    cs_json_add_real(doc, "runs_per_min", wall > 0 ? 60.0 * acc.n / wall : NAN);
+    cJSON_AddNumberToObject(doc, "wall_time_s", wall);
+    cJSON_AddNumberToObject(doc, "jobs", ex->ranks > 1 ? 1 : a.jobs);
+    cJSON_AddNumberToObject(doc, "ranks", ex->ranks);
+    char path[1300];
+    cs_outdir_path(&o, "montecarlo.json", path, sizeof path);
+    io |= cs_json_write(path, doc);
+
+    /* plots */
+    char pd[1300], title[256];
+    cs_outdir_path(&o, "plots", pd, sizeof pd);
+    cs_mkdirs(pd);
+    snprintf(title, sizeof title, "%s: %ld samples, safe %.1f %% [%.1f, %.1f]", base.name, acc.n,
+             acc.n ? 100.0 * acc.safe / acc.n : 0.0, 100 * lo, 100 * hi);
+    cs_mc_landing_plot lp = {acc.lx.v, acc.ly.v, acc.safe_l, acc.lx.n, acc.mx, acc.my,
+                             {ea[0], ea[1], ea[2]}, {eb[0], eb[1], eb[2]},
+                             {eang[0], eang[1], eang[2]}, geofence, title};
+    snprintf(path, sizeof path, "%s/landing.png", pd);
+    io |= cs_mc_plot_landing(path, &lp);
+    snprintf(path, sizeof path, "%s/impact_energy.png", pd);
+    io |= cs_mc_plot_energy(path, acc.energy.v, acc.energy.n, title);
+    if (ds.n > 0) {
+        snprintf(path, sizeof path, "%s/sensitivity.png", pd);
+        io |= cs_mc_plot_sensitivity(path, keys, re, rd, ds.n, title);
+    }
+    int ret = 0;
+    if (io || cs_outdir_commit(&o, err, sizeof err)) {
+        fprintf(stderr, "chutesim montecarlo: cannot write the outputs in %s%s%s\n", o.stage_dir,
+                io ? "" : ": ", io ? "" : err);
+        ret = 1;
+    }
+    if (ret == 0) {
+        if (a.json) {
+            char *t = cJSON_Print(doc);
+            puts(t);
+            free(t);
+        } else {
+            printf("chutesim montecarlo: %s, %s + %s, %ld samples (seed %d, %d dispersed keys)%s\n",
+                   base.name, a.dynamics, a.firmware, acc.n, base.sim_seed, ds.n,
+                   sig ? ", interrupted" : acc.stopped_ci ? ", stopped by --until-ci" : "");
+            printf("  safe %.1f %% (95 %% Wilson interval %.1f .. %.1f %%), deployed %.1f %%, "
+                   "diverged %ld\n",
+                   acc.n ? 100.0 * acc.safe / acc.n : 0.0, 100 * lo, 100 * hi,
+                   acc.n ? 100.0 * acc.deployed / acc.n : 0.0, acc.diverged);
+            cJSON *ie = cJSON_GetObjectItem(doc, "impact_energy_J");
+            cJSON *p50 = cJSON_GetObjectItem(ie, "p50"), *p95 = cJSON_GetObjectItem(ie, "p95");
+            if (cJSON_IsNumber(p50))
+                printf("  impact energy p50 %.1f J, p95 %.1f J\n", p50->valuedouble,
+                       p95->valuedouble);
+            if (isfinite(ea[0]))
+                printf("  landing 1-sigma ellipse %.1f x %.1f m at %.0f deg, centre (%.1f, "
+                       "%.1f) m\n", ea[0], eb[0], eang[0], acc.mx, acc.my);
+            printf("  %.0f missions/min (%s %d)\noutputs in %s/\n",
+                   wall > 0 ? 60.0 * acc.n / wall : 0.0, ex->ranks > 1 ? "ranks" : "jobs",
+                   ex->ranks > 1 ? ex->ranks : a.jobs, o.final_dir);
+        }
+    }
+    cJSON_Delete(doc);
+    free(acc.lx.v), free(acc.ly.v), free(acc.energy.v), free(acc.speed.v), free(acc.dist.v);
+    free(acc.safe_l);
+    for (int k = 0; k < ds.n; k++) free(acc.in[k].v);
+    cs_mc_signals_restore();
+    if (ret) return ret;
+    if (sig) return 128 + sig;
+    if (!isnan(a.require) && lo < a.require) {
+        if (!a.json)
+            fprintf(stderr, "chutesim montecarlo: --require %g not met: the safe fraction's "
+                            "95 %% lower bound is %.4f\n", a.require, lo);
+        return 1;
+    }
+    return 0;
+}
