@@ -147,6 +147,8 @@ typedef struct {
     int is_root;
     int ranks;                  /* MPI ranks (1 for the pool) */
     const char *prog;           /* "chutesim" or "chutesim-mpi" */
+    /* MPI: every rank passes its status before the run; returns the largest (NULL: pool) */
+    int (*sync)(void *self, int rc);
 } cs_batch_exec;
 
 /* `montecarlo ARGS...` and `sweep ARGS...` (argv after the command word). Exit status. */

@@ -287,6 +287,7 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
         }
     }
     if (!ex->is_root) {
+        if (ex->sync && ex->sync(ex->self, 0)) return 2;
         ex->run(ex->self, &job, a.samples, a.jobs, NULL, NULL, &cs_mc_stop);
         return 0;
     }
@@ -298,6 +299,7 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     cs_outdir o;
     if (cs_outdir_begin(&o, outd, a.force, err, sizeof err)) {
         fprintf(stderr, "chutesim montecarlo: %s\n", err);
+        if (ex->sync) ex->sync(ex->self, 2);
         return 2;
     }
     static mc_acc acc;
@@ -313,8 +315,10 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     if (!acc.csv || !acc.kml) {
         fprintf(stderr, "chutesim montecarlo: cannot write in %s\n", o.stage_dir);
         cs_outdir_abort(&o);
+        if (ex->sync) ex->sync(ex->self, 2);
         return 1;
     }
+    if (ex->sync) ex->sync(ex->self, 0);
     write_header(&acc);
     cs_mc_stop = 0;
     cs_mc_signals_install();

@@ -209,6 +209,6 @@ static int64_t pool_exec(void *self, const cs_batch_job *j, int64_t n, int jobs,
 
 const cs_batch_exec *cs_batch_exec_pool(void)
 {
-    static const cs_batch_exec e = {pool_exec, NULL, 1, 1, "chutesim"};
+    static const cs_batch_exec e = {pool_exec, NULL, 1, 1, "chutesim", NULL};
     return &e;
 }

@@ -205,6 +205,7 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     }
     cs_batch_job job = {&base, a.dynamics, a.firmware, make_sw, &g};
     if (!ex->is_root) {
+        if (ex->sync && ex->sync(ex->self, 0)) return 2;
         ex->run(ex->self, &job, g.total, a.jobs, NULL, NULL, &cs_mc_stop);
         return 0;
     }
@@ -216,6 +217,7 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     cs_outdir o;
     if (cs_outdir_begin(&o, outd, a.force, err, sizeof err)) {
         fprintf(stderr, "chutesim sweep: %s\n", err);
+        if (ex->sync) ex->sync(ex->self, 2);
         return 2;
     }
     sw_acc acc = {&g, NULL, NULL, NULL, NULL, NULL, 0, 0, g.total};
@@ -235,8 +237,10 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     if (!acc.x || !acc.y || !acc.v || !acc.safe) {
         fprintf(stderr, "chutesim sweep: out of memory\n");
         cs_outdir_abort(&o);
+        if (ex->sync) ex->sync(ex->self, 2);
         return 1;
     }
+    if (ex->sync) ex->sync(ex->self, 0);
     cs_mc_stop = 0;
     cs_mc_signals_install();
     double w0 = cs_mc_now();
