@@ -8,6 +8,8 @@
 #include "batch_internal.h"
 #include "recovery.h"
 
+static double g_leg_x = 0.02; /* legend offset */
+static double g_chr = 1.0; /* base character height of the current plot */
 enum { C_BLUE = 1, C_RED, C_GREEN, C_ORANGE, C_PURPLE, C_GREY, C_LIGHT, C_BLACK = 15 };
 
 double cs_mc_geofence_m(void)
@@ -61,7 +63,7 @@ static void legend(int n, const char **text, const int *col, const int *style, c
     PLFLT w, h;
     plcol0(C_BLACK);
     pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos | PL_POSITION_INSIDE,
-             0.02, 0.02, 0.08, 0, C_BLACK, 1, 0, 0, n, opt, 1.0, 0.9, 2.0, 0.0, tcol, text,
+             g_leg_x, 0.02, 0.06, 0, C_BLACK, 1, 0, 0, n, opt, 0.8, 0.8, 2.0, 0.0, tcol, text,
              NULL, NULL, NULL, NULL, lcol, lsty, lw, scol, ss, snum, syms);
 }
 
@@ -88,31 +90,37 @@ static void points(const cs_mc_landing_plot *p, int which)
     for (size_t i = 0; i < p->n; i++)
         if (p->safe[i] == which) x[m] = p->x[i], y[m] = p->y[i], m++;
     plcol0(which ? C_GREEN : C_RED);
+    plschr(0, p->n > 2000 ? 0.35 : 0.6);
     if (m) plstring((PLINT)m, x, y, which ? "●" : "×");
+    plschr(0, g_chr);
     free(x), free(y);
 }
 
-static void panel(const cs_mc_landing_plot *p, double x0, double x1, double y0, double y1,
-                  const char *title, int with_legend)
+static const int k_ell_col[3] = {C_BLUE, C_PURPLE, C_GREY}, k_ell_sty[3] = {1, 3, 2};
+
+/* one equal-aspect panel in the viewport [vx0, vx1] x [vy0, vy1] (normalised) */
+static void panel(const cs_mc_landing_plot *p, double vx0, double vx1, double x0, double x1,
+                  double y0, double y1, const char *title)
 {
     plcol0(C_BLACK);
-    plenv(x0, x1, y0, y1, 1, 2);
+    plvpas(vx0, vx1, 0.15, 0.86, (y1 - y0) / (x1 - x0));
+    plwind(x0, x1, y0, y1);
+    plbox("bcnstg", 0, 0, "bcnstgv", 0, 0);
     pllab("east x [m]", "north y [m]", title);
     if (p->geofence_m > 0) {
         plcol0(C_ORANGE);
-        plwidth(2);
+        plwidth(2.5);
         pllsty(2);
         ring(0, 0, p->geofence_m, p->geofence_m, 0);
         pllsty(1);
     }
     points(p, 0);
     points(p, 1);
-    static const int sty[3] = {1, 2, 3};
     for (int k = 0; k < 3; k++)
         if (isfinite(p->a[k])) {
-            plcol0(C_BLUE);
-            plwidth(2.5);
-            pllsty(sty[k]);
+            plcol0(k_ell_col[k]);
+            plwidth(3);
+            pllsty(k_ell_sty[k]);
             ring(p->cx, p->cy, p->a[k], p->b[k], p->ang[k]);
         }
     pllsty(1);
@@ -121,30 +129,18 @@ static void panel(const cs_mc_landing_plot *p, double x0, double x1, double y0, 
     plcol0(C_BLACK);
     plschr(0, 1.6);
     plstring(1, &hx, &hy, "★");
-    plschr(0, 1.0);
-    if (with_legend) {
-        const char *t[6] = {"safe landing", "unsafe landing", "1σ ellipse", "2σ ellipse",
-                            "3σ ellipse", "home"};
-        int col[6] = {C_GREEN, C_RED, C_BLUE, C_BLUE, C_BLUE, C_BLACK};
-        int st[6] = {0, 0, 1, 2, 3, 0}, sy[6] = {0, 1, -1, -1, -1, 2};
-        legend(6, t, col, st, sy, PL_POSITION_TOP | PL_POSITION_RIGHT);
-    } else if (p->geofence_m > 0) {
-        char g[64];
-        snprintf(g, sizeof g, "geofence %.0f m", p->geofence_m);
-        const char *t[1] = {g};
-        int col[1] = {C_ORANGE}, st[1] = {2}, sy[1] = {-1};
-        legend(1, t, col, st, sy, PL_POSITION_TOP | PL_POSITION_RIGHT);
-    }
+    plschr(0, g_chr);
 }
 
 int cs_mc_plot_landing(const char *path, const cs_mc_landing_plot *p)
 {
     char tmp[1400];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    start(tmp, "1500x720");
-    plssub(2, 1);
+    start(tmp, "1700x760");
+    g_chr = 0.9;
+    plschr(0, g_chr);
     /* zoom: the points and the 3-sigma ellipse */
-    double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
     for (size_t i = 0; i < p->n; i++) {
         x0 = fmin(x0, p->x[i]), x1 = fmax(x1, p->x[i]);
         y0 = fmin(y0, p->y[i]), y1 = fmax(y1, p->y[i]);
@@ -153,13 +149,33 @@ int cs_mc_plot_landing(const char *path, const cs_mc_landing_plot *p)
         x0 = fmin(x0, p->cx - p->a[2]), x1 = fmax(x1, p->cx + p->a[2]);
         y0 = fmin(y0, p->cy - p->a[2]), y1 = fmax(y1, p->cy + p->a[2]);
     }
-    double span = fmax(fmax(x1 - x0, y1 - y0), 2.0) * 1.15;
+    if (!isfinite(x0)) x0 = y0 = -1, x1 = y1 = 1;
+    double span = fmax(fmax(x1 - x0, y1 - y0), 2.0) * 1.1;
     double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
-    /* overview: home, geofence and the points */
+    /* overview: home, geofence and every point */
     double R = fmax(p->geofence_m, fmax(fmax(fabs(x0), fabs(x1)), fmax(fabs(y0), fabs(y1)))) * 1.1;
+    pladv(0);
+    panel(p, 0.07, 0.40, -R, R, -R, R, "overview: home and geofence");
+    panel(p, 0.49, 0.82, cx - span / 2, cx + span / 2, cy - span / 2, cy + span / 2,
+          "landing points and ellipses");
     plcol0(C_BLACK);
-    panel(p, -R, R, -R, R, "overview: home and geofence", 0);
-    panel(p, cx - span / 2, cx + span / 2, cy - span / 2, cy + span / 2, p->title, 1);
+    plschr(0, 1.0);
+    plvpor(0.07, 0.82, 0.15, 0.86);
+    plmtex("t", 3.4, 0.5, 0.5, p->title);
+    plschr(0, 0.9);
+    char g[64];
+    snprintf(g, sizeof g, "geofence %.0f m", p->geofence_m);
+    const char *t[7] = {"safe landing", "unsafe landing", "1σ ellipse", "2σ ellipse",
+                        "3σ ellipse", "home", g};
+    int col[7] = {C_GREEN, C_RED, k_ell_col[0], k_ell_col[1], k_ell_col[2], C_BLACK, C_ORANGE};
+    int st[7] = {0, 0, k_ell_sty[0], k_ell_sty[1], k_ell_sty[2], 0, 2};
+    int sy[7] = {0, 1, -1, -1, -1, 2, -1};
+    plvpor(0.83, 0.99, 0.15, 0.86);
+    plwind(0, 1, 0, 1);
+    g_leg_x = 0;
+    legend(p->geofence_m > 0 ? 7 : 6, t, col, st, sy, PL_POSITION_TOP | PL_POSITION_LEFT);
+    g_chr = 1.0;
+    g_leg_x = 0.02;
     return finish(tmp, path);
 }
 
@@ -199,17 +215,19 @@ int cs_mc_plot_energy(const char *path, const double *e, size_t n, const char *t
         plline(5, ox, oy);
     }
     static const double lim[2] = {14.9, 33.9};
-    static const char *lab[2] = {"FAA category 2 limit 14.9 J", "category 3 limit 33.9 J"};
+    static const int lcol[2] = {C_ORANGE, C_RED}, lsty[2] = {2, 1};
     for (int k = 0; k < 2; k++) {
         PLFLT lx[2] = {lim[k], lim[k]}, ly[2] = {0, ymax};
-        plcol0(k ? C_RED : C_ORANGE);
+        plcol0(lcol[k]);
         plwidth(3);
-        pllsty(2);
+        pllsty(lsty[k]);
         plline(2, lx, ly);
         pllsty(1);
         plwidth(1);
-        plptex(lim[k] - 0.01 * x1, ymax * 0.97, 0, 1, 1.0, lab[k]);
     }
+    const char *t[2] = {"FAA Part 107 category 2 limit, 14.9 J", "category 3 limit, 33.9 J"};
+    int col[2] = {lcol[0], lcol[1]}, st[2] = {lsty[0], lsty[1]}, sy[2] = {-1, -1};
+    legend(2, t, col, st, sy, PL_POSITION_TOP | PL_POSITION_RIGHT);
     return finish(tmp, path);
 }
 
@@ -219,10 +237,10 @@ int cs_mc_plot_sensitivity(const char *path, const char *const *keys, const doub
     char tmp[1400];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     char geom[32];
-    snprintf(geom, sizeof geom, "1100x%d", 220 + 60 * nk);
+    snprintf(geom, sizeof geom, "1100x%d", 260 + 60 * nk);
     start(tmp, geom);
     pladv(0);
-    plvpor(0.30, 0.96, 0.16, 0.86);
+    plvpor(0.38, 0.96, 0.14, 0.80);
     plwind(-1, 1, 0, nk);
     plcol0(C_LIGHT);
     for (int g = -4; g <= 4; g++) {
@@ -245,9 +263,9 @@ int cs_mc_plot_sensitivity(const char *path, const char *const *keys, const doub
     plcol0(C_BLACK);
     PLFLT zx[2] = {0, 0}, zy[2] = {0, nk};
     plline(2, zx, zy);
-    plbox("bcnst", 0.25, 0, "bc", 0, 0);
+    plbox("bcnst", 0.5, 5, "bc", 0, 0);
     pllab("Spearman rank correlation with the outcome", "", "");
-    plmtex("t", 2.0, 0.5, 0.5, title);
+    plmtex("t", 4.2, 0.5, 0.5, title);
     const char *t[2] = {"impact energy", "landing distance from home"};
     int col[2] = {C_BLUE, C_ORANGE}, st[2] = {0, 0}, sy[2] = {-1, -1};
     /* boxes as the legend's symbols would need patterns; use coloured text lines */
@@ -256,8 +274,8 @@ int cs_mc_plot_sensitivity(const char *path, const char *const *keys, const doub
     PLFLT bsc[2] = {0.8, 0.8}, blw[2] = {1, 1}, w, h;
     (void)st, (void)sy;
     pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-             PL_POSITION_TOP | PL_POSITION_OUTSIDE, 0, 0.01, 0.1, 0, C_BLACK, 1, 1, 2, 2, opt,
-             1.0, 0.9, 2.0, 0.0, tcol, t, bcol, bpat, bsc, blw, NULL, NULL, NULL, NULL, NULL,
+             PL_POSITION_TOP | PL_POSITION_OUTSIDE, 0, 0.02, 0.06, 0, C_BLACK, 1, 1, 2, 2, opt,
+             0.8, 0.8, 2.0, 0.0, tcol, t, bcol, bpat, bsc, blw, NULL, NULL, NULL, NULL, NULL,
              NULL, NULL);
     return finish(tmp, path);
 }
