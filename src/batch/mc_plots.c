@@ -292,7 +292,7 @@ int cs_sweep_plot(const char *path, const char *xkey, const char *ykey, const do
 {
     char tmp[1400];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    start(tmp, "1000x700");
+    start(tmp, "1200x700");
     const double *yy = y ? y : v;
     double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
     for (size_t i = 0; i < n; i++) {
@@ -303,7 +303,10 @@ int cs_sweep_plot(const char *path, const char *xkey, const char *ykey, const do
     if (!isfinite(y0)) y0 = 0, y1 = 1;
     double px = fmax(x1 - x0, 1e-9) * 0.06, py = fmax(y1 - y0, 1e-9) * 0.08;
     plcol0(C_BLACK);
-    plenv(x0 - px, x1 + px, y0 - py, y1 + 2.5 * py, 0, 1);
+    pladv(0);
+    plvpor(0.09, 0.70, 0.12, 0.90);
+    plwind(x0 - px, x1 + px, y0 - py, y1 + py);
+    plbox("bcnstg", 0, 0, "bcnstgv", 0, 0);
     char yl[160];
     snprintf(yl, sizeof yl, "%s", y ? ykey : "landing speed [m/s]");
     pllab(xkey, yl, title);
@@ -346,10 +349,15 @@ int cs_sweep_plot(const char *path, const char *xkey, const char *ykey, const do
         free(ux);
     }
     char lowest[200];
-    snprintf(lowest, sizeof lowest, "lowest safe %s", ykey ? ykey : "");
+    const char *yd = ykey ? strchr(ykey, '.') : NULL;
+    snprintf(lowest, sizeof lowest, "lowest safe %s", yd ? yd + 1 : ykey ? ykey : "");
     const char *t[3] = {"safe", "unsafe", lowest};
     int col[3] = {C_GREEN, C_RED, C_BLUE}, st[3] = {0, 0, 1}, sym[3] = {0, 1, -1};
-    legend(with_line ? 3 : 2, t, col, st, sym, PL_POSITION_TOP | PL_POSITION_RIGHT);
+    plvpor(0.72, 0.99, 0.12, 0.90);
+    plwind(0, 1, 0, 1);
+    g_leg_x = 0;
+    legend(with_line ? 3 : 2, t, col, st, sym, PL_POSITION_TOP | PL_POSITION_LEFT);
+    g_leg_x = 0.02;
     free(sx), free(sy);
     return finish(tmp, path);
 }
