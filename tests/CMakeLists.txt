@@ -35,3 +35,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/CMakeLists.txt)
   add_subdirectory(scenarios)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/batch/CMakeLists.txt)
+  add_subdirectory(batch)
+endif()

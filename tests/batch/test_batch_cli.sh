@@ -1,0 +1,158 @@
+#!/usr/bin/env bash
+# chutesim montecarlo / sweep end to end: jobs 1 = jobs 2 byte for byte, a sample reproduced
+# by `chutesim run` from its samples.csv row, bad specs exit 2 with file:line / the argument,
+# --until-ci stops at the first interval narrower than W, --require, --json, SIGINT keeps the
+# finished samples (exit 130), sweep rows.
+set -u
+CS=${1:-build/chutesim}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0; fail=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL: $*"; fail=$((fail+1)); }
+expect_rc() { # rc description command...
+  local want=$1 what=$2; shift 2
+  "$@" >"$T/out" 2>"$T/err"; local rc=$?
+  if [ $rc -eq "$want" ]; then ok; else bad "$what: rc=$rc want $want; stderr: $(head -c 400 "$T/err")"; fi
+}
+
+# ---- determinism: --jobs 1 and --jobs 2 give the same samples.csv ----
+expect_rc 0 "mc jobs 1" "$CS" montecarlo --samples 10 --jobs 1 --out "$T/j1"
+expect_rc 0 "mc jobs 2" "$CS" montecarlo --samples 10 --jobs 2 --out "$T/j2"
+cmp -s "$T/j1/samples.csv" "$T/j2/samples.csv" && ok || bad "jobs 1 and jobs 2 samples.csv differ"
+[ "$(wc -l < "$T/j1/samples.csv")" -eq 11 ] && ok || bad "samples.csv rows"
+for f in montecarlo.json landing.kml plots/landing.png plots/impact_energy.png plots/sensitivity.png; do
+  [ -s "$T/j1/$f" ] && ok || bad "missing $f"
+done
+python3 - "$T/j1/montecarlo.json" <<'EOF' && ok || bad "montecarlo.json keys"
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ("samples", "safe_fraction", "safe_ci95", "deploy_fraction", "landing_ellipses",
+          "impact_energy_J", "landing_speed_mps", "faa_category_fraction", "sensitivity",
+          "runs_per_min"):
+    assert k in d, k
+assert d["samples"] == 10
+lo, hi = d["safe_ci95"]
+assert 0 <= lo <= d["safe_fraction"] <= hi <= 1
+assert [e["sigma"] for e in d["landing_ellipses"]] == [1, 2, 3]
+for e in d["landing_ellipses"]:
+    for k in ("center_x_m", "center_y_m", "semi_major_m", "semi_minor_m", "angle_deg"):
+        assert k in e
+    assert abs(e["semi_major_m"] - e["sigma"] * d["landing_ellipses"][0]["semi_major_m"]) < 1e-6
+for k in ("p50", "p95", "p99", "max"):
+    assert k in d["impact_energy_J"] and k in d["landing_speed_mps"]
+assert abs(sum(v for v in d["faa_category_fraction"].values()) - 1) < 1e-9
+assert "wind.speed_mps" in d["sensitivity"]
+s = d["sensitivity"]["wind.speed_mps"]
+assert "impact_energy_J" in s and "landing_distance_m" in s
+EOF
+# the [dispersion] section of models/slybird.ini is in the samples, by full key
+head -1 "$T/j1/samples.csv" | grep -q '^index,seed,wind.speed_mps,wind.direction_deg,.*,landing_x_m,landing_y_m,landing_speed_mps,impact_energy_J,faa_category,.*verdict' && ok || bad "samples.csv header: $(head -1 "$T/j1/samples.csv")"
+
+# ---- a sample is reproduced by chutesim run with its inputs and seed ----
+python3 - "$T/j1/samples.csv" > "$T/args" <<'EOF'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+r = rows[3]
+hdr = list(rows[0].keys())
+end = hdr.index("status")
+print(" ".join(["--seed", r["seed"]] + sum([["--set", "%s=%s" % (k, r[k])] for k in hdr[2:end]], [])))
+print(r["landing_speed_mps"])
+EOF
+args=$(head -1 "$T/args"); want=$(tail -1 "$T/args")
+# shellcheck disable=SC2086
+expect_rc 0 "run a sample" "$CS" run --out "$T/one" --json $args
+got=$(python3 -c 'import json,sys; print("%.4f" % json.load(open(sys.argv[1]))["landing_speed_mps"])' "$T/out")
+[ "$got" = "$want" ] && ok || bad "sample 3 rerun: landing speed $got, samples.csv $want"
+
+# ---- bad specs are input errors (exit 2), nothing written ----
+for spec in 'wind.speed_mps=normal -1' 'wind.speed_mps=uniform 0 100' 'wind.turbulence=normal 1' \
+            'nope.key=normal 1' 'wind.speed_mps=gauss 1' 'wind.speed_mps' 'sim.seed=uniform 1 9'; do
+  expect_rc 2 "--disperse $spec" "$CS" montecarlo --samples 2 --disperse "$spec" --out "$T/bad"
+  grep -q -- "--disperse" "$T/err" && ok || bad "message names --disperse: $(cat "$T/err")"
+  [ ! -e "$T/bad" ] && ok || bad "output written for a bad spec"
+done
+grep -q "allowed" "$T/err" && ok || bad "allowed range in the message"
+expect_rc 2 "bad spec range message" "$CS" montecarlo --samples 2 --disperse 'wind.speed_mps=uniform 0 100' --out "$T/bad"
+grep -q "wind.speed_mps = uniform 0 100: LO .. HI is outside the allowed range (allowed: .*0 .. 60 m/s" "$T/err" && ok || bad "range message: $(cat "$T/err")"
+sed 's/^wind.speed_mps = uniform 0 6 .*/wind.speed_mps = uniform 0 70/' models/slybird.ini > "$T/bad.ini"
+ln=$(grep -n '^wind.speed_mps = uniform 0 70' "$T/bad.ini" | cut -d: -f1)
+expect_rc 2 "bad [dispersion] line" "$CS" montecarlo "$T/bad.ini" --samples 2 --out "$T/bad"
+grep -q "bad.ini:$ln: \[dispersion\] wind.speed_mps = uniform 0 70:" "$T/err" && ok || bad "file:line message: $(cat "$T/err")"
+# chutesim run ignores the [dispersion] section
+expect_rc 0 "run with [dispersion]" "$CS" run --firmware none --out "$T/run"
+expect_rc 2 "bad option" "$CS" montecarlo --until-ci 2
+expect_rc 2 "bad --require" "$CS" montecarlo --require 1.5
+expect_rc 2 "2dof not for montecarlo" "$CS" montecarlo --dynamics 2dof
+
+# ---- --until-ci: stops at the first n >= 20 whose interval is narrower than W ----
+expect_rc 0 "until-ci" "$CS" montecarlo --firmware none --until-ci 0.35 --samples 200 --jobs 2 --out "$T/ci" --json
+python3 - "$T/out" "$T/ci/samples.csv" <<'EOF' && ok || bad "--until-ci did not stop at the first narrow interval"
+import csv, json, math, sys
+d = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+n = d["samples"]
+assert d["stopped_by"] == "until_ci" and n == len(rows) and 20 <= n < 200, (d["stopped_by"], n)
+z = 1.959963984540054
+def width(k, n):
+    p = k / n; den = 1 + z * z / n
+    return 2 * z / den * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+safe = [r["verdict"] == "safe" for r in rows]
+assert width(sum(safe), n) < 0.35
+for m in range(20, n):
+    assert width(sum(safe[:m]), m) >= 0.35, m
+EOF
+
+# ---- --require: exit 1 below, 0 at or above the lower bound ----
+expect_rc 1 "--require not met" "$CS" montecarlo --samples 4 --require 0.99 --out "$T/req1"
+[ -s "$T/req1/samples.csv" ] && ok || bad "--require still writes the outputs"
+expect_rc 0 "--require met" "$CS" montecarlo --samples 4 --require 0 --out "$T/req0"
+# --json: one JSON document on stdout
+expect_rc 0 "--json" "$CS" montecarlo --samples 3 --json --out "$T/js"
+python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$T/out" && ok || bad "--json is not pure JSON"
+# an existing directory it did not write needs --force
+mkdir -p "$T/mine"; touch "$T/mine/keep"
+expect_rc 2 "existing dir" "$CS" montecarlo --samples 2 --out "$T/mine"
+[ -e "$T/mine/keep" ] && ok || bad "foreign directory touched"
+
+# ---- SIGINT keeps the finished samples: outputs written, exit 130 ----
+"$CS" montecarlo --samples 100000 --jobs 2 --out "$T/int" > "$T/int.out" 2> "$T/int.err" &
+pid=$!
+for _ in $(seq 1 60); do
+  [ -d "$T/int.tmp-$pid" ] && [ "$(cat "$T"/int.tmp-*/samples.csv.tmp 2>/dev/null | wc -l)" -gt 3 ] && break
+  sleep 0.5
+done
+kill -INT $pid
+wait $pid; rc=$?
+[ $rc -eq 130 ] && ok || bad "SIGINT exit $rc (want 130): $(tail -c 300 "$T/int.err")"
+python3 - "$T/int/montecarlo.json" "$T/int/samples.csv" <<'EOF' && ok || bad "interrupted run outputs"
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert d["stopped_by"] == "interrupt" and d["samples"] == len(rows) >= 1
+assert [int(r["index"]) for r in rows] == list(range(len(rows)))
+EOF
+ls "$T" | grep -q 'int.tmp' && bad "staging directory left behind" || ok
+
+# ---- sweep: the full grid, keys by full name ----
+expect_rc 0 "sweep" "$CS" sweep --firmware none --grid scenario.altitude_m=10:20:10 --grid wind.speed_mps=0:4:2 --jobs 2 --out "$T/sw" --json
+python3 - "$T/out" <<'EOF' && ok || bad "sweep.json rows"
+import json, sys
+d = json.load(open(sys.argv[1]))
+rows = d["rows"]
+assert len(rows) == 6
+assert [(r["scenario.altitude_m"], r["wind.speed_mps"]) for r in rows] == \
+    [(10, 0), (10, 2), (10, 4), (20, 0), (20, 2), (20, 4)]
+for r in rows:
+    for k in ("safe", "landing_speed_mps", "impact_energy_J", "full_inflation_altitude_m", "verdict"):
+        assert k in r, k
+    assert r["verdict"] == ("safe" if r["safe"] else "unsafe")
+EOF
+[ -s "$T/sw/plots/safe_region.png" ] && ok || bad "sweep plot"
+expect_rc 2 "bad grid" "$CS" sweep --grid scenario.altitude_m=10:2:1
+expect_rc 2 "grid out of range" "$CS" sweep --grid wind.speed_mps=0:100:10
+grep -q "allowed" "$T/err" && ok || bad "grid message names the allowed range"
+expect_rc 2 "no grid" "$CS" sweep
+
+echo "test_batch_cli: $pass passed, $fail failed"
+[ $fail -eq 0 ]
