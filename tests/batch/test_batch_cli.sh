@@ -86,21 +86,21 @@ expect_rc 2 "bad --require" "$CS" montecarlo --require 1.5
 expect_rc 2 "2dof not for montecarlo" "$CS" montecarlo --dynamics 2dof
 
 # ---- --until-ci: stops at the first n >= 20 whose interval is narrower than W ----
-expect_rc 0 "until-ci" "$CS" montecarlo --firmware none --until-ci 0.35 --samples 200 --jobs 2 --out "$T/ci" --json
+expect_rc 0 "until-ci" "$CS" montecarlo --until-ci 0.3 --samples 300 --jobs 2 --out "$T/ci" --json
 python3 - "$T/out" "$T/ci/samples.csv" <<'EOF' && ok || bad "--until-ci did not stop at the first narrow interval"
 import csv, json, math, sys
 d = json.load(open(sys.argv[1]))
 rows = list(csv.DictReader(open(sys.argv[2])))
 n = d["samples"]
-assert d["stopped_by"] == "until_ci" and n == len(rows) and 20 <= n < 200, (d["stopped_by"], n)
+assert d["stopped_by"] == "until_ci" and n == len(rows) and 20 < n < 300, (d["stopped_by"], n)
 z = 1.959963984540054
 def width(k, n):
     p = k / n; den = 1 + z * z / n
     return 2 * z / den * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
 safe = [r["verdict"] == "safe" for r in rows]
-assert width(sum(safe), n) < 0.35
+assert width(sum(safe), n) < 0.3
 for m in range(20, n):
-    assert width(sum(safe[:m]), m) >= 0.35, m
+    assert width(sum(safe[:m]), m) >= 0.3, m
 EOF
 
 # ---- --require: exit 1 below, 0 at or above the lower bound ----
