@@ -36,3 +36,32 @@ if [ -x build/src/render/cs_render_bench ]; then
   for i in $(seq "$N"); do build/src/render/cs_render_bench 2>/dev/null | sed -n 's/.*= \([0-9.]*\) frames\/s.*/\1/p'; done \
     | median | xargs printf "%-44s %s frames/s (goal >= 30, PNG included)\n" "render 1280x720, 30 fps"
 fi
+
+# ---- Monte Carlo: lumped + SIL Slybird missions per minute under the model's default
+# [dispersion], the pool at 1 and 2 jobs and MPI at 2 ranks; parallel efficiency =
+# (missions/min at 2) / (2 x missions/min at 1). MC_SAMPLES (default 200) per run.
+MC=${MC_SAMPLES:-200}
+mc_rpm() { # key  command...
+  local key=$1; shift
+  for i in $(seq "$N"); do
+    "$@" --samples "$MC" --out "$T/mc" --force --json 2>/dev/null \
+      | python3 -c 'import json,sys; d=json.load(sys.stdin); print(round(d["'"$key"'"] or 0))' || true
+  done | median
+}
+if $CS montecarlo --samples 2 --jobs 1 --out "$T/mc" --force >/dev/null 2>&1; then
+  r1=$(mc_rpm runs_per_min $CS montecarlo --jobs 1)
+  r2=$(mc_rpm runs_per_min $CS montecarlo --jobs 2)
+  c1=$(mc_rpm runs_per_cpu_min $CS montecarlo --jobs 1)
+  printf "%-44s %s\n" "montecarlo lumped+SIL, --jobs 1 (missions/min)" "$r1"
+  printf "%-44s %s (goal >= 5000 on 2 cores)\n" "montecarlo lumped+SIL, --jobs 2 (missions/min)" "$r2"
+  printf "%-44s %s\n" "montecarlo per CPU minute (--jobs 1)" "$c1"
+  printf "%-44s %s %% (goal >= 90 %%)\n" "parallel efficiency, 2 jobs" \
+    "$(python3 -c "print(round(100*$r2/(2*$r1)) if $r1 else 'n/a')")"
+  if [ -x build/chutesim-mpi ] && command -v mpirun >/dev/null; then
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+    rm=$(mc_rpm runs_per_min mpirun --oversubscribe -np 2 build/chutesim-mpi montecarlo)
+    printf "%-44s %s\n" "montecarlo, MPI 2 ranks (missions/min)" "$rm"
+    printf "%-44s %s %% (goal >= 90 %%)\n" "parallel efficiency, 2 MPI ranks" \
+      "$(python3 -c "print(round(100*$rm/(2*$r1)) if $r1 else 'n/a')")"
+  fi
+fi

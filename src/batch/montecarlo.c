@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 
 #include "batch_internal.h"
 #include "outdir.h"
@@ -409,6 +410,15 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     cJSON_AddNumberToObject(doc, "geofence_m", geofence);
     cs_json_add_real(doc, "runs_per_min", wall > 0 ? 60.0 * acc.n / wall : NAN);
     cJSON_AddNumberToObject(doc, "wall_time_s", wall);
+    /* CPU seconds of this process and its (reaped) workers: with MPI rank 0's only */
+    struct rusage ru_s, ru_c;
+    getrusage(RUSAGE_SELF, &ru_s);
+    getrusage(RUSAGE_CHILDREN, &ru_c);
+    double cpu = ru_s.ru_utime.tv_sec + ru_s.ru_stime.tv_sec + ru_c.ru_utime.tv_sec +
+                 ru_c.ru_stime.tv_sec + 1e-6 * (ru_s.ru_utime.tv_usec + ru_s.ru_stime.tv_usec +
+                                                ru_c.ru_utime.tv_usec + ru_c.ru_stime.tv_usec);
+    cJSON_AddNumberToObject(doc, "cpu_time_s", cpu);
+    if (ex->ranks == 1) cs_json_add_real(doc, "runs_per_cpu_min", cpu > 0 ? 60.0 * acc.n / cpu : NAN);
     cJSON_AddNumberToObject(doc, "jobs", ex->ranks > 1 ? 1 : a.jobs);
     cJSON_AddNumberToObject(doc, "ranks", ex->ranks);
     char path[1300];
