@@ -92,7 +92,7 @@ static void write_header(mc_acc *a)
     fprintf(a->csv, "index,seed");
     for (int k = 0; k < a->ds->n; k++) fprintf(a->csv, ",%s", a->ds->d[k].key);
     fprintf(a->csv, ",status,deployed,trigger,landing_x_m,landing_y_m,landing_speed_mps,"
-                    "impact_energy_J,faa_category,full_inflation_altitude_m,verdict,reason\n");
+                    "impact_energy_J,faa_category,full_inflation_altitude_m,verdict,reason,sim_time_s\n");
     fprintf(a->kml,
             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
             "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n"
@@ -140,7 +140,9 @@ static int sink_mc(void *ctx, const cs_batch_result *r)
     num(a->csv, o->impact_energy_J, 3);
     fprintf(a->csv, ",%s,", o->faa);
     num(a->csv, o->full_inflation_altitude_m, 3);
-    fprintf(a->csv, ",%s,%s\n", o->safe ? "safe" : "unsafe", o->reason);
+    fprintf(a->csv, ",%s,%s,", o->safe ? "safe" : "unsafe", o->reason);
+    num(a->csv, o->sim_time_s, 3);
+    fputc('\n', a->csv);
 
     a->n++;
     a->safe += o->safe;
