@@ -90,7 +90,7 @@ static void points(const cs_mc_landing_plot *p, int which)
     for (size_t i = 0; i < p->n; i++)
         if (p->safe[i] == which) x[m] = p->x[i], y[m] = p->y[i], m++;
     plcol0(which ? C_GREEN : C_RED);
-    plschr(0, p->n > 2000 ? 0.35 : 0.6);
+    plschr(0, p->n > 2000 ? 0.25 : p->n > 200 ? 0.38 : 0.6);
     if (m) plstring((PLINT)m, x, y, which ? "●" : "×");
     plschr(0, g_chr);
     free(x), free(y);
@@ -114,8 +114,8 @@ static void panel(const cs_mc_landing_plot *p, double vx0, double vx1, double x0
         ring(0, 0, p->geofence_m, p->geofence_m, 0);
         pllsty(1);
     }
-    points(p, 0);
     points(p, 1);
+    points(p, 0); /* unsafe on top */
     for (int k = 0; k < 3; k++)
         if (isfinite(p->a[k])) {
             plcol0(k_ell_col[k]);
