@@ -46,6 +46,22 @@ assert "wind.speed_mps" in d["sensitivity"]
 s = d["sensitivity"]["wind.speed_mps"]
 assert "impact_energy_J" in s and "landing_distance_m" in s
 EOF
+# landing.kml: well-formed, home + one placemark per landed sample + 3 ellipses + geofence,
+# the landing points at home + (x, y) on a 6371 km sphere (to 1e-6 deg)
+python3 - "$T/j1/landing.kml" "$T/j1/samples.csv" <<'EOF' && ok || bad "landing.kml"
+import csv, math, sys
+import xml.etree.ElementTree as ET
+ns = {"k": "http://www.opengis.net/kml/2.2"}
+pm = ET.parse(sys.argv[1]).getroot().findall(".//k:Placemark", ns)
+rows = [r for r in csv.DictReader(open(sys.argv[2])) if r["landing_x_m"]]
+assert len(pm) == 1 + len(rows) + 4, len(pm)
+lat0, lon0 = 12.9716, 77.5946   # models/slybird.ini takes the [sensors] defaults
+for p, r in zip(pm[1:], rows):
+    lon, lat, _ = map(float, p.find(".//k:coordinates", ns).text.split(","))
+    want_lat = lat0 + float(r["landing_y_m"]) / 6371000 * 180 / math.pi
+    want_lon = lon0 + float(r["landing_x_m"]) / (6371000 * math.cos(math.radians(lat0))) * 180 / math.pi
+    assert abs(lat - want_lat) < 1e-6 and abs(lon - want_lon) < 1e-6, (lat, want_lat, lon, want_lon)
+EOF
 # the [dispersion] section of models/slybird.ini is in the samples, by full key
 head -1 "$T/j1/samples.csv" | grep -q '^index,seed,wind.speed_mps,wind.direction_deg,.*,landing_x_m,landing_y_m,landing_speed_mps,impact_energy_J,faa_category,.*verdict' && ok || bad "samples.csv header: $(head -1 "$T/j1/samples.csv")"
 
