@@ -119,6 +119,19 @@ for m in range(20, n):
     assert width(sum(safe[:m]), m) >= 0.3, m
 EOF
 
+# ---- a diverged sample is recorded with its status; the run goes on (exit 0) ----
+expect_rc 0 "diverged samples" "$CS" montecarlo --samples 3 --jobs 2 --dynamics multibody --firmware none \
+  --set parachute.line_ea_N=1e7 --set sim.step_s=0.01 --set scenario.deploy_time_s=1.5 \
+  --disperse 'scenario.failure_time_s=uniform 0.5 1' --out "$T/div" --json
+python3 - "$T/out" "$T/div/samples.csv" <<'EOF' && ok || bad "diverged samples not recorded"
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert d["samples"] == 3 and d["diverged"] == 3 and d["safe_fraction"] == 0
+assert [r["status"] for r in rows] == ["diverged"] * 3
+assert all(r["verdict"] == "unsafe" and r["reason"] == "diverged" for r in rows)
+EOF
+
 # ---- --require: exit 1 below, 0 at or above the lower bound ----
 expect_rc 1 "--require not met" "$CS" montecarlo --samples 4 --require 0.99 --out "$T/req1"
 [ -s "$T/req1/samples.csv" ] && ok || bad "--require still writes the outputs"
