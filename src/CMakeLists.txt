@@ -53,3 +53,7 @@ add_executable(chutesim ${CS_APP_SRC})
 set_target_properties(chutesim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(chutesim PRIVATE CS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(chutesim PRIVATE cs_mission cs_render cs_physics cs_output cs_model)
+
+# batch runs (montecarlo, sweep: cs_batch) and the MPI driver chutesim-mpi
+add_subdirectory(batch)
+add_subdirectory(mpi)

@@ -153,6 +153,7 @@ static int run_6dof(const cs_model *m, const cs_mission_opts *o, cs_mission_resu
     }
     int rc = cs_sim_run(sim);
     cs_sim_fill_summary(sim, &r->summary);
+    memcpy(r->final_pos_m, cs_sim_state(sim)->pos, sizeof r->final_pos_m);
     int io = o->out_dir ? write_6dof(sim, have_fw ? &fw : NULL, o) : 0;
     if (have_fw) {
         snprintf(r->fw_trigger, sizeof r->fw_trigger, "%s", cs_fw_trigger(cs_fw_trigger_fw(&fw)));
@@ -171,6 +172,7 @@ int cs_mission_run(const cs_model *m0, const cs_mission_opts *o, cs_mission_resu
     memset(r, 0, sizeof *r);
     r->fw_deploy_cmd_s = NAN;
     r->probe_alt_m = NAN;
+    r->final_pos_m[0] = r->final_pos_m[1] = r->final_pos_m[2] = NAN;
     cs_summary *s = &r->summary;
     cs_summary_init(s);
     snprintf(s->model, sizeof s->model, "%s", m.name);

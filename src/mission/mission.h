@@ -66,6 +66,8 @@ typedef struct {
                                firmware) */
     double fw_deploy_cmd_s; /* time of the firmware's deploy (servo open) event, NaN none */
     double probe_alt_m;     /* see probe_t_s (NaN) */
+    double final_pos_m[3];  /* the vehicle's position at the end of the run (the touchdown
+                               point when summary.landed) [m, ground frame]; NaN for 2dof */
 } cs_mission_result;
 
 void cs_mission_opts_default(cs_mission_opts *o);
