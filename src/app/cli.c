@@ -133,11 +133,10 @@ int cs_cli_load_model(const cs_cli *c, cs_model *m)
         fprintf(stderr, "chutesim: %s\n", err);
         return 2;
     }
-    for (int i = 0; i < c->nsets; i++)
-        if (cs_model_set(m, c->sets[i], err, sizeof err)) {
-            fprintf(stderr, "chutesim: %s\n", err);
-            return 2;
-        }
+    if (c->nsets && cs_model_set_all(m, c->sets, c->nsets, err, sizeof err)) {
+        fprintf(stderr, "chutesim: %s\n", err);
+        return 2;
+    }
     if (c->seed >= 0) m->sim_seed = (int)c->seed;
     return 0;
 }

@@ -134,6 +134,17 @@ static int run_2dof(const cs_model *m, const cs_cli *c, cs_outdir *o, cs_summary
     return strcmp(s->status, "ok") ? 1 : 0;
 }
 
+/* A number for the one-line summary, or `na` when it is undefined (NaN: never reached). */
+static void num_or_na(char *buf, size_t n, const char *fmt, double v, const char *na)
+    __attribute__((format(printf, 3, 0)));
+static void num_or_na(char *buf, size_t n, const char *fmt, double v, const char *na)
+{
+    if (isfinite(v))
+        snprintf(buf, n, fmt, v);
+    else
+        snprintf(buf, n, "%s", na);
+}
+
 int cs_cmd_run(int argc, char **argv)
 {
     cs_cli c;
@@ -199,10 +210,13 @@ int cs_cmd_run(int argc, char **argv)
         puts(t);
         free(t);
     } else {
-        printf("%s %s: landing %.2f m/s, impact %.1f J (%s), peak opening force %.1f N, "
-               "time to ground %.2f s\n",
-               s.model, s.dynamics, s.landing_speed_mps, s.impact_energy_J,
-               cs_faa_category(s.impact_energy_J), s.peak_opening_force_N, s.time_to_ground_s);
+        char land[32], imp[32], pk[32], ttg[32];
+        num_or_na(land, sizeof land, "%.2f m/s", s.landing_speed_mps, "n/a (not landed)");
+        num_or_na(imp, sizeof imp, "%.1f J", s.impact_energy_J, "n/a");
+        num_or_na(pk, sizeof pk, "%.1f N", s.peak_opening_force_N, "n/a (no canopy)");
+        num_or_na(ttg, sizeof ttg, "%.2f s", s.time_to_ground_s, "n/a (not landed)");
+        printf("%s %s: landing %s, impact %s (%s), peak opening force %s, time to ground %s\n",
+               s.model, s.dynamics, land, imp, cs_faa_category(s.impact_energy_J), pk, ttg);
         if (s.deployed && !isfinite(s.full_inflation_altitude_m) && s.landed)
             printf("WARNING: the canopy was not fully inflated at touchdown (deployed at %.1f m); "
                    "see chutesim design for the minimum deployment altitude\n",

@@ -181,7 +181,7 @@ static void *l_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_ini
         double o[3];
         rot(R, L->r_pl, o);
         dBodySetPosition(L->b, in->pos[0] - o[0], in->pos[1] - o[1], in->pos[2] - o[2]);
-        if ((L->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5)
+        if ((L->mask & CS_F_ADDED) && m->parachute_added_mass)
             L->ma = L->ma_cont = m->parachute_added_mass_coeff * env->density(env, in->pos[2]) *
                                  (2.0 / 3.0) * M_PI * L->Rp * L->Rp * L->Rp;
         sys_mass(L);
@@ -335,7 +335,7 @@ static void l_step(void *d, const cs_dyn_input *in, double dt)
                                pcp[2]);
             dBodyAddTorque(b, s->M_canopy[0], s->M_canopy[1], s->M_canopy[2]);
         }
-        if ((L->mask & CS_F_PAYLOAD) && m->sim_payload_drag > 0.5) {
+        if ((L->mask & CS_F_PAYLOAD) && m->sim_payload_drag) {
             double rp[3], vp[3], pp[3], wp[3], vap[3];
             rot(R, L->r_pl, rp);
             cross3(w, rp, vp);
@@ -352,7 +352,7 @@ static void l_step(void *d, const cs_dyn_input *in, double dt)
             dBodyAddForceAtPos(b, s->F_payload[0], s->F_payload[1], s->F_payload[2], pp[0], pp[1],
                                pp[2]);
         }
-        if ((L->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5) {
+        if ((L->mask & CS_F_ADDED) && m->parachute_added_mass) {
             double f = frac > 0 ? frac : 0;
             double R3 = L->Rp * L->Rp * L->Rp * f * sqrt(f);
             double ma = m->parachute_added_mass_coeff * rho * (2.0 / 3.0) * M_PI * R3;

@@ -449,7 +449,7 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
         set_payload_mass(M, M->m_uav);
         M->ejected = M->stretched = 1;
         M->s.inflation = 1;
-        if ((M->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5)
+        if ((M->mask & CS_F_ADDED) && m->parachute_added_mass)
             M->ma = M->ma_prev = m->parachute_added_mass_coeff * env->density(env, in->pos[2]) *
                                  (2.0 / 3.0) * M_PI * M->Rp * M->Rp * M->Rp;
         double att[3], up[3] = {0, 0, 1};
@@ -547,7 +547,7 @@ static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
     if (M->mask & CS_F_PAYLOAD) {
         if (!M->stretched) {
             memcpy(s->F_payload, in->uav_force, sizeof s->F_payload);
-        } else if (m->sim_payload_drag > 0.5) {
+        } else if (m->sim_payload_drag) {
             point_drag(M, M->payload, m->uav_payload_cd * m->uav_payload_area_m2, s->F_payload);
         }
         dBodyAddForce(M->payload, s->F_payload[0], s->F_payload[1], s->F_payload[2]);
@@ -590,7 +590,7 @@ static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
             dBodyAddTorque(M->canopy, s->M_canopy[0], s->M_canopy[1], s->M_canopy[2]);
         }
         /* added mass: grows with the inflated volume (Rp^3 f^1.5) */
-        if ((M->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5 && M->stretched) {
+        if ((M->mask & CS_F_ADDED) && m->parachute_added_mass && M->stretched) {
             double f = s->inflation > 0 ? s->inflation : 0;
             double ma = m->parachute_added_mass_coeff * rho * (2.0 / 3.0) * M_PI * M->Rp * M->Rp *
                         M->Rp * f * sqrt(f);
@@ -633,7 +633,7 @@ static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
             dJointSetFeedback(e->j, &e->fb);
         }
     }
-    if (m->multibody_solver == 1)
+    if (m->multibody_solver == CS_SOLVER_STEP)
         dWorldStep(M->w, dt);
     else
         dWorldQuickStep(M->w, dt);

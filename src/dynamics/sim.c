@@ -360,13 +360,21 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
             which = src[i].name;
         }
     }
-    const char *body = s->ev_t[CS_EV_LINE_STRETCH] <= s->t ? "parachute system (lumped body)"
-                                                           : "UAV (lumped body)";
+    int mb = s->o.dynamics && !strcmp(s->o.dynamics, "multibody");
+    const char *body = s->ev_t[CS_EV_LINE_STRETCH] <= s->t
+                           ? (mb ? "parachute system (multibody: canopy, line nodes, payload)"
+                                 : "parachute system (lumped body)")
+                           : (mb ? "UAV (multibody payload body)" : "UAV (lumped body)");
+    /* a step-size problem grows; a force law that returns NaN/inf does so at any step */
+    const char *advice = d->fault || big != big || isinf(big)
+                             ? "a force law gave a non-finite value: check the model's geometry "
+                               "and coefficients (a smaller sim.step_s will not help)"
+                             : "try a smaller sim.step_s";
     snprintf(s->msg, sizeof s->msg,
              "diverged at t = %.4f s (%s, phase %s): %s; body: %s; largest force: %s (%.3g N); "
-             "speed %.3g m/s, rate %.3g rad/s, energy %.3g J; try a smaller sim.step_s",
+             "speed %.3g m/s, rate %.3g rad/s, energy %.3g J; %s",
              s->t, s->o.dynamics, cs_phase_name(s->phase), bad, body, which, big, norm3(d->vel),
-             norm3(d->omega_body), d->energy_J);
+             norm3(d->omega_body), d->energy_J, advice);
     return -1;
 }
 
@@ -507,9 +515,9 @@ int cs_sim_step(cs_sim *s)
                                       env_density(&s->env.e, s->st.pos[2]), in->uav_force,
                                       in->quat);
         if (s->uav.failed && !was_failed) {
-            static const char *fw[] = {"none", "battery", "motor", "flyaway", "operator", "gps_loss"};
             add_event(s, CS_EV_FAILURE, t, "%s failure at %.1f m, %.1f m/s",
-                      fw[m->scenario_failure], s->st.pos[2], norm3(s->st.vel));
+                      cs_enum_name(CS_P_scenario_failure, m->scenario_failure), s->st.pos[2],
+                      norm3(s->st.vel));
             if (s->phase == CS_PH_CRUISE) s->phase = CS_PH_FAILURE;
         }
         if (s->uav.tumble_started) {

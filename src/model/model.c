@@ -1,29 +1,72 @@
-/* Parameter table, INI loader (inih), --set overrides and validation. */
+/* Parameter table, strict INI reader, --set overrides and validation.
+ *
+ * The reader is our own (not inih's fixed-size line reader): the whole file is read into
+ * memory, so a line of any length is one line; only regular files are opened; NUL and
+ * control bytes, non-decimal numbers, overflow, underflow and trailing characters are
+ * refused; every table is checked when the model loads. Every message starts with
+ * FILE:LINE (or --set ASSIGNMENT), names [section] key and gives the allowed range. */
 #include "model.h"
 
-#include <ctype.h>
 #include <errno.h>
-#include <ini.h>
+#include <fcntl.h>
+#include <float.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+/* ---- the parameter table (generated) ------------------------------------------------ */
+#define PD(...)
+#define PI(...)
+#define PB(...)
+#define PT(...)
+#define EW(p, U, w) #w,
+#define PE(s, k, d, p, doc, words) static const char *const k_w_##s##_##k[] = {words};
+#include "params.def"
+#undef PE
+#undef EW
+
+#define EW(p, U, w) "|" #w
+#undef PD
+#undef PI
+#undef PB
+#undef PT
 static const cs_param_info k_params[] = {
 #define PD(s, k, d, u, lo, hi, doc)                                                            \
-    {#s, #k, u, doc, CS_PT_REAL, d, lo, hi, NULL, offsetof(cs_model, s##_##k)},
+    {#s, #k, u, doc, CS_PT_REAL, d, lo, hi, NULL, offsetof(cs_model, s##_##k), NULL, 0},
 #define PI(s, k, d, u, lo, hi, doc)                                                            \
-    {#s, #k, u, doc, CS_PT_INT, d, lo, hi, NULL, offsetof(cs_model, s##_##k)},
-#define PE(s, k, d, w, doc) {#s, #k, "-", doc, CS_PT_ENUM, d, 0, 0, w, offsetof(cs_model, s##_##k)},
+    {#s, #k, u, doc, CS_PT_INT, d, lo, hi, NULL, offsetof(cs_model, s##_##k), NULL, 0},
+#define PB(s, k, d, doc)                                                                       \
+    {#s, #k, "-", doc, CS_PT_BOOL, d, 0, 1, NULL, offsetof(cs_model, s##_##k), NULL, 0},
+#define PE(s, k, d, p, doc, words)                                                             \
+    {#s,                                                                                       \
+     #k,                                                                                       \
+     "-",                                                                                      \
+     doc,                                                                                      \
+     CS_PT_ENUM,                                                                               \
+     CS_##p##_##d,                                                                             \
+     0,                                                                                        \
+     (double)(sizeof k_w_##s##_##k / sizeof k_w_##s##_##k[0]) - 1,                             \
+     ("" words) + 1,                                                                           \
+     offsetof(cs_model, s##_##k),                                                              \
+     k_w_##s##_##k,                                                                            \
+     (int)(sizeof k_w_##s##_##k / sizeof k_w_##s##_##k[0])},
 #define PT(s, k, d, u, lo, hi, doc)                                                            \
-    {#s, #k, u, doc, CS_PT_TABLE, 0, lo, hi, d, offsetof(cs_model, s##_##k)},
+    {#s, #k, u, doc, CS_PT_TABLE, 0, lo, hi, d, offsetof(cs_model, s##_##k), NULL, 0},
 #include "params.def"
 #undef PD
 #undef PI
+#undef PB
 #undef PE
 #undef PT
+#undef EW
 };
 #define N_PARAMS (sizeof k_params / sizeof k_params[0])
+_Static_assert(N_PARAMS == CS_P_COUNT, "parameter ids and table agree");
 
 const cs_param_info *cs_params(size_t *count)
 {
@@ -39,82 +82,180 @@ const cs_param_info *cs_param_find(const char *section, const char *key)
     return NULL;
 }
 
-static int enum_count(const char *words)
+const char *cs_enum_name(cs_param_id id, int index)
 {
-    int n = 1;
-    for (const char *c = words; *c; c++) n += (*c == '|');
-    return n;
+    if ((int)id < 0 || (size_t)id >= N_PARAMS) return "?";
+    const cs_param_info *p = &k_params[id];
+    if (p->type != CS_PT_ENUM || index < 0 || index >= p->nwords) return "?";
+    return p->wordv[index];
 }
 
 const char *cs_enum_word(const cs_param_info *p, int index, char *buf, size_t n)
 {
-    const char *w = p->words;
-    for (int i = 0; i < index && w; i++) {
-        w = strchr(w, '|');
-        if (w) w++;
-    }
-    if (!w || n == 0) {
-        if (n) buf[0] = 0;
-        return buf;
-    }
-    size_t len = strcspn(w, "|");
-    if (len >= n) len = n - 1;
-    memcpy(buf, w, len);
-    buf[len] = 0;
+    if (n == 0) return buf;
+    const char *w = (p->type == CS_PT_ENUM && index >= 0 && index < p->nwords) ? p->wordv[index]
+                                                                                : "";
+    snprintf(buf, n, "%s", w);
     return buf;
 }
 
 static int enum_index(const cs_param_info *p, const char *word)
 {
-    char buf[64];
-    int n = enum_count(p->words);
-    for (int i = 0; i < n; i++)
-        if (strcmp(cs_enum_word(p, i, buf, sizeof buf), word) == 0) return i;
+    for (int i = 0; i < p->nwords; i++)
+        if (strcmp(p->wordv[i], word) == 0) return i;
     return -1;
 }
 
-/* Parse a real: full consumption, finite. 0 ok, 1 not numeric, 2 not finite. */
-static int parse_real(const char *s, double *out)
+/* ---- values ------------------------------------------------------------------------- */
+static int is_ws(char c) { return c == ' ' || c == '\t'; }
+
+/* Trim spaces and tabs from both ends of [*s, *s + *n). */
+static void trim(const char **s, size_t *n)
 {
-    char *end;
-    while (isspace((unsigned char)*s)) s++;
-    if (!*s) return 1;
+    while (*n && is_ws(**s)) (*s)++, (*n)--;
+    while (*n && is_ws((*s)[*n - 1])) (*n)--;
+}
+
+/* Copy at most `max` characters of s for a message, with "..." when cut. */
+static void quote(char *buf, size_t bn, const char *s, size_t n, size_t max)
+{
+    if (n > max)
+        snprintf(buf, bn, "%.*s...", (int)max, s);
+    else
+        snprintf(buf, bn, "%.*s", (int)n, s);
+}
+
+/* A decimal number: [+-] digits [. digits] [(e|E) [+-] digits], at least one mantissa digit.
+ * Parses [s, s+n) exactly. 0 ok; otherwise a reason in why. */
+static int parse_decimal(const char *s, size_t n, double *out, char *why, size_t wn)
+{
+    char buf[400];
+    size_t i = 0, mant = 0;
+    int nonzero = 0;
+    if (n == 0) {
+        snprintf(why, wn, "empty value");
+        return 1;
+    }
+    if (i < n && (s[i] == '+' || s[i] == '-')) i++;
+    while (i < n && s[i] >= '0' && s[i] <= '9') nonzero |= s[i++] != '0', mant++;
+    if (i < n && s[i] == '.') {
+        i++;
+        while (i < n && s[i] >= '0' && s[i] <= '9') nonzero |= s[i++] != '0', mant++;
+    }
+    if (mant == 0) {
+        size_t k = (s[0] == '+' || s[0] == '-') ? 1 : 0;
+        const char *w = s + k;
+        size_t wl = n - k;
+        if ((wl == 3 && (!strncasecmp(w, "nan", 3) || !strncasecmp(w, "inf", 3))) ||
+            (wl == 8 && !strncasecmp(w, "infinity", 8)))
+            snprintf(why, wn, "not a finite number");
+        else
+            snprintf(why, wn, "not a number");
+        return 1;
+    }
+    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+        size_t j = i + 1, ed = 0;
+        if (j < n && (s[j] == '+' || s[j] == '-')) j++;
+        while (j < n && s[j] >= '0' && s[j] <= '9') j++, ed++;
+        if (ed) i = j;
+    }
+    if (i < n) {
+        char q[64];
+        quote(q, sizeof q, s + i, n - i, 40);
+        if ((s[i] == 'x' || s[i] == 'X') && i > 0 && s[i - 1] == '0')
+            snprintf(why, wn, "not a decimal number (hexadecimal '%s' is not allowed)", q);
+        else
+            snprintf(why, wn, "trailing characters '%s' after the number", q);
+        return 1;
+    }
+    if (n >= sizeof buf) {
+        snprintf(why, wn, "number too long (%zu characters)", n);
+        return 1;
+    }
+    memcpy(buf, s, n);
+    buf[n] = 0;
     errno = 0;
-    double v = strtod(s, &end);
-    while (isspace((unsigned char)*end)) end++;
-    if (end == s || *end) return 1;
-    if (!isfinite(v)) return 2;
-    *out = v;
+    char *end;
+    double v = strtod(buf, &end);
+    if (end != buf + n) {
+        snprintf(why, wn, "not a number");
+        return 1;
+    }
+    if (!isfinite(v) || (errno == ERANGE && fabs(v) > 1)) {
+        snprintf(why, wn, "overflows (magnitude above %g)", DBL_MAX);
+        return 1;
+    }
+    if ((nonzero && v == 0) || (v != 0 && fabs(v) < DBL_MIN) || (errno == ERANGE && v != 0)) {
+        snprintf(why, wn, "underflows (nonzero magnitude below %g)", DBL_MIN);
+        return 1;
+    }
+    *out = v == 0 ? 0.0 : v; /* no -0 */
     return 0;
 }
 
-static int parse_table(const char *s, cs_table *t, char *why, size_t wn)
+/* An integer: [+-] digits. */
+static int parse_integer(const char *s, size_t n, long long *out, char *why, size_t wn)
 {
-    char buf[1024];
-    if (strlen(s) >= sizeof buf) {
-        snprintf(why, wn, "table too long");
+    size_t i = 0;
+    if (n == 0) {
+        snprintf(why, wn, "empty value");
         return 1;
     }
-    strcpy(buf, s);
-    t->n = 0;
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+    if (s[0] == '+' || s[0] == '-') i++;
+    size_t d0 = i;
+    while (i < n && s[i] >= '0' && s[i] <= '9') i++;
+    if (i == d0 || i < n) {
         double v;
-        int r = parse_real(tok, &v);
-        if (r) {
-            snprintf(why, wn, "entry %d '%s' is %s", t->n + 1, tok,
-                     r == 2 ? "not finite" : "not a number");
-            return 1;
-        }
+        char w2[200];
+        if (parse_decimal(s, n, &v, w2, sizeof w2) == 0)
+            snprintf(why, wn, "not an integer");
+        else
+            snprintf(why, wn, "%s", w2);
+        return 1;
+    }
+    if (i - d0 > 15) {
+        snprintf(why, wn, "out of range");
+        return 1;
+    }
+    char buf[24];
+    memcpy(buf, s, n);
+    buf[n] = 0;
+    *out = strtoll(buf, NULL, 10);
+    return 0;
+}
+
+static int parse_table(const char *s, size_t n, cs_table *t, char *why, size_t wn)
+{
+    memset(t, 0, sizeof *t);
+    if (n == 0) {
+        snprintf(why, wn, "empty table");
+        return 1;
+    }
+    size_t i = 0;
+    for (;;) {
+        size_t j = i;
+        while (j < n && s[j] != ',') j++;
+        const char *e = s + i;
+        size_t el = j - i;
+        trim(&e, &el);
         if (t->n >= CS_TABLE_MAX) {
             snprintf(why, wn, "more than %d entries", CS_TABLE_MAX);
             return 1;
         }
+        if (el == 0) {
+            snprintf(why, wn, "entry %d is empty", t->n + 1);
+            return 1;
+        }
+        double v;
+        char w2[200], q[64];
+        if (parse_decimal(e, el, &v, w2, sizeof w2)) {
+            quote(q, sizeof q, e, el, 40);
+            snprintf(why, wn, "entry %d '%s': %s", t->n + 1, q, w2);
+            return 1;
+        }
         t->v[t->n++] = v;
-    }
-    if (t->n == 0) {
-        snprintf(why, wn, "empty table");
-        return 1;
+        if (j >= n) break;
+        i = j + 1;
     }
     return 0;
 }
@@ -123,7 +264,8 @@ void cs_param_allowed(const cs_param_info *p, char *buf, size_t n)
 {
     switch (p->type) {
     case CS_PT_REAL: snprintf(buf, n, "%g .. %g %s", p->lo, p->hi, p->unit); break;
-    case CS_PT_INT: snprintf(buf, n, "integer %g .. %g", p->lo, p->hi); break;
+    case CS_PT_INT: snprintf(buf, n, "integer %.0f .. %.0f", p->lo, p->hi); break;
+    case CS_PT_BOOL: snprintf(buf, n, "0|1"); break;
     case CS_PT_ENUM: snprintf(buf, n, "%s", p->words); break;
     case CS_PT_TABLE:
         snprintf(buf, n, "1..%d comma-separated values in %g .. %g %s", CS_TABLE_MAX, p->lo,
@@ -132,45 +274,51 @@ void cs_param_allowed(const cs_param_info *p, char *buf, size_t n)
     }
 }
 
-/* Parse and store a value; on failure write "what is wrong" into why. */
-static int param_assign(cs_model *m, const cs_param_info *p, const char *value, char *why,
-                        size_t wn)
+/* Parse [value, value+n) (already trimmed) and store it; on failure "what is wrong" in why. */
+static int param_assign(cs_model *m, const cs_param_info *p, const char *value, size_t n,
+                        char *why, size_t wn)
 {
     char *base = (char *)m + p->offset;
-    double v = 0;
-    int r;
     switch (p->type) {
-    case CS_PT_REAL:
-    case CS_PT_INT:
-        r = parse_real(value, &v);
-        if (r == 1) {
-            snprintf(why, wn, "not a number");
-            return 1;
-        }
-        if (r == 2) {
-            snprintf(why, wn, "not a finite number");
-            return 1;
-        }
-        if (p->type == CS_PT_INT && v != floor(v)) {
-            snprintf(why, wn, "not an integer");
-            return 1;
-        }
+    case CS_PT_REAL: {
+        double v;
+        if (parse_decimal(value, n, &v, why, wn)) return 1;
         if (v < p->lo || v > p->hi) {
             snprintf(why, wn, "out of range");
             return 1;
         }
-        if (p->type == CS_PT_REAL)
-            *(double *)base = v;
-        else
-            *(int *)base = (int)v;
+        *(double *)base = v;
         return 0;
+    }
+    case CS_PT_INT: {
+        long long v;
+        if (parse_integer(value, n, &v, why, wn)) return 1;
+        if ((double)v < p->lo || (double)v > p->hi) {
+            snprintf(why, wn, "out of range");
+            return 1;
+        }
+        *(int *)base = (int)v;
+        return 0;
+    }
+    case CS_PT_BOOL:
+        if (n == 1 && (value[0] == '0' || value[0] == '1')) {
+            *(int *)base = value[0] == '1';
+            return 0;
+        }
+        snprintf(why, wn, n ? "not a switch" : "empty value");
+        return 1;
     case CS_PT_ENUM: {
         char w[64];
-        size_t len = strlen(value);
-        while (len && isspace((unsigned char)value[len - 1])) len--;
-        if (len >= sizeof w) len = sizeof w - 1;
-        memcpy(w, value, len);
-        w[len] = 0;
+        if (n == 0) {
+            snprintf(why, wn, "empty value");
+            return 1;
+        }
+        if (n >= sizeof w) {
+            snprintf(why, wn, "unknown word");
+            return 1;
+        }
+        memcpy(w, value, n);
+        w[n] = 0;
         int idx = enum_index(p, w);
         if (idx < 0) {
             snprintf(why, wn, "unknown word");
@@ -181,7 +329,7 @@ static int param_assign(cs_model *m, const cs_param_info *p, const char *value, 
     }
     case CS_PT_TABLE: {
         cs_table t;
-        if (parse_table(value, &t, why, wn)) return 1;
+        if (parse_table(value, n, &t, why, wn)) return 1;
         for (int i = 0; i < t.n; i++)
             if (t.v[i] < p->lo || t.v[i] > p->hi) {
                 snprintf(why, wn, "entry %d (%g) out of range", i + 1, t.v[i]);
@@ -204,14 +352,18 @@ void cs_model_default(cs_model *m)
         switch (p->type) {
         case CS_PT_REAL: *(double *)base = p->def; break;
         case CS_PT_INT:
+        case CS_PT_BOOL:
         case CS_PT_ENUM: *(int *)base = (int)p->def; break;
-        case CS_PT_TABLE: parse_table(p->words, (cs_table *)base, why, sizeof why); break;
+        case CS_PT_TABLE:
+            parse_table(p->words, strlen(p->words), (cs_table *)base, why, sizeof why);
+            break;
         }
     }
     snprintf(m->source, sizeof m->source, "(defaults)");
     snprintf(m->name, sizeof m->name, "defaults");
 }
 
+/* ---- names: sections, keys and suggestions ------------------------------------------ */
 /* Levenshtein distance, for "did you mean". */
 static int lev(const char *a, const char *b)
 {
@@ -229,27 +381,32 @@ static int lev(const char *a, const char *b)
     return d[la][lb];
 }
 
-static void suggest(const char *section, const char *key, char *buf, size_t n)
+/* Close enough to suggest: a prefix of 3 or more characters (speed for speed_mps), or at
+ * most a third of the longer name in edits (one edit always). */
+static int close_enough(const char *a, const char *b, int d)
 {
-    char want[160];
-    snprintf(want, sizeof want, "%s.%s", section, key);
+    size_t la = strlen(a), lb = strlen(b), l = la > lb ? la : lb, s = la < lb ? la : lb;
+    if (s >= 3 && strncmp(a, b, s) == 0) return 1;
+    int lim = (int)(l / 3);
+    if (lim < 1) lim = 1;
+    return d <= lim;
+}
+
+/* A key of `section` near `key`: "; did you mean [s] k?" or "" (never an unrelated key). */
+static void suggest_key(const char *section, const char *key, char *buf, size_t n)
+{
     int best = 1 << 30;
     const cs_param_info *bp = NULL;
     for (size_t i = 0; i < N_PARAMS; i++) {
-        char cand[160];
-        snprintf(cand, sizeof cand, "%s.%s", k_params[i].section, k_params[i].key);
-        int d = lev(want, cand);
-        /* prefer keys of the same section */
-        if (strcmp(k_params[i].section, section) == 0) d = lev(key, k_params[i].key);
-        if (d < best) {
-            best = d;
-            bp = &k_params[i];
-        }
+        if (strcmp(k_params[i].section, section) != 0) continue;
+        int d = lev(key, k_params[i].key);
+        if (!close_enough(key, k_params[i].key, d)) continue;
+        if (d < best) best = d, bp = &k_params[i];
     }
     if (bp)
         snprintf(buf, n, "did you mean [%s] %s?", bp->section, bp->key);
     else
-        buf[0] = 0;
+        snprintf(buf, n, "see chutesim params for the keys of [%s]", section);
 }
 
 static int section_known(const char *section)
@@ -259,83 +416,148 @@ static int section_known(const char *section)
     return 0;
 }
 
-static void known_sections(char *buf, size_t n)
+/* "allowed: uav, parachute, ...", with "did you mean [x]?" when one is close. */
+static void section_help(const char *section, char *buf, size_t n)
 {
-    buf[0] = 0;
-    const char *last = "";
+    char list[512] = "";
+    const char *best = NULL;
+    int bd = 1 << 30;
     for (size_t i = 0; i < N_PARAMS; i++) {
-        if (strcmp(k_params[i].section, last) == 0) continue;
-        last = k_params[i].section;
-        if (strstr(buf, last)) continue;
-        size_t l = strlen(buf);
-        snprintf(buf + l, n - l, "%s%s", l ? ", " : "", last);
+        const char *s = k_params[i].section;
+        int dup = 0;
+        for (size_t j = 0; j < i; j++)
+            if (strcmp(k_params[j].section, s) == 0) dup = 1;
+        if (dup) continue;
+        size_t l = strlen(list);
+        snprintf(list + l, sizeof list - l, "%s%s", l ? ", " : "", s);
+        int d = lev(section, s);
+        if (d < bd) bd = d, best = s;
     }
+    if (best && *section && close_enough(section, best, bd))
+        snprintf(buf, n, "allowed: %s; did you mean [%s]?", list, best);
+    else
+        snprintf(buf, n, "allowed: %s", list);
 }
 
-/* ---- loading ------------------------------------------------------------------------ */
+/* ---- validation --------------------------------------------------------------------- */
+/* Where a value came from, for messages. `sets`: the --set batch being applied (or NULL);
+ * set_of[id] the index in it that set the key last, or -1. */
 typedef struct {
-    cs_model *m;
-    const char *path;
-    FILE *f;
-    int line;          /* line most recently read */
-    unsigned char seen[N_PARAMS];
-    int seen_line[N_PARAMS];
-    int failed, fail_line;
-    char *err;
-    size_t errsz;
-} load_ctx;
+    const cs_model *m;
+    const char *const *sets;
+    const int *set_of;
+} origin_ctx;
 
-static char *reader(char *str, int num, void *stream)
+static int origin_rank(const origin_ctx *o, cs_param_id id)
 {
-    load_ctx *c = stream;
-    char *r = fgets(str, num, c->f);
-    if (r) c->line++;
-    return r;
+    if (o->set_of && o->set_of[id] >= 0) return 1000000000 + o->set_of[id];
+    return o->m->line[id] > 0 ? o->m->line[id] : 0;
 }
 
-static int handler(void *user, const char *section, const char *name, const char *value)
+/* " (line 12)", " (--set)", " (default)" */
+static void origin_text(const origin_ctx *o, cs_param_id id, char *buf, size_t n)
 {
-    load_ctx *c = user;
-    if (c->failed) return 0;
-    char why[256], allowed[256];
-    if (!name) return 1; /* section start (INI_CALL_HANDLER_ON_NEW_SECTION) */
-    if (!section_known(section)) {
-        known_sections(allowed, sizeof allowed);
-        snprintf(c->err, c->errsz, "%s:%d: [%s] %s = %s: unknown section [%s] (allowed: %s)",
-                 c->path, c->line, section, name, value, section, allowed);
-        c->failed = 1;
-        c->fail_line = c->line;
-        return 0;
-    }
-    const cs_param_info *p = cs_param_find(section, name);
-    if (!p) {
-        suggest(section, name, why, sizeof why);
-        snprintf(c->err, c->errsz, "%s:%d: [%s] %s = %s: unknown key (%s)", c->path, c->line,
-                 section, name, value, why);
-        c->failed = 1;
-        c->fail_line = c->line;
-        return 0;
-    }
-    size_t idx = (size_t)(p - k_params);
-    if (c->seen[idx]) {
-        snprintf(c->err, c->errsz, "%s:%d: [%s] %s = %s: duplicate key (first set on line %d)",
-                 c->path, c->line, section, name, value, c->seen_line[idx]);
-        c->failed = 1;
-        c->fail_line = c->line;
-        return 0;
-    }
-    if (param_assign(c->m, p, value, why, sizeof why)) {
-        cs_param_allowed(p, allowed, sizeof allowed);
-        snprintf(c->err, c->errsz, "%s:%d: [%s] %s = %s: %s (allowed: %s)", c->path, c->line,
-                 section, name, value, why, allowed);
-        c->failed = 1;
-        c->fail_line = c->line;
-        return 0;
-    }
-    c->seen[idx] = 1;
-    c->seen_line[idx] = c->line;
-    return 1;
+    if (o->set_of && o->set_of[id] >= 0)
+        snprintf(buf, n, "--set %s", o->sets[o->set_of[id]]);
+    else if (o->m->line[id] > 0)
+        snprintf(buf, n, "line %d", o->m->line[id]);
+    else if (o->m->line[id] < 0)
+        snprintf(buf, n, "--set");
+    else
+        snprintf(buf, n, "default");
 }
+
+/* Message blamed on parameter `id`: its --set, or FILE:LINE, or FILE. */
+static int blame(const origin_ctx *o, cs_param_id id, char *err, size_t errsz, const char *fmt,
+                 ...) __attribute__((format(printf, 5, 6)));
+static int blame(const origin_ctx *o, cs_param_id id, char *err, size_t errsz, const char *fmt,
+                 ...)
+{
+    const cs_param_info *p = &k_params[id];
+    char what[600], val[1024], q[96];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    cs_param_format(o->m, p, val, sizeof val);
+    quote(q, sizeof q, val, strlen(val), 80);
+    if (o->set_of && o->set_of[id] >= 0)
+        snprintf(err, errsz, "--set %s: [%s] %s = %s: %s", o->sets[o->set_of[id]], p->section,
+                 p->key, q, what);
+    else if (o->m->line[id] > 0)
+        snprintf(err, errsz, "%s:%d: [%s] %s = %s: %s", o->m->source, o->m->line[id],
+                 p->section, p->key, q, what);
+    else
+        snprintf(err, errsz, "%s: [%s] %s = %s: %s", o->m->source, p->section, p->key, q,
+                 what);
+    return 2;
+}
+
+static const cs_table *table_of(const cs_model *m, cs_param_id id)
+{
+    return (const cs_table *)((const char *)m + k_params[id].offset);
+}
+
+static int validate(const origin_ctx *o, char *err, size_t errsz)
+{
+    const cs_model *m = o->m;
+    const cs_param_id A = CS_P_parachute_alpha_deg;
+    const cs_table *a = &m->parachute_alpha_deg;
+    char w1[1200], w2[1200];
+    if (a->n < 2)
+        return blame(o, A, err, errsz,
+                     "%d breakpoint (allowed: 2..%d strictly increasing angles in -180 .. 180 "
+                     "deg)",
+                     a->n, CS_TABLE_MAX);
+    for (int i = 1; i < a->n; i++)
+        if (!(a->v[i] > a->v[i - 1]))
+            return blame(o, A, err, errsz,
+                         "entry %d (%g) is not above entry %d (%g) (allowed: strictly "
+                         "increasing breakpoints)",
+                         i + 1, a->v[i], i, a->v[i - 1]);
+    static const cs_param_id tabs[] = {CS_P_parachute_cd_table, CS_P_parachute_cm_table,
+                                       CS_P_parachute_ct_table, CS_P_parachute_cn_table};
+    for (size_t k = 0; k < sizeof tabs / sizeof tabs[0]; k++) {
+        const cs_table *t = table_of(m, tabs[k]);
+        if (t->n == a->n) continue;
+        origin_text(o, tabs[k], w1, sizeof w1);
+        origin_text(o, A, w2, sizeof w2);
+        cs_param_id who = origin_rank(o, tabs[k]) >= origin_rank(o, A) ? tabs[k] : A;
+        return blame(o, who, err, errsz,
+                     "%s has %d entries (%s) but alpha_deg has %d breakpoints (%s) (allowed: "
+                     "one %s entry per alpha_deg breakpoint)",
+                     k_params[tabs[k]].key, t->n, w1, a->n, w2, k_params[tabs[k]].key);
+    }
+    /* line geometry (paper eq. 7.19): the lines run from the skirt (radius Rp) to the
+     * payload's top corners (radius a/sqrt 2); sin(gamma) = (Rp - a/sqrt 2)/Ls must be
+     * >= -1, else the corners lie farther out than the lines reach (NaN line angle). */
+    double Rp = m->parachute_inflated_radius_ratio * m->parachute_diameter_m / 2;
+    double Ls = m->parachute_line_length_m, side = m->uav_payload_side_m;
+    if ((Rp - side / sqrt(2)) / Ls < -1) {
+        static const cs_param_id geo[] = {CS_P_uav_payload_side_m, CS_P_parachute_line_length_m,
+                                          CS_P_parachute_diameter_m,
+                                          CS_P_parachute_inflated_radius_ratio};
+        cs_param_id who = geo[0];
+        for (size_t k = 1; k < sizeof geo / sizeof geo[0]; k++)
+            if (origin_rank(o, geo[k]) > origin_rank(o, who)) who = geo[k];
+        return blame(o, who, err, errsz,
+                     "the payload's top corners (a/sqrt(2) = %.3g m from the axis) are farther "
+                     "out than the lines reach from the skirt (Rp = %.3g m, line_length_m = "
+                     "%.3g m) (allowed: uav.payload_side_m <= sqrt(2) (Rp + line_length_m) = "
+                     "%.4g m)",
+                     side / sqrt(2), Rp, Ls, sqrt(2) * (Rp + Ls));
+    }
+    return 0;
+}
+
+int cs_model_validate(const cs_model *m, char *err, size_t errsz)
+{
+    origin_ctx o = {m, NULL, NULL};
+    return validate(&o, err, errsz);
+}
+
+/* ---- the reader --------------------------------------------------------------------- */
+#define MAX_FILE_BYTES (16u << 20)
 
 static void model_name_from_path(cs_model *m, const char *path)
 {
@@ -347,112 +569,356 @@ static void model_name_from_path(cs_model *m, const char *path)
     m->name[len] = 0;
 }
 
-int cs_model_load(cs_model *m, const char *path, char *err, size_t errsz)
+/* The first control byte of a line (tab allowed), or -1. */
+static long control_at(const char *s, size_t n)
 {
-    cs_model_default(m);
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(err, errsz, "%s:0: cannot open model file: %s", path, strerror(errno));
-        return 2;
+    for (size_t i = 0; i < n; i++) {
+        unsigned char c = (unsigned char)s[i];
+        if ((c < 0x20 && c != '\t') || c == 0x7f) return (long)i;
     }
-    load_ctx c;
-    memset(&c, 0, sizeof c);
-    c.m = m;
-    c.path = path;
-    c.f = f;
-    c.err = err;
-    c.errsz = errsz;
-    int r = ini_parse_stream(reader, &c, handler, &c);
-    int rerr = ferror(f);
-    fclose(f);
-    if (rerr) {
-        snprintf(err, errsz, "%s:%d: read error", path, c.line);
-        return 2;
-    }
-    if (c.failed && !(r > 0 && r < c.fail_line)) return 2;
-    if (r != 0) {
-        snprintf(err, errsz,
-                 "%s:%d: malformed line (allowed: '[section]', 'key = value', '; comment' or "
-                 "'# comment')",
-                 path, r > 0 ? r : c.line);
-        return 2;
-    }
-    snprintf(m->source, sizeof m->source, "%s", path);
-    model_name_from_path(m, path);
-    return cs_model_validate(m, err, errsz);
+    return -1;
 }
 
-int cs_model_set(cs_model *m, const char *a, char *err, size_t errsz)
+static int is_name_char(char c)
 {
-    const char *eq = strchr(a, '=');
-    const char *dot = strchr(a, '.');
-    if (!eq || !dot || dot > eq || dot == a || dot + 1 == eq || !eq[1]) {
-        snprintf(err, errsz,
-                 "--set %s: bad syntax (allowed: --set section.key=value, e.g. --set "
-                 "wind.speed_mps=5)",
-                 a);
-        return 2;
-    }
-    char section[64], key[96];
-    size_t ls = (size_t)(dot - a), lk = (size_t)(eq - dot - 1);
-    if (ls >= sizeof section || lk >= sizeof key) {
-        snprintf(err, errsz, "--set %s: name too long", a);
-        return 2;
-    }
-    memcpy(section, a, ls);
-    section[ls] = 0;
-    memcpy(key, dot + 1, lk);
-    key[lk] = 0;
-    const char *value = eq + 1;
-    char why[256], allowed[256];
-    const cs_param_info *p = cs_param_find(section, key);
-    if (!p) {
-        suggest(section, key, why, sizeof why);
-        snprintf(err, errsz, "--set %s: [%s] %s = %s: unknown key (%s)", a, section, key, value,
-                 why);
-        return 2;
-    }
-    if (param_assign(m, p, value, why, sizeof why)) {
-        cs_param_allowed(p, allowed, sizeof allowed);
-        snprintf(err, errsz, "--set %s: [%s] %s = %s: %s (allowed: %s)", a, section, key, value,
-                 why, allowed);
-        return 2;
-    }
-    return cs_model_validate(m, err, errsz);
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+           c == '_';
 }
 
-int cs_model_validate(const cs_model *m, char *err, size_t errsz)
+/* Rest of a line after a header or value: empty or a comment. */
+static int only_comment(const char *s, size_t n)
 {
-    const cs_table *a = &m->parachute_alpha_deg;
-    if (m->parachute_cd_table.n != a->n || m->parachute_cm_table.n != a->n) {
-        snprintf(err, errsz,
-                 "%s: [parachute] cd_table/cm_table have %d/%d entries but alpha_deg has %d "
-                 "(allowed: the same count)",
-                 m->source, m->parachute_cd_table.n, m->parachute_cm_table.n, a->n);
-        return 2;
-    }
-    if (a->n < 2) {
-        snprintf(err, errsz, "%s: [parachute] alpha_deg: need at least 2 breakpoints",
-                 m->source);
-        return 2;
-    }
-    for (int i = 1; i < a->n; i++)
-        if (!(a->v[i] > a->v[i - 1])) {
-            snprintf(err, errsz,
-                     "%s: [parachute] alpha_deg: entry %d (%g) is not above entry %d (allowed: "
-                     "strictly increasing)",
-                     m->source, i + 1, a->v[i], i);
+    trim(&s, &n);
+    return n == 0 || s[0] == ';' || s[0] == '#';
+}
+
+/* Parse one model text into m (over its current contents). name: file name in messages. */
+static int parse_text(cs_model *m, const char *name, const char *text, size_t len, char *err,
+                      size_t errsz)
+{
+    char section[64] = "";
+    int have_section = 0, section_ok = 0;
+    size_t pos = 0;
+    int line = 0;
+    if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3)) pos = 3; /* UTF-8 byte-order mark */
+    static const char *k_forms =
+        "allowed: '[section]', 'key = value', '; comment' or '# comment'";
+    while (pos < len) {
+        line++;
+        const char *nl = memchr(text + pos, '\n', len - pos);
+        size_t end = nl ? (size_t)(nl - text) : len;
+        const char *s = text + pos;
+        size_t n = end - pos;
+        pos = nl ? end + 1 : len;
+        if (n && s[n - 1] == '\r') n--; /* CRLF */
+        long bad = control_at(s, n);
+        if (bad >= 0) {
+            unsigned char c = (unsigned char)s[bad];
+            if (c == 0)
+                snprintf(err, errsz,
+                         "%s:%d: NUL byte at column %ld (allowed: text; a model file has no "
+                         "NUL bytes)",
+                         name, line, bad + 1);
+            else
+                snprintf(err, errsz,
+                         "%s:%d: control character 0x%02x at column %ld (allowed: printable "
+                         "text and tabs)",
+                         name, line, c, bad + 1);
             return 2;
         }
+        trim(&s, &n);
+        if (n == 0 || s[0] == ';' || s[0] == '#') continue;
+        char q[96];
+        if (s[0] == '[') {
+            const char *close = memchr(s, ']', n);
+            if (!close) {
+                quote(q, sizeof q, s, n, 60);
+                snprintf(err, errsz, "%s:%d: malformed section header '%s': no ']' (%s)", name,
+                         line, q, k_forms);
+                return 2;
+            }
+            const char *nm = s + 1;
+            size_t nn = (size_t)(close - nm);
+            trim(&nm, &nn);
+            size_t rest = n - (size_t)(close + 1 - s);
+            if (!only_comment(close + 1, rest)) {
+                quote(q, sizeof q, close + 1, rest, 40);
+                snprintf(err, errsz,
+                         "%s:%d: malformed section header: '%s' after ']' (%s; a header may be "
+                         "followed by a comment only)",
+                         name, line, q, k_forms);
+                return 2;
+            }
+            int okc = nn > 0 && nn < sizeof section;
+            for (size_t i = 0; okc && i < nn; i++) okc = is_name_char(nm[i]);
+            quote(q, sizeof q, nm, nn, 60);
+            if (!okc) {
+                char help[700];
+                section_help("", help, sizeof help);
+                snprintf(err, errsz, "%s:%d: [%s]: malformed section name (%s)", name, line, q,
+                         help);
+                return 2;
+            }
+            memcpy(section, nm, nn);
+            section[nn] = 0;
+            have_section = 1;
+            section_ok = section_known(section);
+            if (!section_ok) {
+                char help[700];
+                section_help(section, help, sizeof help);
+                snprintf(err, errsz, "%s:%d: [%s]: unknown section (%s)", name, line, section,
+                         help);
+                return 2;
+            }
+            continue;
+        }
+        const char *eq = memchr(s, '=', n);
+        if (!eq) {
+            quote(q, sizeof q, s, n, 60);
+            snprintf(err, errsz, "%s:%d: malformed line '%s' (%s)", name, line, q, k_forms);
+            return 2;
+        }
+        const char *key = s;
+        size_t kn = (size_t)(eq - s);
+        trim(&key, &kn);
+        int okk = kn > 0 && kn < 64;
+        for (size_t i = 0; okk && i < kn; i++) okk = is_name_char(key[i]);
+        if (!okk) {
+            quote(q, sizeof q, key, kn, 60);
+            snprintf(err, errsz,
+                     "%s:%d: malformed key '%s' (allowed: letters, digits and '_'; %s)", name,
+                     line, q, k_forms);
+            return 2;
+        }
+        char k[64];
+        memcpy(k, key, kn);
+        k[kn] = 0;
+        /* value: up to an inline comment (';' or '#' at the start or after a space) */
+        const char *v = eq + 1;
+        size_t vn = n - (size_t)(v - s);
+        for (size_t i = 0; i < vn; i++)
+            if ((v[i] == ';' || v[i] == '#') && (i == 0 || is_ws(v[i - 1]))) {
+                vn = i;
+                break;
+            }
+        trim(&v, &vn);
+        char qv[96];
+        quote(qv, sizeof qv, v, vn, 80);
+        if (!have_section) {
+            char help[700];
+            section_help("", help, sizeof help);
+            snprintf(err, errsz,
+                     "%s:%d: %s = %s: key before any [section] header (%s)", name, line, k, qv,
+                     help);
+            return 2;
+        }
+        const cs_param_info *p = cs_param_find(section, k);
+        char why[300], allowed[300];
+        if (!p) {
+            suggest_key(section, k, why, sizeof why);
+            snprintf(err, errsz, "%s:%d: [%s] %s = %s: unknown key (%s)", name, line, section,
+                     k, qv, why);
+            return 2;
+        }
+        size_t id = (size_t)(p - k_params);
+        if (m->line[id] > 0) {
+            snprintf(err, errsz, "%s:%d: [%s] %s = %s: duplicate key (first set on line %d)",
+                     name, line, section, k, qv, m->line[id]);
+            return 2;
+        }
+        if (param_assign(m, p, v, vn, why, sizeof why)) {
+            cs_param_allowed(p, allowed, sizeof allowed);
+            snprintf(err, errsz, "%s:%d: [%s] %s = %s: %s (allowed: %s)", name, line, section, k,
+                     qv, why, allowed);
+            return 2;
+        }
+        m->line[id] = line;
+    }
     return 0;
 }
 
+int cs_model_load_text(cs_model *m, const char *name, const char *text, size_t len, char *err,
+                       size_t errsz)
+{
+    cs_model_default(m);
+    snprintf(m->source, sizeof m->source, "%s", name);
+    int r = parse_text(m, name, text, len, err, errsz);
+    if (r) return r;
+    model_name_from_path(m, name);
+    return cs_model_validate(m, err, errsz);
+}
+
+static const char *file_kind(mode_t mode)
+{
+    if (S_ISDIR(mode)) return "a directory";
+    if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+    if (S_ISCHR(mode)) return "a character device";
+    if (S_ISBLK(mode)) return "a block device";
+    if (S_ISSOCK(mode)) return "a socket";
+    return "not a regular file";
+}
+
+int cs_model_load(cs_model *m, const char *path, char *err, size_t errsz)
+{
+    cs_model_default(m);
+    /* O_NONBLOCK: opening a FIFO must not wait for a writer */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) {
+        snprintf(err, errsz, "%s: cannot open model file: %s", path, strerror(errno));
+        return 2;
+    }
+    struct stat st;
+    if (fstat(fd, &st) != 0) {
+        snprintf(err, errsz, "%s: cannot read model file: %s", path, strerror(errno));
+        close(fd);
+        return 2;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        snprintf(err, errsz, "%s: is %s, not a model file (allowed: a regular INI file)", path,
+                 file_kind(st.st_mode));
+        close(fd);
+        return 2;
+    }
+    if (st.st_size > (off_t)MAX_FILE_BYTES) {
+        snprintf(err, errsz, "%s: model file too large (%lld bytes; allowed: up to %u bytes)",
+                 path, (long long)st.st_size, MAX_FILE_BYTES);
+        close(fd);
+        return 2;
+    }
+    size_t cap = (size_t)st.st_size + 1, len = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        snprintf(err, errsz, "%s: out of memory reading the model file", path);
+        close(fd);
+        return 2;
+    }
+    for (;;) {
+        if (len == cap) { /* the file grew while we read it */
+            if (cap > MAX_FILE_BYTES) {
+                snprintf(err, errsz, "%s: model file too large (allowed: up to %u bytes)",
+                         path, MAX_FILE_BYTES);
+                free(buf);
+                close(fd);
+                return 2;
+            }
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) {
+                snprintf(err, errsz, "%s: out of memory reading the model file", path);
+                free(buf);
+                close(fd);
+                return 2;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        ssize_t r = read(fd, buf + len, cap - len);
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) {
+            snprintf(err, errsz, "%s: read error: %s", path, strerror(errno));
+            free(buf);
+            close(fd);
+            return 2;
+        }
+        if (r == 0) break;
+        len += (size_t)r;
+    }
+    close(fd);
+    int rc = cs_model_load_text(m, path, buf, len, err, errsz);
+    free(buf);
+    return rc;
+}
+
+/* ---- --set -------------------------------------------------------------------------- */
+int cs_model_set_all(cs_model *m, const char *const *sets, int n, char *err, size_t errsz)
+{
+    cs_model t = *m;
+    int set_of[CS_P_COUNT];
+    for (size_t i = 0; i < N_PARAMS; i++) set_of[i] = -1;
+    static const char *k_syntax =
+        "bad syntax (allowed: --set section.key=value, e.g. --set wind.speed_mps=5)";
+    for (int i = 0; i < n; i++) {
+        const char *a = sets[i];
+        const char *eq = strchr(a, '=');
+        if (!eq) {
+            snprintf(err, errsz, "--set %s: %s", a, k_syntax);
+            return 2;
+        }
+        const char *nm = a;
+        size_t nn = (size_t)(eq - a);
+        trim(&nm, &nn);
+        const char *dot = memchr(nm, '.', nn);
+        if (!dot || dot == nm || dot + 1 == nm + nn) {
+            snprintf(err, errsz, "--set %s: %s", a, k_syntax);
+            return 2;
+        }
+        const char *sec = nm, *key = dot + 1;
+        size_t sn = (size_t)(dot - nm), kn = nn - sn - 1;
+        trim(&sec, &sn);
+        trim(&key, &kn);
+        char section[64], k[64];
+        if (sn == 0 || kn == 0 || sn >= sizeof section || kn >= sizeof k) {
+            snprintf(err, errsz, "--set %s: %s", a, k_syntax);
+            return 2;
+        }
+        memcpy(section, sec, sn);
+        section[sn] = 0;
+        memcpy(k, key, kn);
+        k[kn] = 0;
+        const char *v = eq + 1;
+        size_t vn = strlen(v);
+        long bad = control_at(v, vn);
+        if (bad >= 0) {
+            snprintf(err, errsz,
+                     "--set %s: control character 0x%02x in the value (allowed: printable text)",
+                     a, (unsigned char)v[bad]);
+            return 2;
+        }
+        trim(&v, &vn);
+        char qv[96], why[300], allowed[700];
+        quote(qv, sizeof qv, v, vn, 80);
+        if (!section_known(section)) {
+            section_help(section, allowed, sizeof allowed);
+            snprintf(err, errsz, "--set %s: [%s]: unknown section (%s)", a, section, allowed);
+            return 2;
+        }
+        const cs_param_info *p = cs_param_find(section, k);
+        if (!p) {
+            suggest_key(section, k, why, sizeof why);
+            snprintf(err, errsz, "--set %s: [%s] %s = %s: unknown key (%s)", a, section, k, qv,
+                     why);
+            return 2;
+        }
+        if (param_assign(&t, p, v, vn, why, sizeof why)) {
+            cs_param_allowed(p, allowed, sizeof allowed);
+            snprintf(err, errsz, "--set %s: [%s] %s = %s: %s (allowed: %s)", a, section, k, qv,
+                     why, allowed);
+            return 2;
+        }
+        size_t id = (size_t)(p - k_params);
+        set_of[id] = i;
+        t.line[id] = -1;
+    }
+    origin_ctx o = {&t, sets, set_of};
+    int r = validate(&o, err, errsz);
+    if (r) return r;
+    *m = t;
+    return 0;
+}
+
+int cs_model_set(cs_model *m, const char *assignment, char *err, size_t errsz)
+{
+    const char *one[1] = {assignment};
+    return cs_model_set_all(m, one, 1, err, errsz);
+}
+
+/* ---- printing ----------------------------------------------------------------------- */
 void cs_param_format(const cs_model *m, const cs_param_info *p, char *buf, size_t n)
 {
     const char *base = (const char *)m + p->offset;
     switch (p->type) {
     case CS_PT_REAL: snprintf(buf, n, "%.10g", *(const double *)base); break;
-    case CS_PT_INT: snprintf(buf, n, "%d", *(const int *)base); break;
+    case CS_PT_INT:
+    case CS_PT_BOOL: snprintf(buf, n, "%d", *(const int *)base); break;
     case CS_PT_ENUM: cs_enum_word(p, *(const int *)base, buf, n); break;
     case CS_PT_TABLE: {
         const cs_table *t = (const cs_table *)base;
@@ -463,6 +929,17 @@ void cs_param_format(const cs_model *m, const cs_param_info *p, char *buf, size_
         break;
     }
     }
+}
+
+/* Copy s into d, escaping '|' for a markdown table cell. */
+static void md_escape(char *d, size_t dn, const char *s)
+{
+    size_t l = 0;
+    for (const char *c = s; *c && l + 3 < dn; c++) {
+        if (*c == '|') d[l++] = '\\';
+        d[l++] = *c;
+    }
+    d[l] = 0;
 }
 
 void cs_model_print(FILE *f, const cs_model *m, int md)
@@ -481,21 +958,9 @@ void cs_model_print(FILE *f, const cs_model *m, int md)
         char full[160];
         snprintf(full, sizeof full, "%s.%s", p->section, p->key);
         if (md) {
-            /* escape | in enum words */
-            char aw[300];
-            size_t l = 0;
-            for (const char *c = allowed; *c && l + 3 < sizeof aw; c++) {
-                if (*c == '|') aw[l++] = '\\';
-                aw[l++] = *c;
-            }
-            aw[l] = 0;
-            char vw[1100];
-            l = 0;
-            for (const char *c = val; *c && l + 3 < sizeof vw; c++) {
-                if (*c == '|') vw[l++] = '\\';
-                vw[l++] = *c;
-            }
-            vw[l] = 0;
+            char aw[300], vw[1100];
+            md_escape(aw, sizeof aw, allowed);
+            md_escape(vw, sizeof vw, val);
             fprintf(f, "| `%s` | %s | %s | %s | %s |\n", full, vw, p->unit, aw, p->doc);
         } else {
             fprintf(f, "%-34s %-14s %-8s %-28s %s\n", full, val, p->unit, allowed, p->doc);
@@ -505,7 +970,7 @@ void cs_model_print(FILE *f, const cs_model *m, int md)
 
 int cs_model_write_ini(FILE *f, const cs_model *m)
 {
-    char val[1024], allowed[256];
+    char val[1024];
     const char *last = "";
     fprintf(f, "; chutesim model, every parameter resolved (source: %s)\n", m->source);
     for (size_t i = 0; i < N_PARAMS; i++) {
@@ -515,7 +980,6 @@ int cs_model_write_ini(FILE *f, const cs_model *m)
             last = p->section;
         }
         cs_param_format(m, p, val, sizeof val);
-        cs_param_allowed(p, allowed, sizeof allowed);
         fprintf(f, "%s = %s\n", p->key, val);
     }
     return ferror(f) ? -1 : 0;

@@ -46,7 +46,7 @@ cs_aero *cs_aero_create(const cs_model *m, char *err, size_t errsz)
     a->cd0 = m->parachute_cd0;
     for (int i = 0; i < al->n; i++) a->x[i] = al->v[i];
     gsl_set_error_handler_off();
-    int need_tn = m->parachute_aero_model == 1;
+    int need_tn = m->parachute_aero_model == CS_AERO_TANGENTIAL_NORMAL;
     for (int k = 0; k < T_N; k++) {
         if (k >= T_CT && !need_tn) continue;
         if (tb[k]->n != al->n) {
@@ -109,7 +109,7 @@ void cs_aero_canopy(const cs_model *m, const cs_aero *a, const double va[3], con
     double be = atan2(vb, sqrt(ua * ua + wa * wa)) * (180 / M_PI);
     if (alpha_sp_deg) *alpha_sp_deg = asp;
     double q = 0.5 * rho * V2, qs = q * S0 * frac;
-    if (m->parachute_aero_model == 1) {
+    if (m->parachute_aero_model == CS_AERO_TANGENTIAL_NORMAL) {
         /* tangential along the axis, normal along the cross-flow direction */
         double ct = cs_aero_ct(a, asp), cn = cs_aero_cn(a, asp);
         double fp[3], fl = 0;

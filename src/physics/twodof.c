@@ -25,7 +25,7 @@ void cs_2dof_input_default(const cs_model *m, cs_2dof_input *in)
     in->log_hz = m->sim_log_hz;
     in->t_max_s = m->scenario_duration_s;
     in->gravity = 1;
-    in->payload_drag = m->sim_payload_drag > 0.5;
+    in->payload_drag = m->sim_payload_drag;
     in->keep_samples = 1;
     in->stop_at_ground = 1;
 }
