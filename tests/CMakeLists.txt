@@ -18,6 +18,8 @@ add_executable(test_param_sweep test_param_sweep.c)
 target_link_libraries(test_param_sweep PRIVATE cs_dynamics cs_physics cs_output cs_model m)
 add_test(NAME test_param_sweep COMMAND test_param_sweep)
 set_tests_properties(test_param_sweep PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+add_test(NAME test_model_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_model_cli.sh ${CMAKE_BINARY_DIR}/chutesim)
+set_tests_properties(test_model_cli PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
 add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh ${CMAKE_BINARY_DIR}/chutesim)
 set_tests_properties(test_cli PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 

@@ -5,7 +5,7 @@
  * Table-driven from params.def (cs_params()), so a new key is swept without editing this.
  *
  * Each case runs in a child process (CS_SWEEP_JOBS at a time, default 2) on a short
- * mission (failure at 0.1 s, door at 0.15 s, 3 s long; see k_base) and must:
+ * mission (failure at 0.1 s, door at 0.15 s, 2.5-3 s long; see k_base) and must:
  *   - not die by a signal (ODE aborts, segfaults) nor exceed CS_SWEEP_CASE_S seconds;
  *   - either be refused when the model is built (exit 2 class: a message starting with the
  *     --set that is wrong and giving the allowed range), or run;
@@ -38,16 +38,28 @@ void cs_progress(const char *what, double frac, int done)
     (void)what, (void)frac, (void)done;
 }
 
-/* the short mission every case starts from; the key under test is applied after it */
+/* The short mission every case starts from; the key under test is applied after it.
+ * Lumped: 3 s (line stretch at ~1.7 s, then snatch and most of the inflation).
+ * Multibody: 2.5 s and 4 segments per line (default 8), to keep the sweep near a minute on
+ * two cores; multibody.segments itself is swept at its own minimum and maximum. */
 static const char *const k_base[] = {"scenario.duration_s=3", "scenario.failure_time_s=0.1",
                                      "scenario.deploy_time_s=0.15"};
+static const char *const k_base_mb[] = {"scenario.duration_s=2.5", "multibody.segments=4"};
 #define N_BASE (sizeof k_base / sizeof k_base[0])
+#define N_BASE_MB (sizeof k_base_mb / sizeof k_base_mb[0])
 
-/* Cases that would take minutes at the base mission get a shorter one (still >= 0.1 s). */
+/* Cases that would take minutes at the base mission get a shorter one: 1.8-1.9 s still
+ * covers line stretch (~1.7 s) and the snatch (the hardest part for the solver); sim.step_s = 1e-6 makes
+ * 1e5 steps in 0.1 s. */
 static const struct {
     const char *set, *extra;
 } k_short[] = {
     {"sim.step_s=1e-06", "scenario.duration_s=0.1"},
+    {"multibody.segments=32", "scenario.duration_s=1.8"},
+    {"multibody.iterations=1000", "scenario.duration_s=1.9"},
+    {"multibody.substeps=16", "scenario.duration_s=1.9"},
+    {"parachute.line_count=64", "scenario.duration_s=1.9"},
+    {"sim.log_hz=10000", "scenario.duration_s=1.9"},
 };
 
 /* Expected failures: engine-side causes outside src/model (key=value, dynamics). */
@@ -60,7 +72,17 @@ static const struct {
 typedef struct {
     char set[1200];
     const char *dynamics;
+    char raw[128]; /* optional: a real key written into the model after validation */
 } sweep_case;
+
+/* Beyond the validation: values it refuses, written into the struct, must still end in a
+ * clean divergence (no NaN in the files, the non-finite force named, no step advice).
+ * payload_side_m = 5 makes the lumped line angle NaN (sin gamma < -1). */
+static const struct {
+    const char *raw, *dynamics;
+} k_raw[] = {
+    {"uav.payload_side_m=5", "lumped"},
+};
 
 static sweep_case *g_cases;
 static int g_ncases, g_cap;
@@ -74,11 +96,18 @@ static void add_case(const char *set, const char *dyn)
     }
     snprintf(g_cases[g_ncases].set, sizeof g_cases[g_ncases].set, "%s", set);
     g_cases[g_ncases].dynamics = dyn;
+    g_cases[g_ncases].raw[0] = 0;
     g_ncases++;
 }
 
 static void build_cases(void)
 {
+    for (size_t i = 0; i < sizeof k_raw / sizeof k_raw[0]; i++) {
+        char a[200];
+        snprintf(a, sizeof a, "raw:%s", k_raw[i].raw);
+        add_case(a, k_raw[i].dynamics);
+        snprintf(g_cases[g_ncases - 1].raw, sizeof g_cases[g_ncases - 1].raw, "%s", k_raw[i].raw);
+    }
     static const char *dyn[] = {"lumped", "multibody"};
     size_t n;
     const cs_param_info *p = cs_params(&n);
@@ -172,10 +201,12 @@ static int run_case(const sweep_case *c, const char *dir, FILE *res)
         fprintf(res, "FAIL model: %s\n", err);
         return 1;
     }
-    const char *sets[8];
+    const char *sets[12];
     int n = 0;
     for (size_t i = 0; i < N_BASE; i++) sets[n++] = k_base[i];
-    sets[n++] = c->set;
+    if (!strcmp(c->dynamics, "multibody"))
+        for (size_t i = 0; i < N_BASE_MB; i++) sets[n++] = k_base_mb[i];
+    if (!c->raw[0]) sets[n++] = c->set;
     for (size_t i = 0; i < sizeof k_short / sizeof k_short[0]; i++)
         if (!strcmp(k_short[i].set, c->set)) sets[n++] = k_short[i].extra;
     if (cs_model_set_all(&m, sets, n, err, sizeof err)) {
@@ -187,6 +218,17 @@ static int run_case(const sweep_case *c, const char *dir, FILE *res)
         }
         fprintf(res, "FAIL refused without naming the --set and the allowed range: %s\n", err);
         return 1;
+    }
+    if (c->raw[0]) { /* a value the validation refuses, set behind its back */
+        const cs_param_info *p = NULL;
+        char sec[64], key[64];
+        double v;
+        if (sscanf(c->raw, "%63[^.].%63[^=]=%lf", sec, key, &v) == 3) p = cs_param_find(sec, key);
+        if (!p || p->type != CS_PT_REAL) {
+            fprintf(res, "FAIL bad raw case %s\n", c->raw);
+            return 1;
+        }
+        *(double *)((char *)&m + p->offset) = v;
     }
     cs_sim_options o;
     cs_sim_options_default(&o);
@@ -234,6 +276,10 @@ static int run_case(const sweep_case *c, const char *dir, FILE *res)
                     rc ? msg : "run ok");
             return 1;
         }
+    }
+    if (rc == 0 && c->raw[0]) {
+        fprintf(res, "FAIL raw case ran (expected a divergence)\n");
+        return 1;
     }
     if (rc == 0) {
         fprintf(res, "OK t=%.3f s\n", t_end);

@@ -369,11 +369,18 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
     const char *advice = d->fault || big != big || isinf(big)
                              ? "a force law gave a non-finite value: check the model's geometry "
                                "and coefficients (a smaller sim.step_s will not help)"
-                             : "try a smaller sim.step_s";
+                             : "try a smaller sim.step_s (if it diverges at the same time, the "
+                               "model itself is unstable: check the canopy tables and "
+                               "coefficients)";
+    char force[48];
+    if (isfinite(big))
+        snprintf(force, sizeof force, "%.3g N", big);
+    else
+        snprintf(force, sizeof force, "non-finite");
     snprintf(s->msg, sizeof s->msg,
-             "diverged at t = %.4f s (%s, phase %s): %s; body: %s; largest force: %s (%.3g N); "
+             "diverged at t = %.4f s (%s, phase %s): %s; body: %s; largest force: %s (%s); "
              "speed %.3g m/s, rate %.3g rad/s, energy %.3g J; %s",
-             s->t, s->o.dynamics, cs_phase_name(s->phase), bad, body, which, big, norm3(d->vel),
+             s->t, s->o.dynamics, cs_phase_name(s->phase), bad, body, which, force, norm3(d->vel),
              norm3(d->omega_body), d->energy_J, advice);
     return -1;
 }
@@ -542,7 +549,8 @@ int cs_sim_step(cs_sim *s)
     s->t = s->step * dt;
     cs_dyn_sample *d = &s->st;
     if (guard(s, d)) {
-        log_row(s, s->t, d);
+        /* the last row shows the runaway; a non-finite one would put NaN in the CSV */
+        if (!strstr(s->msg, "non-finite")) log_row(s, s->t, d);
         s->status = -1;
         s->finished = 1;
         return -1;

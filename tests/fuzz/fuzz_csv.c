@@ -25,7 +25,9 @@ static char g_path[64];
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (!g_path[0]) {
-        snprintf(g_path, sizeof g_path, "/tmp/cs_fuzz_csv_%ld.csv", (long)getpid());
+        /* tmpfs when there is one: one file write per execution */
+        const char *d = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
+        snprintf(g_path, sizeof g_path, "%s/cs_fuzz_csv_%ld.csv", d, (long)getpid());
     }
     FILE *f = fopen(g_path, "wb");
     check(f != NULL);
@@ -61,7 +63,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         check(col != NULL || c.nrows == 0);
         free(col);
     }
-    check(cs_csv_col(&c, "no such column \x01") == -1);
+    check(cs_csv_col(&c, "no,such") == -1); /* a comma never survives into a name */
     cs_csv_free(&c);
     return 0;
 }
