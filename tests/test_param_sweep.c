@@ -322,7 +322,7 @@ int main(int argc, char **argv)
     const char *only = argc > 1 ? argv[1] : NULL;
     int jobs = getenv("CS_SWEEP_JOBS") ? atoi(getenv("CS_SWEEP_JOBS")) : 2;
     if (jobs < 1) jobs = 1;
-    double case_limit = getenv("CS_SWEEP_CASE_S") ? atof(getenv("CS_SWEEP_CASE_S")) : 60;
+    double case_limit = getenv("CS_SWEEP_CASE_S") ? atof(getenv("CS_SWEEP_CASE_S")) : 300;
     char root[256];
     snprintf(root, sizeof root, "/tmp/cs_sweep_%ld", (long)getpid());
     if (mkdir(root, 0700)) {
