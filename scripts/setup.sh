@@ -17,7 +17,7 @@ for a in "$@"; do
 done
 
 PKGS=(build-essential cmake pkg-config
-      libode-dev libosmesa6-dev libpng-dev libinih-dev libgsl-dev libcjson-dev
+      libode-dev libosmesa6-dev libpng-dev libgsl-dev libcjson-dev
       libplplot-dev plplot-driver-cairo libcmocka-dev libfreetype-dev fonts-dejavu-core
       gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev
       clang libclang-rt-14-dev gcovr python3)

@@ -1,4 +1,3 @@
-pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
@@ -7,7 +6,7 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 # model: parameter table, loader, overrides
 add_library(cs_model STATIC model/model.c)
 target_include_directories(cs_model PUBLIC model)
-target_link_libraries(cs_model PUBLIC PkgConfig::INIH m)
+target_link_libraries(cs_model PUBLIC m)
 
 # physics: atmosphere, wind, inflation, design, 2-DOF (no ODE here)
 file(GLOB CS_PHYSICS_SRC CONFIGURE_DEPENDS physics/*.c)
