@@ -8,7 +8,8 @@ set(REC_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/core/recovery.c
   ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params.c
   ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_geo.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_console.c)
 set(REC_CORE_SOURCES ${REC_CORE_SOURCES} CACHE INTERNAL "firmware core sources")
 
 add_library(rec_core STATIC ${REC_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params_info.c)
@@ -55,12 +56,13 @@ else()
     COMMAND ${AVR_SIZE} ${REC_AVR_ELF}
     DEPENDS ${REC_AVR_SOURCES}
       ${CMAKE_CURRENT_SOURCE_DIR}/core/recovery.h ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.h
+      ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_console.h
       ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params.def ${CMAKE_CURRENT_SOURCE_DIR}/hal/rec_hal.h
     COMMENT "avr-gcc: firmware/recovery.elf (ATmega328P, 16 MHz)"
     VERBATIM)
   add_custom_command(
     OUTPUT ${CMAKE_BINARY_DIR}/firmware/recovery.hex
-    COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom -R .mmcu ${REC_AVR_ELF} ${CMAKE_BINARY_DIR}/firmware/recovery.hex
+    COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom -R .mmcu -R .fuse -R .lock ${REC_AVR_ELF} ${CMAKE_BINARY_DIR}/firmware/recovery.hex
     DEPENDS ${REC_AVR_ELF}
     COMMENT "avr-objcopy: firmware/recovery.hex"
     VERBATIM)

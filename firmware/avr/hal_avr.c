@@ -18,6 +18,7 @@ static volatile uint16_t rc_width_us;
 static volatile uint8_t rc_have_rise, rc_seen;
 static volatile uint32_t rc_last_ms;
 static uint16_t servo_ticks; /* value last written to OCR1A */
+static uint8_t relay_last;   /* level last written to D7 */
 
 /* Timer0 compare A: 1 kHz millisecond clock. */
 ISR(TIMER0_COMPA_vect)
@@ -72,11 +73,30 @@ ISR(INT0_vect)
     EIMSK |= (1 << INT0);
 }
 
-void rec_hal_init(uint16_t servo_closed_us)
+/* MCUSR before it is cleared (the watchdog stays on after a watchdog reset otherwise). */
+static uint8_t mcusr_copy __attribute__((section(".noinit")));
+void rec_wdt_off_early(void) __attribute__((naked, used, section(".init3")));
+void rec_wdt_off_early(void)
+{
+    mcusr_copy = MCUSR;
+    MCUSR = 0;
+    wdt_disable();
+}
+
+uint8_t rec_hal_reset_flags(void)
+{
+    return mcusr_copy & 0x0FU;
+}
+
+void rec_hal_init(uint16_t servo_us, uint8_t relay)
 {
     cli();
-    /* outputs: relay D7 (PD7) low, LED D13 (PB5), servo D9 (PB1) */
-    PORTD &= (uint8_t) ~(1 << PD7);
+    /* outputs: relay D7 (PD7) as saved, LED D13 (PB5), servo D9 (PB1) */
+    relay_last = relay ? 1U : 0U;
+    if (relay)
+        PORTD |= (1 << PD7);
+    else
+        PORTD &= (uint8_t) ~(1 << PD7);
     DDRD |= (1 << PD7);
     DDRB |= (1 << PB5) | (1 << PB1);
     /* D2 input with pull-up off (receiver drives it) */
@@ -92,7 +112,7 @@ void rec_hal_init(uint16_t servo_closed_us)
      * written before the clock is started */
     TCCR1B = 0;
     ICR1 = T1_TOP;
-    servo_ticks = (uint16_t)(servo_closed_us * 2U);
+    servo_ticks = (uint16_t)(servo_us * 2U);
     OCR1A = servo_ticks; /* rec_hal_set_servo_us writes on change only */
     TCNT1 = 0;
     TCCR1A = (1 << COM1A1) | (1 << WGM11);
@@ -107,7 +127,7 @@ void rec_hal_init(uint16_t servo_closed_us)
     UCSR0A = (1 << U2X0);
     UBRR0 = 207;
     UCSR0C = (1 << UCSZ01) | (1 << UCSZ00);
-    UCSR0B = (1 << RXEN0) | (1 << RXCIE0);
+    UCSR0B = (1 << RXEN0) | (1 << RXCIE0) | (1 << TXEN0);
 
     /* INT0 on the rising edge first */
     EICRA = (1 << ISC01) | (1 << ISC00);
@@ -163,10 +183,10 @@ uint16_t rec_hal_rc_pulse_us(uint32_t now_ms)
  * simavr (1.6) from re-raising the OC1A pin from the PORTB latch on every LED write. */
 void rec_hal_set_relay(uint8_t on)
 {
-    static uint8_t last;
+    uint8_t last = relay_last;
     on = on ? 1U : 0U;
     if (on == last) return;
-    last = on;
+    relay_last = on;
     if (on)
         PORTD |= (1 << PD7);
     else
@@ -212,6 +232,30 @@ void rec_hal_set_led(uint8_t on)
 void rec_hal_eeprom_read(void *dst, uint16_t addr, uint16_t n)
 {
     eeprom_read_block(dst, (const void *)(uintptr_t)addr, n);
+}
+
+void rec_hal_eeprom_write(uint16_t addr, const void *src, uint16_t n)
+{
+    eeprom_update_block(src, (void *)(uintptr_t)addr, n);
+}
+
+uint16_t rec_hal_adc_bandgap(void)
+{
+    uint8_t i;
+    ADMUX = (uint8_t)((1 << REFS0) | 0x0EU); /* AVcc reference, channel 14 = 1.1 V bandgap */
+    for (i = 0; i < 2; i++) { /* the first conversion after the switch settles the mux */
+        ADCSRA |= (1 << ADSC);
+        while (ADCSRA & (1 << ADSC)) {
+        }
+    }
+    return ADC;
+}
+
+void rec_hal_uart_putc(char c)
+{
+    while (!(UCSR0A & (1 << UDRE0)))
+        wdt_reset();
+    UDR0 = (uint8_t)c;
 }
 
 void rec_hal_watchdog_enable(void)

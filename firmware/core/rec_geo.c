@@ -51,7 +51,12 @@ uint16_t rec_freefall_ms(uint16_t height_cm)
 
 uint16_t rec_batt_mv(const rec_params *p, uint16_t adc)
 {
-    uint32_t pin_mv = ((uint32_t)adc * p->adc_vref_mv) >> 10;
+    return rec_batt_mv_ref(p, adc, p->adc_vref_mv);
+}
+
+uint16_t rec_batt_mv_ref(const rec_params *p, uint16_t adc, uint16_t vref_mv)
+{
+    uint32_t pin_mv = ((uint32_t)adc * vref_mv) >> 10;
     uint32_t mv = pin_mv * p->batt_div_milli / 1000UL;
     return mv > 0xFFFFUL ? 0xFFFFU : (uint16_t)mv;
 }
@@ -64,4 +69,32 @@ int16_t rec_acc_mg(uint16_t adc, uint16_t zero, uint16_t cpg_x10)
     if (mg > 32767L) mg = 32767L;
     if (mg < -32767L) mg = -32767L;
     return (int16_t)mg;
+}
+
+uint16_t rec_vref_mv(const rec_params *p, uint16_t adc_bg)
+{
+    uint32_t v;
+    if (!adc_bg) return p->adc_vref_mv;
+    v = ((uint32_t)p->bandgap_mv * 1024UL + adc_bg / 2U) / adc_bg;
+    return v < 2700UL || v > 5500UL ? p->adc_vref_mv : (uint16_t)v;
+}
+
+uint8_t rec_cells_for_mv(uint16_t mv)
+{
+    uint16_t n;
+    if (mv < 2500U) return 0;
+    n = (uint16_t)((mv + 4249U) / 4250U);
+    return (uint8_t)(n > 6U ? 6U : n);
+}
+
+uint16_t rec_angle_deg(const int16_t a[3], const int16_t b[3])
+{
+    /* float on the 10 Hz tumble step only: |a x b| and a . b in int32, angle by atan2 */
+    int32_t cx = (int32_t)a[1] * b[2] - (int32_t)a[2] * b[1];
+    int32_t cy = (int32_t)a[2] * b[0] - (int32_t)a[0] * b[2];
+    int32_t cz = (int32_t)a[0] * b[1] - (int32_t)a[1] * b[0];
+    int32_t d = (int32_t)a[0] * b[0] + (int32_t)a[1] * b[1] + (int32_t)a[2] * b[2];
+    float c = sqrtf((float)cx * (float)cx + (float)cy * (float)cy + (float)cz * (float)cz);
+    if (c == 0.0f && d == 0) return 0;
+    return (uint16_t)(atan2f(c, (float)d) * (180.0f / 3.14159265f) + 0.5f);
 }

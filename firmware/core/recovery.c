@@ -1,7 +1,14 @@
-/* Recovery state machine, triggers and outputs. See recovery.h. */
+/* Recovery state machine, triggers and outputs. See recovery.h and firmware/README.md. */
 #include "recovery.h"
 
 #include <stddef.h>
+
+#include "rec_rom.h"
+
+#define REC_TUMBLE_STEP_MS 100U /* tumble: angle of the specific force over this step */
+#define REC_SINK_SPACING_MS 500U /* sink: one altitude sample per this */
+#define REC_FS_TOL_US 25U        /* RC failsafe width tolerance */
+#define REC_LED_CODE_MS 3000U    /* fault blink code period */
 
 /* --- event log --- */
 
@@ -15,6 +22,12 @@ static void log_event(rec_state *st, uint32_t now, uint8_t from, uint8_t to, uin
     st->ev_head = (uint8_t)((st->ev_head + 1U) % REC_EVENT_CAP);
     if (st->ev_count < REC_EVENT_CAP) st->ev_count++;
     if (st->ev_total < 0xFFFFU) st->ev_total++;
+}
+
+/* A non-transition event (from == to). */
+static void note(rec_state *st, uint32_t now, uint8_t cause)
+{
+    log_event(st, now, st->state, st->state, cause);
 }
 
 static void go(rec_state *st, uint32_t now, uint8_t to, uint8_t cause)
@@ -40,38 +53,39 @@ uint8_t rec_event_get(const rec_state *st, uint8_t i, rec_event *ev)
 
 /* --- names --- */
 
+static const char k_state_names[] REC_ROM =
+    "boot\0disarmed\0armed\0triggered\0motor_cut\0deploy\0deployed\0?";
+static const char k_cause_names[] REC_ROM =
+    "none\0boot_done\0takeoff_accel\0takeoff_speed\0takeoff_climb\0battery\0freefall\0"
+    "geofence\0ceiling\0operator\0gps_loss\0sequence\0home_set\0sink\0tumble\0landed\0"
+    "selftest\0reset_power\0reset_external\0reset_brownout\0reset_watchdog\0restored\0"
+    "batt_fault\0ee_defaults\0gps_lost\0gps_back\0home_late\0fence_off\0rc_failsafe\0?";
+
 const char *rec_state_name(uint8_t state)
 {
-    static const char *const names[] = {"boot",      "disarmed", "armed",   "triggered",
-                                        "motor_cut", "deploy",   "deployed"};
-    return state < sizeof names / sizeof names[0] ? names[state] : "?";
+    return rec_rom_str(k_state_names, state <= REC_ST_DEPLOYED ? state : REC_ST_DEPLOYED + 1U);
 }
 
 const char *rec_cause_name(uint8_t cause)
 {
-    static const char *const names[] = {
-        "none",     "boot_done", "takeoff_accel", "takeoff_speed", "takeoff_climb",
-        "battery",  "freefall",  "geofence",      "ceiling",       "operator",
-        "gps_loss", "sequence",  "home_set"};
-    return cause < sizeof names / sizeof names[0] ? names[cause] : "?";
+    return rec_rom_str(k_cause_names, cause < REC_CAUSE_COUNT ? cause : (uint8_t)REC_CAUSE_COUNT);
 }
 
 const char *rec_trigger_name(const rec_state *st)
 {
     switch (st->first_cause) {
     case REC_CAUSE_BATTERY:
-        return "battery";
     case REC_CAUSE_FREEFALL:
-        return "freefall";
+    case REC_CAUSE_SINK:
+    case REC_CAUSE_TUMBLE:
     case REC_CAUSE_GEOFENCE:
-    case REC_CAUSE_CEILING:
-        return "geofence";
     case REC_CAUSE_OPERATOR:
-        return "operator";
     case REC_CAUSE_GPS_LOSS:
-        return "gps_loss";
+        return rec_cause_name(st->first_cause);
+    case REC_CAUSE_CEILING:
+        return rec_cause_name(REC_CAUSE_GEOFENCE);
     default:
-        return "none";
+        return rec_cause_name(REC_CAUSE_NONE);
     }
 }
 
@@ -101,21 +115,40 @@ static void persist_reset(rec_persist *ps)
 
 /* --- init and GPS feed --- */
 
+static void zero(void *dst, size_t n)
+{
+    uint8_t *z = (uint8_t *)dst;
+    size_t i;
+    for (i = 0; i < n; i++)
+        z[i] = 0;
+}
+
+void rec_params_changed(const rec_params *p, rec_state *st)
+{
+    st->ff_persist_ms = rec_freefall_ms(p->ff_height_cm);
+}
+
 void rec_init(const rec_params *p, rec_state *st)
 {
-    uint8_t *z = (uint8_t *)st;
-    size_t i;
-    for (i = 0; i < sizeof *st; i++)
-        z[i] = 0;
+    zero(st, sizeof *st);
     st->state = REC_ST_BOOT;
     st->first_cause = REC_CAUSE_NONE;
-    st->ff_persist_ms = rec_freefall_ms(p->ff_height_cm);
+    rec_params_changed(p, st);
     rec_nmea_init(&st->nmea);
 }
 
+void rec_note_ee(rec_state *st, uint32_t now_ms, uint8_t ee_result)
+{
+    if (ee_result == REC_EE_OK) return;
+    st->faults |= REC_FAULT_EE;
+    note(st, now_ms, REC_CAUSE_EE_DEFAULTS);
+}
+
+/* Good fix: position and altitude, quality 1-5 (6 = dead reckoning / estimated, 7 manual,
+ * 8 simulation are not), enough satellites, HDOP small enough. */
 static uint8_t good_fix(const rec_params *p, const rec_gps *g)
 {
-    return g->has_pos_alt && g->quality >= 1 && g->sats >= p->gps_min_sats &&
+    return g->has_pos_alt && g->quality >= 1 && g->quality <= 5 && g->sats >= p->gps_min_sats &&
            g->hdop_x10 <= p->gps_max_hdop_x10;
 }
 
@@ -138,12 +171,171 @@ void rec_gps_feed_byte(rec_state *st, uint8_t c)
     }
 }
 
-/* --- triggers --- */
+/* --- reset survival --- */
+
+static uint16_t keep_sum(const rec_keep *k)
+{
+    const uint8_t *b = (const uint8_t *)k;
+    uint16_t s1 = 0x33, s2 = 0x99, i;
+    for (i = 0; i < (uint16_t)offsetof(rec_keep, sum); i++) {
+        s1 = (uint16_t)((s1 + b[i]) % 255U);
+        s2 = (uint16_t)((s2 + s1) % 255U);
+    }
+    return (uint16_t)((s2 << 8) | s1);
+}
+
+void rec_keep_save(const rec_state *st, rec_keep *k)
+{
+    uint8_t i;
+    zero(k, sizeof *k);
+    k->magic = REC_KEEP_MAGIC;
+    k->state = st->state;
+    k->first_cause = st->first_cause;
+    k->cells = st->cells;
+    k->home_set = st->home_set;
+    k->ground_set = st->ground_set;
+    k->home_lat_e7 = st->home_lat_e7;
+    k->home_lon_e7 = st->home_lon_e7;
+    k->home_alt_cm = st->home_alt_cm;
+    k->ground_alt_cm = st->ground_alt_cm;
+    for (i = 0; i < REC_EVENT_CAP; i++)
+        k->events[i] = st->events[i];
+    k->ev_head = st->ev_head;
+    k->ev_count = st->ev_count;
+    k->ev_total = st->ev_total;
+    k->sum = keep_sum(k);
+}
+
+uint8_t rec_keep_restore(const rec_params *p, rec_state *st, const rec_keep *k,
+                         uint8_t reset_flags, uint32_t now_ms)
+{
+    static const uint8_t causes[4] = {REC_CAUSE_RESET_POWER, REC_CAUSE_RESET_EXT,
+                                      REC_CAUSE_RESET_BROWNOUT, REC_CAUSE_RESET_WATCHDOG};
+    uint8_t ok = k->magic == REC_KEEP_MAGIC && k->sum == keep_sum(k) &&
+                 k->state <= REC_ST_DEPLOYED && k->ev_head < REC_EVENT_CAP &&
+                 k->ev_count <= REC_EVENT_CAP && !(reset_flags & REC_RST_POWER);
+    uint8_t i, to;
+    st->reset_flags = reset_flags;
+    if (ok) {
+        for (i = 0; i < REC_EVENT_CAP; i++)
+            st->events[i] = k->events[i];
+        st->ev_head = k->ev_head;
+        st->ev_count = k->ev_count;
+        st->ev_total = k->ev_total;
+    }
+    for (i = 0; i < 4; i++)
+        if (reset_flags & (1U << i)) note(st, now_ms, causes[i]);
+    if (!ok || k->state < REC_ST_ARMED) return 0;
+    /* a reset in flight: back to the saved state at once, no boot settle, no self-test */
+    st->started = 1;
+    st->boot_ms = now_ms;
+    st->first_cause = k->first_cause;
+    st->cells = k->cells;
+    st->home_set = k->home_set;
+    st->ground_set = k->ground_set;
+    st->home_lat_e7 = k->home_lat_e7;
+    st->home_lon_e7 = k->home_lon_e7;
+    st->home_alt_cm = k->home_alt_cm;
+    st->ground_alt_cm = k->ground_alt_cm;
+    st->moving = 1;
+    st->last_fix_ms = now_ms;
+    to = k->state == REC_ST_TRIGGERED ? REC_ST_MOTOR_CUT : k->state;
+    go(st, now_ms, to, REC_CAUSE_RESTORED);
+    if (to == REC_ST_ARMED) /* the launch hold-off is long over */
+        st->state_since_ms = now_ms - p->ff_holdoff_ms;
+    return 1;
+}
+
+/* --- measurements --- */
 
 static uint32_t sq32(uint16_t v)
 {
     return (uint32_t)v * v;
 }
+
+/* | |a| - 1 g | <= tol_mg (tol_mg <= 500 by the parameter ranges). */
+static uint8_t acc_at_rest(const rec_state *st, uint16_t tol_mg)
+{
+    return st->acc_sq_mg2 >= sq32((uint16_t)(1000U - tol_mg)) &&
+           st->acc_sq_mg2 <= sq32((uint16_t)(1000U + tol_mg));
+}
+
+/* Stores an altitude sample (>= 500 ms apart) and updates the descent-rate estimate. */
+static void sink_sample(const rec_params *p, rec_state *st, uint32_t now)
+{
+    uint8_t newest = (uint8_t)((st->sink_head + REC_SINK_SAMPLES - 1U) % REC_SINK_SAMPLES);
+    uint8_t i, idx;
+    if (st->sink_n == 0 || rec_elapsed(now, st->sink_t[newest], REC_SINK_SPACING_MS)) {
+        st->sink_t[st->sink_head] = now;
+        st->sink_alt[st->sink_head] = st->gps.alt_cm;
+        newest = st->sink_head;
+        st->sink_head = (uint8_t)((st->sink_head + 1U) % REC_SINK_SAMPLES);
+        if (st->sink_n < REC_SINK_SAMPLES) st->sink_n++;
+    }
+    /* the newest sample against the youngest one at least sink_window_ms older */
+    for (i = 1; i < st->sink_n; i++) {
+        uint32_t dt;
+        int32_t v;
+        idx = (uint8_t)((newest + REC_SINK_SAMPLES - i) % REC_SINK_SAMPLES);
+        dt = st->sink_t[newest] - st->sink_t[idx];
+        if (dt < p->sink_window_ms) continue;
+        v = (st->sink_alt[idx] - st->sink_alt[newest]) * 1000L / (int32_t)dt;
+        if (v > 32767L) v = 32767L;
+        if (v < -32767L) v = -32767L;
+        st->sink_cms = (int16_t)v;
+        st->sink_valid = 1;
+        return;
+    }
+}
+
+/* Tumble: the angle the measured specific-force vector turns per 100 ms step. Returns 1
+ * once the rate has stayed above tumble_rate_dps for tumble_persist_ms. */
+static uint8_t tumble_step(const rec_params *p, rec_state *st, uint32_t now)
+{
+    uint8_t i, enter = 0, leave = 0;
+    if (st->acc_sq_mg2 < sq32(p->tumble_min_mg)) {
+        st->tumble_ref = 0; /* direction undefined near 0 g */
+        persist_reset(&st->p_tumble);
+        return 0;
+    }
+    if (!st->tumble_ref) {
+        st->tumble_ref = 1;
+    } else if (rec_elapsed(now, st->tumble_ms, REC_TUMBLE_STEP_MS)) {
+        uint32_t dt = now - st->tumble_ms;
+        enter = (uint32_t)rec_angle_deg(st->tumble_v, st->acc_mg) * 1000UL >=
+                (uint32_t)p->tumble_rate_dps * dt;
+        leave = !enter;
+    } else {
+        return persist_step(&st->p_tumble, 0, 0, now, p->tumble_persist_ms);
+    }
+    for (i = 0; i < 3; i++)
+        st->tumble_v[i] = st->acc_mg[i];
+    st->tumble_ms = now;
+    return persist_step(&st->p_tumble, enter, leave, now, p->tumble_persist_ms);
+}
+
+/* RC pulse classification: lost or at the failsafe width is never a command, and a command
+ * needs a valid 'off' pulse first (a receiver that boots into failsafe high never fires). */
+static uint8_t op_step(const rec_params *p, rec_state *st, uint32_t now)
+{
+    uint16_t rc = st->rc_us;
+    uint8_t fs = p->rc_fs_us && rc + REC_FS_TOL_US >= p->rc_fs_us && rc <= p->rc_fs_us + REC_FS_TOL_US;
+    uint8_t valid = rc >= p->rc_min_us && rc <= p->rc_max_us && !fs;
+    uint8_t off = (uint32_t)rc + p->op_hyst_us <= p->op_thresh_us;
+    if (!valid) {
+        if (!st->rc_bad) note(st, now, REC_CAUSE_RC_FAILSAFE);
+        st->rc_bad = 1;
+        st->op_ready = 0;
+    } else {
+        st->rc_bad = 0;
+        if (off) st->op_ready = 1;
+    }
+    if (!p->op_thresh_us) return 0;
+    return persist_step(&st->p_op, valid && st->op_ready && rc > p->op_thresh_us, !valid || off,
+                        now, p->op_persist_ms);
+}
+
+/* --- state actions --- */
 
 static void fire(rec_state *st, uint32_t now, uint8_t cause)
 {
@@ -153,64 +345,143 @@ static void fire(rec_state *st, uint32_t now, uint8_t cause)
     go(st, now, REC_ST_MOTOR_CUT, REC_CAUSE_SEQUENCE);
 }
 
-static void arm(rec_state *st, uint32_t now, uint8_t cause)
+static void reset_flight_timers(rec_state *st)
 {
-    go(st, now, REC_ST_ARMED, cause);
-    st->last_fix_ms = now;
-    st->home_set = 0;
     persist_reset(&st->p_batt);
     persist_reset(&st->p_ff);
     persist_reset(&st->p_geo);
     persist_reset(&st->p_ceil);
     persist_reset(&st->p_op);
+    persist_reset(&st->p_sink);
+    persist_reset(&st->p_tumble);
+    persist_reset(&st->p_land);
+    persist_reset(&st->p_arm_acc);
+    persist_reset(&st->p_arm_gps);
+    st->launch = 0;
 }
 
-/* Take-off cues while DISARMED; arms on the first that persists. */
-static void check_takeoff(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok)
+static void arm(rec_state *st, uint32_t now, uint8_t cause)
 {
+    go(st, now, REC_ST_ARMED, cause);
+    st->last_fix_ms = now;
+    st->moving = 1;
+    st->fence_off = 0;
+    reset_flight_timers(st);
+}
+
+/* BOOT: accelerometer self-test on every sample (at rest, ~1 g, each axis in range, no rail);
+ * at the end the cell count. */
+static void boot_step(const rec_params *p, rec_state *st, const rec_inputs *in, uint32_t now)
+{
+    uint8_t i, ok = acc_at_rest(st, p->acc_test_mg);
+    for (i = 0; i < 3; i++) {
+        uint16_t c = in->adc[REC_ADC_ACC_X + i];
+        int16_t a = st->acc_mg[i];
+        if (c == 0 || c >= 1023U || a > (int16_t)(1000 + p->acc_test_mg) ||
+            a < -(int16_t)(1000 + p->acc_test_mg))
+            ok = 0;
+    }
+    if (!ok) st->faults |= REC_FAULT_ACC;
+    if (!rec_elapsed(now, st->boot_ms, p->boot_ms)) return;
+    if (p->batt_cells) {
+        uint32_t lo = 3000UL * p->batt_cells, hi = 4350UL * p->batt_cells;
+        st->cells = p->batt_cells;
+        if (st->batt_mv < lo || st->batt_mv > hi) {
+            st->faults |= REC_FAULT_BATT;
+            note(st, now, REC_CAUSE_BATT_FAULT);
+        }
+    } else {
+        st->cells = rec_cells_for_mv(st->batt_mv);
+        if (!st->cells) {
+            st->faults |= REC_FAULT_BATT;
+            note(st, now, REC_CAUSE_BATT_FAULT);
+        }
+    }
+    go(st, now, REC_ST_DISARMED,
+       (st->faults & REC_FAULT_ACC) ? REC_CAUSE_SELFTEST : REC_CAUSE_BOOT_DONE);
+}
+
+/* DISARMED: the ground reference (and home) settles on stationary good fixes; it tracks a
+ * slow drift (IIR 1/8 per fix) and restarts on a jump of more than arm_alt_cm / 2. */
+static void ground_step(const rec_params *p, rec_state *st, uint32_t now)
+{
+    int32_t d = st->gps.alt_cm - st->ground_alt_cm;
+    int32_t tol = (int32_t)(p->arm_alt_cm / 2U);
+    if (st->gps.speed_cms >= p->arm_speed_cms / 2U) return; /* moving: reference held */
+    if (!st->settle_run || d > tol || d < -tol) {
+        st->settle_run = 1;
+        st->ground_set = 0;
+        st->settle_ms = now;
+        st->ground_alt_cm = st->gps.alt_cm;
+    } else {
+        st->ground_alt_cm += d / 8;
+    }
+    st->gnd_lat_e7 = st->gps.lat_e7;
+    st->gnd_lon_e7 = st->gps.lon_e7;
+    if (rec_elapsed(now, st->settle_ms, p->gnd_settle_ms)) {
+        if (!st->ground_set) {
+            if (!st->home_set) note(st, now, REC_CAUSE_HOME_SET);
+            st->home_set = 1;
+        }
+        st->ground_set = 1;
+        st->home_lat_e7 = st->gnd_lat_e7;
+        st->home_lon_e7 = st->gnd_lon_e7;
+        st->home_alt_cm = st->ground_alt_cm;
+    }
+}
+
+/* Take-off while DISARMED: GPS speed (and climb over a settled ground reference) for
+ * arm_gps_ms, or a launch push confirmed by GPS speed within arm_confirm_ms. */
+static void check_takeoff(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok,
+                          uint8_t fresh)
+{
+    uint8_t fast = fresh && st->gps.speed_cms >= p->arm_speed_cms;
     uint8_t hi;
     if (p->arm_acc_mg) {
         hi = st->acc_sq_mg2 > sq32(p->arm_acc_mg);
-        if (persist_step(&st->p_arm_acc, hi, !hi, now, p->arm_acc_ms)) {
-            arm(st, now, REC_CAUSE_TAKEOFF_ACCEL);
-            return;
+        if (persist_step(&st->p_arm_acc, hi, !hi, now, p->arm_acc_ms) && !st->launch) {
+            st->launch = 1;
+            st->launch_ms = now;
         }
     }
-    if (p->arm_speed_cms && st->gps.new_speed) {
-        hi = st->gps.speed_cms >= p->arm_speed_cms;
-        if (persist_step(&st->p_arm_speed, hi, !hi, now, p->arm_gps_ms)) {
-            arm(st, now, REC_CAUSE_TAKEOFF_SPEED);
-            return;
-        }
+    if (st->launch && rec_elapsed(now, st->launch_ms, p->arm_confirm_ms)) st->launch = 0;
+    if (st->faults & REC_FAULT_ACC) return; /* self-test failed: never arms */
+    if (st->launch && fix_ok && fast) {
+        arm(st, now, REC_CAUSE_TAKEOFF_ACCEL);
+        return;
     }
     if (fix_ok) {
-        if (!st->ground_set) {
-            st->ground_set = 1;
-            st->ground_alt_cm = st->gps.alt_cm;
-        }
-        if (p->arm_alt_cm) {
-            hi = st->gps.alt_cm - st->ground_alt_cm >= (int32_t)p->arm_alt_cm;
-            if (persist_step(&st->p_arm_climb, hi, !hi, now, p->arm_gps_ms))
-                arm(st, now, REC_CAUSE_TAKEOFF_CLIMB);
-        }
+        uint8_t climb = !st->ground_set || !p->arm_alt_cm ||
+                        st->gps.alt_cm - st->ground_alt_cm >= (int32_t)p->arm_alt_cm;
+        hi = fast && climb;
+        if (persist_step(&st->p_arm_gps, hi, !hi, now, p->arm_gps_ms))
+            arm(st, now, st->ground_set && p->arm_alt_cm ? REC_CAUSE_TAKEOFF_CLIMB
+                                                          : REC_CAUSE_TAKEOFF_SPEED);
+    } else if (!fresh) {
+        persist_reset(&st->p_arm_gps);
     }
 }
 
-/* Triggers while ARMED, in priority order; returns the cause of the first that fires. */
-static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok)
+/* 'Flying or handled' (operator release allowed while disarmed): set when the box is not at
+ * rest for arm_acc_ms or GPS shows take-off speed; cleared after land_ms at rest with GPS
+ * still (6 x land_ms at rest without a fresh fix). */
+static void moving_step(const rec_params *p, rec_state *st, uint32_t now, uint8_t fresh,
+                        uint8_t rest, uint8_t still)
 {
-    uint8_t cause = REC_CAUSE_NONE;
-    uint8_t enter, leave;
-    uint16_t rc = st->rc_us;
+    uint8_t move = !rest || (fresh && st->gps.speed_cms >= p->arm_speed_cms);
+    uint8_t quiet = rest && (!fresh || still);
+    if (persist_step(&st->p_move, move, !move, now, p->arm_acc_ms)) st->moving = 1;
+    if (persist_step(&st->p_rest, quiet, !quiet, now,
+                     fresh ? (uint32_t)p->land_ms : 6UL * p->land_ms))
+        st->moving = 0;
+}
 
-    /* operator: RC pulse beyond the threshold; invalid / missing pulses clear it */
-    if (p->op_thresh_us) {
-        uint8_t valid = rc >= p->rc_min_us && rc <= p->rc_max_us;
-        enter = valid && rc > p->op_thresh_us;
-        leave = !valid || (uint32_t)rc + p->op_hyst_us <= p->op_thresh_us;
-        if (persist_step(&st->p_op, enter, leave, now, p->op_persist_ms))
-            cause = REC_CAUSE_OPERATOR;
-    }
+/* Triggers while ARMED, in priority order; returns the cause of the first that fires. */
+static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok,
+                              uint8_t fresh, uint8_t op)
+{
+    uint8_t cause = op ? REC_CAUSE_OPERATOR : REC_CAUSE_NONE;
+    uint8_t enter, leave;
 
     /* free fall: |a| below the threshold for sqrt(2h/g), not during the launch hold-off */
     if (p->ff_thresh_mg) {
@@ -224,22 +495,48 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
         }
     }
 
-    /* battery: filtered voltage below the cut-off, cleared above cut + hysteresis */
-    enter = st->batt_mv < p->batt_cut_mv;
-    leave = (uint32_t)st->batt_mv >= (uint32_t)p->batt_cut_mv + p->batt_hyst_mv;
-    if (persist_step(&st->p_batt, enter, leave, now, p->batt_persist_ms) && !cause)
-        cause = REC_CAUSE_BATTERY;
+    /* tumble: the specific-force vector turning in body axes (0.5-1 g of tumbling drag) */
+    if (p->tumble_rate_dps) {
+        if (!rec_elapsed(now, st->state_since_ms, p->ff_holdoff_ms)) {
+            st->tumble_ref = 0;
+            persist_reset(&st->p_tumble);
+        } else if (tumble_step(p, st, now) && !cause) {
+            cause = REC_CAUSE_TUMBLE;
+        }
+    }
 
-    /* home = first good fix after arming; geofence and ceiling evaluated on good fixes */
-    if (fix_ok) {
-        st->last_fix_ms = now;
-        if (!st->home_set) {
+    /* critical sink rate from GPS altitude, with a time check */
+    if (p->sink_rate_cms) {
+        enter = fresh && st->sink_valid && st->sink_cms > (int16_t)p->sink_rate_cms;
+        if (persist_step(&st->p_sink, enter, !enter, now, p->sink_persist_ms) && !cause)
+            cause = REC_CAUSE_SINK;
+    }
+
+    /* battery: filtered voltage below cells x cut-off, cleared above cells x (cut + hyst) */
+    if (p->batt_cell_cut_mv && st->cells) {
+        uint32_t cut = (uint32_t)st->cells * p->batt_cell_cut_mv;
+        enter = st->batt_mv < cut;
+        leave = st->batt_mv >= cut + (uint32_t)st->cells * p->batt_hyst_mv;
+        if (persist_step(&st->p_batt, enter, leave, now, p->batt_persist_ms) && !cause)
+            cause = REC_CAUSE_BATTERY;
+    }
+
+    /* home: the settled ground fix; without one the first fix within home_late_ms of arming
+     * (logged), else the fence is off (logged, LED code 5) */
+    if (!st->home_set && !st->fence_off) {
+        if (rec_elapsed(now, st->state_since_ms, p->home_late_ms)) {
+            st->fence_off = 1;
+            st->faults |= REC_FAULT_FENCE;
+            note(st, now, REC_CAUSE_FENCE_OFF);
+        } else if (fix_ok) {
             st->home_set = 1;
             st->home_lat_e7 = st->gps.lat_e7;
             st->home_lon_e7 = st->gps.lon_e7;
             st->home_alt_cm = st->gps.alt_cm;
-            log_event(st, now, st->state, st->state, REC_CAUSE_HOME_SET);
+            note(st, now, REC_CAUSE_HOME_LATE);
         }
+    }
+    if (fix_ok && st->home_set) {
         st->dist_m =
             rec_haversine_m(st->home_lat_e7, st->home_lon_e7, st->gps.lat_e7, st->gps.lon_e7);
         if (p->geo_radius_m) {
@@ -258,28 +555,57 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
         }
     }
 
-    /* GPS loss: no good fix for gps_loss_ms since arming or the last good fix */
-    if (p->gps_loss_policy == 1 && rec_elapsed(now, st->last_fix_ms, p->gps_loss_ms) && !cause)
-        cause = REC_CAUSE_GPS_LOSS;
+    /* GPS loss: no good fix for gps_loss_ms since arming or the last good fix. Policy 0
+     * says so (event, LED code 4: the geofence cannot be evaluated), policy 1 deploys. */
+    if (rec_elapsed(now, st->last_fix_ms, p->gps_loss_ms)) {
+        if (p->gps_loss_policy == 1) {
+            if (!cause) cause = REC_CAUSE_GPS_LOSS;
+        } else if (!st->gps_lost) {
+            st->gps_lost = 1;
+            st->faults |= REC_FAULT_GPS;
+            note(st, now, REC_CAUSE_GPS_LOST);
+        }
+    }
+
+    /* minimum release altitude over the settled ground reference (known altitude only);
+     * the operator is not held */
+    if (cause != REC_CAUSE_OPERATOR && p->alt_min_m && st->ground_set && fresh &&
+        st->gps.alt_cm - st->ground_alt_cm < (int32_t)p->alt_min_m * 100L)
+        cause = REC_CAUSE_NONE;
     return cause;
 }
 
 /* --- outputs --- */
 
-static uint8_t led_pattern(uint8_t state, uint32_t t)
+static uint8_t led_pattern(uint8_t state, uint8_t faults, uint32_t t, uint32_t now)
 {
     /* period, on-time in ms per state (see firmware/README.md) */
     static const uint16_t period[] = {100, 1000, 1000, 200, 200, 200, 1};
     static const uint16_t on[] = {50, 500, 100, 100, 100, 100, 1};
+    if (faults && state <= REC_ST_ARMED) {
+        /* fault code n: n blinks (200 ms on, 200 ms off) every 3 s */
+        uint8_t n = 1;
+        uint16_t ph = (uint16_t)(now % REC_LED_CODE_MS);
+        while (!(faults & 1U)) {
+            faults >>= 1;
+            n++;
+        }
+        return ph < 400U * n && ph % 400U < 200U;
+    }
     return (uint16_t)(t % period[state]) < on[state];
+}
+
+void rec_outputs_now(const rec_params *p, const rec_state *st, rec_outputs *out)
+{
+    out->relay = st->state >= REC_ST_TRIGGERED;
+    out->servo_pulse_us = st->state >= REC_ST_DEPLOY ? p->servo_open_us : p->servo_closed_us;
 }
 
 void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_outputs *out)
 {
     uint32_t now = in->now_ms;
-    uint8_t fix_ok = 0, cause;
-    uint16_t raw_mv;
-    int16_t ax, ay, az;
+    uint8_t fix_ok = 0, fresh, rest, still, op, cause, i;
+    uint16_t raw_mv, zero3[3];
 
     if (!st->started) {
         st->started = 1;
@@ -287,8 +613,9 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
         st->state_since_ms = now;
     }
 
-    /* battery: first-order IIR filter on mV (q8), alpha = 2^-shift */
-    raw_mv = rec_batt_mv(p, in->adc[REC_ADC_BATT]);
+    /* battery: AVcc from the bandgap, then a first-order IIR filter on mV (q8) */
+    st->vref_mv = rec_vref_mv(p, in->adc_bg);
+    raw_mv = rec_batt_mv_ref(p, in->adc[REC_ADC_BATT], st->vref_mv);
     if (!st->batt_init) {
         st->batt_init = 1;
         st->batt_filt_q8 = (uint32_t)raw_mv << 8;
@@ -299,30 +626,75 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
     }
     st->batt_mv = (uint16_t)((st->batt_filt_q8 + 128U) >> 8);
 
-    /* |a|^2 in mg^2 (compared with squared thresholds: no square root) */
-    ax = rec_acc_mg(in->adc[REC_ADC_ACC_X], p->acc_zero_x, p->acc_cpg_x10);
-    ay = rec_acc_mg(in->adc[REC_ADC_ACC_Y], p->acc_zero_y, p->acc_cpg_x10);
-    az = rec_acc_mg(in->adc[REC_ADC_ACC_Z], p->acc_zero_z, p->acc_cpg_x10);
-    st->acc_sq_mg2 =
-        (uint32_t)((int32_t)ax * ax) + (uint32_t)((int32_t)ay * ay) + (uint32_t)((int32_t)az * az);
+    /* acceleration (mg) and |a|^2 (compared with squared thresholds: no square root) */
+    zero3[0] = p->acc_zero_x;
+    zero3[1] = p->acc_zero_y;
+    zero3[2] = p->acc_zero_z;
+    st->acc_sq_mg2 = 0;
+    for (i = 0; i < 3; i++) {
+        uint16_t c = in->adc[REC_ADC_ACC_X + i];
+        int16_t a = rec_acc_mg(c, zero3[i], p->acc_cpg_x10);
+        st->acc_mg[i] = a;
+        st->acc_sq_mg2 += (uint32_t)((int32_t)a * a);
+        if (!st->acc_avg_q4[i]) st->acc_avg_q4[i] = (uint16_t)(c << 4);
+        st->acc_avg_q4[i] = (uint16_t)(st->acc_avg_q4[i] + (c << 4) / 16U - st->acc_avg_q4[i] / 16U);
+    }
     st->rc_us = in->rc_pulse_us;
 
+    /* GPS: a good fix refreshes; stale after gps_stale_ms (sink history dropped) */
     if (st->gps.new_fix) {
         fix_ok = good_fix(p, &st->gps);
-        if (fix_ok) st->gps.ever_fix = 1;
+        if (fix_ok) {
+            st->gps.ever_fix = 1;
+            st->fix_ms = now;
+            st->last_fix_ms = now;
+            if (st->gps_lost) {
+                st->gps_lost = 0;
+                st->faults &= (uint8_t)~REC_FAULT_GPS;
+                note(st, now, REC_CAUSE_GPS_BACK);
+            }
+        }
     }
+    fresh = st->gps.ever_fix && !rec_elapsed(now, st->fix_ms, p->gps_stale_ms);
+    if (!fresh) {
+        st->sink_n = 0;
+        st->sink_valid = 0;
+    } else if (fix_ok) {
+        sink_sample(p, st, now);
+    }
+    rest = acc_at_rest(st, p->land_acc_mg);
+    still = fresh && st->gps.speed_cms < p->land_speed_cms &&
+            (!st->sink_valid ||
+             (st->sink_cms < (int16_t)p->land_speed_cms && st->sink_cms > -(int16_t)p->land_speed_cms));
+
+    op = st->state == REC_ST_DISARMED || st->state == REC_ST_ARMED ? op_step(p, st, now) : 0;
 
     switch (st->state) {
     case REC_ST_BOOT:
-        if (rec_elapsed(now, st->boot_ms, p->boot_ms))
-            go(st, now, REC_ST_DISARMED, REC_CAUSE_BOOT_DONE);
+        boot_step(p, st, in, now);
         break;
     case REC_ST_DISARMED:
-        check_takeoff(p, st, now, fix_ok);
+        if (fix_ok) ground_step(p, st, now);
+        moving_step(p, st, now, fresh, rest, still);
+        if (op && st->moving) {
+            fire(st, now, REC_CAUSE_OPERATOR); /* operator release, independent of arming */
+            break;
+        }
+        check_takeoff(p, st, now, fix_ok, fresh);
         break;
     case REC_ST_ARMED:
-        cause = check_triggers(p, st, now, fix_ok);
-        if (cause) fire(st, now, cause);
+        cause = check_triggers(p, st, now, fix_ok, fresh, op);
+        if (cause) {
+            fire(st, now, cause);
+        } else if (p->land_speed_cms &&
+                   persist_step(&st->p_land, rest && still, !(rest && still), now, p->land_ms)) {
+            go(st, now, REC_ST_DISARMED, REC_CAUSE_LANDED);
+            reset_flight_timers(st);
+            persist_reset(&st->p_rest);
+            persist_reset(&st->p_move);
+            st->moving = 0;
+            st->settle_run = 0;
+        }
         break;
     case REC_ST_MOTOR_CUT:
         if (rec_elapsed(now, st->state_since_ms, p->cut_delay_ms))
@@ -338,7 +710,6 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
     st->gps.new_fix = 0;
     st->gps.new_speed = 0;
 
-    out->relay = st->state >= REC_ST_TRIGGERED;
-    out->servo_pulse_us = st->state >= REC_ST_DEPLOY ? p->servo_open_us : p->servo_closed_us;
-    out->led = led_pattern(st->state, now - st->state_since_ms);
+    rec_outputs_now(p, st, out);
+    out->led = led_pattern(st->state, st->faults, now - st->state_since_ms, now);
 }

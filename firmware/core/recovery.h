@@ -54,23 +54,52 @@ typedef enum {
     REC_ST_DEPLOYED = 6   /* latched until power-off */
 } rec_state_id;
 
-/* Causes attached to logged events. */
+/* Causes attached to logged events (append only: PIL reads the numbers). */
 typedef enum {
     REC_CAUSE_NONE = 0,
-    REC_CAUSE_BOOT_DONE,     /* boot_ms elapsed */
-    REC_CAUSE_TAKEOFF_ACCEL, /* launch acceleration */
-    REC_CAUSE_TAKEOFF_SPEED, /* GPS ground speed */
-    REC_CAUSE_TAKEOFF_CLIMB, /* GPS altitude gain */
+    REC_CAUSE_BOOT_DONE,     /* boot_ms elapsed, self-test passed */
+    REC_CAUSE_TAKEOFF_ACCEL, /* launch push confirmed by GPS speed */
+    REC_CAUSE_TAKEOFF_SPEED, /* GPS ground speed (no settled ground reference) */
+    REC_CAUSE_TAKEOFF_CLIMB, /* GPS ground speed and climb over the settled ground reference */
     REC_CAUSE_BATTERY,       /* trigger: main battery low */
     REC_CAUSE_FREEFALL,      /* trigger: free fall */
     REC_CAUSE_GEOFENCE,      /* trigger: distance from home */
     REC_CAUSE_CEILING,       /* trigger: altitude above home (reported as "geofence") */
     REC_CAUSE_OPERATOR,      /* trigger: RC command */
-    REC_CAUSE_GPS_LOSS,      /* trigger: no good fix for gps_loss_ms */
+    REC_CAUSE_GPS_LOSS,      /* trigger: no good fix for gps_loss_ms (policy 1) */
     REC_CAUSE_SEQUENCE,      /* deployment sequence step (relay, delay, servo) */
     REC_CAUSE_HOME_SET,      /* not a transition: home fixed (from == to) */
+    REC_CAUSE_SINK,          /* trigger: critical GPS sink rate */
+    REC_CAUSE_TUMBLE,        /* trigger: specific-force vector turning (tumble) */
+    REC_CAUSE_LANDED,        /* ARMED -> DISARMED: landing detected */
+    REC_CAUSE_SELFTEST,      /* BOOT -> DISARMED with the accelerometer self-test failed */
+    REC_CAUSE_RESET_POWER,   /* not a transition: power-on reset (MCUSR PORF) */
+    REC_CAUSE_RESET_EXT,     /* external reset (EXTRF) */
+    REC_CAUSE_RESET_BROWNOUT, /* brown-out reset (BORF) */
+    REC_CAUSE_RESET_WATCHDOG, /* watchdog reset (WDRF) */
+    REC_CAUSE_RESTORED,      /* BOOT -> saved state after a reset in flight */
+    REC_CAUSE_BATT_FAULT,    /* not a transition: no main pack, or cell count mismatch */
+    REC_CAUSE_EE_DEFAULTS,   /* not a transition: EEPROM invalid, defaults in use */
+    REC_CAUSE_GPS_LOST,      /* not a transition: no good fix for gps_loss_ms (policy 0) */
+    REC_CAUSE_GPS_BACK,      /* not a transition: good fix again after gps_lost */
+    REC_CAUSE_HOME_LATE,     /* not a transition: home from the first fix after arming */
+    REC_CAUSE_FENCE_OFF,     /* not a transition: no home within home_late_ms, fence off */
+    REC_CAUSE_RC_FAILSAFE,   /* not a transition: RC pulse lost or at the failsafe width */
     REC_CAUSE_COUNT
 } rec_cause;
+
+/* Reset-cause bits (same as the ATmega328P MCUSR). */
+#define REC_RST_POWER 0x01U
+#define REC_RST_EXT 0x02U
+#define REC_RST_BROWNOUT 0x04U
+#define REC_RST_WATCHDOG 0x08U
+
+/* Fault bits (rec_state.faults); LED code = 1 + index of the lowest set bit. */
+#define REC_FAULT_ACC 0x01U   /* code 1: accelerometer self-test failed (never arms) */
+#define REC_FAULT_BATT 0x02U  /* code 2: no main pack / cell count mismatch (battery trigger off) */
+#define REC_FAULT_EE 0x04U    /* code 3: EEPROM invalid, defaults in use */
+#define REC_FAULT_GPS 0x08U   /* code 4: GPS lost (geofence suspended) */
+#define REC_FAULT_FENCE 0x10U /* code 5: no home: geofence and ceiling off */
 
 /* One logged event. */
 typedef struct {
@@ -100,26 +129,71 @@ typedef struct {
     uint8_t ever_fix;       /* at least one good fix since power-on */
 } rec_gps;
 
+/* Number of altitude samples (one per >= 500 ms) kept for the sink rate. */
+#define REC_SINK_SAMPLES 8
+
+/* The part of the state that survives a reset (AVR: .noinit RAM, magic + checksum). */
+typedef struct {
+    uint16_t magic;          /* REC_KEEP_MAGIC when written by rec_keep_save */
+    uint8_t state;           /* rec_state_id */
+    uint8_t first_cause;     /* rec_cause */
+    uint8_t cells;           /* detected cell count */
+    uint8_t home_set;        /* home valid */
+    uint8_t ground_set;      /* settled ground reference valid */
+    int32_t home_lat_e7, home_lon_e7, home_alt_cm, ground_alt_cm;
+    rec_event events[REC_EVENT_CAP];
+    uint8_t ev_head, ev_count;
+    uint16_t ev_total;
+    uint16_t sum; /* Fletcher-16 of everything before it */
+} rec_keep;
+#define REC_KEEP_MAGIC 0x4B52U
+
 /* Caller-owned firmware state. Initialise with rec_init. */
 typedef struct {
     uint8_t state;           /* rec_state_id */
     uint8_t started;         /* first rec_update seen */
     uint8_t first_cause;     /* first trigger cause (rec_cause), REC_CAUSE_NONE until triggered */
     uint8_t home_set;        /* home position fixed */
-    uint8_t ground_set;      /* ground reference altitude fixed (disarmed) */
+    uint8_t ground_set;      /* ground reference settled (stationary good fixes) */
     uint8_t batt_init;       /* battery filter initialised */
+    uint8_t faults;          /* REC_FAULT_* bits */
+    uint8_t cells;           /* main pack cell count (0: none / unknown) */
+    uint8_t reset_flags;     /* REC_RST_* of the last reset */
+    uint8_t moving;          /* flying or handled: operator release allowed while disarmed */
+    uint8_t op_ready;        /* a valid 'off' RC pulse seen since the last loss / failsafe */
+    uint8_t rc_bad;          /* RC pulse currently lost or at the failsafe width */
+    uint8_t gps_lost;        /* gps_lost logged, waiting for a good fix */
+    uint8_t fence_off;       /* no home: geofence off (logged) */
+    uint8_t launch;          /* launch push seen, confirmation window open */
+    uint8_t sink_valid;      /* sink_cms holds an estimate from fresh fixes */
+    uint8_t tumble_ref;      /* tumble reference vector valid */
+    uint8_t sink_n, sink_head; /* altitude samples stored, next write index */
+    uint8_t settle_run;      /* a stationary run (ground settle) is in progress */
+    int16_t sink_cms;        /* descent rate estimate, cm/s (positive down) */
     uint32_t state_since_ms; /* time of entry into the current state */
     uint32_t boot_ms;        /* time of the first rec_update */
-    uint32_t last_fix_ms;    /* time of the last good fix, or of arming if later */
+    uint32_t last_fix_ms;    /* time of the last good fix, or of arming if later (GPS loss) */
+    uint32_t fix_ms;         /* time of the last good fix (freshness) */
+    uint32_t launch_ms;      /* time of the launch push */
+    uint32_t settle_ms;      /* start of the current stationary run (ground settle) */
+    uint32_t tumble_ms;      /* time of the tumble reference vector */
     uint32_t batt_filt_q8;   /* filtered battery voltage, mV * 256 */
     uint16_t batt_mv;        /* filtered battery voltage, mV (for logging) */
+    uint16_t vref_mv;        /* ADC reference in use, mV */
     uint16_t ff_persist_ms;  /* free-fall persistence derived from ff_height_cm */
     uint16_t rc_us;          /* last RC pulse width, us */
+    uint16_t acc_avg_q4[3];  /* smoothed raw accelerometer counts x16 (calibration) */
+    int16_t acc_mg[3];       /* last acceleration X, Y, Z, mg */
+    int16_t tumble_v[3];     /* tumble reference vector, mg */
     uint32_t acc_sq_mg2;     /* last |a|^2, mg^2 */
     uint32_t dist_m;         /* last distance from home, m */
-    int32_t home_lat_e7, home_lon_e7, home_alt_cm; /* home (first good fix after arming) */
-    int32_t ground_alt_cm;                         /* first good fix altitude while disarmed */
-    rec_persist p_batt, p_ff, p_geo, p_ceil, p_op, p_arm_acc, p_arm_speed, p_arm_climb;
+    int32_t home_lat_e7, home_lon_e7, home_alt_cm; /* home (settled fix before take-off) */
+    int32_t ground_alt_cm;                         /* settled ground reference altitude */
+    int32_t gnd_lat_e7, gnd_lon_e7;                /* position of the ground reference */
+    uint32_t sink_t[REC_SINK_SAMPLES];             /* altitude sample times, ms */
+    int32_t sink_alt[REC_SINK_SAMPLES];            /* altitude samples, cm */
+    rec_persist p_batt, p_ff, p_geo, p_ceil, p_op, p_arm_acc, p_arm_gps, p_sink, p_tumble,
+        p_land, p_rest, p_move;
     rec_gps gps;                     /* assembled GPS data */
     rec_nmea nmea;                   /* NMEA byte parser */
     rec_nmea_sentence sent;          /* scratch sentence for the parser */
@@ -132,15 +206,16 @@ typedef struct {
 /* Per-loop inputs, sampled by the HAL (or the simulator in SIL). */
 typedef struct {
     uint32_t now_ms;      /* free-running millisecond counter (wraps at 2^32) */
-    uint16_t adc[4];      /* raw 10-bit counts A0..A3, 5 V reference: battery/4, acc X, Y, Z */
+    uint16_t adc[4];      /* raw 10-bit counts A0..A3, AVcc reference: battery/4, acc X, Y, Z */
     uint16_t rc_pulse_us; /* last RC pulse width on D2, us; 0 = no pulse seen recently */
+    uint16_t adc_bg;      /* count of the internal 1.1 V bandgap against AVcc; 0 = not measured */
 } rec_inputs;
 
 /* Per-loop outputs, applied by the HAL. */
 typedef struct {
     uint8_t relay;           /* D7: 1 = motors cut (active high) */
     uint16_t servo_pulse_us; /* D9 servo pulse width, us (50 Hz frame) */
-    uint8_t led;             /* D13: 1 = on (pattern by state) */
+    uint8_t led;             /* D13: 1 = on (pattern by state and fault) */
 } rec_outputs;
 
 /* Fills *p with the compile-time defaults of rec_params.def. */
@@ -153,13 +228,77 @@ int16_t rec_params_validate(const rec_params *p);
 /* Checksum (Fletcher-16 over the struct bytes) used to validate an EEPROM copy. */
 uint16_t rec_params_checksum(const rec_params *p);
 
+/* Combination checks beyond the single ranges (return of rec_params_validate). */
+#define REC_PV_OK (-1)
+#define REC_PV_SERVO_SAME (-2)    /* servo_open_us == servo_closed_us */
+#define REC_PV_RC_RANGE (-3)      /* rc_min_us >= rc_max_us */
+#define REC_PV_NO_ARMING (-4)     /* arm_speed_cms = 0: no take-off cue can arm */
+#define REC_PV_OP_ABOVE_RC (-5)   /* op_thresh_us not inside (rc_min_us + op_hyst_us, rc_max_us) */
+#define REC_PV_FENCE_HYST (-6)    /* geo_hyst_m > geo_radius_m (geofence on) */
+
+/* One-line reason for a rec_params_validate code (< 0), or "" for a range index. */
+const char *rec_params_error(int16_t code);
+
+/* Versioned EEPROM image: header (magic, layout version, size), rec_params, Fletcher-16. */
+#define REC_EE_MAGIC 0x5243U /* "RC" */
+#define REC_EE_VERSION 2U
+typedef struct {
+    uint16_t magic;
+    uint8_t version;
+    uint8_t size; /* sizeof(rec_params) */
+} rec_ee_header;
+#define REC_EE_PARAMS_ADDR ((uint16_t)sizeof(rec_ee_header))
+#define REC_EE_SUM_ADDR ((uint16_t)(sizeof(rec_ee_header) + sizeof(rec_params)))
+
+/* Result of rec_params_from_ee. */
+#define REC_EE_OK 0
+#define REC_EE_BLANK 1     /* wrong magic (never written) */
+#define REC_EE_VERSION_BAD 2 /* older / other layout */
+#define REC_EE_SUM_BAD 3   /* checksum mismatch */
+#define REC_EE_INVALID 4   /* range or combination check failed */
+
+/* Checks an EEPROM copy (header, parameters as read, stored checksum); on anything but
+ * REC_EE_OK replaces *p with the defaults. The caller reports the result (rec_init_ee). */
+uint8_t rec_params_from_ee(rec_params *p, const rec_ee_header *h, uint16_t sum);
+
+/* The header and checksum to store with *p. */
+void rec_params_to_ee(const rec_params *p, rec_ee_header *h, uint16_t *sum);
+
+/* Parameters by index (rec_params.def order): count, range, value, set without checks
+ * (get returns 0 and set returns 0 for an index out of range). */
+uint8_t rec_param_n(void);
+uint16_t rec_param_lo(uint8_t i);
+uint16_t rec_param_hi(uint8_t i);
+int32_t rec_param_get(const rec_params *p, uint8_t i);
+uint8_t rec_param_set(rec_params *p, uint8_t i, int32_t v);
+
 /* Number of rows of rec_param_table and the row for index i (NULL if out of range).
  * Host-only (rec_params_info.c); excluded from the AVR image to save flash and RAM. */
 uint16_t rec_param_count(void);
 const rec_param_info *rec_param_table(uint16_t i);
 
-/* Resets *st to BOOT. Parameters must not change afterwards (derived values are cached). */
+/* Resets *st to BOOT. After a parameter change call rec_params_changed. */
 void rec_init(const rec_params *p, rec_state *st);
+
+/* Recomputes the values derived from *p (console 'set'). */
+void rec_params_changed(const rec_params *p, rec_state *st);
+
+/* Records an EEPROM load result (REC_EE_*): anything but OK logs ee_defaults and sets
+ * REC_FAULT_EE. Call after rec_init. */
+void rec_note_ee(rec_state *st, uint32_t now_ms, uint8_t ee_result);
+
+/* Copies the reset-surviving part of *st into *k with magic and checksum. */
+void rec_keep_save(const rec_state *st, rec_keep *k);
+
+/* After rec_init: logs the reset cause (REC_RST_* bits) and, if *k is intact (magic,
+ * checksum) and the reset was not a power-on, restores the event log and, when the saved
+ * state was ARMED or later, the state itself: relay and servo follow at the first
+ * rec_update (rec_outputs_now gives them at once). Returns 1 if a flight state was restored. */
+uint8_t rec_keep_restore(const rec_params *p, rec_state *st, const rec_keep *k,
+                         uint8_t reset_flags, uint32_t now_ms);
+
+/* The outputs for the current state (relay, servo) without running a loop step. */
+void rec_outputs_now(const rec_params *p, const rec_state *st, rec_outputs *out);
 
 /* Feeds one GPS UART byte (NMEA 0183, 9600 baud) into the parser; call from the main loop
  * (or an ISR that owns *st). Decoded fixes are consumed by the next rec_update. */
@@ -174,8 +313,8 @@ uint8_t rec_event_count(const rec_state *st);
 /* Copies the i-th stored event (0 = oldest) to *ev; returns 0 if i is out of range. */
 uint8_t rec_event_get(const rec_state *st, uint8_t i, rec_event *ev);
 
-/* The first trigger cause as one of "battery", "freefall", "geofence", "operator",
- * "gps_loss", or "none" if no trigger has fired. */
+/* The first trigger cause as one of "battery", "freefall", "sink", "tumble", "geofence",
+ * "operator", "gps_loss", or "none" if no trigger has fired. */
 const char *rec_trigger_name(const rec_state *st);
 
 /* Short lower-case name of a state ("boot", "disarmed", "armed", "triggered", "motor_cut",
@@ -192,8 +331,22 @@ uint16_t rec_freefall_ms(uint16_t height_cm);
  * Float (32-bit) math, evaluated only when a fix arrives, not every loop. */
 uint32_t rec_haversine_m(int32_t lat1_e7, int32_t lon1_e7, int32_t lat2_e7, int32_t lon2_e7);
 
-/* Battery voltage from the A0 count: V_batt = ratio * count * V_ref / 1024, mV. */
+/* Battery voltage from the A0 count: V_batt = ratio * count * V_ref / 1024, mV, with
+ * V_ref = adc_vref_mv. */
 uint16_t rec_batt_mv(const rec_params *p, uint16_t adc);
+
+/* Same with an explicit reference voltage, mV. */
+uint16_t rec_batt_mv_ref(const rec_params *p, uint16_t adc, uint16_t vref_mv);
+
+/* AVcc from the bandgap count: bandgap_mv * 1024 / count; adc_vref_mv when the count is 0
+ * or the result is outside 2700..5500 mV. */
+uint16_t rec_vref_mv(const rec_params *p, uint16_t adc_bg);
+
+/* Cell count for a pack voltage: ceil(mv / 4250), 0 below 2500 mV, at most 6. */
+uint8_t rec_cells_for_mv(uint16_t mv);
+
+/* Angle between two vectors, degrees (0..180); 0 if either is zero. */
+uint16_t rec_angle_deg(const int16_t a[3], const int16_t b[3]);
 
 /* Acceleration on one axis from its count: (count - zero) * 10000 / cpg_x10, mg. */
 int16_t rec_acc_mg(uint16_t adc, uint16_t zero, uint16_t cpg_x10);

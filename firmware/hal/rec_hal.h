@@ -9,10 +9,25 @@
 /* An RC pulse older than this is reported as 0 (no pulse), ms. */
 #define REC_HAL_RC_TIMEOUT_MS 100
 
-/* Sets up Timer0 (1 kHz millisecond tick), ADC, UART0 RX interrupt, Timer1 servo PWM,
- * INT0 pulse capture, relay and LED outputs (relay off, servo at closed_us), and enables
+/* Sets up Timer0 (1 kHz millisecond tick), ADC, UART0 (RX interrupt, TX polled), Timer1
+ * servo PWM, INT0 pulse capture, relay and LED outputs (relay at `relay`, servo at servo_us:
+ * after a reset in flight both are re-asserted before interrupts start), and enables
  * interrupts. Does not touch the watchdog. */
-void rec_hal_init(uint16_t servo_closed_us);
+void rec_hal_init(uint16_t servo_us, uint8_t relay);
+
+/* Reset cause (MCUSR bits: 1 power-on, 2 external, 4 brown-out, 8 watchdog) as read before
+ * MCUSR was cleared at start-up. */
+uint8_t rec_hal_reset_flags(void);
+
+/* Count of the internal 1.1 V bandgap against the AVcc reference (for AVcc = 1.1 V * 1024 /
+ * count); 0 if not measurable. */
+uint16_t rec_hal_adc_bandgap(void);
+
+/* Sends one byte on UART0 TX (9600 baud, polled; kicks the watchdog while waiting). */
+void rec_hal_uart_putc(char c);
+
+/* Writes n bytes to EEPROM at addr (only bytes that differ). */
+void rec_hal_eeprom_write(uint16_t addr, const void *src, uint16_t n);
 
 /* Milliseconds since rec_hal_init (wraps at 2^32). */
 uint32_t rec_hal_millis(void);

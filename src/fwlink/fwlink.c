@@ -207,6 +207,8 @@ static int sil_advance(cs_fw *fw, double t_s)
         for (ch = 0; ch < 4; ch++)
             in.adc[ch] = cs_fw_adc_counts(fw->adc_mv[ch]);
         in.rc_pulse_us = sil_rc_us(fw, in.now_ms);
+        /* the HAL's bandgap reading: 1.1 V against the 5 V AVcc, as simavr's ADC gives it */
+        in.adc_bg = cs_fw_adc_counts(1100.0);
         rec_update(&fw->p, &fw->st, &in, &fw->out);
         fw->servo_cmd_us = fw->out.servo_pulse_us < 500    ? 500
                            : fw->out.servo_pulse_us > 2500 ? 2500

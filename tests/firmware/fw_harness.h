@@ -48,7 +48,8 @@ void fw_sim_run(fw_sim *s, uint32_t ms);
 int fw_sim_run_until(fw_sim *s, uint8_t state, uint32_t max_ms);
 /* Feeds one GGA + RMC pair built from the GPS fields now. */
 void fw_sim_gps_now(fw_sim *s);
-/* Boot to DISARMED, then a hand-launch throw (3 g for 200 ms) to ARMED, then 1 g. */
+/* Boot to DISARMED, then a hand-launch throw (3 g for 200 ms), then 1 g and the GPS on at
+ * 8 m/s (fixes every gps_period_ms from now): the first fix confirms the push -> ARMED. */
 void fw_sim_arm_by_throw(fw_sim *s);
 /* Index of the last logged event with `to` state (or -1). */
 int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev);

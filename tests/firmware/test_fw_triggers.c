@@ -640,7 +640,7 @@ static void test_triggers_off(void **u)
     fw_sim_init(&s, T0);
     s.p.op_thresh_us = 0;
     s.p.ff_thresh_mg = 0;
-    s.p.batt_cut_mv = 0;
+    s.p.batt_cell_cut_mv = 0;
     s.p.geo_radius_m = 0;
     s.p.geo_ceiling_m = 0;
     fw_sim_reinit(&s);
