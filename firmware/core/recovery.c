@@ -435,7 +435,7 @@ static void ground_step(const rec_params *p, rec_state *st, uint32_t now)
 static void check_takeoff(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok,
                           uint8_t fresh)
 {
-    uint8_t fast = fresh && st->gps.speed_cms >= p->arm_speed_cms;
+    uint8_t fast = fresh && p->arm_speed_cms && st->gps.speed_cms >= p->arm_speed_cms;
     uint8_t hi;
     if (p->arm_acc_mg) {
         hi = st->acc_sq_mg2 > sq32(p->arm_acc_mg);
@@ -462,18 +462,23 @@ static void check_takeoff(const rec_params *p, rec_state *st, uint32_t now, uint
     }
 }
 
-/* 'Flying or handled' (operator release allowed while disarmed): set when the box is not at
- * rest for arm_acc_ms or GPS shows take-off speed; cleared after land_ms at rest with GPS
- * still (6 x land_ms at rest without a fresh fix). */
+/* 'Flying' (operator release allowed while disarmed). With a fresh fix from GPS alone:
+ * ground speed >= arm_speed_cms / 2, or arm_alt_cm above the settled ground reference.
+ * Without one from the accelerometer: set when not at rest for arm_acc_ms, cleared after
+ * 6 x land_ms at rest. */
 static void moving_step(const rec_params *p, rec_state *st, uint32_t now, uint8_t fresh,
-                        uint8_t rest, uint8_t still)
+                        uint8_t rest)
 {
-    uint8_t move = !rest || (fresh && st->gps.speed_cms >= p->arm_speed_cms);
-    uint8_t quiet = rest && (!fresh || still);
-    if (persist_step(&st->p_move, move, !move, now, p->arm_acc_ms)) st->moving = 1;
-    if (persist_step(&st->p_rest, quiet, !quiet, now,
-                     fresh ? (uint32_t)p->land_ms : 6UL * p->land_ms))
-        st->moving = 0;
+    if (fresh) {
+        st->moving = st->gps.speed_cms >= p->arm_speed_cms / 2U ||
+                     (st->ground_set &&
+                      st->gps.alt_cm - st->ground_alt_cm >= (int32_t)p->arm_alt_cm);
+        persist_reset(&st->p_move);
+        persist_reset(&st->p_rest);
+        return;
+    }
+    if (persist_step(&st->p_move, !rest, rest, now, p->arm_acc_ms)) st->moving = 1;
+    if (persist_step(&st->p_rest, rest, !rest, now, 6UL * p->land_ms)) st->moving = 0;
 }
 
 /* Triggers while ARMED, in priority order; returns the cause of the first that fires. */
@@ -675,7 +680,7 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
         break;
     case REC_ST_DISARMED:
         if (fix_ok) ground_step(p, st, now);
-        moving_step(p, st, now, fresh, rest, still);
+        moving_step(p, st, now, fresh, rest);
         if (op && st->moving) {
             fire(st, now, REC_CAUSE_OPERATOR); /* operator release, independent of arming */
             break;

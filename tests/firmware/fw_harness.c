@@ -138,11 +138,16 @@ void fw_sim_arm_by_throw(fw_sim *s)
     fw_sim_run(s, 200);
     s->acc_g[0] = 0.0;
     s->acc_g[2] = 1.0;
+    fw_sim_gps_confirm(s);
+    fw_sim_run_until(s, REC_ST_ARMED, 200);
+}
+
+void fw_sim_gps_confirm(fw_sim *s)
+{
     /* the push is confirmed by the first fix showing flying speed */
+    if (!s->gps_on) s->gps_next_ms = s->in.now_ms;
     s->gps_on = 1;
     s->speed_mps = 8.0;
-    s->gps_next_ms = s->in.now_ms;
-    fw_sim_run_until(s, REC_ST_ARMED, 200);
 }
 
 int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev)

@@ -51,6 +51,8 @@ void fw_sim_gps_now(fw_sim *s);
 /* Boot to DISARMED, then a hand-launch throw (3 g for 200 ms), then 1 g and the GPS on at
  * 8 m/s (fixes every gps_period_ms from now): the first fix confirms the push -> ARMED. */
 void fw_sim_arm_by_throw(fw_sim *s);
+/* GPS on at 8 m/s from now (confirms a launch push). */
+void fw_sim_gps_confirm(fw_sim *s);
 /* Index of the last logged event with `to` state (or -1). */
 int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev);
 

@@ -16,7 +16,7 @@ static void test_defaults_valid(void **u)
     (void)u;
     rec_params_default(&p);
     assert_int_equal(rec_params_validate(&p), -1);
-    assert_int_equal(p.batt_cut_mv, 9900);
+    assert_int_equal(p.batt_cell_cut_mv, 3300);
     assert_int_equal(p.cut_delay_ms, 500);
     assert_int_equal(p.ff_height_cm, 150);
     assert_int_equal(p.acc_zero_x, 512);
@@ -68,19 +68,17 @@ static void test_validate_ranges(void **u)
             set_param(&p, i, r->lo - 1);
             assert_int_equal(rec_params_validate(&p), i);
         }
+        /* at the ends of the range: no range error (a combination check may object) */
         rec_params_default(&p);
         set_param(&p, i, r->lo);
-        if (strcmp(r->name, "rc_max_us") && strcmp(r->name, "servo_open_us") &&
-            strcmp(r->name, "servo_closed_us"))
-            assert_int_equal(rec_params_validate(&p), -1);
+        assert_true(rec_params_validate(&p) < 0);
         set_param(&p, i, r->hi);
-        if (strcmp(r->name, "rc_min_us") && strcmp(r->name, "servo_open_us") &&
-            strcmp(r->name, "servo_closed_us"))
-            assert_int_equal(rec_params_validate(&p), -1);
+        assert_true(rec_params_validate(&p) < 0);
     }
     rec_params_default(&p);
     p.batt_filter_shift = 7;
-    assert_int_equal(rec_params_validate(&p), 6);
+    assert_string_equal(rec_param_table((uint16_t)rec_params_validate(&p))->name,
+                        "batt_filter_shift");
     rec_params_default(&p);
     p.acc_cpg_x10 = 99;
     assert_string_equal(rec_param_table((uint16_t)rec_params_validate(&p))->name, "acc_cpg_x10");
@@ -98,6 +96,29 @@ static void test_validate_ranges(void **u)
     p.rc_min_us = 1500;
     p.rc_max_us = 1500;
     assert_int_equal(rec_params_validate(&p), -3);
+    /* combinations (issue 15): all arming cues off, operator above the RC maximum,
+       geofence hysteresis larger than the radius */
+    rec_params_default(&p);
+    p.arm_speed_cms = 0;
+    assert_int_equal(rec_params_validate(&p), REC_PV_NO_ARMING);
+    rec_params_default(&p);
+    p.op_thresh_us = 2300;
+    assert_int_equal(rec_params_validate(&p), REC_PV_OP_ABOVE_RC);
+    p.op_thresh_us = 820; /* below rc_min + hyst: 'off' can never be seen */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OP_ABOVE_RC);
+    p.op_thresh_us = 0; /* off */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    rec_params_default(&p);
+    p.geo_hyst_m = 301;
+    assert_int_equal(rec_params_validate(&p), REC_PV_FENCE_HYST);
+    p.geo_radius_m = 0; /* fence off: hysteresis irrelevant */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    assert_true(strlen(rec_params_error(REC_PV_FENCE_HYST)) > 10);
+    assert_true(strlen(rec_params_error(REC_PV_SERVO_SAME)) > 10);
+    assert_true(strlen(rec_params_error(REC_PV_RC_RANGE)) > 10);
+    assert_true(strlen(rec_params_error(REC_PV_NO_ARMING)) > 10);
+    assert_true(strlen(rec_params_error(REC_PV_OP_ABOVE_RC)) > 10);
+    assert_string_equal(rec_params_error(3), "");
 }
 
 static void test_checksum(void **u)
@@ -107,7 +128,7 @@ static void test_checksum(void **u)
     rec_params_default(&p);
     q = p;
     assert_int_equal(rec_params_checksum(&p), rec_params_checksum(&q));
-    q.batt_cut_mv++;
+    q.batt_cell_cut_mv++;
     assert_int_not_equal(rec_params_checksum(&p), rec_params_checksum(&q));
     q = p;
     q.servo_open_us = (uint16_t)(q.servo_open_us ^ 0x0100);

@@ -34,6 +34,11 @@ static void hand_launch(fw_sim *s, double peak_g, double low_s, double fly_s)
     double t = 0.0, end = 2.55 + low_s + 2.0 + fly_s;
     for (t = 0.0; t < end; t += REC_LOOP_MS / 1000.0) {
         double ax = 0.0, ay = 0.0, az = 1.0, tilt = 10.0 * 3.14159 / 180.0;
+        if (t >= 2.55 && s->speed_mps < 10.0) { /* released: GPS shows flying speed */
+            if (!s->gps_on) s->gps_next_ms = s->in.now_ms;
+            s->gps_on = 1;
+            s->speed_mps = 10.0;
+        }
         if (t < 2.0) {
             ax = sin(tilt) + 0.05 * noise();
             ay = 0.05 * noise();
@@ -233,11 +238,21 @@ static void test_gps_takeoff(void **u)
     rec_event ev;
     int i;
     (void)u;
-    /* climb at 2 m/s, hovering horizontally */
+    /* climb at 2 m/s hovering horizontally: never armed (GPS arming needs ground speed) */
     fw_sim_init(&s, T0);
     s.gps_on = 1;
-    fw_sim_run(&s, 5000);
+    fw_sim_run(&s, 13000); /* ground reference settled (10 s of stationary fixes) */
+    assert_int_equal(s.st.ground_set, 1);
+    for (i = 0; i < 20; i++) {
+        s.alt_m += 2.0;
+        fw_sim_run(&s, 1000);
+    }
     assert_int_equal(s.st.state, REC_ST_DISARMED);
+    /* climb at 2 m/s at 6 m/s ground speed over the settled reference */
+    fw_sim_init(&s, T0);
+    s.gps_on = 1;
+    fw_sim_run(&s, 13000);
+    s.speed_mps = 6.0;
     for (i = 0; i < 20 && s.st.state == REC_ST_DISARMED; i++) {
         s.alt_m += 2.0;
         fw_sim_run(&s, 1000);
@@ -269,7 +284,7 @@ static void test_gps_takeoff(void **u)
     assert_int_equal(s.st.state, REC_ST_DISARMED);
 }
 
-/* Cues switched off by parameter (0 = off) never arm. */
+/* Cues switched off by parameter (0 = off; rejected by validation) never arm. */
 static void test_cues_off(void **u)
 {
     fw_sim s;

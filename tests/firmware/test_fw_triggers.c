@@ -160,6 +160,8 @@ static void ff_sim(fw_sim *s, uint16_t height_cm)
     s->adc_force[3] = 612; /* 1 g */
     fw_sim_run_until(s, REC_ST_DISARMED, 5000);
     s->adc_force[3] = 812; /* 3 g launch */
+    fw_sim_run(s, 100);
+    fw_sim_gps_confirm(s);
     assert_true(fw_sim_run_until(s, REC_ST_ARMED, 500));
     s->adc_force[3] = 612;
     fw_sim_run(s, 1000); /* past the launch hold-off */
@@ -261,6 +263,8 @@ static void test_freefall_holdoff(void **u)
     s.adc_force[3] = 612;
     fw_sim_run_until(&s, REC_ST_DISARMED, 5000);
     s.adc_force[3] = 812;
+    fw_sim_run(&s, 100);
+    fw_sim_gps_confirm(&s);
     fw_sim_run_until(&s, REC_ST_ARMED, 500);
     fw_find_event(&s.st, REC_ST_ARMED, &ev);
     armed_at = ev.time_ms;
@@ -320,22 +324,54 @@ static void test_operator_hysteresis_and_validity(void **u)
     s.rc_us = 1900;
     fw_sim_run(&s, 300);
     assert_int_equal(s.st.state, REC_ST_ARMED);
-    /* lost pulses (0) and out-of-range pulses are never a command, and clear it */
+    /* lost pulses (0) and out-of-range pulses are never a command, and clear it; after a
+     * loss a valid 'off' pulse must come before a command (failsafe never reads as one) */
     armed_sim(&s, T0);
     s.rc_us = 0;
     fw_sim_run(&s, 2000);
     s.rc_us = 2500;
     fw_sim_run(&s, 2000);
     s.rc_us = 1900;
+    fw_sim_run(&s, 600);
+    assert_int_equal(s.st.state, REC_ST_ARMED); /* no 'off' seen since the loss */
+    s.rc_us = 1000;
+    fw_sim_run(&s, REC_LOOP_MS);
+    s.rc_us = 1900;
     fw_sim_run(&s, 300);
     s.rc_us = 0;
     fw_sim_run(&s, REC_LOOP_MS);
     s.rc_us = 1900;
-    fw_sim_run(&s, 300);
+    fw_sim_run(&s, 600);
     assert_int_equal(s.st.state, REC_ST_ARMED);
+    s.rc_us = 1000;
+    fw_sim_run(&s, REC_LOOP_MS);
     s.rc_us = 2200; /* rc_max_us is still valid */
     fw_sim_run(&s, 600);
     assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
+}
+
+/* A receiver failsafe width (rc_fs_us = 1900, above the operator threshold) never reads as a
+ * command, even after a valid 'off'; the real switch at 2000 us still does. */
+static void test_rc_failsafe_width(void **u)
+{
+    fw_sim s;
+    rec_event ev;
+    (void)u;
+    armed_sim(&s, T0);
+    s.p.rc_fs_us = 1900;
+    s.rc_us = 1000;
+    fw_sim_run(&s, 200);
+    s.rc_us = 1910; /* receiver lost the link: failsafe output */
+    fw_sim_run(&s, 5000);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    assert_int_equal(s.st.rc_bad, 1);
+    assert_true(fw_find_event(&s.st, REC_ST_ARMED, &ev) >= 0);
+    s.rc_us = 1000;
+    fw_sim_run(&s, 200);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 600);
+    assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
+    assert_string_equal(rec_trigger_name(&s.st), "operator");
 }
 
 /* --- geofence: haversine distance from home > 300 m for 2 s of fixes; ceiling 120 m --- */
@@ -434,8 +470,8 @@ static void test_ceiling(void **u)
     s.alt_m = alt0 + 120.0; /* at the ceiling */
     fw_sim_run(&s, 5000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
-    s.alt_m = alt0 + 120.1; /* just above */
-    fw_sim_run(&s, 2100);
+    s.alt_m = alt0 + 120.1; /* just above: 2 s of fixes (5 Hz, any phase) */
+    fw_sim_run(&s, 2300);
     assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
     assert_string_equal(rec_trigger_name(&s.st), "geofence");
     assert_int_equal(s.st.first_cause, REC_CAUSE_CEILING);
@@ -457,29 +493,40 @@ static void test_ceiling(void **u)
     assert_int_equal(s.st.state, REC_ST_ARMED);
 }
 
-/* Bad fixes (few satellites, high HDOP, no fix) never set home nor feed the geofence. */
+/* Bad fixes (few satellites, high HDOP, no fix, quality 6 = estimated) never confirm a
+ * launch nor set home; a good fix does (home_late: no settled home before take-off). */
 static void test_bad_fix_ignored(void **u)
 {
     fw_sim s;
+    rec_event ev;
     (void)u;
     fw_sim_init(&s, T0);
     s.gps_on = 1;
+    s.speed_mps = 8.0;
     s.sats = 4;
-    fw_sim_arm_by_throw(&s);
+    fw_sim_run_until(&s, REC_ST_DISARMED, 5000);
+    s.acc_g[0] = 3.0;
+    fw_sim_run(&s, 200);
+    s.acc_g[0] = 0.0;
     fw_sim_run(&s, 3000);
-    assert_int_equal(s.st.home_set, 0);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
     s.sats = 9;
     s.hdop = 6.0;
     fw_sim_run(&s, 3000);
-    assert_int_equal(s.st.home_set, 0);
     s.hdop = 1.0;
     s.quality = 0;
     fw_sim_run(&s, 3000);
+    s.quality = 6;
+    fw_sim_run(&s, 5000);
     assert_int_equal(s.st.home_set, 0);
-    s.quality = 1;
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    s.quality = 2; /* DGPS: good; 3 s of fixes at 1 Hz (any phase) */
+    fw_sim_run(&s, 4100);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
     fw_sim_run(&s, 1100);
     assert_int_equal(s.st.home_set, 1);
-    assert_int_equal(s.st.state, REC_ST_ARMED);
+    assert_true(fw_find_event(&s.st, REC_ST_ARMED, &ev) >= 0);
+    assert_int_equal(ev.cause, REC_CAUSE_TAKEOFF_SPEED);
 }
 
 /* --- GPS loss policy --- */
@@ -489,16 +536,31 @@ static void test_gps_loss(void **u)
     fw_sim s;
     rec_event ev;
     uint32_t last;
+    int i, lost = 0, back = 0;
     (void)u;
-    /* policy 0 (default): ignored */
+    /* policy 0 (default): stated, not silent: gps_lost event, fault bit / LED code 4,
+     * geofence suspended; gps_back when a good fix returns; never deploys */
     fw_sim_init(&s, T0);
     fw_sim_arm_by_throw(&s);
+    s.gps_on = 0;
     fw_sim_run(&s, 60000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
-    /* policy 1, never a fix: gps_loss_ms after arming */
+    assert_true(s.st.faults & REC_FAULT_GPS);
+    s.gps_on = 1;
+    s.gps_next_ms = s.in.now_ms;
+    fw_sim_run(&s, 1000);
+    assert_false(s.st.faults & REC_FAULT_GPS);
+    for (i = 0; rec_event_get(&s.st, (uint8_t)i, &ev); i++) {
+        lost += ev.cause == REC_CAUSE_GPS_LOST;
+        back += ev.cause == REC_CAUSE_GPS_BACK;
+    }
+    assert_int_equal(lost, 1);
+    assert_int_equal(back, 1);
+    /* policy 1, the GPS goes silent right after arming: gps_loss_ms after the last fix */
     fw_sim_init(&s, T0);
     s.p.gps_loss_policy = 1;
     fw_sim_arm_by_throw(&s);
+    s.gps_on = 0;
     fw_find_event(&s.st, REC_ST_ARMED, &ev);
     fw_sim_run(&s, 9960);
     assert_int_equal(s.st.state, REC_ST_ARMED);
@@ -738,7 +800,7 @@ static void test_partial_sentences(void **u)
     int i;
     (void)u;
     fw_sim_init(&s, T0);
-    fw_sim_arm_by_throw(&s);
+    fw_sim_run_until(&s, REC_ST_DISARMED, 5000);
     for (i = 0; i < 5; i++) {
         fw_nmea_make(line, sizeof line, "GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,,M,,M,,");
         fw_feed_str(&s.st, line);
@@ -770,6 +832,7 @@ int main(void)
         cmocka_unit_test(test_freefall_holdoff),
         cmocka_unit_test(test_operator),
         cmocka_unit_test(test_operator_hysteresis_and_validity),
+        cmocka_unit_test(test_rc_failsafe_width),
         cmocka_unit_test(test_haversine),
         cmocka_unit_test(test_geofence),
         cmocka_unit_test(test_geofence_hysteresis),
