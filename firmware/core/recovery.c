@@ -526,14 +526,15 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
             cause = REC_CAUSE_BATTERY;
     }
 
-    /* home: the settled ground fix; without one the first fix within home_late_ms of arming
-     * (logged), else the fence is off (logged, LED code 5) */
-    if (!st->home_set && !st->fence_off) {
-        if (rec_elapsed(now, st->state_since_ms, p->home_late_ms)) {
-            st->fence_off = 1;
+    /* home: the settled ground fix; without one the first fix after arming if the GPS had
+     * its first fix within home_late_ms of power-on (logged home_late), else the fence and
+     * ceiling are off (logged fence_off, LED code 5) */
+    if (!st->home_set && !st->fence_off && fix_ok) {
+        if (st->first_fix_ms - st->boot_ms > p->home_late_ms) {
+            st->fence_off = 1; /* first fix long after power-on: could be anywhere */
             st->faults |= REC_FAULT_FENCE;
             note(st, now, REC_CAUSE_FENCE_OFF);
-        } else if (fix_ok) {
+        } else {
             st->home_set = 1;
             st->home_lat_e7 = st->gps.lat_e7;
             st->home_lon_e7 = st->gps.lon_e7;
@@ -650,6 +651,7 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
     if (st->gps.new_fix) {
         fix_ok = good_fix(p, &st->gps);
         if (fix_ok) {
+            if (!st->gps.ever_fix) st->first_fix_ms = now;
             st->gps.ever_fix = 1;
             st->fix_ms = now;
             st->last_fix_ms = now;

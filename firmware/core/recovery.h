@@ -174,6 +174,7 @@ typedef struct {
     uint32_t boot_ms;        /* time of the first rec_update */
     uint32_t last_fix_ms;    /* time of the last good fix, or of arming if later (GPS loss) */
     uint32_t fix_ms;         /* time of the last good fix (freshness) */
+    uint32_t first_fix_ms;   /* time of the first good fix since power-on */
     uint32_t launch_ms;      /* time of the launch push */
     uint32_t settle_ms;      /* start of the current stationary run (ground settle) */
     uint32_t tumble_ms;      /* time of the tumble reference vector */

@@ -494,7 +494,7 @@ static void test_ceiling(void **u)
 }
 
 /* Bad fixes (few satellites, high HDOP, no fix, quality 6 = estimated) never confirm a
- * launch nor set home; a good fix does (home_late: no settled home before take-off). */
+ * launch nor set home; a late first good fix arms but leaves the fence off (stated). */
 static void test_bad_fix_ignored(void **u)
 {
     fw_sim s;
@@ -524,9 +524,16 @@ static void test_bad_fix_ignored(void **u)
     fw_sim_run(&s, 4100);
     assert_int_equal(s.st.state, REC_ST_ARMED);
     fw_sim_run(&s, 1100);
-    assert_int_equal(s.st.home_set, 1);
     assert_true(fw_find_event(&s.st, REC_ST_ARMED, &ev) >= 0);
     assert_int_equal(ev.cause, REC_CAUSE_TAKEOFF_SPEED);
+    /* late first fix (15 s after power-on, in flight): no home, the fence is off and says
+     * so (event fence_off, fault bit = LED code 5) instead of centring anywhere */
+    assert_int_equal(s.st.home_set, 0);
+    assert_int_equal(s.st.fence_off, 1);
+    assert_true(s.st.faults & REC_FAULT_FENCE);
+    s.lat_deg += 0.01; /* 1.1 km away: no geofence without a home */
+    fw_sim_run(&s, 5000);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
 }
 
 /* --- GPS loss policy --- */
