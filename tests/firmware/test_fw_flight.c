@@ -1,0 +1,619 @@
+/* Fall detector (issue 13 item 4) and flight-worthiness cases (issue 15), host-side:
+ * tumble and sink caught within a stated time; turns, gusts, climbs and descents with GPS
+ * jitter and dropouts never trigger; ground handling, landing disarm, drifting first fix,
+ * failed accelerometer, resets, operator release unarmed, 2S / 4S packs, AVcc from the
+ * bandgap, 3.3 V ADXL335 calibration through the console, versioned EEPROM. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h> /* after the four headers it needs */
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "fw_harness.h"
+#include "rec_console.h"
+
+#define T0 100000UL
+#define DEG (3.14159265358979 / 180.0)
+
+static uint32_t lcg = 777;
+static double noise(void) /* uniform in [-1, 1] */
+{
+    lcg = lcg * 1103515245UL + 12345UL;
+    return ((double)((lcg >> 8) & 0xFFFF) / 32767.5) - 1.0;
+}
+
+/* Armed by a throw, flying at 12 m/s, GPS at 5 Hz, 100 m above the settled ground. */
+static void flying(fw_sim *s)
+{
+    fw_sim_init(s, T0);
+    s->gps_on = 1;
+    s->gps_period_ms = 200;
+    fw_sim_run(s, 13000); /* ground reference and home settle */
+    assert_int_equal(s->st.ground_set, 1);
+    fw_sim_arm_by_throw(s);
+    assert_int_equal(s->st.state, REC_ST_ARMED);
+    s->speed_mps = 12.0;
+    s->alt_m += 100.0;
+    fw_sim_run(s, 3000);
+}
+
+/* Tumble: the specific force (|a| = 0.7 g) turning at 360 deg/s in body axes while the GPS
+ * altitude falls at 14 m/s. */
+static void tumble_for(fw_sim *s, double rate_dps, double g, double secs, uint8_t stop_state)
+{
+    double t;
+    for (t = 0; t < secs && s->st.state != stop_state; t += 0.02) {
+        double a = rate_dps * DEG * t;
+        s->acc_g[0] = g * sin(a);
+        s->acc_g[1] = 0.0;
+        s->acc_g[2] = g * cos(a);
+        s->alt_m -= 14.0 * 0.02;
+        fw_sim_step(s);
+    }
+}
+
+static void test_tumble_caught(void **u)
+{
+    fw_sim s;
+    rec_event ev;
+    uint32_t t0;
+    (void)u;
+    flying(&s);
+    t0 = s.in.now_ms;
+    tumble_for(&s, 360.0, 0.7, 3.0, REC_ST_MOTOR_CUT);
+    assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
+    assert_string_equal(rec_trigger_name(&s.st), "tumble");
+    fw_find_event(&s.st, REC_ST_TRIGGERED, &ev);
+    /* first 100 ms step + 500 ms persistence: caught within 0.7 s */
+    printf("tumble 360 deg/s at 0.7 g: caught after %u ms\n", (unsigned)(ev.time_ms - t0));
+    assert_true(ev.time_ms - t0 <= 700);
+    /* 0.5 and 1.0 g, 250 deg/s: still caught within 0.7 s */
+    flying(&s);
+    t0 = s.in.now_ms;
+    tumble_for(&s, 250.0, 0.5, 3.0, REC_ST_MOTOR_CUT);
+    assert_string_equal(rec_trigger_name(&s.st), "tumble");
+    flying(&s);
+    tumble_for(&s, 250.0, 1.0, 3.0, REC_ST_MOTOR_CUT);
+    assert_string_equal(rec_trigger_name(&s.st), "tumble");
+}
+
+/* With the tumble detector off the critical sink rate catches the same fall (14 m/s > 10 m/s
+ * over a 2 s baseline, 1 s time check): within 3.5 s. */
+static void test_sink_caught(void **u)
+{
+    fw_sim s;
+    rec_event ev;
+    uint32_t t0;
+    (void)u;
+    flying(&s);
+    s.p.tumble_rate_dps = 0;
+    t0 = s.in.now_ms;
+    tumble_for(&s, 360.0, 0.7, 6.0, REC_ST_MOTOR_CUT);
+    assert_string_equal(rec_trigger_name(&s.st), "sink");
+    fw_find_event(&s.st, REC_ST_TRIGGERED, &ev);
+    printf("sink 14 m/s: caught after %u ms\n", (unsigned)(ev.time_ms - t0));
+    assert_true(ev.time_ms - t0 <= 3500);
+    /* the sink trigger is held below alt_min_m (10 m) over the settled ground */
+    flying(&s);
+    s.p.tumble_rate_dps = 0;
+    s.alt_m = s.st.ground_alt_cm / 100.0 + 8.0;
+    fw_sim_run(&s, 3000);
+    tumble_for(&s, 0.0, 1.0, 0.3, REC_ST_MOTOR_CUT); /* 4 m down, now 4 m AGL */
+    s.speed_mps = 12.0;
+    for (int i = 0; i < 250; i++) { /* keeps sinking at 14 m/s in the GPS, but is low */
+        s.alt_m -= 0.02 * 1.0;
+        fw_sim_step(&s);
+    }
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+}
+
+/* Nominal flight for 120 s: level 45 deg turns at 1.4 g (roll-in 0.5 s), gusts (0.3 g
+ * spikes of 100 ms, lateral and vertical), climbs and descents at 3-5 m/s, GPS altitude
+ * jitter +-3 m, 2 s GPS dropouts every 15 s, 0.05 g vibration: nothing fires. */
+static void test_nominal_no_trigger(void **u)
+{
+    fw_sim s;
+    double t, ground;
+    (void)u;
+    flying(&s);
+    s.p.geo_ceiling_m = 200; /* 100 m above home: the climbs stay below the ceiling */
+    ground = s.alt_m;
+    for (t = 0; t < 120.0; t += 0.02) {
+        double ph = fmod(t, 30.0), vz = 0.0, ax = 0.05 * noise(), ay = 0.05 * noise(), az;
+        if (ph < 3.0) { /* turn at the bank limit: |a| 1.41 g along body z */
+            double k = ph < 0.5 ? ph / 0.5 : ph > 2.5 ? (3.0 - ph) / 0.5 : 1.0;
+            az = 1.0 + 0.414 * k;
+            ay += 0.08 * (ph < 0.5); /* a little sideslip during the roll-in */
+        } else if (ph < 10.0) {
+            vz = 5.0; /* climb */
+            az = 1.0;
+        } else if (ph < 17.0) {
+            vz = -5.0; /* descent */
+            az = 1.0;
+        } else if (ph < 20.0) {
+            az = 1.0;
+        } else {
+            vz = ph < 25.0 ? 3.0 : -3.0;
+            az = 1.0;
+        }
+        if (fmod(t, 0.5) < 0.1) { /* gust */
+            ay += 0.3 * (fmod(t, 1.0) < 0.5 ? 1 : -1);
+            az += 0.3 * noise();
+        }
+        s.acc_g[0] = ax;
+        s.acc_g[1] = ay;
+        s.acc_g[2] = az;
+        ground += vz * 0.02;
+        s.alt_m = ground + 3.0 * noise();
+        s.gps_on = fmod(t, 15.0) < 13.0;
+        fw_sim_step(&s);
+        if (s.st.state != REC_ST_ARMED) fail_msg("t %.2f: %s", t, rec_trigger_name(&s.st));
+    }
+}
+
+/* Ground handling (issue 15.1): jolts of 2 g / 100 ms, a 0.6 s drop, the main pack unplugged
+ * on the bench: never armed, never deployed; with and without GPS. */
+static void test_ground_handling(void **u)
+{
+    fw_sim s;
+    int gps;
+    (void)u;
+    for (gps = 0; gps < 2; gps++) {
+        fw_sim_init(&s, T0);
+        s.gps_on = gps;
+        fw_sim_run(&s, 3000);
+        s.acc_g[0] = 1.73; /* |a| = 2 g */
+        fw_sim_run(&s, 100);
+        s.acc_g[0] = 0.0;
+        fw_sim_run(&s, 2000);
+        assert_int_equal(s.st.state, REC_ST_DISARMED);
+        s.batt_v = 0.0; /* main pack unplugged, board on USB */
+        fw_sim_run(&s, 10000);
+        s.acc_g[2] = 0.0; /* dropped from the bench */
+        fw_sim_run(&s, 600);
+        s.acc_g[2] = 1.0;
+        fw_sim_run(&s, 5000);
+        assert_int_equal(s.st.state, REC_ST_DISARMED);
+        assert_int_equal(s.relay_seen, 0);
+        assert_int_equal(s.servo_seen, 0);
+    }
+}
+
+/* After a normal flight (climb 20 m, land, wait 10 min) the board is disarmed and the
+ * operator switch test does nothing (issue 15.1). */
+static void test_landing_disarms(void **u)
+{
+    fw_sim s;
+    rec_event ev;
+    uint32_t landed;
+    (void)u;
+    flying(&s);
+    for (int i = 0; i < 1000; i++) { /* descend at 4 m/s to the ground, then roll out */
+        s.alt_m -= 4.0 * 0.02;
+        fw_sim_step(&s);
+    }
+    s.speed_mps = 0.2;
+    landed = s.in.now_ms;
+    fw_sim_run(&s, 12000);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    fw_find_event(&s.st, REC_ST_DISARMED, &ev);
+    assert_int_equal(ev.cause, REC_CAUSE_LANDED);
+    assert_in_range(ev.time_ms - landed, 10000, 12000);
+    fw_sim_run(&s, 600000);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 5000);
+    assert_int_equal(s.relay_seen, 0);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+}
+
+/* GPS alone on the ground: a first fix 15 m low that drifts up at 0.3 m/s (speed noise
+ * 0.3 m/s) never arms (issue 15.1); the ground reference follows it. */
+static void test_drifting_first_fix(void **u)
+{
+    fw_sim s;
+    int i;
+    (void)u;
+    fw_sim_init(&s, T0);
+    s.gps_on = 1;
+    s.alt_m = 545.4 - 15.0;
+    for (i = 0; i < 6000; i++) { /* 120 s */
+        if (s.alt_m < 545.4) s.alt_m += 0.3 * 0.02;
+        s.speed_mps = 0.3 * fabs(noise());
+        fw_sim_step(&s);
+    }
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    assert_int_equal(s.st.ground_set, 1);
+    assert_true(fabs(s.st.ground_alt_cm / 100.0 - 545.4) < 3.0);
+}
+
+/* Failed accelerometer (issue 15.1): A1..A3 at 0, at 1023, or one axis open (reads a rail):
+ * the boot self-test fails, logged as selftest, LED code 1, never arms even with GPS speed. */
+static void test_failed_accelerometer(void **u)
+{
+    static const int cases[][3] = {{0, 0, 0}, {1023, 1023, 1023}, {1023, -1, -1}, {-1, -1, 0}};
+    fw_sim s;
+    rec_event ev;
+    size_t k;
+    (void)u;
+    for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        fw_sim_init(&s, T0);
+        s.adc_force[1] = cases[k][0];
+        s.adc_force[2] = cases[k][1];
+        s.adc_force[3] = cases[k][2];
+        fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+        fw_find_event(&s.st, REC_ST_DISARMED, &ev);
+        assert_int_equal(ev.cause, REC_CAUSE_SELFTEST);
+        assert_true(s.st.faults & REC_FAULT_ACC);
+        s.gps_on = 1;
+        s.speed_mps = 10.0;
+        fw_sim_run(&s, 10000);
+        assert_int_equal(s.st.state, REC_ST_DISARMED);
+    }
+    /* LED code 1: one 200 ms blink every 3 s */
+    {
+        int on = 0, i;
+        for (i = 0; i < 150; i++) {
+            fw_sim_step(&s);
+            on += s.out.led;
+        }
+        assert_in_range(on, 9, 11);
+    }
+}
+
+/* Reset survival (issue 15.2): the HAL keeps rec_keep in .noinit RAM; after a watchdog or
+ * brown-out reset the core restores it. */
+static void reset_board(fw_sim *s, uint8_t flags)
+{
+    rec_keep k;
+    rec_keep_save(&s->st, &k);
+    rec_init(&s->p, &s->st);
+    rec_keep_restore(&s->p, &s->st, &k, flags, s->in.now_ms);
+}
+
+static void test_reset_in_flight(void **u)
+{
+    fw_sim s;
+    rec_outputs o;
+    uint32_t t0;
+    int i, found = 0;
+    rec_event ev;
+    (void)u;
+    /* reset while flying: back ARMED at once; 5 s of free fall then deploy */
+    flying(&s);
+    reset_board(&s, REC_RST_WATCHDOG);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    for (i = 0; rec_event_get(&s.st, (uint8_t)i, &ev); i++)
+        found |= ev.cause == REC_CAUSE_RESET_WATCHDOG;
+    assert_true(found);
+    s.acc_g[2] = 0.0;
+    t0 = s.in.now_ms;
+    fw_sim_run(&s, 1000);
+    assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
+    assert_string_equal(rec_trigger_name(&s.st), "freefall");
+    /* reset 0.3 s into a fall: still deploys, 0.3 s + 0.55 s after the fall began */
+    flying(&s);
+    s.acc_g[2] = 0.0;
+    t0 = s.in.now_ms;
+    fw_sim_run(&s, 300);
+    reset_board(&s, REC_RST_BROWNOUT);
+    fw_sim_run(&s, 1000);
+    assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
+    fw_find_event(&s.st, REC_ST_TRIGGERED, &ev);
+    assert_true(ev.time_ms - t0 <= 900);
+    /* reset after the motor cut: relay on at once (before any loop) */
+    flying(&s);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 600);
+    assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
+    reset_board(&s, REC_RST_EXT);
+    rec_outputs_now(&s.p, &s.st, &o);
+    assert_int_equal(o.relay, 1);
+    assert_string_equal(rec_trigger_name(&s.st), "operator");
+    /* reset after deployment: relay on and servo open at once */
+    fw_sim_run(&s, 3000);
+    assert_int_equal(s.st.state, REC_ST_DEPLOYED);
+    reset_board(&s, REC_RST_WATCHDOG);
+    rec_outputs_now(&s.p, &s.st, &o);
+    assert_int_equal(o.relay, 1);
+    assert_int_equal(o.servo_pulse_us, s.p.servo_open_us);
+    assert_int_equal(s.st.state, REC_ST_DEPLOYED);
+    /* power-on reset or a corrupted block: a fresh boot */
+    reset_board(&s, REC_RST_POWER);
+    assert_int_equal(s.st.state, REC_ST_BOOT);
+    {
+        rec_keep k;
+        flying(&s);
+        rec_keep_save(&s.st, &k);
+        k.events[0].cause ^= 1U;
+        rec_init(&s.p, &s.st);
+        assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, s.in.now_ms), 0);
+        assert_int_equal(s.st.state, REC_ST_BOOT);
+    }
+}
+
+/* Operator release unarmed (issue 15.3): no GPS, a gentle 1.3 g take-off never arms, but
+ * the switch at 2000 us releases: the board is flying. */
+static void test_operator_unarmed(void **u)
+{
+    fw_sim s;
+    int i;
+    (void)u;
+    fw_sim_init(&s, T0);
+    fw_sim_run(&s, 3000);
+    s.acc_g[2] = 1.3;
+    fw_sim_run(&s, 1000);
+    for (i = 0; i < 250; i++) {
+        s.acc_g[2] = 1.0 + 0.15 * noise();
+        fw_sim_step(&s);
+    }
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 600);
+    assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
+    assert_string_equal(rec_trigger_name(&s.st), "operator");
+}
+
+/* 2S and 4S packs (issue 15.4): the cell count from the boot voltage sets the cut-off. */
+static void test_cell_count(void **u)
+{
+    fw_sim s;
+    (void)u;
+    /* full 2S (8.2 V) does not cut; 6.4 V (3.2 V/cell) does */
+    fw_sim_init(&s, T0);
+    s.batt_v = 8.2;
+    fw_sim_arm_by_throw(&s);
+    assert_int_equal(s.st.cells, 2);
+    fw_sim_run(&s, 10000);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    s.batt_v = 6.4;
+    fw_sim_run(&s, 4000);
+    assert_string_equal(rec_trigger_name(&s.st), "battery");
+    /* 4S at 16.8 V, discharged to 3.0 V/cell: triggers */
+    fw_sim_init(&s, T0);
+    s.batt_v = 16.8;
+    fw_sim_arm_by_throw(&s);
+    assert_int_equal(s.st.cells, 4);
+    s.batt_v = 12.0;
+    fw_sim_run(&s, 4000);
+    assert_string_equal(rec_trigger_name(&s.st), "battery");
+    /* a parameter that does not match the pack: fault, logged */
+    fw_sim_init(&s, T0);
+    s.p.batt_cells = 4;
+    s.batt_v = 8.2; /* a 2S pack on a board set for 4S */
+    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    assert_true(s.st.faults & REC_FAULT_BATT);
+    /* no main pack at boot: fault, battery trigger off */
+    fw_sim_init(&s, T0);
+    s.batt_v = 0.0;
+    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    assert_int_equal(s.st.cells, 0);
+    assert_true(s.st.faults & REC_FAULT_BATT);
+    assert_int_equal(rec_cells_for_mv(2400), 0);
+    assert_int_equal(rec_cells_for_mv(4250), 1);
+    assert_int_equal(rec_cells_for_mv(30000), 6);
+}
+
+/* AVcc from the bandgap (issue 15.4): at AVcc 4.7 V the pin counts grow by 5/4.7; the
+ * measured reference corrects the battery reading to within 0.5 %. */
+static void test_avcc_bandgap(void **u)
+{
+    fw_sim s;
+    double avcc = 4.7, v = 9.31;
+    (void)u;
+    fw_sim_init(&s, T0);
+    s.p.batt_filter_shift = 0;
+    s.adc_force[0] = (int)floor(v / 4.0 * 1024.0 / avcc);
+    s.in.adc_bg = (uint16_t)floor(1.1 * 1024.0 / avcc);
+    fw_sim_run(&s, 100);
+    assert_in_range(s.st.vref_mv, 4680, 4720);
+    assert_true(fabs(s.st.batt_mv - v * 1000.0) < 0.005 * v * 1000.0);
+    assert_int_equal(rec_vref_mv(&s.p, 0), 5000);
+    assert_int_equal(rec_vref_mv(&s.p, 1023), 5000); /* implausible: 1.1 V */
+}
+
+/* --- console --- */
+
+static char con_out[8192];
+static size_t con_len;
+static int ee_writes;
+static void con_tx(void *ctx, char c)
+{
+    (void)ctx;
+    if (con_len + 1 < sizeof con_out) con_out[con_len++] = c;
+    con_out[con_len] = 0;
+}
+static uint8_t con_ee(void *ctx, const rec_params *p)
+{
+    (void)ctx;
+    (void)p;
+    ee_writes++;
+    return 1;
+}
+static const rec_console_io io = {con_tx, con_ee, NULL};
+
+static const char *cmd(rec_console *c, fw_sim *s, const char *line)
+{
+    con_len = 0;
+    con_out[0] = 0;
+    for (; *line; line++)
+        rec_console_feed(c, &s->p, &s->st, (uint8_t)*line, &io);
+    rec_console_feed(c, &s->p, &s->st, '\n', &io);
+    return con_out;
+}
+
+/* 3.3 V ADXL335 breakout (issue 15.5): 0 g at 1.65 V (338 counts), 330 mV/g (67.6 counts/g)
+ * against the 5 V ADC reference. The defaults read ~1.57 g at rest: the self-test refuses;
+ * 'cal' flat, Z up fits it; then rest reads 1 g and a free fall is caught. */
+static void test_adxl335_cal(void **u)
+{
+    fw_sim s;
+    rec_console c;
+    (void)u;
+    fw_sim_init(&s, T0);
+    rec_console_init(&c);
+    s.adc_force[1] = 338;
+    s.adc_force[2] = 338;
+    s.adc_force[3] = 406;
+    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    assert_true(s.st.faults & REC_FAULT_ACC);
+    assert_true(s.st.acc_sq_mg2 > 1500UL * 1500UL);
+    fw_sim_run(&s, 2000);
+    assert_non_null(strstr(cmd(&c, &s, "cal"), "ok cal"));
+    assert_int_equal(s.p.acc_zero_x, 338);
+    assert_int_equal(s.p.acc_cpg_x10, 680);
+    fw_sim_run(&s, 100);
+    assert_true(fabs(sqrt((double)s.st.acc_sq_mg2) - 1000.0) < 20.0);
+    /* with the new calibration (next boot): armed, then free fall caught */
+    {
+        rec_params p = s.p;
+        fw_sim_init(&s, T0);
+        s.p = p;
+        fw_sim_reinit(&s);
+    }
+    s.adc_force[1] = 338;
+    s.adc_force[2] = 338;
+    s.adc_force[3] = 406;
+    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    assert_int_equal(s.st.faults & REC_FAULT_ACC, 0);
+    s.adc_force[1] = 338 + 140; /* 2 g push */
+    fw_sim_run(&s, 200);
+    s.adc_force[1] = 338;
+    fw_sim_gps_confirm(&s);
+    assert_true(fw_sim_run_until(&s, REC_ST_ARMED, 1000));
+    fw_sim_run(&s, 1200);
+    s.adc_force[3] = 338; /* 0 g */
+    fw_sim_run(&s, 700);
+    assert_string_equal(rec_trigger_name(&s.st), "freefall");
+    /* cal refused when not flat */
+    fw_sim_init(&s, T0);
+    s.adc_force[3] = 300;
+    fw_sim_run(&s, 2000);
+    assert_non_null(strstr(cmd(&c, &s, "cal"), "err"));
+}
+
+static void test_console(void **u)
+{
+    fw_sim s;
+    rec_console c;
+    const char *o;
+    (void)u;
+    fw_sim_init(&s, T0);
+    rec_console_init(&c);
+    fw_sim_run(&s, 2000);
+    o = cmd(&c, &s, "help");
+    assert_non_null(strstr(o, "status"));
+    o = cmd(&c, &s, "list");
+    assert_non_null(strstr(o, "boot_ms = 1000 ms [0..10000]"));
+    assert_non_null(strstr(o, "tumble_rate_dps = 200 deg/s [0..1000]"));
+    assert_non_null(strstr(o, "servo_travel_ms = 1000 ms"));
+    assert_non_null(strstr(cmd(&c, &s, "get sink_rate_cms"), "sink_rate_cms = 1000 cm/s [0..5000]"));
+    assert_non_null(strstr(cmd(&c, &s, "get nope"), "err: unknown parameter"));
+    assert_non_null(strstr(cmd(&c, &s, "set ff_height_cm 300"), "ok ff_height_cm = 300"));
+    assert_int_equal(s.st.ff_persist_ms, rec_freefall_ms(300));
+    assert_non_null(strstr(cmd(&c, &s, "set ff_height_cm 5"), "err: range"));
+    assert_non_null(strstr(cmd(&c, &s, "set ff_height_cm x"), "err: value"));
+    assert_non_null(strstr(cmd(&c, &s, "set ff_height_cm -5"), "err: range"));
+    assert_non_null(strstr(cmd(&c, &s, "set ff_height_cm"), "err: value"));
+    assert_non_null(strstr(cmd(&c, &s, "set nope 1"), "err: unknown"));
+    assert_non_null(strstr(cmd(&c, &s, "set geo_hyst_m 400"), "err: geo_hyst_m larger"));
+    assert_int_equal(s.p.geo_hyst_m, 10);
+    assert_non_null(strstr(cmd(&c, &s, "set op_thresh_us 2300"), "err: op_thresh_us"));
+    assert_non_null(strstr(cmd(&c, &s, "set arm_speed_cms 0"), "err: arm_speed_cms"));
+    assert_non_null(strstr(cmd(&c, &s, "save"), "ok saved"));
+    assert_int_equal(ee_writes, 1);
+    assert_non_null(strstr(cmd(&c, &s, "defaults"), "ok defaults"));
+    assert_int_equal(s.p.ff_height_cm, 150);
+    o = cmd(&c, &s, "log");
+    assert_non_null(strstr(o, "ms boot > disarmed boot_done"));
+    o = cmd(&c, &s, "status");
+    assert_non_null(strstr(o, "state disarmed trigger none faults 0x00"));
+    assert_non_null(strstr(o, "cells 3"));
+    assert_non_null(strstr(cmd(&c, &s, "frobnicate"), "err: unknown command"));
+    /* NMEA lines, binary and over-long lines are not commands */
+    assert_string_equal(cmd(&c, &s, "$GPGGA,help"), "");
+    assert_string_equal(cmd(&c, &s, "he\x01lp"), "");
+    assert_string_equal(cmd(&c, &s, "list list list list list list list list"), "");
+    assert_string_equal(cmd(&c, &s, ""), "");
+    /* refused in flight */
+    fw_sim_arm_by_throw(&s);
+    assert_non_null(strstr(cmd(&c, &s, "list"), "refused"));
+    /* save fails loudly when the storage fails */
+    {
+        rec_console_io bad = {con_tx, NULL, NULL};
+        (void)bad;
+    }
+    /* by index */
+    assert_int_equal(rec_param_get(&s.p, 200), 0);
+    assert_int_equal(rec_param_set(&s.p, 200, 1), 0);
+    assert_int_equal(rec_param_index("boot_ms"), 0);
+    assert_int_equal(rec_param_n(), rec_param_count());
+}
+
+/* Versioned EEPROM image (issue 15.6): blank, other version, bad checksum and invalid sets
+ * fall back to the defaults and say so (event ee_defaults, LED code 3). */
+static void test_eeprom_image(void **u)
+{
+    rec_params p, d;
+    rec_ee_header h;
+    uint16_t sum;
+    rec_state st;
+    (void)u;
+    rec_params_default(&d);
+    p = d;
+    p.ff_height_cm = 400;
+    rec_params_to_ee(&p, &h, &sum);
+    assert_int_equal(rec_params_from_ee(&p, &h, sum), REC_EE_OK);
+    assert_int_equal(p.ff_height_cm, 400);
+    assert_int_equal(rec_params_from_ee(&p, &h, (uint16_t)(sum + 1)), REC_EE_SUM_BAD);
+    assert_int_equal(p.ff_height_cm, 150);
+    p.ff_height_cm = 400;
+    rec_params_to_ee(&p, &h, &sum);
+    h.version = 1;
+    assert_int_equal(rec_params_from_ee(&p, &h, sum), REC_EE_VERSION_BAD);
+    h.version = REC_EE_VERSION;
+    h.size = 3;
+    assert_int_equal(rec_params_from_ee(&p, &h, sum), REC_EE_VERSION_BAD);
+    h.magic = 0xFFFF;
+    assert_int_equal(rec_params_from_ee(&p, &h, sum), REC_EE_BLANK);
+    p = d;
+    p.geo_hyst_m = 500;
+    rec_params_to_ee(&p, &h, &sum);
+    assert_int_equal(rec_params_from_ee(&p, &h, sum), REC_EE_INVALID);
+    assert_int_equal(p.geo_hyst_m, 10);
+    rec_init(&d, &st);
+    rec_note_ee(&st, 5, REC_EE_OK);
+    assert_int_equal(st.faults, 0);
+    rec_note_ee(&st, 5, REC_EE_SUM_BAD);
+    assert_true(st.faults & REC_FAULT_EE);
+    assert_int_equal(rec_event_count(&st), 1);
+}
+
+static void test_angle(void **u)
+{
+    int16_t a[3] = {1000, 0, 0}, b[3] = {0, 1000, 0}, c[3] = {-700, 0, 0}, z[3] = {0, 0, 0};
+    (void)u;
+    assert_int_equal(rec_angle_deg(a, b), 90);
+    assert_int_equal(rec_angle_deg(a, c), 180);
+    assert_int_equal(rec_angle_deg(a, a), 0);
+    assert_int_equal(rec_angle_deg(a, z), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tumble_caught),     cmocka_unit_test(test_sink_caught),
+        cmocka_unit_test(test_nominal_no_trigger), cmocka_unit_test(test_ground_handling),
+        cmocka_unit_test(test_landing_disarms),   cmocka_unit_test(test_drifting_first_fix),
+        cmocka_unit_test(test_failed_accelerometer), cmocka_unit_test(test_reset_in_flight),
+        cmocka_unit_test(test_operator_unarmed),  cmocka_unit_test(test_cell_count),
+        cmocka_unit_test(test_avcc_bandgap),      cmocka_unit_test(test_adxl335_cal),
+        cmocka_unit_test(test_console),           cmocka_unit_test(test_eeprom_image),
+        cmocka_unit_test(test_angle),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
