@@ -68,3 +68,44 @@ else()
     VERBATIM)
   add_custom_target(recovery_avr ALL DEPENDS ${REC_AVR_ELF} ${CMAKE_BINARY_DIR}/firmware/recovery.hex)
 endif()
+
+# --- Arduino sketch: its copy of the core (firmware/arduino/recovery/src/core) -----------
+# The IDE compiles only the sketch folder, so the core is copied there. Staleness is checked
+# in CMake (portable, no POSIX script): a warning at configure time, the test
+# fw_arduino_core_fresh, and the target arduino_sync_core that refreshes the copy.
+set(REC_ARDUINO_CORE_FILES recovery.h rec_nmea.h rec_rom.h rec_console.h rec_params.def
+  recovery.c rec_params.c rec_geo.c rec_nmea.c rec_console.c)
+set(REC_ARDUINO_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/arduino/recovery/src/core)
+foreach(f ${REC_ARDUINO_CORE_FILES})
+  if(EXISTS ${REC_ARDUINO_CORE_DIR}/${f})
+    file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/core/${f} _a)
+    file(SHA256 ${REC_ARDUINO_CORE_DIR}/${f} _b)
+    if(NOT _a STREQUAL _b)
+      message(WARNING "firmware/arduino: ${f} in the sketch differs from firmware/core (stale copy): build target arduino_sync_core")
+    endif()
+  endif()
+endforeach()
+add_custom_target(arduino_sync_core
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${REC_ARDUINO_CORE_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${REC_ARDUINO_CORE_FILES} ${REC_ARDUINO_CORE_DIR}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/core
+  COMMENT "copy firmware/core into the Arduino sketch")
+file(WRITE ${CMAKE_BINARY_DIR}/firmware/check_arduino_core.cmake "
+set(stale 0)
+foreach(f ${REC_ARDUINO_CORE_FILES})
+  if(NOT EXISTS ${REC_ARDUINO_CORE_DIR}/\${f})
+    message(\"no copy of \${f} in the sketch (not stale; build target arduino_sync_core to make one)\")
+  else()
+    file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/core/\${f} a)
+    file(SHA256 ${REC_ARDUINO_CORE_DIR}/\${f} b)
+    if(NOT a STREQUAL b)
+      message(\"stale: \${f} (build target arduino_sync_core)\")
+      set(stale 1)
+    endif()
+  endif()
+endforeach()
+if(stale)
+  message(FATAL_ERROR \"the Arduino sketch's copy of firmware/core is stale or missing\")
+endif()
+")
+set(REC_ARDUINO_CHECK ${CMAKE_BINARY_DIR}/firmware/check_arduino_core.cmake CACHE INTERNAL "")

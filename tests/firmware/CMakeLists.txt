@@ -82,3 +82,6 @@ else()
   add_test(NAME fw_pil_smoke COMMAND sh -c "echo 'fw_pil_smoke: needs the AVR image, simavr (libsimavr-dev) and libelf, skipped'; exit 77")
   set_tests_properties(fw_pil_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# --- the Arduino sketch's copy of the core must match firmware/core -----------------------
+add_test(NAME fw_arduino_core_fresh COMMAND ${CMAKE_COMMAND} -P ${REC_ARDUINO_CHECK})

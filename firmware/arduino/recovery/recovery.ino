@@ -1,12 +1,15 @@
 /* chutesim recovery firmware for the Arduino IDE (Arduino Nano, ATmega328P @ 16 MHz).
  * The same portable core as the CMake/avr-gcc build (firmware/core), copied into src/core
- * by firmware/arduino/sync_core.sh (the IDE only compiles files inside the sketch folder).
+ * by firmware/arduino/sync_core.sh or the CMake target arduino_sync_core (the IDE only
+ * compiles files inside the sketch folder); CMake warns at configure time and the test
+ * fw_arduino_core_fresh fails when the copy is stale.
  * Pins: A0 battery/4, A1..A3 accelerometer X/Y/Z, D0 GPS (9600 baud NMEA), D2 RC channel,
  * D7 relay (active high), D9 servo, D13 LED. See firmware/README.md. */
 #include <EEPROM.h>
 #include <Servo.h>
 #include <avr/wdt.h>
 
+#include "src/core/rec_console.h"
 #include "src/core/recovery.h"
 
 static const uint8_t PIN_RC = 2;     /* INT0 */
@@ -14,10 +17,55 @@ static const uint8_t PIN_RELAY = 7;  /* active high: cuts main motor power */
 static const uint8_t PIN_SERVO = 9;  /* Servo library: Timer1, 50 Hz */
 static const uint8_t PIN_LED = 13;
 static const uint16_t RC_TIMEOUT_MS = 100;
-static const uint16_t EE_MAGIC = 0x5243; /* same EEPROM layout as firmware/avr/main.c */
 
 static rec_params params;
 static rec_state state;
+static rec_console console;
+static rec_keep keep __attribute__((section(".noinit"))); /* survives a reset */
+static uint8_t mcusr_copy __attribute__((section(".noinit")));
+
+/* MCUSR before the core's start-up code runs (the bootloader may clear it: see README). */
+void mcusr_early(void) __attribute__((naked, used, section(".init3")));
+void mcusr_early(void)
+{
+    mcusr_copy = MCUSR;
+    MCUSR = 0;
+    wdt_disable();
+}
+
+static void con_tx(void *ctx, char c)
+{
+    (void)ctx;
+    wdt_reset();
+    Serial.write(c);
+}
+
+static uint8_t con_save(void *ctx, const rec_params *p)
+{
+    rec_ee_header h;
+    uint16_t sum;
+    (void)ctx;
+    rec_params_to_ee(p, &h, &sum);
+    EEPROM.put(0, h);
+    EEPROM.put(REC_EE_PARAMS_ADDR, *p);
+    EEPROM.put(REC_EE_SUM_ADDR, sum);
+    return 1;
+}
+
+static const rec_console_io con_io = {con_tx, con_save, 0};
+
+/* The 1.1 V bandgap against AVcc (analogRead cannot select channel 14). */
+static uint16_t bandgap_count()
+{
+    uint8_t i;
+    ADMUX = (uint8_t)((1 << REFS0) | 0x0E);
+    for (i = 0; i < 2; i++) {
+        ADCSRA |= (1 << ADSC);
+        while (ADCSRA & (1 << ADSC)) {
+        }
+    }
+    return ADC;
+}
 static Servo servo;
 static uint16_t servo_us;
 static uint32_t next_ms;
@@ -57,33 +105,32 @@ static uint16_t rc_pulse_us(uint32_t now)
     return w;
 }
 
-/* Parameters from EEPROM (magic, rec_params, checksum) when valid, else the defaults. */
-static void load_params()
-{
-    uint16_t magic = 0, sum = 0;
-    EEPROM.get(0, magic);
-    EEPROM.get(sizeof magic, params);
-    EEPROM.get(sizeof magic + sizeof params, sum);
-    if (magic != EE_MAGIC || sum != rec_params_checksum(&params) ||
-        rec_params_validate(&params) != -1)
-        rec_params_default(&params);
-}
-
 void setup()
 {
-    MCUSR = 0;
-    wdt_disable();
-    digitalWrite(PIN_RELAY, LOW);
+    rec_ee_header h;
+    rec_outputs out;
+    uint16_t sum = 0;
+    uint8_t ee;
+    /* same versioned EEPROM layout as firmware/avr/main.c */
+    EEPROM.get(0, h);
+    EEPROM.get(REC_EE_PARAMS_ADDR, params);
+    EEPROM.get(REC_EE_SUM_ADDR, sum);
+    ee = rec_params_from_ee(&params, &h, sum);
+    rec_init(&params, &state);
+    rec_keep_restore(&params, &state, &keep, mcusr_copy & 0x0F, 0);
+    rec_note_ee(&state, 0, ee);
+    rec_outputs_now(&params, &state, &out);
+    digitalWrite(PIN_RELAY, out.relay ? HIGH : LOW); /* re-asserted after a reset */
     pinMode(PIN_RELAY, OUTPUT);
     pinMode(PIN_LED, OUTPUT);
     pinMode(PIN_RC, INPUT);
-    load_params();
-    servo_us = params.servo_closed_us;
-    servo.attach(PIN_SERVO);
+    servo_us = out.servo_pulse_us;
+    /* attach with the parameter range: the library's default clamps to 544..2400 us */
+    servo.attach(PIN_SERVO, 500, 2500);
     servo.writeMicroseconds(servo_us);
     Serial.begin(9600);
     attachInterrupt(digitalPinToInterrupt(PIN_RC), rc_isr, CHANGE);
-    rec_init(&params, &state);
+    rec_console_init(&console);
     next_ms = millis();
     wdt_enable(WDTO_250MS);
 }
@@ -92,14 +139,18 @@ void loop()
 {
     rec_inputs in;
     rec_outputs out;
-    while (Serial.available() > 0) /* never blocks: runs the same without a GPS */
-        rec_gps_feed_byte(&state, (uint8_t)Serial.read());
+    while (Serial.available() > 0) { /* never blocks: runs the same without a GPS */
+        uint8_t c = (uint8_t)Serial.read();
+        rec_gps_feed_byte(&state, c);
+        rec_console_feed(&console, &params, &state, c, &con_io);
+    }
     in.now_ms = millis();
     if ((int32_t)(in.now_ms - next_ms) < 0)
         return;
     next_ms += REC_LOOP_MS;
     if ((int32_t)(in.now_ms - next_ms) >= 0)
         next_ms = in.now_ms + REC_LOOP_MS;
+    in.adc_bg = bandgap_count();
     in.adc[REC_ADC_BATT] = analogRead(A0);
     in.adc[REC_ADC_ACC_X] = analogRead(A1);
     in.adc[REC_ADC_ACC_Y] = analogRead(A2);
@@ -112,5 +163,6 @@ void loop()
         servo.writeMicroseconds(servo_us);
     }
     digitalWrite(PIN_LED, out.led ? HIGH : LOW);
+    rec_keep_save(&state, &keep);
     wdt_reset();
 }
