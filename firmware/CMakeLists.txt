@@ -56,7 +56,8 @@ else()
     COMMAND ${AVR_SIZE} ${REC_AVR_ELF}
     DEPENDS ${REC_AVR_SOURCES}
       ${CMAKE_CURRENT_SOURCE_DIR}/core/recovery.h ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.h
-      ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_console.h
+      ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_console.h ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_rom.h
+      ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params_x.h
       ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params.def ${CMAKE_CURRENT_SOURCE_DIR}/hal/rec_hal.h
     COMMENT "avr-gcc: firmware/recovery.elf (ATmega328P, 16 MHz)"
     VERBATIM)
@@ -73,13 +74,17 @@ endif()
 # The IDE compiles only the sketch folder, so the core is copied there. Staleness is checked
 # in CMake (portable, no POSIX script): a warning at configure time, the test
 # fw_arduino_core_fresh, and the target arduino_sync_core that refreshes the copy.
-set(REC_ARDUINO_CORE_FILES recovery.h rec_nmea.h rec_rom.h rec_console.h rec_params.def
+set(REC_ARDUINO_CORE_FILES recovery.h rec_nmea.h rec_rom.h rec_console.h rec_params_x.h
   recovery.c rec_params.c rec_geo.c rec_nmea.c rec_console.c)
 set(REC_ARDUINO_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/arduino/recovery/src/core)
-foreach(f ${REC_ARDUINO_CORE_FILES})
-  if(EXISTS ${REC_ARDUINO_CORE_DIR}/${f})
+foreach(f ${REC_ARDUINO_CORE_FILES} rec_params.def)
+  set(g ${f})
+  if(f STREQUAL rec_params.def)
+    set(g rec_params_def.h)
+  endif()
+  if(EXISTS ${REC_ARDUINO_CORE_DIR}/${g})
     file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/core/${f} _a)
-    file(SHA256 ${REC_ARDUINO_CORE_DIR}/${f} _b)
+    file(SHA256 ${REC_ARDUINO_CORE_DIR}/${g} _b)
     if(NOT _a STREQUAL _b)
       message(WARNING "firmware/arduino: ${f} in the sketch differs from firmware/core (stale copy): build target arduino_sync_core")
     endif()
@@ -88,16 +93,21 @@ endforeach()
 add_custom_target(arduino_sync_core
   COMMAND ${CMAKE_COMMAND} -E make_directory ${REC_ARDUINO_CORE_DIR}
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${REC_ARDUINO_CORE_FILES} ${REC_ARDUINO_CORE_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different rec_params.def ${REC_ARDUINO_CORE_DIR}/rec_params_def.h
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/core
   COMMENT "copy firmware/core into the Arduino sketch")
 file(WRITE ${CMAKE_BINARY_DIR}/firmware/check_arduino_core.cmake "
 set(stale 0)
-foreach(f ${REC_ARDUINO_CORE_FILES})
-  if(NOT EXISTS ${REC_ARDUINO_CORE_DIR}/\${f})
+foreach(f ${REC_ARDUINO_CORE_FILES} rec_params.def)
+  set(g \${f})
+  if(f STREQUAL rec_params.def)
+    set(g rec_params_def.h)
+  endif()
+  if(NOT EXISTS ${REC_ARDUINO_CORE_DIR}/\${g})
     message(\"no copy of \${f} in the sketch (not stale; build target arduino_sync_core to make one)\")
   else()
     file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/core/\${f} a)
-    file(SHA256 ${REC_ARDUINO_CORE_DIR}/\${f} b)
+    file(SHA256 ${REC_ARDUINO_CORE_DIR}/\${g} b)
     if(NOT a STREQUAL b)
       message(\"stale: \${f} (build target arduino_sync_core)\")
       set(stale 1)

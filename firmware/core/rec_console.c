@@ -8,19 +8,19 @@
 
 static const char k_names[] REC_ROM =
 #define REC_PARAM(type, name, def, lo, hi, unit, doc) #name "\0"
-#include "rec_params.def"
+#include "rec_params_x.h"
 #undef REC_PARAM
     ;
 static const char k_units[] REC_ROM =
 #define REC_PARAM(type, name, def, lo, hi, unit, doc) unit "\0"
-#include "rec_params.def"
+#include "rec_params_x.h"
 #undef REC_PARAM
     ;
 
 /* indices used by 'cal' */
 enum {
 #define REC_PARAM(type, name, def, lo, hi, unit, doc) REC_PI_##name,
-#include "rec_params.def"
+#include "rec_params_x.h"
 #undef REC_PARAM
     REC_PI_COUNT
 };

@@ -15,7 +15,7 @@ typedef struct {
 static const rec_prow k_rows[] REC_ROM = {
 #define REC_PARAM(type, name, def, lo, hi, unit, doc)                                              \
     {(uint8_t)offsetof(rec_params, name), (uint8_t)sizeof(type), lo, hi, def},
-#include "rec_params.def"
+#include "rec_params_x.h"
 #undef REC_PARAM
 };
 

@@ -6,7 +6,7 @@
 
 static const rec_param_info rec_param_rows[] = {
 #define REC_PARAM(type, name, def, lo, hi, unit, doc) {#name, unit, doc, def, lo, hi},
-#include "rec_params.def"
+#include "rec_params_x.h"
 #undef REC_PARAM
 };
 

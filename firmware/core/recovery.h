@@ -30,7 +30,7 @@ extern "C" {
 /* Parameters: see rec_params.def for units, ranges, defaults and docs. */
 typedef struct {
 #define REC_PARAM(type, name, def, lo, hi, unit, doc) type name;
-#include "rec_params.def"
+#include "rec_params_x.h"
 #undef REC_PARAM
 } rec_params;
 

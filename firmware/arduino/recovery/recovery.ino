@@ -6,7 +6,6 @@
  * Pins: A0 battery/4, A1..A3 accelerometer X/Y/Z, D0 GPS (9600 baud NMEA), D2 RC channel,
  * D7 relay (active high), D9 servo, D13 LED. See firmware/README.md. */
 #include <EEPROM.h>
-#include <Servo.h>
 #include <avr/wdt.h>
 
 #include "src/core/rec_console.h"
@@ -14,7 +13,7 @@
 
 static const uint8_t PIN_RC = 2;     /* INT0 */
 static const uint8_t PIN_RELAY = 7;  /* active high: cuts main motor power */
-static const uint8_t PIN_SERVO = 9;  /* Servo library: Timer1, 50 Hz */
+static const uint8_t PIN_SERVO = 9;  /* OC1A: Timer1 50 Hz PWM, driven directly */
 static const uint8_t PIN_LED = 13;
 static const uint16_t RC_TIMEOUT_MS = 100;
 
@@ -54,6 +53,34 @@ static uint8_t con_save(void *ctx, const rec_params *p)
 
 static const rec_console_io con_io = {con_tx, con_save, 0};
 
+/* D9 servo on Timer1 directly, as firmware/avr/hal_avr.c: fast PWM mode 14, TOP = 39999 at
+ * /8 (50 Hz, 0.5 us per tick), clamped to the parameter range 500..2500 us. The Servo
+ * library is not used: it clamps to 544..2400 us (and Debian's Arduino core lacks it). */
+static void servo_begin(uint16_t us)
+{
+    pinMode(PIN_SERVO, OUTPUT);
+    TCCR1B = 0;
+    ICR1 = 39999U;
+    OCR1A = (uint16_t)(us * 2U);
+    TCNT1 = 0;
+    TCCR1A = (1 << COM1A1) | (1 << WGM11);
+    TCCR1B = (1 << WGM13) | (1 << WGM12) | (1 << CS11);
+}
+
+static void servo_write_us(uint16_t us)
+{
+    if (us < 500U) us = 500U;
+    if (us > 2500U) us = 2500U;
+    noInterrupts();
+    OCR1A = (uint16_t)(us * 2U);
+    {
+        uint8_t b = TCCR1B; /* simavr 1.6 recomputes OC1A on a clock restart (see hal_avr.c) */
+        TCCR1B = 0;
+        TCCR1B = b;
+    }
+    interrupts();
+}
+
 /* The 1.1 V bandgap against AVcc (analogRead cannot select channel 14). */
 static uint16_t bandgap_count()
 {
@@ -66,7 +93,6 @@ static uint16_t bandgap_count()
     }
     return ADC;
 }
-static Servo servo;
 static uint16_t servo_us;
 static uint32_t next_ms;
 
@@ -125,9 +151,7 @@ void setup()
     pinMode(PIN_LED, OUTPUT);
     pinMode(PIN_RC, INPUT);
     servo_us = out.servo_pulse_us;
-    /* attach with the parameter range: the library's default clamps to 544..2400 us */
-    servo.attach(PIN_SERVO, 500, 2500);
-    servo.writeMicroseconds(servo_us);
+    servo_begin(servo_us);
     Serial.begin(9600);
     attachInterrupt(digitalPinToInterrupt(PIN_RC), rc_isr, CHANGE);
     rec_console_init(&console);
@@ -160,7 +184,7 @@ void loop()
     digitalWrite(PIN_RELAY, out.relay ? HIGH : LOW);
     if (out.servo_pulse_us != servo_us) {
         servo_us = out.servo_pulse_us;
-        servo.writeMicroseconds(servo_us);
+        servo_write_us(servo_us);
     }
     digitalWrite(PIN_LED, out.led ? HIGH : LOW);
     rec_keep_save(&state, &keep);
