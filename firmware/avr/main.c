@@ -84,9 +84,9 @@ int main(void)
         next += REC_LOOP_MS;
         if ((int32_t)(in.now_ms - next) >= 0) /* overran a whole period: resynchronise */
             next = in.now_ms + REC_LOOP_MS;
-        in.adc_bg = rec_hal_adc_bandgap();
-        for (ch = 0; ch < 4; ch++)
+        for (ch = 0; ch < 4; ch++) /* A0..A3 first: their sampling instants as before */
             in.adc[ch] = rec_hal_adc_read(ch);
+        in.adc_bg = rec_hal_adc_bandgap();
         in.rc_pulse_us = rec_hal_rc_pulse_us(in.now_ms);
         rec_update(&params, &state, &in, &out);
         rec_hal_set_relay(out.relay);

@@ -1,8 +1,12 @@
 /* fw_pil_smoke: the AVR image (build/firmware/recovery.elf) under simavr, driven only
  * through its pins as the PIL harness will: ADC on A0..A3 (mV), NMEA bytes into UART0,
  * RC pulses on D2; D7 (relay) and the D9 servo pulse are observed. Checks: boots without a
- * GPS, never deploys on the ground, arms on a throw, operator command -> relay, then the
- * servo opens cut_delay_ms (500 ms) later, and the servo pulse is 1000 us / 2000 us. */
+ * GPS, never deploys on the ground (jolt 2 g / 100 ms, main pack unplugged, operator switch),
+ * a throw without GPS does not arm but the operator releases while flying (relay, then the
+ * servo cut_delay_ms = 500 ms later; pulses 1000 / 2000 us), a watchdog reset after the
+ * deployment re-asserts relay and servo at once (.noinit state), and with GGA + RMC over
+ * UART0 a confirmed launch arms and a fly-away trips the geofence.
+ *   test_fw_pil ELF [arduino]   (arduino: the sketch's image, no .mmcu section) */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -111,6 +115,7 @@ static void expect(int ok, const char *what)
 }
 
 static elf_firmware_t f;
+static int arduino; /* the image is the Arduino sketch's (no .mmcu section) */
 
 /* Frees the simulated board and the loaded image. */
 static void shutdown_board(void)
@@ -134,13 +139,18 @@ static void boot(const char *elf)
         exit(1);
     }
     avr = avr_make_mcu_by_name(f.mmcu[0] ? f.mmcu : "atmega328p");
+    if (avr && !f.frequency) f.frequency = 16000000;
     if (!avr) exit(1);
     avr_init(avr);
     avr_load_firmware(avr, &f);
     if (!avr->frequency) avr->frequency = 16000000;
     avr->sleep = no_sleep;
-    expect(strcmp(f.mmcu, "atmega328p") == 0 && f.frequency == 16000000,
-           ".mmcu section names atmega328p at 16 MHz");
+    if (arduino) {
+        avr->frequency = 16000000;
+    } else {
+        expect(strcmp(f.mmcu, "atmega328p") == 0 && f.frequency == 16000000,
+               ".mmcu section names atmega328p at 16 MHz");
+    }
     relay = 0;
     relay_on_s = servo_open_s = -1.0;
     pb1_rise = 0;
@@ -175,12 +185,18 @@ static void geofence_phase(const char *elf)
     int i;
     boot(elf);
     text[0] = 0;
-    for (i = 0; i < 8; i++) /* 8 s of fixes at home while sitting, arming, climbing out */
+    for (i = 0; i < 8; i++) { /* fixes at home after the throw, flying at 10 kn */
         nmea_append(text, sizeof text,
                     "GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,");
-    for (i = 0; i < 40; i++) /* then 1 km east (01131.000 -> 01131.806 minutes) */
+        nmea_append(text, sizeof text,
+                    "GPRMC,123519,A,4807.038,N,01131.000,E,010.0,084.4,230394,003.1,W");
+    }
+    for (i = 0; i < 30; i++) { /* then 1 km east (01131.000 -> 01131.806 minutes) */
         nmea_append(text, sizeof text,
                     "GNGGA,123529.00,4807.03800,N,01131.80600,E,1,09,1.0,560.0,M,46.9,M,,");
+        nmea_append(text, sizeof text,
+                    "GPRMC,123529,A,4807.038,N,01131.806,E,010.0,084.4,230394,003.1,W");
+    }
     set_adc(0, 3000);
     set_adc(1, 2500);
     set_adc(2, 2500);
@@ -189,10 +205,10 @@ static void geofence_phase(const char *elf)
     set_adc(1, 2500 + 2083); /* throw */
     run_until(2.3);
     set_adc(1, 2500);
-    uart_text = text; /* ~75 bytes per sentence at 1.2 ms per byte: one fix per ~90 ms */
-    run_until(8.0);
-    expect(relay == 1, "GGA over UART0: 1 km from home -> geofence, relay on");
+    uart_text = text; /* ~145 bytes per GGA + RMC at 1.2 ms per byte: one fix per ~175 ms */
     run_until(9.0);
+    expect(relay == 1, "GGA over UART0: 1 km from home -> geofence, relay on");
+    run_until(10.0);
     expect(ocr1a_us() == 2000, "geofence: servo open");
     printf("geofence relay at %.3f s\n", relay_on_s);
 }
@@ -203,9 +219,10 @@ int main(int argc, char **argv)
         "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n"
         "$GPRMC,123519,A,4807.038,N,01131.000,E,000.0,084.4,230394,003.1,W*6C\r\n";
     if (argc < 2) {
-        fprintf(stderr, "usage: %s recovery.elf\n", argv[0]);
+        fprintf(stderr, "usage: %s recovery.elf [arduino]\n", argv[0]);
         return 2;
     }
+    arduino = argc > 2 && strcmp(argv[2], "arduino") == 0;
     boot(argv[1]);
 
     /* on the ground: 12.0 V battery (3.0 V on A0), 1 g on Z, no GPS, RC switch off */
@@ -225,14 +242,18 @@ int main(int argc, char **argv)
     expect(relay == 0, "operator command on the ground: ignored");
     rc_us = 1000;
 
-    /* GPS bytes, battery sag on the bench: still nothing */
+    /* GPS bytes, a 2 g jolt for 100 ms, the main pack unplugged on the bench: nothing */
     uart_text = gga;
-    set_adc(0, 2300);
+    set_adc(1, 2500 + 1443); /* 1.73 g on X + 1 g on Z = 2 g */
+    run_until(5.1);
+    set_adc(1, 2500);
+    set_adc(0, 0);
     run_until(9.0);
     set_adc(0, 3000);
-    expect(relay == 0, "NMEA + battery low on the ground: relay off");
+    expect(relay == 0, "jolt 2 g / 100 ms, NMEA, main pack unplugged on the ground: relay off");
 
-    /* throw: 2.5 g on X for 300 ms -> armed; then operator command for 1 s */
+    /* throw: 2.5 g on X for 300 ms, no fresh GPS: not armed, but flying -> the operator
+       command releases (operator release independent of arming) */
     set_adc(1, 2500 + 2083);
     run_until(9.3);
     set_adc(1, 2500);
@@ -240,7 +261,7 @@ int main(int argc, char **argv)
     rc_us = 2000;
     run_until(12.5);
     expect(relay == 1 && relay_on_s > 10.45 && relay_on_s < 10.65,
-           "operator 2000 us for 0.5 s after arming: relay on");
+           "operator 2000 us for 0.5 s while flying: relay on");
     expect(ocr1a_us() == 2000, "servo command open (2000 us)");
     if (pb1_width_us) {
         expect(pb1_width_us >= 1990 && pb1_width_us <= 2010, "D9 pulse open 2000 us");
@@ -251,6 +272,23 @@ int main(int argc, char **argv)
     }
     printf("relay at %.3f s, servo open at %.3f s, D9 pulse %u us\n", relay_on_s, servo_open_s,
            pb1_width_us);
+    /* watchdog reset after the deployment: SRAM survives (.noinit), relay and servo come
+       back at once, without the 1 s boot */
+    {
+        double t_reset;
+        rc_us = 1000;
+        run_until(14.0);
+        avr_reset(avr);
+        avr->data[0x54] = 0x08; /* MCUSR: WDRF */
+        relay = 0;
+        t_reset = now_s();
+        expect((avr->data[0x2B] & 0x80) == 0, "reset clears PORTD (the relay would drop)");
+        run_until(t_reset + 0.05);
+        /* PORTD (0x2B) bit 7: the pin irq may not change if simavr keeps its level */
+        expect((avr->data[0x2B] & 0x80) != 0 && (avr->data[0x2A] & 0x80) != 0,
+               "watchdog reset after deployment: relay driven on again within 50 ms");
+        expect(ocr1a_us() == 2000, "watchdog reset after deployment: servo open at once");
+    }
     geofence_phase(argv[1]);
     shutdown_board();
     return failures ? 1 : 0;

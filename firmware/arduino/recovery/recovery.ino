@@ -174,11 +174,11 @@ void loop()
     next_ms += REC_LOOP_MS;
     if ((int32_t)(in.now_ms - next_ms) >= 0)
         next_ms = in.now_ms + REC_LOOP_MS;
-    in.adc_bg = bandgap_count();
     in.adc[REC_ADC_BATT] = analogRead(A0);
     in.adc[REC_ADC_ACC_X] = analogRead(A1);
     in.adc[REC_ADC_ACC_Y] = analogRead(A2);
     in.adc[REC_ADC_ACC_Z] = analogRead(A3);
+    in.adc_bg = bandgap_count();
     in.rc_pulse_us = rc_pulse_us(in.now_ms);
     rec_update(&params, &state, &in, &out);
     digitalWrite(PIN_RELAY, out.relay ? HIGH : LOW);
