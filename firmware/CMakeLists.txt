@@ -119,3 +119,38 @@ if(stale)
 endif()
 ")
 set(REC_ARDUINO_CHECK ${CMAKE_BINARY_DIR}/firmware/check_arduino_core.cmake CACHE INTERNAL "")
+
+# --- the Arduino sketch built against the real Arduino AVR core (arduino-builder) ----------
+# Debian's arduino-core-avr with arduino-builder, headless. The sketch is copied into the
+# build tree with a fresh copy of the core (src/core), so the suite never builds a stale one.
+# Workaround: Debian's core (WString.cpp) uses DECIMAL_DIG, which avr-gcc 5.4's <float.h>
+# does not define in C++: -DDECIMAL_DIG=17 (the IEEE double value) is passed.
+set(REC_ARDUINO_ELF ${CMAKE_BINARY_DIR}/firmware/arduino/build/recovery.ino.elf CACHE INTERNAL "")
+set(REC_ARDUINO_BUILT OFF CACHE INTERNAL "")
+find_program(ARDUINO_BUILDER arduino-builder)
+set(REC_ARDUINO_HW /usr/share/arduino/hardware)
+if(ARDUINO_BUILDER AND EXISTS ${REC_ARDUINO_HW}/arduino/avr/cores/arduino/Arduino.h AND REC_AVR_BUILT)
+  set(REC_ARDUINO_BUILT ON CACHE INTERNAL "")
+  set(_sk ${CMAKE_BINARY_DIR}/firmware/arduino/recovery)
+  set(_core_in)
+  foreach(f ${REC_ARDUINO_CORE_FILES} rec_params.def)
+    list(APPEND _core_in ${CMAKE_CURRENT_SOURCE_DIR}/core/${f})
+  endforeach()
+  add_custom_command(
+    OUTPUT ${REC_ARDUINO_ELF}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${_sk}/src/core ${CMAKE_BINARY_DIR}/firmware/arduino/build
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/arduino/recovery/recovery.ino ${_sk}/recovery.ino
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${REC_ARDUINO_CORE_FILES} ${_sk}/src/core
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different rec_params.def ${_sk}/src/core/rec_params_def.h
+    COMMAND ${ARDUINO_BUILDER} -compile -hardware ${REC_ARDUINO_HW} -tools ${REC_ARDUINO_HW}/tools
+      -built-in-libraries ${REC_ARDUINO_HW}/arduino/avr/libraries -fqbn arduino:avr:nano:cpu=atmega328
+      -build-path ${CMAKE_BINARY_DIR}/firmware/arduino/build -warnings default
+      -prefs compiler.cpp.extra_flags=-DDECIMAL_DIG=17 ${_sk}/recovery.ino
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/core
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/arduino/recovery/recovery.ino ${_core_in}
+    COMMENT "arduino-builder: firmware/arduino/recovery against the Arduino AVR core (Nano)"
+    VERBATIM)
+  add_custom_target(recovery_arduino ALL DEPENDS ${REC_ARDUINO_ELF})
+else()
+  message(STATUS "firmware: arduino-builder or the Arduino AVR core (arduino-core-avr) not found, sketch not built")
+endif()

@@ -30,6 +30,8 @@ static uint16_t pb1_width_us;    /* last measured D9 pulse */
 static double servo_open_s = -1.0;
 static const char *uart_text; /* NMEA bytes still to send */
 static int failures;
+static char tx_buf[4096]; /* console output seen on UART0 TX */
+static size_t tx_len;
 static int rc_high; /* current D2 level */
 
 static double now_s(void)
@@ -61,6 +63,14 @@ static void on_pb1(struct avr_irq_t *irq, uint32_t value, void *param)
 static uint16_t ocr1a_us(void)
 {
     return (uint16_t)((avr->data[0x88] | (avr->data[0x89] << 8)) / 2);
+}
+
+static void on_tx(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    (void)param;
+    if (tx_len + 1 < sizeof tx_buf) tx_buf[tx_len++] = (char)value;
+    tx_buf[tx_len] = 0;
 }
 
 static avr_cycle_count_t rc_edge(struct avr_t *a, avr_cycle_count_t when, void *param)
@@ -145,8 +155,10 @@ static void boot(const char *elf)
     avr_load_firmware(avr, &f);
     if (!avr->frequency) avr->frequency = 16000000;
     avr->sleep = no_sleep;
-    if (arduino) {
+    if (arduino) { /* no .mmcu section: clock and supplies as the plain image declares them
+                      (simavr's default AVcc is 3.3 V) */
         avr->frequency = 16000000;
+        avr->vcc = avr->avcc = avr->aref = 5000;
     } else {
         expect(strcmp(f.mmcu, "atmega328p") == 0 && f.frequency == 16000000,
                ".mmcu section names atmega328p at 16 MHz");
@@ -163,6 +175,10 @@ static void boot(const char *elf)
        from the PORTB latch on unrelated PORTB writes, so the timer's irq is the clean one) */
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_TIMER_GETIRQ('1'), TIMER_IRQ_OUT_COMP + 0),
                             on_pb1, NULL);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), on_tx,
+                            NULL);
+    tx_len = 0;
+    tx_buf[0] = 0;
     avr_cycle_timer_register_usec(avr, 1000, rc_edge, NULL);
     avr_cycle_timer_register_usec(avr, 1100, uart_byte, NULL);
 }
@@ -230,7 +246,11 @@ int main(int argc, char **argv)
     set_adc(1, 2500);
     set_adc(2, 2500);
     set_adc(3, 3333);
+    run_until(1.5);
+    uart_text = "\r\nstatus\r\n"; /* console on the same UART, once it listens */
     run_until(3.0);
+    printf("console:\n%s", tx_buf);
+    expect(strstr(tx_buf, "state disarmed") != NULL, "console 'status' answers on UART0 TX");
     expect(relay == 0, "no GPS, on the ground, 3 s: relay off");
     expect(ocr1a_us() == 1000, "servo command closed (1000 us)");
     expect(pb1_width_us == 0 || (pb1_width_us >= 990 && pb1_width_us <= 1010),
