@@ -173,6 +173,14 @@ void rec_gps_feed_byte(rec_state *st, uint8_t c)
 
 /* --- reset survival --- */
 
+static uint16_t keep_sum(const rec_keep *k);
+
+void rec_keep_sign(rec_keep *k)
+{
+    k->magic = REC_KEEP_MAGIC;
+    k->sum = keep_sum(k);
+}
+
 static uint16_t keep_sum(const rec_keep *k)
 {
     const uint8_t *b = (const uint8_t *)k;
@@ -203,7 +211,7 @@ void rec_keep_save(const rec_state *st, rec_keep *k)
     k->ev_head = st->ev_head;
     k->ev_count = st->ev_count;
     k->ev_total = st->ev_total;
-    k->sum = keep_sum(k);
+    rec_keep_sign(k);
 }
 
 uint8_t rec_keep_restore(const rec_params *p, rec_state *st, const rec_keep *k,
@@ -481,6 +489,12 @@ static void moving_step(const rec_params *p, rec_state *st, uint32_t now, uint8_
     if (persist_step(&st->p_rest, rest, !rest, now, 6UL * p->land_ms)) st->moving = 0;
 }
 
+/* The first detector that fires (in evaluation order) gives the cause. */
+static void pick(uint8_t *cause, uint8_t hit, uint8_t c)
+{
+    if (hit && !*cause) *cause = c;
+}
+
 /* Triggers while ARMED, in priority order; returns the cause of the first that fires. */
 static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok,
                               uint8_t fresh, uint8_t op)
@@ -495,8 +509,7 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
         } else {
             enter = st->acc_sq_mg2 < sq32(p->ff_thresh_mg);
             leave = st->acc_sq_mg2 >= sq32((uint16_t)(p->ff_thresh_mg + p->ff_hyst_mg));
-            if (persist_step(&st->p_ff, enter, leave, now, st->ff_persist_ms) && !cause)
-                cause = REC_CAUSE_FREEFALL;
+            pick(&cause, persist_step(&st->p_ff, enter, leave, now, st->ff_persist_ms), REC_CAUSE_FREEFALL);
         }
     }
 
@@ -505,16 +518,15 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
         if (!rec_elapsed(now, st->state_since_ms, p->ff_holdoff_ms)) {
             st->tumble_ref = 0;
             persist_reset(&st->p_tumble);
-        } else if (tumble_step(p, st, now) && !cause) {
-            cause = REC_CAUSE_TUMBLE;
+        } else {
+            pick(&cause, tumble_step(p, st, now), REC_CAUSE_TUMBLE);
         }
     }
 
     /* critical sink rate from GPS altitude, with a time check */
     if (p->sink_rate_cms) {
         enter = fresh && st->sink_valid && st->sink_cms > (int16_t)p->sink_rate_cms;
-        if (persist_step(&st->p_sink, enter, !enter, now, p->sink_persist_ms) && !cause)
-            cause = REC_CAUSE_SINK;
+        pick(&cause, persist_step(&st->p_sink, enter, !enter, now, p->sink_persist_ms), REC_CAUSE_SINK);
     }
 
     /* battery: filtered voltage below cells x cut-off, cleared above cells x (cut + hyst) */
@@ -522,8 +534,7 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
         uint32_t cut = (uint32_t)st->cells * p->batt_cell_cut_mv;
         enter = st->batt_mv < cut;
         leave = st->batt_mv >= cut + (uint32_t)st->cells * p->batt_hyst_mv;
-        if (persist_step(&st->p_batt, enter, leave, now, p->batt_persist_ms) && !cause)
-            cause = REC_CAUSE_BATTERY;
+        pick(&cause, persist_step(&st->p_batt, enter, leave, now, p->batt_persist_ms), REC_CAUSE_BATTERY);
     }
 
     /* home: the settled ground fix; without one the first fix after arming if the GPS had
@@ -548,16 +559,14 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
         if (p->geo_radius_m) {
             enter = st->dist_m > p->geo_radius_m;
             leave = st->dist_m + p->geo_hyst_m <= p->geo_radius_m;
-            if (persist_step(&st->p_geo, enter, leave, now, p->geo_persist_ms) && !cause)
-                cause = REC_CAUSE_GEOFENCE;
+            pick(&cause, persist_step(&st->p_geo, enter, leave, now, p->geo_persist_ms), REC_CAUSE_GEOFENCE);
         }
         if (p->geo_ceiling_m) {
             int32_t h_cm = st->gps.alt_cm - st->home_alt_cm;
             int32_t ceil_cm = (int32_t)p->geo_ceiling_m * 100L;
             enter = h_cm > ceil_cm;
             leave = h_cm + (int32_t)p->geo_hyst_m * 100L <= ceil_cm;
-            if (persist_step(&st->p_ceil, enter, leave, now, p->geo_persist_ms) && !cause)
-                cause = REC_CAUSE_CEILING;
+            pick(&cause, persist_step(&st->p_ceil, enter, leave, now, p->geo_persist_ms), REC_CAUSE_CEILING);
         }
     }
 
@@ -565,7 +574,7 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
      * says so (event, LED code 4: the geofence cannot be evaluated), policy 1 deploys. */
     if (rec_elapsed(now, st->last_fix_ms, p->gps_loss_ms)) {
         if (p->gps_loss_policy == 1) {
-            if (!cause) cause = REC_CAUSE_GPS_LOSS;
+            pick(&cause, 1, REC_CAUSE_GPS_LOSS);
         } else if (!st->gps_lost) {
             st->gps_lost = 1;
             st->faults |= REC_FAULT_GPS;

@@ -288,6 +288,9 @@ void rec_params_changed(const rec_params *p, rec_state *st);
  * REC_FAULT_EE. Call after rec_init. */
 void rec_note_ee(rec_state *st, uint32_t now_ms, uint8_t ee_result);
 
+/* Sets the magic and checksum of *k (rec_keep_save does it; tests craft blocks with it). */
+void rec_keep_sign(rec_keep *k);
+
 /* Copies the reset-surviving part of *st into *k with magic and checksum. */
 void rec_keep_save(const rec_state *st, rec_keep *k);
 

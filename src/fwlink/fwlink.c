@@ -73,6 +73,14 @@ cs_fw *cs_fw_create(cs_fw_kind kind, const char *elf_path, char *err, size_t err
     fw->kind = kind;
     rec_params_default(&fw->p);
     rec_init(&fw->p, &fw->st);
+    {
+        /* as the AVR main on a fresh simavr board: power-on reset (no saved state) and a
+         * blank EEPROM (defaults, said loudly): the same first two events as PIL */
+        rec_keep none;
+        memset(&none, 0, sizeof none);
+        rec_keep_restore(&fw->p, &fw->st, &none, REC_RST_POWER, 0);
+        rec_note_ee(&fw->st, 0, REC_EE_BLANK);
+    }
     fw->out.relay = 0;
     fw->out.servo_pulse_us = fw->p.servo_closed_us;
     fw->out.led = 0;

@@ -593,6 +593,258 @@ static void test_eeprom_image(void **u)
     assert_int_equal(rec_event_count(&st), 1);
 }
 
+
+/* Crafted reset blocks: out-of-range fields are rejected even with a good checksum; a
+ * TRIGGERED block resumes in MOTOR_CUT; a block saved on the ground restores only the log. */
+static void test_keep_blocks(void **u)
+{
+    fw_sim s;
+    rec_keep k, g;
+    (void)u;
+    flying(&s);
+    rec_keep_save(&s.st, &g);
+    k = g;
+    k.state = 9;
+    rec_keep_sign(&k);
+    rec_init(&s.p, &s.st);
+    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 0);
+    k = g;
+    k.ev_head = REC_EVENT_CAP;
+    rec_keep_sign(&k);
+    rec_init(&s.p, &s.st);
+    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 0);
+    k = g;
+    k.ev_count = REC_EVENT_CAP + 1;
+    rec_keep_sign(&k);
+    rec_init(&s.p, &s.st);
+    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 0);
+    k = g;
+    k.magic = 0;
+    rec_init(&s.p, &s.st);
+    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 0);
+    k = g;
+    k.state = REC_ST_TRIGGERED;
+    rec_keep_sign(&k);
+    rec_init(&s.p, &s.st);
+    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 1);
+    assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
+    /* saved while disarmed: the log survives, the board boots normally */
+    fw_sim_init(&s, T0);
+    fw_sim_run(&s, 2000);
+    rec_keep_save(&s.st, &k);
+    rec_init(&s.p, &s.st);
+    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_EXT | REC_RST_BROWNOUT, 0), 0);
+    assert_int_equal(s.st.state, REC_ST_BOOT);
+    assert_int_equal(rec_event_count(&s.st), 3); /* boot_done + reset_external + reset_brownout */
+}
+
+/* Sink-rate estimate saturates at +-327 m/s (an altitude jump of 2 km between fixes). */
+static void test_sink_saturates(void **u)
+{
+    fw_sim s;
+    (void)u;
+    fw_sim_init(&s, T0);
+    s.gps_on = 1;
+    s.alt_m = 3000.0;
+    fw_sim_run(&s, 5000);
+    s.alt_m = 500.0;
+    fw_sim_run(&s, 1500); /* 1 or 2 fixes since the jump: the 2 s baseline spans it */
+    assert_int_equal(s.st.sink_cms, 32767);
+    fw_sim_run(&s, 3000);
+    s.alt_m = 3000.0;
+    fw_sim_run(&s, 1500);
+    assert_int_equal(s.st.sink_cms, -32767);
+}
+
+/* Self-test limits per axis (in range count but beyond 1 g + tol), battery mismatch high. */
+static void test_selftest_axes_and_pack(void **u)
+{
+    static const int cases[][3] = {{712, -1, -1}, {312, -1, -1}};
+    fw_sim s;
+    size_t k;
+    (void)u;
+    for (k = 0; k < 2; k++) {
+        fw_sim_init(&s, T0);
+        s.adc_force[1] = cases[k][0];
+        s.adc_force[3] = 512;
+        fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+        assert_true(s.st.faults & REC_FAULT_ACC);
+    }
+    fw_sim_init(&s, T0);
+    s.p.batt_cells = 4;
+    s.batt_v = 18.0;
+    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    assert_true(s.st.faults & REC_FAULT_BATT);
+    /* no main pack: the battery trigger is off even when armed and at 0 V */
+    fw_sim_init(&s, T0);
+    s.batt_v = 0.0;
+    fw_sim_arm_by_throw(&s);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    fw_sim_run(&s, 5000);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+}
+
+/* arm_alt_cm = 0: speed alone arms even over a settled ground (cause takeoff_speed). */
+static void test_arm_speed_only(void **u)
+{
+    fw_sim s;
+    rec_event ev;
+    (void)u;
+    fw_sim_init(&s, T0);
+    s.p.arm_alt_cm = 0;
+    s.gps_on = 1;
+    fw_sim_run(&s, 13000);
+    assert_int_equal(s.st.ground_set, 1);
+    s.speed_mps = 6.0;
+    fw_sim_run(&s, 4100);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    fw_find_event(&s.st, REC_ST_ARMED, &ev);
+    assert_int_equal(ev.cause, REC_CAUSE_TAKEOFF_SPEED);
+}
+
+/* Without GPS 'flying' ends after 6 x land_ms at rest: the operator switch is ignored. */
+static void test_flying_ends_at_rest(void **u)
+{
+    fw_sim s;
+    (void)u;
+    fw_sim_init(&s, T0);
+    fw_sim_run(&s, 3000);
+    s.acc_g[2] = 1.3;
+    fw_sim_run(&s, 500);
+    s.acc_g[2] = 1.0;
+    fw_sim_run(&s, 1000);
+    assert_int_equal(s.st.moving, 1);
+    fw_sim_run(&s, 60000);
+    assert_int_equal(s.st.moving, 0);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 2000);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+}
+
+/* Several detectors at once: the first in evaluation order names the trigger; with sink,
+ * tumble and landing switched off nothing of theirs fires; the altitude gate holds the
+ * automatic triggers but not the operator, and opens without a fresh fix. */
+static void test_priorities_and_gate(void **u)
+{
+    fw_sim s;
+    int i;
+    (void)u;
+    /* operator and tumble together: operator */
+    flying(&s);
+    s.rc_us = 2000;
+    tumble_for(&s, 360.0, 0.7, 3.0, REC_ST_MOTOR_CUT);
+    assert_string_equal(rec_trigger_name(&s.st), "operator");
+    /* sink and tumble off: the 14 m/s tumbling fall is not caught by them */
+    flying(&s);
+    s.p.sink_rate_cms = 0;
+    s.p.tumble_rate_dps = 0;
+    tumble_for(&s, 360.0, 0.7, 5.0, REC_ST_MOTOR_CUT);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    /* low (5 m over the ground): free fall held by alt_min_m, the operator is not */
+    flying(&s);
+    s.p.alt_min_m = 10;
+    s.alt_m = s.st.ground_alt_cm / 100.0 + 5.0;
+    for (i = 0; i < 150; i++) { /* climb-free level at 5 m: no sink */
+        fw_sim_step(&s);
+    }
+    s.acc_g[2] = 0.0;
+    s.p.sink_rate_cms = 0;
+    fw_sim_run(&s, 2000);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 600);
+    assert_string_equal(rec_trigger_name(&s.st), "operator");
+    /* the same with the gate off (alt_min_m = 0): free fall */
+    flying(&s);
+    s.p.alt_min_m = 0;
+    s.p.sink_rate_cms = 0;
+    s.alt_m = s.st.ground_alt_cm / 100.0 + 5.0;
+    fw_sim_run(&s, 3000);
+    s.acc_g[2] = 0.0;
+    fw_sim_run(&s, 1000);
+    assert_string_equal(rec_trigger_name(&s.st), "freefall");
+    /* GPS lost (stale): the gate is open, a fall is caught */
+    flying(&s);
+    s.p.sink_rate_cms = 0;
+    s.alt_m = s.st.ground_alt_cm / 100.0 + 5.0;
+    fw_sim_run(&s, 3000);
+    s.gps_on = 0;
+    fw_sim_run(&s, 3000);
+    s.acc_g[2] = 0.0;
+    fw_sim_run(&s, 1000);
+    assert_string_equal(rec_trigger_name(&s.st), "freefall");
+    /* land_speed_cms = 0: never disarms */
+    flying(&s);
+    s.p.land_speed_cms = 0;
+    s.speed_mps = 0.0;
+    fw_sim_run(&s, 30000);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    /* deployed with a fault: the LED is steady on (state pattern, not the code) */
+    fw_sim_init(&s, T0);
+    s.batt_v = 0.0;
+    fw_sim_arm_by_throw(&s);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 3000);
+    assert_int_equal(s.st.state, REC_ST_DEPLOYED);
+    assert_true(s.st.faults & REC_FAULT_BATT);
+    assert_int_equal(s.out.led, 1);
+}
+
+static uint8_t ee_fail(void *ctx, const rec_params *p)
+{
+    (void)ctx;
+    (void)p;
+    return 0;
+}
+
+/* Console corners: prefixes, spaces, long and bad numbers, CR, high bytes, leading space,
+ * status with fix / home / ground / sink and negative values, faults in hex, cal out of
+ * range, a failing EEPROM write. */
+static void test_console_corners(void **u)
+{
+    fw_sim s;
+    rec_console c;
+    rec_console_io bad = {con_tx, ee_fail, NULL};
+    const char *o;
+    int i;
+    (void)u;
+    fw_sim_init(&s, T0);
+    rec_console_init(&c);
+    s.gps_on = 1;
+    s.gps_period_ms = 200;
+    s.acc_g[2] = -1.0; /* upside down: negative counts to print */
+    s.adc_force[1] = 0;  /* and a failed axis: faults 0x01 */
+    fw_sim_run(&s, 15000);
+    assert_non_null(strstr(cmd(&c, &s, "get boot"), "unknown"));
+    assert_non_null(strstr(cmd(&c, &s, "get   boot_ms"), "boot_ms = 1000"));
+    assert_non_null(strstr(cmd(&c, &s, "set boot_ms 1234567890"), "err: value"));
+    assert_non_null(strstr(cmd(&c, &s, "set boot_ms -"), "err: value"));
+    assert_non_null(strstr(cmd(&c, &s, "set boot_ms 99999"), "err: range"));
+    assert_string_equal(cmd(&c, &s, " help"), "");
+    assert_string_equal(cmd(&c, &s, "he\xC3lp"), "");
+    con_len = 0;
+    for (o = "help\r"; *o; o++)
+        rec_console_feed(&c, &s.p, &s.st, (uint8_t)*o, &io);
+    assert_non_null(strstr(con_out, "status"));
+    o = cmd(&c, &s, "status");
+    assert_non_null(strstr(o, "gps fix"));
+    assert_non_null(strstr(o, "home set"));
+    assert_non_null(strstr(o, " -"));
+    s.st.faults = 0x1B;
+    assert_non_null(strstr(cmd(&c, &s, "status"), "faults 0x1b"));
+    for (i = 0; i < 3; i++) /* the smoothed counts for cal: X 600, Y 600, Z 604 */
+        s.adc_force[1 + i] = i < 2 ? 600 : 604;
+    fw_sim_run(&s, 3000);
+    assert_non_null(strstr(cmd(&c, &s, "cal"), "out of range: acc_cpg_x10"));
+    con_len = 0;
+    for (o = "save\n"; *o; o++)
+        rec_console_feed(&c, &s.p, &s.st, (uint8_t)*o, &bad);
+    assert_non_null(strstr(con_out, "save failed"));
+    s.p.geo_hyst_m = 900; /* an invalid set in RAM is never saved */
+    assert_non_null(strstr(cmd(&c, &s, "save"), "save failed"));
+    assert_int_equal(rec_vref_mv(&s.p, 100), 5000); /* 11.3 V: implausible */
+}
+
 static void test_angle(void **u)
 {
     int16_t a[3] = {1000, 0, 0}, b[3] = {0, 1000, 0}, c[3] = {-700, 0, 0}, z[3] = {0, 0, 0};
@@ -613,7 +865,10 @@ int main(void)
         cmocka_unit_test(test_operator_unarmed),  cmocka_unit_test(test_cell_count),
         cmocka_unit_test(test_avcc_bandgap),      cmocka_unit_test(test_adxl335_cal),
         cmocka_unit_test(test_console),           cmocka_unit_test(test_eeprom_image),
-        cmocka_unit_test(test_angle),
+        cmocka_unit_test(test_angle),            cmocka_unit_test(test_keep_blocks),
+        cmocka_unit_test(test_sink_saturates),   cmocka_unit_test(test_selftest_axes_and_pack),
+        cmocka_unit_test(test_arm_speed_only),   cmocka_unit_test(test_flying_ends_at_rest),
+        cmocka_unit_test(test_priorities_and_gate), cmocka_unit_test(test_console_corners),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

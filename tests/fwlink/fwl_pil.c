@@ -93,7 +93,7 @@ static void test_idle_and_errors(void **state)
     assert_int_equal(relay, 0);
     assert_true(fabs(servo - 1000.0) <= 1.0); /* closed pulses on D9 from power-on */
     assert_string_equal(cs_fw_trigger(fw), "none");
-    assert_int_equal(cs_fw_events(fw, NULL, 0), 0); /* still in BOOT */
+    assert_int_equal(cs_fw_events(fw, NULL, 0), 2); /* in BOOT: reset_power, ee_defaults */
     assert_true(fabs(cs_fw_mcu_seconds(fw) - 0.5) < 1e-6);
     cs_fw_destroy(fw);
 }

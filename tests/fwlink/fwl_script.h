@@ -3,7 +3,8 @@
  * (2 g forward on X from 2.005 s for 0.3 s: |a| = 2.24 g > arm_acc_mg 1.8 g for > 80 ms),
  * then from 5.003 s the battery at 9.6 V (< batt_cut 9.9 V) for good: relay after the IIR
  * filter delay + batt_persist_ms, servo open cut_delay_ms later. A 5 Hz GGA/RMC stream at
- * home with zero speed runs throughout (exercises the UART path, no GPS take-off cue). */
+ * home runs throughout, at 8 m/s from the push on: the first fix after the push confirms
+ * it (the firmware arms only on a GPS-confirmed take-off, issue 15). */
 #ifndef FWL_SCRIPT_H
 #define FWL_SCRIPT_H
 
@@ -67,6 +68,7 @@ static inline int fwl_run(cs_fw *fw, const fwl_script *sc, fwl_result *r)
                 memset(&f, 0, sizeof f);
                 f.utc_s = 43200.0 + t;
                 f.quality = 1;
+                f.speed_mps = t >= 2.005 ? 8.0 : 0.0; /* flying after the push (arming) */
                 f.sats = 9;
                 f.hdop = 0.9;
                 f.lat_deg = 47.3977;

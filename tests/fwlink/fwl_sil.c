@@ -41,7 +41,7 @@ static void test_idle_outputs(void **state)
     assert_int_equal(relay, 0);
     assert_true(fabs(servo - 1000.0) < 1e-9);
     assert_string_equal(cs_fw_trigger(fw), "none");
-    assert_int_equal(cs_fw_events(fw, NULL, 0), 0);
+    assert_int_equal(cs_fw_events(fw, NULL, 0), 2); /* reset_power, ee_defaults */
     assert_int_equal(cs_fw_advance_to(fw, 1.5), 0);
     assert_true(fabs(cs_fw_mcu_seconds(fw) - 1.5) < 1e-12);
     assert_string_equal(cs_fw_kind_name(fw), "sil");
@@ -67,11 +67,14 @@ static void test_battery_sequence(void **state)
     assert_true(fabs(r.relay_s - exp_relay) <= 0.020);
     assert_true(fabs(r.servo_s - fwl_servo_pin_s(exp_relay + 0.5)) <= 0.020);
     assert_string_equal(r.trigger, "battery");
-    /* 7 events: the 6 transitions plus home_set (first good GPS fix after arming) */
-    assert_int_equal(r.n_ev, 7);
+    /* 9 events: the 6 transitions plus reset_power and ee_defaults (a fresh board with a
+     * blank EEPROM, as in PIL) and home_late (first good fix after arming) */
+    assert_int_equal(r.n_ev, 9);
     for (i = 0, n = 0; i < r.n_ev; i++) {
         if (r.ev[i].from == r.ev[i].to) {
-            assert_string_equal(r.ev[i].cause_name, "home_set");
+            assert_true(!strcmp(r.ev[i].cause_name, "home_late") ||
+                        !strcmp(r.ev[i].cause_name, "reset_power") ||
+                        !strcmp(r.ev[i].cause_name, "ee_defaults"));
             continue;
         }
         assert_string_equal(r.ev[i].to_name, to[n]);
@@ -79,7 +82,9 @@ static void test_battery_sequence(void **state)
     }
     assert_int_equal(n, 6);
     assert_int_equal(tr[0].time_ms, 1000);            /* boot_ms */
-    assert_int_equal(tr[1].time_ms, 2020 + 80);       /* arm_acc_ms after the first sample */
+    /* the push (arm_acc_ms from 2020 ms) is confirmed by the first fix at 8 m/s: the 2.2 s
+     * GGA + RMC, on the line for ~0.13 s at 9600 baud */
+    assert_in_range(tr[1].time_ms, 2200, 2400);
     assert_string_equal(tr[1].cause_name, "takeoff_accel");
     assert_string_equal(tr[2].cause_name, "battery");
     assert_int_equal(tr[5].time_ms - tr[4].time_ms, 1000); /* servo_travel_ms */
