@@ -675,6 +675,12 @@ static void test_selftest_axes_and_pack(void **u)
     s.batt_v = 18.0;
     fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
     assert_true(s.st.faults & REC_FAULT_BATT);
+    fw_sim_init(&s, T0); /* a matching parameter: no fault */
+    s.p.batt_cells = 3;
+    s.batt_v = 12.4;
+    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    assert_int_equal(s.st.faults, 0);
+    assert_int_equal(s.st.cells, 3);
     /* no main pack: the battery trigger is off even when armed and at 0 V */
     fw_sim_init(&s, T0);
     s.batt_v = 0.0;
