@@ -87,8 +87,8 @@ uint16_t rec_params_checksum(const rec_params *p)
     for (i = 0; i < REC_NPARAM; i++) {
         uint32_t v = (uint32_t)rec_param_get(p, i);
         for (k = 0; k < rec_rom_u8(&k_rows[i].size); k++) { /* Fletcher-16, little endian */
-            s1 = (uint16_t)((s1 + (v & 0xFFU)) % 255U);
-            s2 = (uint16_t)((s2 + s1) % 255U);
+            s1 = rec_mod255((uint16_t)(s1 + (v & 0xFFU)));
+            s2 = rec_mod255((uint16_t)(s2 + s1));
             v >>= 8;
         }
     }

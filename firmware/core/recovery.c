@@ -186,8 +186,8 @@ static uint16_t keep_sum(const rec_keep *k)
     const uint8_t *b = (const uint8_t *)k;
     uint16_t s1 = 0x33, s2 = 0x99, i;
     for (i = 0; i < (uint16_t)offsetof(rec_keep, sum); i++) {
-        s1 = (uint16_t)((s1 + b[i]) % 255U);
-        s2 = (uint16_t)((s2 + s1) % 255U);
+        s1 = rec_mod255(s1 + b[i]); /* saved every loop: no division on the AVR */
+        s2 = rec_mod255(s2 + s1);
     }
     return (uint16_t)((s2 << 8) | s1);
 }

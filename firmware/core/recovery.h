@@ -355,6 +355,12 @@ uint16_t rec_angle_deg(const int16_t a[3], const int16_t b[3]);
 /* Acceleration on one axis from its count: (count - zero) * 10000 / cpg_x10, mg. */
 int16_t rec_acc_mg(uint16_t adc, uint16_t zero, uint16_t cpg_x10);
 
+/* x mod 255 for x < 510 (Fletcher-16 step without a division). */
+static inline uint16_t rec_mod255(uint16_t x)
+{
+    return x >= 255U ? (uint16_t)(x - 255U) : x;
+}
+
 /* Wrap-safe: 1 if at least dt_ms have elapsed from since_ms to now_ms (modulo 2^32). */
 static inline uint8_t rec_elapsed(uint32_t now_ms, uint32_t since_ms, uint32_t dt_ms)
 {

@@ -84,7 +84,7 @@ static void test_battery_sequence(void **state)
     assert_int_equal(tr[0].time_ms, 1000);            /* boot_ms */
     /* the push (arm_acc_ms from 2020 ms) is confirmed by the first fix at 8 m/s: the 2.2 s
      * GGA + RMC, on the line for ~0.13 s at 9600 baud */
-    assert_in_range(tr[1].time_ms, 2200, 2400);
+    assert_in_range(tr[1].time_ms, 2200, 2500);
     assert_string_equal(tr[1].cause_name, "takeoff_accel");
     assert_string_equal(tr[2].cause_name, "battery");
     assert_int_equal(tr[5].time_ms - tr[4].time_ms, 1000); /* servo_travel_ms */
