@@ -377,8 +377,8 @@ static void arm(rec_state *st, uint32_t now, uint8_t cause)
     reset_flight_timers(st);
 }
 
-/* BOOT: accelerometer self-test on every sample (at rest, ~1 g, each axis in range, no rail);
- * at the end the cell count. */
+/* BOOT: accelerometer self-test (at rest ~1 g, each axis in range, no rail) on every
+ * sample; at the end the verdict and the cell count. */
 static void boot_step(const rec_params *p, rec_state *st, const rec_inputs *in, uint32_t now)
 {
     uint8_t i, ok = acc_at_rest(st, p->acc_test_mg);
@@ -389,8 +389,11 @@ static void boot_step(const rec_params *p, rec_state *st, const rec_inputs *in, 
             a < -(int16_t)(1000 + p->acc_test_mg))
             ok = 0;
     }
-    if (!ok) st->faults |= REC_FAULT_ACC;
+    if (ok) st->acc_ok = 1;
     if (!rec_elapsed(now, st->boot_ms, p->boot_ms)) return;
+    /* failed only if no sample of the boot passed: a jolt, or a board powered in a turn,
+     * passes on its quieter samples; a dead, railed or mis-calibrated sensor never does */
+    if (!st->acc_ok) st->faults |= REC_FAULT_ACC;
     if (p->batt_cells) {
         uint32_t lo = 3000UL * p->batt_cells, hi = 4350UL * p->batt_cells;
         st->cells = p->batt_cells;

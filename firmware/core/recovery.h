@@ -169,6 +169,7 @@ typedef struct {
     uint8_t tumble_ref;      /* tumble reference vector valid */
     uint8_t sink_n, sink_head; /* altitude samples stored, next write index */
     uint8_t settle_run;      /* a stationary run (ground settle) is in progress */
+    uint8_t acc_ok;          /* at least one boot sample passed the self-test */
     int16_t sink_cms;        /* descent rate estimate, cm/s (positive down) */
     uint32_t state_since_ms; /* time of entry into the current state */
     uint32_t boot_ms;        /* time of the first rec_update */

@@ -659,7 +659,7 @@ static void test_sink_saturates(void **u)
 /* Self-test limits per axis (in range count but beyond 1 g + tol), battery mismatch high. */
 static void test_selftest_axes_and_pack(void **u)
 {
-    static const int cases[][3] = {{712, -1, -1}, {312, -1, -1}};
+    static const int cases[][3] = {{762, -1, -1}, {262, -1, -1}}; /* +-1.46 g on X */
     fw_sim s;
     size_t k;
     (void)u;

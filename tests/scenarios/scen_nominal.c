@@ -107,7 +107,8 @@ static void run_flight(const cs_model *m, int quiet, flight *f)
      * arming (home_set event); the true position then stands for it */
     double t_home = NAN, hx = 0, hy = 0;
     for (int i = 0; i < f->n_ev && i < 16; i++)
-        if (!strcmp(f->ev[i].cause_name, "home_set")) t_home = f->ev[i].time_ms * 1e-3;
+        if (!strcmp(f->ev[i].cause_name, "home_set") || !strcmp(f->ev[i].cause_name, "home_late"))
+            t_home = f->ev[i].time_ms * 1e-3; /* home_late: powered in flight, no ground fix */
     for (int i = 0; i < nxy; i++)
         if (!isnan(t_home) && xy[i][0] >= t_home) {
             hx = xy[i][1], hy = xy[i][2];
