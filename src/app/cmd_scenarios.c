@@ -88,22 +88,22 @@ static const scen k_rows[] = {
     {"approach_battery_calm_max", "approach", "battery", 5.0, W_CALM, 80, 1, "battery", OUT_SAFE, -1, NULL,
      "battery collapse on the approach (descending 5 deg)"},
     /* motor failure: the airframe tumbles */
-    {"cruise_motor_calm_min", "cruise", "motor", 3.5, W_CALM, 100, 0, "none", OUT_UNSAFE, -1, NULL,
-     "known firmware limit: a tumbling airframe's drag keeps |a| at 0.5-1 g, above the 0.4 g "
-     "clear level of the free-fall detector, so nothing fires and it crashes (needs the operator)"},
-    {"cruise_motor_operator_wind_max", "cruise", "motor", 5.0, W_WIND, 100, 1, "operator", OUT_SAFE, 1.5,
-     NULL, "tumble; the operator sees it and flips the deploy switch 1.5 s later (manual release)"},
-    {"climb_motor_operator_turb_min", "climb", "motor", 3.5, W_TURB, 60, 1, "operator", OUT_SAFE, 1.5,
-     NULL, "tumble in the climb, manual release 1.5 s later, turbulence"},
+    {"cruise_motor_calm_min", "cruise", "motor", 3.5, W_CALM, 100, 1, "tumble", OUT_SAFE, -1, NULL,
+     "a tumbling airframe's drag keeps |a| at 0.5-1 g (no free fall), but its specific force "
+     "turns at hundreds of deg/s in body axes: the tumble detector releases"},
+    {"cruise_motor_operator_wind_max", "cruise", "motor", 5.0, W_WIND, 100, 1, "tumble", OUT_SAFE, 1.5,
+     NULL, "tumble; the tumble detector releases before the operator's switch 1.5 s later"},
+    {"climb_motor_operator_turb_min", "climb", "motor", 3.5, W_TURB, 60, 1, "tumble", OUT_SAFE, 1.5,
+     NULL, "tumble in the climb, turbulence: the tumble detector releases before the operator"},
     {"cruise_drop_clean_max", "cruise", "motor", 5.0, W_CALM, 100, 1, "freefall", OUT_SAFE, -1,
      "uav.tumble_cd=0.05", "motor stop of a low-drag airframe (C_D 0.05): a true free fall, "
      "detected after 553 ms below 0.3 g"},
     /* F3322 free-fall shock-load case: 3 s of uncontrolled fall before the release */
-    {"freefall_3s_calm_max", "cruise", "freefall_3s", 5.0, W_CALM, 120, 1, "operator", OUT_SAFE, 2.5,
-     NULL, "F3322 shock load: motor failure, 3 s of fall, then manual release (switch at 2.5 s + "
-     "0.5 s persistence); highest deployment speed"},
-    {"freefall_3s_calm_min", "cruise", "freefall_3s", 3.5, W_CALM, 120, 1, "operator", OUT_SAFE, 2.5,
-     NULL, "F3322 shock load at minimum mass"},
+    {"freefall_3s_calm_max", "cruise", "freefall_3s", 5.0, W_CALM, 120, 1, "tumble", OUT_SAFE, 2.5,
+     NULL, "F3322 shock load: motor failure, manual release planned after 3 s of fall (switch at "
+     "2.5 s + 0.5 s persistence); the tumble detector now releases within ~0.6 s"},
+    {"freefall_3s_calm_min", "cruise", "freefall_3s", 3.5, W_CALM, 120, 1, "tumble", OUT_SAFE, 2.5,
+     NULL, "F3322 shock load at minimum mass (the tumble detector now releases within ~0.6 s)"},
     /* fly-away: straight away from home past the 300 m geofence */
     {"cruise_flyaway_calm_min", "cruise", "flyaway", 3.5, W_CALM, 100, 1, "geofence", OUT_SAFE, -1, NULL,
      "fly-away: beyond 300 m from home (set at arming) for 2 s"},
