@@ -229,6 +229,40 @@ static void geofence_phase(const char *elf)
     printf("geofence relay at %.3f s\n", relay_on_s);
 }
 
+/* Phase 3: a failed accelerometer (X axis open, reading the 0 V rail): the boot self-test
+ * fails and the board refuses to arm on a GPS-confirmed throw; the console says so. */
+static void failed_acc_phase(const char *elf)
+{
+    static char text[4096];
+    int i;
+    boot(elf);
+    text[0] = 0;
+    for (i = 0; i < 12; i++) {
+        nmea_append(text, sizeof text,
+                    "GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,");
+        nmea_append(text, sizeof text,
+                    "GPRMC,123519,A,4807.038,N,01131.000,E,010.0,084.4,230394,003.1,W");
+    }
+    set_adc(0, 3000);
+    set_adc(1, 0); /* X open: 0 V */
+    set_adc(2, 2500);
+    set_adc(3, 3333);
+    run_until(2.0);
+    set_adc(2, 2500 + 2083); /* throw on Y */
+    run_until(2.3);
+    set_adc(2, 2500);
+    uart_text = text;
+    run_until(6.5);
+    tx_len = 0;
+    uart_text = "\r\nstatus\r\n";
+    run_until(7.5);
+    printf("console:\n%s", tx_buf);
+    expect(relay == 0 && strstr(tx_buf, "state disarmed") != NULL,
+           "failed accelerometer: never armed on a GPS-confirmed throw");
+    expect(strstr(tx_buf, "faults 0x01") != NULL || strstr(tx_buf, "faults 0x05") != NULL,
+           "failed accelerometer: fault bit 1 (LED code 1) reported on the console");
+}
+
 int main(int argc, char **argv)
 {
     static const char gga[] =
@@ -310,6 +344,7 @@ int main(int argc, char **argv)
         expect(ocr1a_us() == 2000, "watchdog reset after deployment: servo open at once");
     }
     geofence_phase(argv[1]);
+    failed_acc_phase(argv[1]);
     shutdown_board();
     return failures ? 1 : 0;
 }
