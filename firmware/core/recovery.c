@@ -5,7 +5,6 @@
 
 #include "rec_rom.h"
 
-#define REC_TUMBLE_STEP_MS 100U /* tumble: angle of the specific force over this step */
 #define REC_SINK_SPACING_MS 500U /* sink: one altitude sample per this */
 #define REC_FS_TOL_US 25U        /* RC failsafe width tolerance */
 #define REC_LED_CODE_MS 3000U    /* fault blink code period */
@@ -296,30 +295,23 @@ static void sink_sample(const rec_params *p, rec_state *st, uint32_t now)
     }
 }
 
-/* Tumble: the angle the measured specific-force vector turns per 100 ms step. Returns 1
- * once the rate has stayed above tumble_rate_dps for tumble_persist_ms. */
+/* Tumble: the angle the measured specific-force vector turned over the last 100 ms
+ * (REC_TUMBLE_LOOPS loops, evaluated every loop). Returns 1 once the rate has stayed above
+ * tumble_rate_dps for tumble_persist_ms; a vector below tumble_min_mg (direction undefined,
+ * free fall's job) never counts as tumbling. */
 static uint8_t tumble_step(const rec_params *p, rec_state *st, uint32_t now)
 {
-    uint8_t i, enter = 0, leave = 0;
-    if (st->acc_sq_mg2 < sq32(p->tumble_min_mg)) {
-        st->tumble_ref = 0; /* direction undefined near 0 g */
-        persist_reset(&st->p_tumble);
-        return 0;
-    }
-    if (!st->tumble_ref) {
-        st->tumble_ref = 1;
-    } else if (rec_elapsed(now, st->tumble_ms, REC_TUMBLE_STEP_MS)) {
-        uint32_t dt = now - st->tumble_ms;
-        enter = (uint32_t)rec_angle_deg(st->tumble_v, st->acc_mg) * 1000UL >=
-                (uint32_t)p->tumble_rate_dps * dt;
-        leave = !enter;
-    } else {
-        return persist_step(&st->p_tumble, 0, 0, now, p->tumble_persist_ms);
-    }
-    for (i = 0; i < 3; i++)
-        st->tumble_v[i] = st->acc_mg[i];
-    st->tumble_ms = now;
-    return persist_step(&st->p_tumble, enter, leave, now, p->tumble_persist_ms);
+    uint8_t i = st->tumble_i, k, enter = 0;
+    uint8_t bit = (uint8_t)(1U << i), ok = st->acc_sq_mg2 >= sq32(p->tumble_min_mg);
+    if (st->tumble_n == REC_TUMBLE_LOOPS && ok && (st->tumble_ok & bit))
+        enter = (uint32_t)rec_angle_deg(st->tumble_v[i], st->acc_mg) * 1000UL >=
+                (uint32_t)p->tumble_rate_dps * (REC_TUMBLE_LOOPS * REC_LOOP_MS);
+    for (k = 0; k < 3; k++)
+        st->tumble_v[i][k] = st->acc_mg[k];
+    st->tumble_ok = (uint8_t)(ok ? st->tumble_ok | bit : st->tumble_ok & ~bit);
+    st->tumble_i = (uint8_t)((i + 1U) % REC_TUMBLE_LOOPS);
+    if (st->tumble_n < REC_TUMBLE_LOOPS) st->tumble_n++;
+    return persist_step(&st->p_tumble, enter, !enter, now, p->tumble_persist_ms);
 }
 
 /* RC pulse classification: lost or at the failsafe width is never a command, and a command
@@ -519,7 +511,7 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
     /* tumble: the specific-force vector turning in body axes (0.5-1 g of tumbling drag) */
     if (p->tumble_rate_dps) {
         if (!rec_elapsed(now, st->state_since_ms, p->ff_holdoff_ms)) {
-            st->tumble_ref = 0;
+            st->tumble_n = 0;
             persist_reset(&st->p_tumble);
         } else {
             pick(&cause, tumble_step(p, st, now), REC_CAUSE_TUMBLE);

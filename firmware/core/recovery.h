@@ -129,6 +129,9 @@ typedef struct {
     uint8_t ever_fix;       /* at least one good fix since power-on */
 } rec_gps;
 
+/* Tumble: the specific-force vector now against the one this many loops (100 ms) ago. */
+#define REC_TUMBLE_LOOPS 5
+
 /* Number of altitude samples (one per >= 500 ms) kept for the sink rate. */
 #define REC_SINK_SAMPLES 8
 
@@ -166,7 +169,8 @@ typedef struct {
     uint8_t fence_off;       /* no home: geofence off (logged) */
     uint8_t launch;          /* launch push seen, confirmation window open */
     uint8_t sink_valid;      /* sink_cms holds an estimate from fresh fixes */
-    uint8_t tumble_ref;      /* tumble reference vector valid */
+    uint8_t tumble_n, tumble_i; /* tumble ring: samples stored, next write index */
+    uint8_t tumble_ok;       /* tumble ring: bit k = slot k had |a| >= tumble_min_mg */
     uint8_t sink_n, sink_head; /* altitude samples stored, next write index */
     uint8_t settle_run;      /* a stationary run (ground settle) is in progress */
     uint8_t acc_ok;          /* at least one boot sample passed the self-test */
@@ -178,7 +182,6 @@ typedef struct {
     uint32_t first_fix_ms;   /* time of the first good fix since power-on */
     uint32_t launch_ms;      /* time of the launch push */
     uint32_t settle_ms;      /* start of the current stationary run (ground settle) */
-    uint32_t tumble_ms;      /* time of the tumble reference vector */
     uint32_t batt_filt_q8;   /* filtered battery voltage, mV * 256 */
     uint16_t batt_mv;        /* filtered battery voltage, mV (for logging) */
     uint16_t vref_mv;        /* ADC reference in use, mV */
@@ -186,7 +189,7 @@ typedef struct {
     uint16_t rc_us;          /* last RC pulse width, us */
     uint16_t acc_avg_q4[3];  /* smoothed raw accelerometer counts x16 (calibration) */
     int16_t acc_mg[3];       /* last acceleration X, Y, Z, mg */
-    int16_t tumble_v[3];     /* tumble reference vector, mg */
+    int16_t tumble_v[REC_TUMBLE_LOOPS][3]; /* the last REC_TUMBLE_LOOPS vectors, mg */
     uint32_t acc_sq_mg2;     /* last |a|^2, mg^2 */
     uint32_t dist_m;         /* last distance from home, m */
     int32_t home_lat_e7, home_lon_e7, home_alt_cm; /* home (settled fix before take-off) */

@@ -172,7 +172,7 @@ static uint16_t sil_rc_us(const cs_fw *fw, uint32_t now_ms)
     uint32_t end_ms;
     if (fw->rc_meas_end_s < 0)
         return 0;
-    end_ms = (uint32_t)floor(fw->rc_meas_end_s * 1000.0 + 1e-9);
+    end_ms = (uint32_t)floor((fw->rc_meas_end_s - CS_FW_CLOCK_START_S) * 1000.0 + 1e-9);
     if ((uint32_t)(now_ms - end_ms) > (uint32_t)(CS_FW_RC_TIMEOUT_S * 1000.0 + 0.5))
         return 0;
     return (uint16_t)floor(fw->rc_meas_us + 1e-9);
@@ -199,7 +199,7 @@ static int sil_advance(cs_fw *fw, double t_s)
     const double eps = 1e-9;
     cs_fw_byte b;
     for (;;) {
-        double t_loop = (double)fw->next_loop_ms / 1000.0;
+        double t_loop = (double)fw->next_loop_ms / 1000.0 + CS_FW_CLOCK_START_S;
         rec_inputs in;
         int ch;
         if (t_loop + CS_FW_SIL_SAMPLE_S > t_s + eps)
