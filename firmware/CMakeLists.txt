@@ -8,7 +8,8 @@ set(REC_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/core/recovery.c
   ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params.c
   ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_geo.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_console.c)
 set(REC_CORE_SOURCES ${REC_CORE_SOURCES} CACHE INTERNAL "firmware core sources")
 
 add_library(rec_core STATIC ${REC_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params_info.c)
@@ -55,14 +56,101 @@ else()
     COMMAND ${AVR_SIZE} ${REC_AVR_ELF}
     DEPENDS ${REC_AVR_SOURCES}
       ${CMAKE_CURRENT_SOURCE_DIR}/core/recovery.h ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.h
+      ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_console.h ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_rom.h
+      ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params_x.h
       ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params.def ${CMAKE_CURRENT_SOURCE_DIR}/hal/rec_hal.h
     COMMENT "avr-gcc: firmware/recovery.elf (ATmega328P, 16 MHz)"
     VERBATIM)
   add_custom_command(
     OUTPUT ${CMAKE_BINARY_DIR}/firmware/recovery.hex
-    COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom -R .mmcu ${REC_AVR_ELF} ${CMAKE_BINARY_DIR}/firmware/recovery.hex
+    COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom -R .mmcu -R .fuse -R .lock ${REC_AVR_ELF} ${CMAKE_BINARY_DIR}/firmware/recovery.hex
     DEPENDS ${REC_AVR_ELF}
     COMMENT "avr-objcopy: firmware/recovery.hex"
     VERBATIM)
   add_custom_target(recovery_avr ALL DEPENDS ${REC_AVR_ELF} ${CMAKE_BINARY_DIR}/firmware/recovery.hex)
+endif()
+
+# --- Arduino sketch: its copy of the core (firmware/arduino/recovery/src/core) -----------
+# The IDE compiles only the sketch folder, so the core is copied there. Staleness is checked
+# in CMake (portable, no POSIX script): a warning at configure time, the test
+# fw_arduino_core_fresh, and the target arduino_sync_core that refreshes the copy.
+set(REC_ARDUINO_CORE_FILES recovery.h rec_nmea.h rec_rom.h rec_console.h rec_params_x.h
+  recovery.c rec_params.c rec_geo.c rec_nmea.c rec_console.c)
+set(REC_ARDUINO_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/arduino/recovery/src/core)
+foreach(f ${REC_ARDUINO_CORE_FILES} rec_params.def)
+  set(g ${f})
+  if(f STREQUAL rec_params.def)
+    set(g rec_params_def.h)
+  endif()
+  if(EXISTS ${REC_ARDUINO_CORE_DIR}/${g})
+    file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/core/${f} _a)
+    file(SHA256 ${REC_ARDUINO_CORE_DIR}/${g} _b)
+    if(NOT _a STREQUAL _b)
+      message(WARNING "firmware/arduino: ${f} in the sketch differs from firmware/core (stale copy): build target arduino_sync_core")
+    endif()
+  endif()
+endforeach()
+add_custom_target(arduino_sync_core
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${REC_ARDUINO_CORE_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${REC_ARDUINO_CORE_FILES} ${REC_ARDUINO_CORE_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different rec_params.def ${REC_ARDUINO_CORE_DIR}/rec_params_def.h
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/core
+  COMMENT "copy firmware/core into the Arduino sketch")
+file(WRITE ${CMAKE_BINARY_DIR}/firmware/check_arduino_core.cmake "
+set(stale 0)
+foreach(f ${REC_ARDUINO_CORE_FILES} rec_params.def)
+  set(g \${f})
+  if(f STREQUAL rec_params.def)
+    set(g rec_params_def.h)
+  endif()
+  if(NOT EXISTS ${REC_ARDUINO_CORE_DIR}/\${g})
+    message(\"no copy of \${f} in the sketch (not stale; build target arduino_sync_core to make one)\")
+  else()
+    file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/core/\${f} a)
+    file(SHA256 ${REC_ARDUINO_CORE_DIR}/\${g} b)
+    if(NOT a STREQUAL b)
+      message(\"stale: \${f} (build target arduino_sync_core)\")
+      set(stale 1)
+    endif()
+  endif()
+endforeach()
+if(stale)
+  message(FATAL_ERROR \"the Arduino sketch's copy of firmware/core is stale or missing\")
+endif()
+")
+set(REC_ARDUINO_CHECK ${CMAKE_BINARY_DIR}/firmware/check_arduino_core.cmake CACHE INTERNAL "")
+
+# --- the Arduino sketch built against the real Arduino AVR core (arduino-builder) ----------
+# Debian's arduino-core-avr with arduino-builder, headless. The sketch is copied into the
+# build tree with a fresh copy of the core (src/core), so the suite never builds a stale one.
+# Workaround: Debian's core (WString.cpp) uses DECIMAL_DIG, which avr-gcc 5.4's <float.h>
+# does not define in C++: -DDECIMAL_DIG=17 (the IEEE double value) is passed.
+set(REC_ARDUINO_ELF ${CMAKE_BINARY_DIR}/firmware/arduino/build/recovery.ino.elf CACHE INTERNAL "")
+set(REC_ARDUINO_BUILT OFF CACHE INTERNAL "")
+find_program(ARDUINO_BUILDER arduino-builder)
+set(REC_ARDUINO_HW /usr/share/arduino/hardware)
+if(ARDUINO_BUILDER AND EXISTS ${REC_ARDUINO_HW}/arduino/avr/cores/arduino/Arduino.h AND REC_AVR_BUILT)
+  set(REC_ARDUINO_BUILT ON CACHE INTERNAL "")
+  set(_sk ${CMAKE_BINARY_DIR}/firmware/arduino/recovery)
+  set(_core_in)
+  foreach(f ${REC_ARDUINO_CORE_FILES} rec_params.def)
+    list(APPEND _core_in ${CMAKE_CURRENT_SOURCE_DIR}/core/${f})
+  endforeach()
+  add_custom_command(
+    OUTPUT ${REC_ARDUINO_ELF}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${_sk}/src/core ${CMAKE_BINARY_DIR}/firmware/arduino/build
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/arduino/recovery/recovery.ino ${_sk}/recovery.ino
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${REC_ARDUINO_CORE_FILES} ${_sk}/src/core
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different rec_params.def ${_sk}/src/core/rec_params_def.h
+    COMMAND ${ARDUINO_BUILDER} -compile -hardware ${REC_ARDUINO_HW} -tools ${REC_ARDUINO_HW}/tools
+      -built-in-libraries ${REC_ARDUINO_HW}/arduino/avr/libraries -fqbn arduino:avr:nano:cpu=atmega328
+      -build-path ${CMAKE_BINARY_DIR}/firmware/arduino/build -warnings default
+      -prefs compiler.cpp.extra_flags=-DDECIMAL_DIG=17 ${_sk}/recovery.ino
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/core
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/arduino/recovery/recovery.ino ${_core_in}
+    COMMENT "arduino-builder: firmware/arduino/recovery against the Arduino AVR core (Nano)"
+    VERBATIM)
+  add_custom_target(recovery_arduino ALL DEPENDS ${REC_ARDUINO_ELF})
+else()
+  message(STATUS "firmware: arduino-builder or the Arduino AVR core (arduino-core-avr) not found, sketch not built")
 endif()

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 typedef struct {
     cs_fw *fw;             /* shared pins and UART queue */
@@ -34,6 +35,14 @@ static void *sil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz
     b->fw = fw;
     rec_params_default(&b->p);
     rec_init(&b->p, &b->st);
+    {
+        /* as the AVR main on a fresh simavr board: power-on reset (no saved state) and a
+         * blank EEPROM (defaults, said loudly): the same first two events as PIL */
+        rec_keep none;
+        memset(&none, 0, sizeof none);
+        rec_keep_restore(&b->p, &b->st, &none, REC_RST_POWER, 0);
+        rec_note_ee(&b->st, 0, REC_EE_BLANK);
+    }
     b->out.relay = 0;
     b->out.servo_pulse_us = b->p.servo_closed_us;
     b->out.led = 0;
@@ -80,7 +89,7 @@ static uint16_t sil_rc_us(const sil_be *fw, uint32_t now_ms)
     uint32_t end_ms;
     if (fw->rc_meas_end_s < 0)
         return 0;
-    end_ms = (uint32_t)floor(fw->rc_meas_end_s * 1000.0 + 1e-9);
+    end_ms = (uint32_t)floor((fw->rc_meas_end_s - CS_FW_CLOCK_START_S) * 1000.0 + 1e-9);
     if ((uint32_t)(now_ms - end_ms) > (uint32_t)(CS_FW_RC_TIMEOUT_S * 1000.0 + 0.5))
         return 0;
     return (uint16_t)floor(fw->rc_meas_us + 1e-9);
@@ -107,7 +116,7 @@ static int sil_advance(sil_be *fw, double t_s)
     const double eps = 1e-9;
     cs_fw_byte b;
     for (;;) {
-        double t_loop = (double)fw->next_loop_ms / 1000.0;
+        double t_loop = (double)fw->next_loop_ms / 1000.0 + CS_FW_CLOCK_START_S;
         rec_inputs in;
         int ch;
         if (t_loop + CS_FW_SIL_SAMPLE_S > t_s + eps)
@@ -123,6 +132,8 @@ static int sil_advance(sil_be *fw, double t_s)
         for (ch = 0; ch < 4; ch++)
             in.adc[ch] = cs_fw_adc_counts(fw->fw->adc_mv[ch]);
         in.rc_pulse_us = sil_rc_us(fw, in.now_ms);
+        /* the HAL's bandgap reading: 1.1 V against the 5 V AVcc, as simavr's ADC gives it */
+        in.adc_bg = cs_fw_adc_counts(1100.0);
         rec_update(&fw->p, &fw->st, &in, &fw->out);
         fw->servo_cmd_us = fw->out.servo_pulse_us < 500    ? 500
                            : fw->out.servo_pulse_us > 2500 ? 2500
