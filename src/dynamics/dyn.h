@@ -16,6 +16,12 @@ enum {
     CS_F_ALL = 0xffu
 };
 
+/* 1: the canopy's apparent mass is modelled (parachute.added_mass on, CS_F_ADDED in mask). */
+static inline int cs_dyn_added_mass_on(const cs_model *m, unsigned mask)
+{
+    return (mask & CS_F_ADDED) && m->parachute_added_mass > 0.5;
+}
+
 /* Environment the sim owns and the dynamics query (density and wind at any point). */
 typedef struct cs_sim_env {
     const cs_model *m;
@@ -90,6 +96,12 @@ typedef struct cs_dyn_ops {
     double (*peak_line_tension)(const void *d, int *which);
     int (*new_overload)(const void *d);
 } cs_dyn_ops;
+
+/* For the models' create(): a zeroed model struct of `size` bytes and its canopy
+ * coefficient tables in *aero. NULL on error (message in err). */
+struct cs_aero;
+void *cs_dyn_alloc(size_t size, const cs_model *m, struct cs_aero **aero, char *err,
+                   size_t errsz);
 
 /* The models. NULL for an unknown name. */
 const cs_dyn_ops *cs_dyn_find(const char *name);

@@ -23,6 +23,8 @@
 #include "aero.h"
 #include "design.h"
 #include "dyn.h"
+#include "forcelaw.h"
+#include "ode_life.h"
 #include "ode_math.h"
 #include "uav.h"
 
@@ -45,8 +47,6 @@ typedef struct {
     double L_w[3]; /* angular momentum about the CG, ground frame */
     cs_dyn_sample s;
 } lumped;
-
-static int g_ode_users;
 
 /* omega (ground) = R I^-1 R^T L for the current orientation and inertia */
 static void omega_from_L(lumped *L, double w[3])
@@ -128,22 +128,14 @@ static void sys_mass(lumped *L)
 static void *l_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_init *in, char *err,
                       size_t errsz)
 {
-    lumped *L = calloc(1, sizeof *L);
-    if (!L) {
-        snprintf(err, errsz, "out of memory");
-        return NULL;
-    }
+    cs_aero *aero;
+    lumped *L = cs_dyn_alloc(sizeof *L, m, &aero, err, errsz);
+    if (!L) return NULL;
     L->m = m;
     L->env = env;
     L->mask = in->force_mask;
-    L->aero = cs_aero_create(m, err, errsz);
-    if (!L->aero) {
-        free(L);
-        return NULL;
-    }
-    if (g_ode_users++ == 0) dInitODE2(0);
-    L->w = dWorldCreate();
-    dWorldSetGravity(L->w, 0, 0, 0); /* gravity is a force source of its own */
+    L->aero = aero;
+    L->w = cs_ode_world_create(); /* no ODE gravity: gravity is a force source of its own */
     L->b = dBodyCreate(L->w);
     dBodySetGyroscopicMode(L->b, 0); /* rotation from the angular momentum, see above */
     dBodySetFiniteRotationMode(L->b, 1);
@@ -181,9 +173,9 @@ static void *l_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_ini
         double o[3];
         rot(R, L->r_pl, o);
         dBodySetPosition(L->b, in->pos[0] - o[0], in->pos[1] - o[1], in->pos[2] - o[2]);
-        if ((L->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5)
-            L->ma = L->ma_cont = m->parachute_added_mass_coeff * env->density(env, in->pos[2]) *
-                                 (2.0 / 3.0) * M_PI * L->Rp * L->Rp * L->Rp;
+        if (cs_dyn_added_mass_on(m, L->mask))
+            L->ma = L->ma_cont = cs_added_mass(m->parachute_added_mass_coeff,
+                                               env->density(env, in->pos[2]), L->Rp, 1);
         sys_mass(L);
     } else {
         dBodySetPosition(L->b, in->pos[0], in->pos[1], in->pos[2]);
@@ -204,8 +196,7 @@ static void l_destroy(void *d)
 {
     lumped *L = d;
     if (!L) return;
-    dWorldDestroy(L->w);
-    if (--g_ode_users == 0) dCloseODE();
+    cs_ode_world_destroy(L->w);
     cs_aero_free(L->aero);
     free(L);
 }
@@ -283,11 +274,72 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
                   0.5 * dot3(Iw, s->omega_body) + L->m_struct * L->m->env_gravity_mps2 * p[2];
 }
 
+/* Point of the body at body-frame offset rel from the CG: position pp (ground), and returns
+ * the air density there with the air-relative velocity va (rotation and local wind included). */
+static double point_air(const lumped *L, const double rel[3], double pp[3], double va[3])
+{
+    const dReal *p = dBodyGetPosition(L->b), *R = dBodyGetRotation(L->b);
+    const dReal *v = dBodyGetLinearVel(L->b), *wv = dBodyGetAngularVel(L->b);
+    double w[3] = {wv[0], wv[1], wv[2]}, r[3], vp[3], wd[3];
+    rot(R, rel, r);
+    cross3(w, r, vp);
+    for (int i = 0; i < 3; i++) {
+        pp[i] = p[i] + r[i];
+        vp[i] += v[i];
+    }
+    L->env->wind(L->env, pp, wd);
+    for (int i = 0; i < 3; i++) va[i] = vp[i] - wd[i];
+    return L->env->density(L->env, pp[2]);
+}
+
+/* Forces of the parachute system: canopy force and moment at the centre of pressure,
+ * payload drag, the apparent mass's momentum force (and the ODE mass it changes). */
+static void canopy_forces(lumped *L, const cs_dyn_input *in, double dt)
+{
+    const cs_model *m = L->m;
+    cs_dyn_sample *s = &L->s;
+    dBodyID b = L->b;
+    const dReal *R = dBodyGetRotation(b);
+    double pcp[3], va[3];
+    double rho = point_air(L, L->r_cp, pcp, va);
+    double frac = in->inflation;
+    if (L->mask & CS_F_CANOPY) {
+        /* columns of R: body z (axis), x, and -y (the paper's canopy frame) */
+        double ax[3] = {R[2], R[6], R[10]}, ex[3] = {R[0], R[4], R[8]};
+        double ey[3] = {-R[1], -R[5], -R[9]};
+        cs_aero_canopy(m, L->aero, va, ax, ex, ey, rho, frac, L->R0, L->S0, s->F_canopy,
+                       s->M_canopy, &s->alpha_sp_deg);
+        dBodyAddForceAtPos(b, s->F_canopy[0], s->F_canopy[1], s->F_canopy[2], pcp[0], pcp[1],
+                           pcp[2]);
+        dBodyAddTorque(b, s->M_canopy[0], s->M_canopy[1], s->M_canopy[2]);
+    }
+    if ((L->mask & CS_F_PAYLOAD) && m->sim_payload_drag > 0.5) {
+        double pp[3], vap[3];
+        double rho_p = point_air(L, L->r_pl, pp, vap);
+        cs_point_drag(rho_p, m->uav_payload_cd, m->uav_payload_area_m2, vap, s->F_payload);
+        dBodyAddForceAtPos(b, s->F_payload[0], s->F_payload[1], s->F_payload[2], pp[0], pp[1],
+                           pp[2]);
+    }
+    if (cs_dyn_added_mass_on(m, L->mask)) {
+        double ma = cs_added_mass(m->parachute_added_mass_coeff, rho, L->Rp, frac);
+        if (fabs(ma - L->ma_cont) > 1e-15) {
+            cs_added_mass_force(ma, L->ma_cont, dt, va, L->F_mom);
+            dBodyAddForceAtPos(b, L->F_mom[0], L->F_mom[1], L->F_mom[2], pcp[0], pcp[1], pcp[2]);
+            L->ma_cont = ma;
+        }
+        /* refresh the ODE mass only when it changed by > 0.1 % (dBodySetMass inverts the
+         * inertia: too dear for every step of a descent through a varying density) */
+        if (fabs(ma - L->ma) > 1e-3 * (L->m_struct + ma)) {
+            L->ma = ma;
+            sys_mass(L);
+        }
+    }
+}
+
 static void l_step(void *d, const cs_dyn_input *in, double dt)
 {
     lumped *L = d;
     const cs_model *m = L->m;
-    const cs_sim_env *env = L->env;
     cs_dyn_sample *s = &L->s;
     dBodyID b = L->b;
     double g = m->env_gravity_mps2;
@@ -311,65 +363,7 @@ static void l_step(void *d, const cs_dyn_input *in, double dt)
             dBodyAddForce(b, s->F_payload[0], s->F_payload[1], s->F_payload[2]);
         }
     } else {
-        const dReal *p = dBodyGetPosition(b), *R = dBodyGetRotation(b);
-        const dReal *v = dBodyGetLinearVel(b), *wv = dBodyGetAngularVel(b);
-        double w[3] = {wv[0], wv[1], wv[2]};
-        double rc[3], vcp[3], pcp[3], wd[3], va[3];
-        rot(R, L->r_cp, rc);
-        cross3(w, rc, vcp);
-        for (int i = 0; i < 3; i++) {
-            pcp[i] = p[i] + rc[i];
-            vcp[i] += v[i];
-        }
-        env->wind(env, pcp, wd);
-        for (int i = 0; i < 3; i++) va[i] = vcp[i] - wd[i];
-        double rho = env->density(env, pcp[2]);
-        double frac = in->inflation;
-        if (L->mask & CS_F_CANOPY) {
-            /* columns of R: body z (axis), x, and -y (the paper's canopy frame) */
-            double ax[3] = {R[2], R[6], R[10]}, ex[3] = {R[0], R[4], R[8]};
-            double ey[3] = {-R[1], -R[5], -R[9]};
-            cs_aero_canopy(m, L->aero, va, ax, ex, ey, rho, frac, L->R0, L->S0, s->F_canopy,
-                           s->M_canopy, &s->alpha_sp_deg);
-            dBodyAddForceAtPos(b, s->F_canopy[0], s->F_canopy[1], s->F_canopy[2], pcp[0], pcp[1],
-                               pcp[2]);
-            dBodyAddTorque(b, s->M_canopy[0], s->M_canopy[1], s->M_canopy[2]);
-        }
-        if ((L->mask & CS_F_PAYLOAD) && m->sim_payload_drag > 0.5) {
-            double rp[3], vp[3], pp[3], wp[3], vap[3];
-            rot(R, L->r_pl, rp);
-            cross3(w, rp, vp);
-            for (int i = 0; i < 3; i++) {
-                pp[i] = p[i] + rp[i];
-                vp[i] += v[i];
-            }
-            env->wind(env, pp, wp);
-            for (int i = 0; i < 3; i++) vap[i] = vp[i] - wp[i];
-            double V = sqrt(dot3(vap, vap));
-            double k = -0.5 * env->density(env, pp[2]) * V * m->uav_payload_cd *
-                       m->uav_payload_area_m2;
-            for (int i = 0; i < 3; i++) s->F_payload[i] = k * vap[i];
-            dBodyAddForceAtPos(b, s->F_payload[0], s->F_payload[1], s->F_payload[2], pp[0], pp[1],
-                               pp[2]);
-        }
-        if ((L->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5) {
-            double f = frac > 0 ? frac : 0;
-            double R3 = L->Rp * L->Rp * L->Rp * f * sqrt(f);
-            double ma = m->parachute_added_mass_coeff * rho * (2.0 / 3.0) * M_PI * R3;
-            if (fabs(ma - L->ma_cont) > 1e-15) {
-                double dm = (ma - L->ma_cont) / dt;
-                for (int i = 0; i < 3; i++) L->F_mom[i] = -dm * va[i];
-                dBodyAddForceAtPos(b, L->F_mom[0], L->F_mom[1], L->F_mom[2], pcp[0], pcp[1],
-                                   pcp[2]);
-                L->ma_cont = ma;
-            }
-            /* refresh the ODE mass only when it changed by > 0.1 % (dBodySetMass inverts the
-             * inertia: too dear for every step of a descent through a varying density) */
-            if (fabs(ma - L->ma) > 1e-3 * (L->m_struct + ma)) {
-                L->ma = ma;
-                sys_mass(L);
-            }
-        }
+        canopy_forces(L, in, dt);
     }
     /* a non-finite force must not reach ODE (it asserts on the quaternion): stop here */
     s->fault = NULL;

@@ -26,7 +26,9 @@
 #include "aero.h"
 #include "design.h"
 #include "dyn.h"
+#include "forcelaw.h"
 #include "multibody.h"
+#include "ode_life.h"
 #include "ode_math.h"
 
 #define MB_MAX_LINES 64
@@ -72,24 +74,26 @@ typedef struct {
     cs_dyn_sample s;
 } mb;
 
-static int g_ode_users_mb;
-
-static void body_point(dBodyID b, const double rel[3], double out[3])
+/* Position or velocity (get: dBodyGetRelPointPos / dBodyGetRelPointVel) of the body point
+ * at body-frame offset rel, ground frame. */
+static void body_rel(void (*get)(dBodyID, dReal, dReal, dReal, dVector3), dBodyID b,
+                     const double rel[3], double out[3])
 {
     dVector3 r;
-    dBodyGetRelPointPos(b, rel[0], rel[1], rel[2], r);
+    get(b, rel[0], rel[1], rel[2], r);
     out[0] = r[0];
     out[1] = r[1];
     out[2] = r[2];
 }
 
+static void body_point(dBodyID b, const double rel[3], double out[3])
+{
+    body_rel(dBodyGetRelPointPos, b, rel, out);
+}
+
 static void body_point_vel(dBodyID b, const double rel[3], double out[3])
 {
-    dVector3 r;
-    dBodyGetRelPointVel(b, rel[0], rel[1], rel[2], r);
-    out[0] = r[0];
-    out[1] = r[1];
-    out[2] = r[2];
+    body_rel(dBodyGetRelPointVel, b, rel, out);
 }
 
 /* Current skirt radius and centroid height for drag-area fraction f. */
@@ -385,19 +389,13 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
                  m->parachute_line_count, MB_MAX_LINES);
         return NULL;
     }
-    mb *M = calloc(1, sizeof *M);
-    if (!M) {
-        snprintf(err, errsz, "out of memory");
-        return NULL;
-    }
+    cs_aero *aero;
+    mb *M = cs_dyn_alloc(sizeof *M, m, &aero, err, errsz);
+    if (!M) return NULL;
     M->m = m;
     M->env = env;
     M->mask = in->force_mask;
-    M->aero = cs_aero_create(m, err, errsz);
-    if (!M->aero) {
-        free(M);
-        return NULL;
-    }
+    M->aero = aero;
     M->n_lines = m->parachute_line_count;
     M->S = m->multibody_segments;
     M->new_break = -1;
@@ -422,12 +420,9 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
     M->I_uav[1] = M->m_uav * ln * ln / 16;
     M->I_uav[2] = M->I_uav[0] + M->I_uav[1];
 
-    if (g_ode_users_mb++ == 0) dInitODE2(0);
-    M->w = dWorldCreate();
-    /* QuickStep reorders constraints with ODE's global random generator: seed it per run so
-     * that a run is reproducible even after other runs in the same process */
-    dRandSetSeed((unsigned long)m->sim_seed);
-    dWorldSetGravity(M->w, 0, 0, 0);
+    M->w = cs_ode_world_create();
+    /* QuickStep reorders constraints with ODE's process-wide generator (policy: ode_life.c) */
+    cs_ode_seed((unsigned long)m->sim_seed);
     /* longer chains converge more slowly: scale the iterations with (segments/8)^2
      * (measured: 16 segments need 80+ iterations where 8 need 25) */
     double sc = m->multibody_segments > 8 ? (m->multibody_segments / 8.0) * (m->multibody_segments / 8.0) : 1;
@@ -449,9 +444,9 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
         set_payload_mass(M, M->m_uav);
         M->ejected = M->stretched = 1;
         M->s.inflation = 1;
-        if ((M->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5)
-            M->ma = M->ma_prev = m->parachute_added_mass_coeff * env->density(env, in->pos[2]) *
-                                 (2.0 / 3.0) * M_PI * M->Rp * M->Rp * M->Rp;
+        if (cs_dyn_added_mass_on(m, M->mask))
+            M->ma = M->ma_prev = cs_added_mass(m->parachute_added_mass_coeff,
+                                               env->density(env, in->pos[2]), M->Rp, 1);
         double att[3], up[3] = {0, 0, 1};
         double rel[3] = {0, 0, M->r_attach};
         body_point(M->payload, rel, att);
@@ -470,8 +465,7 @@ static void mb_destroy(void *d)
     mb *M = d;
     if (!M) return;
     dJointGroupDestroy(M->jg);
-    dWorldDestroy(M->w);
-    if (--g_ode_users_mb == 0) dCloseODE();
+    cs_ode_world_destroy(M->w);
     cs_aero_free(M->aero);
     free(M->nodes);
     free(M->el);
@@ -479,15 +473,22 @@ static void mb_destroy(void *d)
     free(M);
 }
 
+/* Air-relative velocity and density at point p moving with velocity v. */
+static double air_at(const mb *M, const double p[3], const double v[3], double va[3])
+{
+    double wd[3];
+    M->env->wind(M->env, p, wd);
+    for (int i = 0; i < 3; i++) va[i] = v[i] - wd[i];
+    return M->env->density(M->env, p[2]);
+}
+
 /* Drag of a point body with drag area cda [m^2] at its own air-relative velocity. */
 static void point_drag(const mb *M, dBodyID b, double cda, double F[3])
 {
     const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b);
-    double pp[3] = {p[0], p[1], p[2]}, wd[3];
-    M->env->wind(M->env, pp, wd);
-    double va[3] = {v[0] - wd[0], v[1] - wd[1], v[2] - wd[2]};
-    double V = sqrt(dot3(va, va)), k = -0.5 * M->env->density(M->env, p[2]) * V * cda;
-    for (int i = 0; i < 3; i++) F[i] = k * va[i];
+    double pp[3] = {p[0], p[1], p[2]}, vv[3] = {v[0], v[1], v[2]}, va[3];
+    double rho = air_at(M, pp, vv, va);
+    cs_point_drag(rho, cda, 1, va, F);
 }
 
 /* Line drag on node bodies: cross-flow drag of the half segments on each side. */
@@ -506,36 +507,20 @@ static void line_drag(mb *M, double Fsum[3])
             const dReal *pb =
                 j < S - 1 ? dBodyGetPosition(M->nodes[i * (S - 1) + j]) : dBodyGetPosition(M->canopy);
             double t[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
-            double tn = sqrt(dot3(t, t));
-            double pp[3] = {p[0], p[1], p[2]}, wd[3];
-            M->env->wind(M->env, pp, wd);
-            double va[3] = {v[0] - wd[0], v[1] - wd[1], v[2] - wd[2]};
-            if (tn > 1e-9) {
-                double c = dot3(va, t) / (tn * tn);
-                for (int k = 0; k < 3; k++) va[k] -= c * t[k];
-            }
-            double V = sqrt(dot3(va, va));
-            double k = -0.5 * M->env->density(M->env, p[2]) * V * m->multibody_line_cd * d * ls;
-            double F[3] = {k * va[0], k * va[1], k * va[2]};
+            double pp[3] = {p[0], p[1], p[2]}, vv[3] = {v[0], v[1], v[2]}, va[3], F[3];
+            double rho = air_at(M, pp, vv, va);
+            cs_line_drag(rho, m->multibody_line_cd, d, ls, va, t, F);
             dBodyAddForce(b, F[0], F[1], F[2]);
             for (int q = 0; q < 3; q++) Fsum[q] += F[q];
         }
 }
 
-/* One integration substep: forces by source, tension-only elements, ODE step, tensions. */
-static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
+/* Forces on the payload: gravity (with the pack before ejection), airframe forces before
+ * line stretch, payload drag after. */
+static void payload_forces(mb *M, const cs_dyn_input *in, double g)
 {
     const cs_model *m = M->m;
-    const cs_sim_env *env = M->env;
     cs_dyn_sample *s = &M->s;
-    double g = (M->mask & CS_F_GRAVITY) ? m->env_gravity_mps2 : 0;
-    memset(s->F_canopy, 0, sizeof s->F_canopy);
-    memset(s->F_payload, 0, sizeof s->F_payload);
-    memset(s->F_added, 0, sizeof s->F_added);
-    memset(s->M_canopy, 0, sizeof s->M_canopy);
-    memset(s->F_gravity, 0, sizeof s->F_gravity);
-    s->inflation = M->stretched ? in->inflation : 0;
-    /* gravity on structural masses */
     double mp = M->deployed_bodies ? M->m_uav : M->m_uav + M->m_pack;
     dBodyAddForce(M->payload, 0, 0, -mp * g);
     s->F_gravity[2] = -mp * g;
@@ -552,126 +537,156 @@ static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
         }
         dBodyAddForce(M->payload, s->F_payload[0], s->F_payload[1], s->F_payload[2]);
     }
-    if (M->deployed_bodies) {
-        payout(M);
-        if (!M->conf_held) dBodyAddForce(M->conf, 0, 0, -M->m_conf * g);
-        int nn = M->n_lines * (M->S - 1);
-        for (int i = 0; i < nn; i++)
-            if (!M->held[i]) dBodyAddForce(M->nodes[i], 0, 0, -M->m_node * g);
-        dBodyAddForce(M->canopy, 0, 0, -(M->m_canopy + held_mass(M)) * g);
-        s->F_gravity[2] -= (M->m_conf + nn * M->m_node + M->m_canopy) * g;
-        double Fl[3] = {0, 0, 0};
-        if ((M->mask & CS_F_PAYLOAD) && M->stretched) line_drag(M, Fl);
-        /* canopy aerodynamics at the centre of pressure */
-        const dReal *R = dBodyGetRotation(M->canopy);
-        double rel_cp[3] = {0, 0, m->multibody_canopy_cp_offset * M->Rp}, pcp[3], vcp[3], wd[3],
-               va[3];
-        body_point(M->canopy, rel_cp, pcp);
-        body_point_vel(M->canopy, rel_cp, vcp);
-        env->wind(env, pcp, wd);
-        for (int i = 0; i < 3; i++) va[i] = vcp[i] - wd[i];
-        double rho = env->density(env, pcp[2]);
-        if (M->mask & CS_F_CANOPY) {
-            if (M->stretched) {
-                double ax[3], ex[3], ey[3];
-                double zb[3] = {0, 0, 1}, xb[3] = {1, 0, 0}, yb[3] = {0, -1, 0};
-                rot(R, zb, ax);
-                rot(R, xb, ex);
-                rot(R, yb, ey);
-                /* the canopy radius grows with inflation: the moment arm is its R */
-                cs_aero_canopy(m, M->aero, va, ax, ex, ey, rho, s->inflation, M->R0, M->S0,
-                               s->F_canopy, s->M_canopy, &s->alpha_sp_deg);
-            } else {
-                double V = sqrt(dot3(va, va)), k = -0.5 * rho * V * m->multibody_pack_cda_m2;
-                for (int i = 0; i < 3; i++) s->F_canopy[i] = k * va[i];
-            }
-            dBodyAddForceAtPos(M->canopy, s->F_canopy[0], s->F_canopy[1], s->F_canopy[2], pcp[0],
-                               pcp[1], pcp[2]);
-            dBodyAddTorque(M->canopy, s->M_canopy[0], s->M_canopy[1], s->M_canopy[2]);
-        }
-        /* added mass: grows with the inflated volume (Rp^3 f^1.5) */
-        if ((M->mask & CS_F_ADDED) && m->parachute_added_mass > 0.5 && M->stretched) {
-            double f = s->inflation > 0 ? s->inflation : 0;
-            double ma = m->parachute_added_mass_coeff * rho * (2.0 / 3.0) * M_PI * M->Rp * M->Rp *
-                        M->Rp * f * sqrt(f);
-            double dm = (ma - M->ma) / dt;
-            for (int i = 0; i < 3; i++) s->F_added[i] = -dm * va[i];
-            dBodyAddForceAtPos(M->canopy, s->F_added[0], s->F_added[1], s->F_added[2], pcp[0],
-                               pcp[1], pcp[2]);
-            M->ma = ma;
-        }
-        set_canopy_mass(M, s->inflation);
-        /* tension-only elastic elements as soft one-sided contact constraints */
-        dJointGroupEmpty(M->jg);
-        for (int k = 0; k < M->n_el; k++) {
-            mb_elem *e = &M->el[k];
-            e->j = 0;
-            e->tension_N = 0;
-            if (e->line >= 0 && M->broken[e->line] == 2) continue;
-            if (elem_held(M, e)) continue;
-            double pa[3], va_[3], pb[3], vb[3];
-            end_point(M, e, 0, pa, va_);
-            end_point(M, e, 1, pb, vb);
-            double dvec[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
-            double len = sqrt(dot3(dvec, dvec));
-            e->stretch_m = len - e->l0;
-            if (e->stretch_m <= 0 || len < 1e-9) continue; /* slack: carries nothing */
-            dContact c;
-            memset(&c, 0, sizeof c);
-            c.surface.mode = dContactSoftERP | dContactSoftCFM;
-            c.surface.mu = 0;
-            double hk = dt * e->k;
-            c.surface.soft_erp = hk / (hk + e->c);
-            c.surface.soft_cfm = 1.0 / (hk + e->c);
-            for (int i = 0; i < 3; i++) {
-                c.geom.pos[i] = pa[i];
-                c.geom.normal[i] = dvec[i] / len;
-            }
-            c.geom.depth = e->stretch_m;
-            e->j = dJointCreateContact(M->w, M->jg, &c);
-            dJointAttach(e->j, e->a, e->b);
-            dJointSetFeedback(e->j, &e->fb);
-        }
-    }
-    if (m->multibody_solver == 1)
-        dWorldStep(M->w, dt);
-    else
-        dWorldQuickStep(M->w, dt);
+}
 
-    /* read back tensions */
+/* Canopy aerodynamics at the centre of pressure (the packed bag's drag before stretch) and
+ * the apparent mass's momentum force; refreshes the canopy body's mass. */
+static void canopy_forces(mb *M, double dt)
+{
+    const cs_model *m = M->m;
+    cs_dyn_sample *s = &M->s;
+    const dReal *R = dBodyGetRotation(M->canopy);
+    double rel_cp[3] = {0, 0, m->multibody_canopy_cp_offset * M->Rp}, pcp[3], vcp[3], va[3];
+    body_point(M->canopy, rel_cp, pcp);
+    body_point_vel(M->canopy, rel_cp, vcp);
+    double rho = air_at(M, pcp, vcp, va);
+    if (M->mask & CS_F_CANOPY) {
+        if (M->stretched) {
+            double ax[3], ex[3], ey[3];
+            double zb[3] = {0, 0, 1}, xb[3] = {1, 0, 0}, yb[3] = {0, -1, 0};
+            rot(R, zb, ax);
+            rot(R, xb, ex);
+            rot(R, yb, ey);
+            /* the canopy radius grows with inflation: the moment arm is its R */
+            cs_aero_canopy(m, M->aero, va, ax, ex, ey, rho, s->inflation, M->R0, M->S0,
+                           s->F_canopy, s->M_canopy, &s->alpha_sp_deg);
+        } else {
+            cs_point_drag(rho, m->multibody_pack_cda_m2, 1, va, s->F_canopy);
+        }
+        dBodyAddForceAtPos(M->canopy, s->F_canopy[0], s->F_canopy[1], s->F_canopy[2], pcp[0],
+                           pcp[1], pcp[2]);
+        dBodyAddTorque(M->canopy, s->M_canopy[0], s->M_canopy[1], s->M_canopy[2]);
+    }
+    /* added mass: grows with the inflated volume (Rp^3 f^1.5) */
+    if (cs_dyn_added_mass_on(m, M->mask) && M->stretched) {
+        double ma = cs_added_mass(m->parachute_added_mass_coeff, rho, M->Rp, s->inflation);
+        cs_added_mass_force(ma, M->ma, dt, va, s->F_added);
+        dBodyAddForceAtPos(M->canopy, s->F_added[0], s->F_added[1], s->F_added[2], pcp[0],
+                           pcp[1], pcp[2]);
+        M->ma = ma;
+    }
+    set_canopy_mass(M, s->inflation);
+}
+
+/* Every force of a substep by source (gravity, payload, payout, lines, canopy). */
+static void mb_forces(mb *M, const cs_dyn_input *in, double dt)
+{
+    cs_dyn_sample *s = &M->s;
+    double g = (M->mask & CS_F_GRAVITY) ? M->m->env_gravity_mps2 : 0;
+    memset(s->F_canopy, 0, sizeof s->F_canopy);
+    memset(s->F_payload, 0, sizeof s->F_payload);
+    memset(s->F_added, 0, sizeof s->F_added);
+    memset(s->M_canopy, 0, sizeof s->M_canopy);
+    memset(s->F_gravity, 0, sizeof s->F_gravity);
+    s->inflation = M->stretched ? in->inflation : 0;
+    payload_forces(M, in, g);
+    if (!M->deployed_bodies) return;
+    payout(M);
+    if (!M->conf_held) dBodyAddForce(M->conf, 0, 0, -M->m_conf * g);
+    int nn = M->n_lines * (M->S - 1);
+    for (int i = 0; i < nn; i++)
+        if (!M->held[i]) dBodyAddForce(M->nodes[i], 0, 0, -M->m_node * g);
+    dBodyAddForce(M->canopy, 0, 0, -(M->m_canopy + held_mass(M)) * g);
+    s->F_gravity[2] -= (M->m_conf + nn * M->m_node + M->m_canopy) * g;
+    double Fl[3] = {0, 0, 0};
+    if ((M->mask & CS_F_PAYLOAD) && M->stretched) line_drag(M, Fl);
+    canopy_forces(M, dt);
+}
+
+/* Tension-only elastic elements as soft one-sided contact constraints (file comment). */
+static void mb_elements(mb *M, double dt)
+{
+    dJointGroupEmpty(M->jg);
+    for (int k = 0; k < M->n_el; k++) {
+        mb_elem *e = &M->el[k];
+        e->j = 0;
+        e->tension_N = 0;
+        if (e->line >= 0 && M->broken[e->line] == 2) continue;
+        if (elem_held(M, e)) continue;
+        double pa[3], va_[3], pb[3], vb[3];
+        end_point(M, e, 0, pa, va_);
+        end_point(M, e, 1, pb, vb);
+        double dvec[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+        double len = sqrt(dot3(dvec, dvec));
+        e->stretch_m = len - e->l0;
+        if (e->stretch_m <= 0 || len < 1e-9) continue; /* slack: carries nothing */
+        dContact c;
+        memset(&c, 0, sizeof c);
+        c.surface.mode = dContactSoftERP | dContactSoftCFM;
+        c.surface.mu = 0;
+        double hk = dt * e->k;
+        c.surface.soft_erp = hk / (hk + e->c);
+        c.surface.soft_cfm = 1.0 / (hk + e->c);
+        for (int i = 0; i < 3; i++) {
+            c.geom.pos[i] = pa[i];
+            c.geom.normal[i] = dvec[i] / len;
+        }
+        c.geom.depth = e->stretch_m;
+        e->j = dJointCreateContact(M->w, M->jg, &c);
+        dJointAttach(e->j, e->a, e->b);
+        dJointSetFeedback(e->j, &e->fb);
+    }
+}
+
+/* Element tensions from the joint feedback: per line the most loaded segment, the riser's
+ * force on the payload, the riser through a 100 Hz low-pass, peaks and overloads. */
+static void mb_tensions(mb *M, double dt)
+{
+    const cs_model *m = M->m;
     M->new_break = -1;
     memset(M->line_tension, 0, sizeof M->line_tension);
     memset(M->F_lines_payload, 0, sizeof M->F_lines_payload);
+    if (!M->deployed_bodies) return;
     double riser = 0;
-    if (M->deployed_bodies) {
-        for (int k = 0; k < M->n_el; k++) {
-            mb_elem *e = &M->el[k];
-            if (!e->j) continue;
-            const dReal *f = e->fb.f1;
-            double t = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-            e->tension_N = t;
-            if (e->line < 0) {
-                riser = t;
-                for (int i = 0; i < 3; i++) M->F_lines_payload[i] = e->fb.f2[i];
-            } else if (t > M->line_tension[e->line]) {
-                M->line_tension[e->line] = t;
-            }
-        }
-        /* reported tension: 100 Hz first-order low-pass, what a load cell would show; the
-         * per-step value carries the unresolved vibration of the light line nodes */
-        double a = dt / (dt + 1.0 / (2 * M_PI * 100.0));
-        M->riser_raw_N = riser;
-        if (riser > M->peak_riser_raw_N) M->peak_riser_raw_N = riser;
-        M->riser_filt_N += a * (riser - M->riser_filt_N);
-        for (int i = 0; i < M->n_lines; i++) {
-            if (M->line_tension[i] > M->peak_line_tension[i])
-                M->peak_line_tension[i] = M->line_tension[i];
-            if (!M->broken[i] && M->line_tension[i] > m->parachute_line_strength_N) {
-                M->broken[i] = 1; /* flagged; the line keeps carrying (no failure model) */
-                M->new_break = i;
-            }
+    for (int k = 0; k < M->n_el; k++) {
+        mb_elem *e = &M->el[k];
+        if (!e->j) continue;
+        const dReal *f = e->fb.f1;
+        double t = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        e->tension_N = t;
+        if (e->line < 0) {
+            riser = t;
+            for (int i = 0; i < 3; i++) M->F_lines_payload[i] = e->fb.f2[i];
+        } else if (t > M->line_tension[e->line]) {
+            M->line_tension[e->line] = t;
         }
     }
+    /* reported tension: 100 Hz first-order low-pass, what a load cell would show; the
+     * per-step value carries the unresolved vibration of the light line nodes */
+    double a = dt / (dt + 1.0 / (2 * M_PI * 100.0));
+    M->riser_raw_N = riser;
+    if (riser > M->peak_riser_raw_N) M->peak_riser_raw_N = riser;
+    M->riser_filt_N += a * (riser - M->riser_filt_N);
+    for (int i = 0; i < M->n_lines; i++) {
+        if (M->line_tension[i] > M->peak_line_tension[i])
+            M->peak_line_tension[i] = M->line_tension[i];
+        if (!M->broken[i] && M->line_tension[i] > m->parachute_line_strength_N) {
+            M->broken[i] = 1; /* flagged; the line keeps carrying (no failure model) */
+            M->new_break = i;
+        }
+    }
+}
+
+/* One integration substep: forces by source, tension-only elements, ODE step, tensions. */
+static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
+{
+    mb_forces(M, in, dt);
+    if (M->deployed_bodies) mb_elements(M, dt);
+    if (M->m->multibody_solver == 1)
+        dWorldStep(M->w, dt);
+    else
+        dWorldQuickStep(M->w, dt);
+    mb_tensions(M, dt);
 }
 
 static void mb_step(void *d, const cs_dyn_input *in, double dt)
@@ -951,4 +966,30 @@ void cs_mb_energy_parts(const void *d, double parts[6])
     }
     for (int k = 0; k < M->n_el; k++)
         if (M->el[k].stretch_m > 0) parts[5] += 0.5 * M->el[k].k * M->el[k].stretch_m * M->el[k].stretch_m;
+}
+
+void cs_mb_confluence_forces(const void *d, double riser[3], double lines[3])
+{
+    const mb *M = d;
+    for (int i = 0; i < 3; i++) riser[i] = lines[i] = 0;
+    if (!M->deployed_bodies) return;
+    for (int k = 0; k < M->n_el; k++) {
+        const mb_elem *e = &M->el[k];
+        if (!e->j) continue;
+        if (e->a == M->conf)
+            for (int i = 0; i < 3; i++) riser[i] += e->fb.f1[i];
+        if (e->b == M->conf)
+            for (int i = 0; i < 3; i++) lines[i] += e->fb.f2[i];
+    }
+}
+
+double cs_mb_confluence_mass(const void *d)
+{
+    return ((const mb *)d)->m_conf;
+}
+
+double cs_mb_segment_tension(const void *d, int line, int seg)
+{
+    const mb *M = d;
+    return M->deployed_bodies ? M->el[1 + line * M->S + seg].tension_N : 0;
 }

@@ -24,6 +24,12 @@ double cs_mb_riser_stretch(const void *d);
 double cs_mb_line_stretch(const void *d, int line);
 /* Vertical force the riser applies to the payload [N]. */
 void cs_mb_line_tension_vertical(const void *d, double *sum_vertical_N);
+/* Validation: forces the elements applied to the confluence in the last substep [N]: the
+ * riser's, and the sum of the lines' first segments (ground frame). */
+void cs_mb_confluence_forces(const void *d, double riser[3], double lines[3]);
+double cs_mb_confluence_mass(const void *d);
+/* Tension of segment seg (0 at the confluence) of a line in the last substep [N]. */
+double cs_mb_segment_tension(const void *d, int line, int seg);
 /* Validation: fix the canopy body to the world (a pendulum pivot). */
 void cs_mb_pin_canopy(void *d);
 /* Validation: add dv [m/s] to the payload velocity. */

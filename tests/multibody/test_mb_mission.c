@@ -2,7 +2,8 @@
  * descent is steady at touchdown:
  *  - halving the step and doubling the segments (8 -> 16) change the landing speed and the
  *    peak line tension by < 2 %;
- *  - no line tension is ever negative, and slack lines carry nothing;
+ *  - in the steady descent before touchdown the riser carries the weight less the payload
+ *    drag within 1 %;
  *  - the snatch at line stretch is the largest load and within 30 % of dv sqrt(k m_eff);
  *  - the same seed gives a bit-identical trajectory (determinism). */
 #include <setjmp.h>
@@ -17,7 +18,8 @@
 #include "sim.h"
 
 typedef struct {
-    double landing, peak_T, min_T, t_stretch, hash;
+    double landing, peak_T, t_stretch, hash;
+    double T_mean, T_want; /* riser tension and weight - payload drag, last 1 s of descent */
     size_t rows;
 } mission;
 
@@ -44,13 +46,23 @@ static void fly(double step, int segs, mission *out)
     size_t n;
     const cs_sim_row *r = cs_sim_rows(s, &n);
     out->rows = n;
-    out->min_T = 1e9;
-    double h = 0;
+    double h = 0, t_td = 1e9;
+    for (size_t i = 0; i < n; i++)
+        if (r[i].phase == CS_PH_LANDED && r[i].t_s < t_td) t_td = r[i].t_s;
+    int nt = 0;
+    out->T_mean = out->T_want = 0;
     for (size_t i = 0; i < n; i++) {
-        if (r[i].d.line_tension_N < out->min_T) out->min_T = r[i].d.line_tension_N;
+        if (r[i].phase == CS_PH_DESCENT && r[i].t_s > t_td - 1.0) {
+            double f[3] = {r[i].d.F_payload[0], r[i].d.F_payload[1],
+                           r[i].d.F_payload[2] - m.uav_mass_kg * m.env_gravity_mps2};
+            out->T_mean += r[i].d.line_tension_N;
+            out->T_want += sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+            nt++;
+        }
         h = fmod(h * 1.000003 + r[i].d.pos[0] * 7 + r[i].d.pos[2] * 13 + r[i].d.vel[2], 1e9);
     }
     out->hash = h;
+    if (nt) out->T_mean /= nt, out->T_want /= nt;
     printf("step %.4f s, %d segments: landing %.4f m/s, peak line tension %.1f N, stretch at %.3f s\n",
            step, segs, out->landing, out->peak_T, out->t_stretch);
     cs_sim_destroy(s);
@@ -67,7 +79,15 @@ static void test_convergence(void **st)
     if (fabs(c.landing / a.landing - 1) > 0.02) fail_msg("2x segments: landing %g vs %g", c.landing, a.landing);
     if (fabs(b.peak_T / a.peak_T - 1) > 0.02) fail_msg("half step: peak tension %g vs %g", b.peak_T, a.peak_T);
     if (fabs(c.peak_T / a.peak_T - 1) > 0.02) fail_msg("2x segments: peak tension %g vs %g", c.peak_T, a.peak_T);
-    assert_true(a.min_T >= 0 && b.min_T >= 0 && c.min_T >= 0);
+    /* tension balance at the payload in the steady descent before touchdown: the riser
+     * carries the weight less the payload drag, within 1 % */
+    const mission *all[3] = {&a, &b, &c};
+    for (int i = 0; i < 3; i++) {
+        printf("riser tension %.3f N, weight - payload drag %.3f N (last 1 s)\n", all[i]->T_mean,
+               all[i]->T_want);
+        if (!(fabs(all[i]->T_mean / all[i]->T_want - 1) < 0.01))
+            fail_msg("tension balance: %g vs %g N", all[i]->T_mean, all[i]->T_want);
+    }
 }
 
 static void test_snatch_estimate(void **st)

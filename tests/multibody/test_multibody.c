@@ -3,12 +3,14 @@
  *    model's, within 1 %;
  *  - steady descent: riser force on the payload = payload weight within 1 %; per-line static
  *    stretch = T L / EA within 5 %, riser stretch = W / K within 5 %;
- *  - no line tension is ever negative;
+ *  - the confluence is in force balance (riser + lines + weight) within 1 % of the riser
+ *    tension;
+ *  - a slack segment (shorter than its rest length from the node positions) carries < 1 N;
  *  - without aerodynamics a swinging canopy-payload pendulum (canopy pinned, undamped lines,
  *    settled with critical damping first, then a 0.3 m/s swing) conserves its mechanical
  *    energy (kinetic + potential + elastic) within 0.5 % of the swing energy over 5 s at a
- *    0.2 ms step. At the default 1 ms step about 7 % is lost with the default 40 QuickStep
- *    iterations (1 % with 80-200: the solver residual acts as damping); the test prints both.
+ *    0.2 ms step, and within 10 % at the default 1 ms step (7.2 % measured with 40
+ *    QuickStep iterations: the solver residual acts as damping).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -43,7 +45,8 @@ static void load(cs_model *m)
 }
 
 typedef struct {
-    double v_end, riser_fz, w_payload, riser_stretch, riser_k, line_stretch, line_T, min_tension;
+    double v_end, riser_fz, w_payload, riser_stretch, riser_k, line_stretch, line_T;
+    double conf_residual, conf_riser; /* confluence force balance [N] */
 } descent_out;
 
 static void descend(const cs_model *m, const cs_dyn_ops *ops, double t_end, descent_out *o)
@@ -65,17 +68,11 @@ static void descend(const cs_model *m, const cs_dyn_ops *ops, double t_end, desc
     di.quat[0] = 1;
     double h = m->sim_step_s;
     int n = (int)(t_end / h);
-    o->min_tension = 1e9;
     int is_mb = ops == &cs_dyn_multibody;
     for (int k = 0; k < n; k++) {
         di.t_s = k * h;
         env.t_s = di.t_s;
         ops->step(d, &di, h);
-        if (is_mb)
-            for (int i = 0; i < cs_mb_line_count(d); i++) {
-                double t = cs_mb_line_tension(d, i);
-                if (t < o->min_tension) o->min_tension = t;
-            }
     }
     cs_dyn_sample s;
     ops->read(d, &s);
@@ -85,6 +82,13 @@ static void descend(const cs_model *m, const cs_dyn_ops *ops, double t_end, desc
         o->riser_stretch = cs_mb_riser_stretch(d);
         o->line_stretch = cs_mb_line_stretch(d, 0);
         o->line_T = cs_mb_line_tension(d, 0);
+        /* confluence at rest: riser + lines + its weight = 0 */
+        double fr[3], fl[3], res[3];
+        cs_mb_confluence_forces(d, fr, fl);
+        for (int i = 0; i < 3; i++) res[i] = fr[i] + fl[i];
+        res[2] -= cs_mb_confluence_mass(d) * m->env_gravity_mps2;
+        o->conf_residual = sqrt(res[0] * res[0] + res[1] * res[1] + res[2] * res[2]);
+        o->conf_riser = sqrt(fr[0] * fr[0] + fr[1] * fr[1] + fr[2] * fr[2]);
     }
     ops->destroy(d);
 }
@@ -114,7 +118,76 @@ static void test_steady_descent(void **st)
     if (fabs(mb.riser_stretch / (W / Kr) - 1) > 0.05) fail_msg("riser stretch");
     double want = mb.line_T * m.parachute_line_length_m / m.parachute_line_ea_N;
     if (fabs(mb.line_stretch / want - 1) > 0.05) fail_msg("line stretch %g vs %g", mb.line_stretch, want);
-    assert_true(mb.min_tension >= 0);
+    /* tension balance at the confluence: the lines' pull equals the riser's (and its weight)
+     * within 1 % of the riser tension */
+    printf("confluence: riser %.3f N, force residual %.4f N\n", mb.conf_riser, mb.conf_residual);
+    if (!(mb.conf_riser > 0.5 * W)) fail_msg("riser tension %g", mb.conf_riser);
+    if (mb.conf_residual > 0.01 * mb.conf_riser) fail_msg("confluence residual %g N", mb.conf_residual);
+}
+
+/* A slack line carries nothing: after a downward kick of the canopy the lines go slack; a
+ * segment shorter than 0.995 of its rest length (from the node positions) both before and
+ * after a step must carry < 1 N in that step, and the taut ones must carry load. */
+static void seg_slack(void *d, int N, int S, double l0, unsigned char *slack)
+{
+    double xyz[3 * 33];
+    for (int i = 0; i < N; i++) {
+        cs_mb_line_nodes(d, i, xyz);
+        for (int j = 0; j < S; j++) {
+            double dx = xyz[3 * j + 3] - xyz[3 * j], dy = xyz[3 * j + 4] - xyz[3 * j + 1],
+                   dz = xyz[3 * j + 5] - xyz[3 * j + 2];
+            if (sqrt(dx * dx + dy * dy + dz * dz) > 0.995 * l0) slack[i * S + j] = 0;
+        }
+    }
+}
+
+static void test_slack_lines(void **st)
+{
+    (void)st;
+    cs_model m;
+    load(&m);
+    cs_sim_env env = {&m, 0, {0, 0, 0}, env_density, env_wind};
+    cs_dyn_init in;
+    memset(&in, 0, sizeof in);
+    in.pos[2] = 500;
+    in.vel[2] = -4.0;
+    in.quat[0] = 1;
+    in.under_canopy = 1;
+    in.force_mask = CS_F_ALL;
+    char err[512];
+    void *d = cs_dyn_multibody.create(&m, &env, &in, err, sizeof err);
+    assert_non_null(d);
+    cs_dyn_input di;
+    memset(&di, 0, sizeof di);
+    di.inflation = 1;
+    di.quat[0] = 1;
+    double h = m.sim_step_s;
+    for (int k = 0; k < (int)(3 / h); k++) cs_dyn_multibody.step(d, &di, h);
+    double kick[3] = {0, 0, -6};
+    cs_mb_kick_canopy(d, kick);
+    int S = cs_mb_segments(d), N = cs_mb_line_count(d), n_slack = 0, n_taut = 0;
+    double l0 = m.parachute_line_length_m / S, worst = 0;
+    for (int k = 0; k < (int)(1.0 / h); k++) {
+        unsigned char slack[64 * 32];
+        memset(slack, 1, sizeof slack);
+        seg_slack(d, N, S, l0, slack);
+        cs_dyn_multibody.step(d, &di, h);
+        seg_slack(d, N, S, l0, slack);
+        for (int i = 0; i < N * S; i++) {
+            double t = cs_mb_segment_tension(d, i / S, i % S);
+            if (slack[i]) {
+                n_slack++;
+                if (t > worst) worst = t;
+            } else if (t > 1) {
+                n_taut++;
+            }
+        }
+    }
+    cs_dyn_multibody.destroy(d);
+    printf("slack segments: %d segment-steps slack (largest tension %.3g N, tolerance 1 N), %d "
+           "taut carrying > 1 N\n", n_slack, worst, n_taut);
+    assert_true(n_slack > 100 && n_taut > 100);
+    if (worst >= 1) fail_msg("a slack segment carried %g N", worst);
 }
 
 static double pendulum(double h, double *amp)
@@ -165,15 +238,17 @@ static void test_pendulum_energy(void **st)
     double r1 = pendulum(0.001, &amp1);
     double r = pendulum(0.0002, &amp);
     printf("pendulum: amplitude %.3f m; largest energy change over 5 s: %.2f %% of the swing "
-           "energy at 0.2 ms (tolerance 0.5 %%), %.2f %% at 1 ms\n",
+           "energy at 0.2 ms (tolerance 0.5 %%), %.2f %% at 1 ms (tolerance 10 %%)\n",
            amp, 100 * r, 100 * r1);
     assert_true(amp > 0.03);
     if (r > 0.005) fail_msg("energy changed by %.3f %% of the swing energy", 100 * r);
+    if (r1 > 0.10) fail_msg("1 ms: energy changed by %.3f %% of the swing energy", 100 * r1);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_steady_descent),
+                                       cmocka_unit_test(test_slack_lines),
                                        cmocka_unit_test(test_pendulum_energy)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
