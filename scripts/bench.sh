@@ -2,7 +2,8 @@
 # chutesim benchmarks, machine: 2 cores. Medians over REPEATS runs of whole commands.
 #   scripts/bench.sh [REPEATS]   (default 5)
 # Prints real-time factors (simulated seconds per wall second of the simulation loop, logging
-# on, 1 ms step), PIL speed (simulated MCU seconds per wall second) and rendering throughput.
+# on, 1 ms step; whole missions, and the multibody model under canopy), PIL speed (simulated
+# MCU seconds per wall second) and rendering throughput.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 N=${1:-5}
@@ -22,6 +23,17 @@ printf "%-44s %s\n" "2-DOF real-time factor" "$(rtf 2dof none)x"
 printf "%-44s %s\n" "lumped real-time factor (goal >= 2000x)" "$(rtf lumped none)x"
 printf "%-44s %s\n" "multibody 16 lines x 4 segments (goal >= 50x)" "$(rtf multibody none --set multibody.segments=4)x"
 printf "%-44s %s\n" "multibody 16 lines x 8 segments (default)" "$(rtf multibody none --set multibody.segments=8)x"
+# Under canopy (issue 17): door open at 1.5 s at 150 m in calm air, about 37 s of descent
+# (96 % of the simulated time is under canopy, so the run's factor is the under-canopy one).
+UC="--set scenario.altitude_m=150 --set scenario.failure_time_s=1 --set scenario.deploy_time_s=1.5"
+# shellcheck disable=SC2086
+printf "%-44s %s\n" "multibody under canopy 16 x 4 (goal >= 50x)" "$(rtf multibody none $UC --set multibody.segments=4)x"
+# shellcheck disable=SC2086
+printf "%-44s %s\n" "multibody under canopy 16 x 8 (goal >= 25x)" "$(rtf multibody none $UC --set multibody.segments=8)x"
+# shellcheck disable=SC2086
+printf "%-44s %s\n" "  16 x 4, adaptive effort (quiet_rate 0.03)" "$(rtf multibody none $UC --set multibody.segments=4 --set multibody.quiet_rate=0.03)x"
+# shellcheck disable=SC2086
+printf "%-44s %s\n" "  16 x 8, adaptive effort (quiet_rate 0.03)" "$(rtf multibody none $UC --set multibody.segments=8 --set multibody.quiet_rate=0.03)x"
 if $CS run --dynamics lumped --firmware sil --out "$T/s" --force >/dev/null 2>&1; then
   printf "%-44s %s\n" "lumped + SIL firmware real-time factor" "$(rtf lumped sil)x"
 fi

@@ -14,6 +14,13 @@
  * Contact force position is the body-1 end: the line of action is the element itself, so
  * the moment on the other body is that of the true attachment point.
  *
+ * Solver effort (opt-in, multibody.quiet_rate > 0) follows a measured quantity, the largest
+ * per-step change of a line tension (solver_effort): multibody.substeps x iterations while the
+ * lines are busy (payout, snatch, inflation, swings), quiet_substeps x quiet_iterations once
+ * the tensions have been steady for quiet_hold_s at full inflation. It keeps the descent and
+ * the snatch peak (test_mb_mission) but not the static stretch split between riser and lines
+ * nor the 0.2 ms pendulum energy (test_multibody), hence off by default.
+ *
  * Gravity acts on structural masses only; the canopy's apparent mass is folded into the
  * canopy body as an isotropic mass (switchable) with the momentum-growth force -dm_a/dt v.
  * Only this file and the other src/dynamics models include <ode/ode.h>. */
@@ -67,6 +74,13 @@ typedef struct {
     double I_uav[3];
     double v_prev[3];
     double line_tension[MB_MAX_LINES];
+    double line_tension_prev[MB_MAX_LINES]; /* at the previous sim step (solver effort) */
+    int it_full, it_quiet;                  /* QuickStep iterations, full and quiet effort */
+    int quiet;                              /* 1: reduced solver effort (tensions steady) */
+    int settle;                             /* steps left without measuring (after a change) */
+    double quiet_s;                         /* how long the tensions have been steady [s] */
+    double activity;                        /* low-passed largest tension change [N/step] */
+    long steps_full, steps_quiet;           /* sim steps under canopy at each effort */
     double peak_line_tension[MB_MAX_LINES];
     int broken[MB_MAX_LINES];
     int new_break; /* line index broken this step, -1 none */
@@ -426,7 +440,9 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
     /* longer chains converge more slowly: scale the iterations with (segments/8)^2
      * (measured: 16 segments need 80+ iterations where 8 need 25) */
     double sc = m->multibody_segments > 8 ? (m->multibody_segments / 8.0) * (m->multibody_segments / 8.0) : 1;
-    dWorldSetQuickStepNumIterations(M->w, (int)(m->multibody_iterations * sc));
+    M->it_full = (int)(m->multibody_iterations * sc);
+    M->it_quiet = (int)(m->multibody_quiet_iterations * sc);
+    dWorldSetQuickStepNumIterations(M->w, M->it_full);
     dWorldSetCFM(M->w, 1e-9);
     dWorldSetERP(M->w, 0.2);
     M->jg = dJointGroupCreate(0);
@@ -689,6 +705,47 @@ static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
     mb_tensions(M, dt);
 }
 
+/* Solver effort from a measured quantity: the largest change of a line tension over the
+ * step, against the static line load W/N. Full effort (multibody.substeps, iterations) while
+ * it is above quiet_rate per ms (payout, snatch, inflation, swings, gusts); after it has stayed
+ * below for quiet_hold_s at full inflation, quiet effort (quiet_substeps, quiet_iterations);
+ * back to full effort at the first step above. */
+static void solver_effort(mb *M, const cs_dyn_input *in, double dt)
+{
+    const cs_model *m = M->m;
+    double ref = M->m_uav * m->env_gravity_mps2 / M->n_lines, worst = 0;
+    for (int i = 0; i < M->n_lines; i++) {
+        double d = fabs(M->line_tension[i] - M->line_tension_prev[i]);
+        if (d > worst) worst = d;
+        M->line_tension_prev[i] = M->line_tension[i];
+    }
+    if (M->quiet) M->steps_quiet++;
+    else M->steps_full++;
+    double lim = m->multibody_quiet_rate * ref * (dt / 1e-3);
+    if (M->settle > 0) { /* the steps after an effort change: their jump is the solver's */
+        M->settle--;
+        return;
+    }
+    /* the measure: the step's largest change through a 20 ms low-pass (single-step spikes
+     * of the light nodes' vibration do not count) */
+    M->activity += dt / (dt + 0.02) * (worst - M->activity);
+    worst = M->activity;
+    int q;
+    if (M->quiet) {
+        q = worst < 4 * lim; /* hysteresis: leave quiet effort at 4x the entry rate */
+    } else {
+        int steady = lim > 0 && in->inflation >= 1 && worst < lim;
+        M->quiet_s = steady ? M->quiet_s + dt : 0;
+        q = M->quiet_s >= m->multibody_quiet_hold_s;
+    }
+    if (q != M->quiet) {
+        dWorldSetQuickStepNumIterations(M->w, q ? M->it_quiet : M->it_full);
+        M->quiet_s = 0;
+        M->settle = 3;
+    }
+    M->quiet = q;
+}
+
 static void mb_step(void *d, const cs_dyn_input *in, double dt)
 {
     mb *M = d;
@@ -696,12 +753,14 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
     cs_dyn_sample *s = &M->s;
     double g = (M->mask & CS_F_GRAVITY) ? m->env_gravity_mps2 : 0;
     /* under canopy the stiff line system is integrated with multibody.substeps substeps */
-    int n = (M->deployed_bodies && M->stretched) ? m->multibody_substeps : 1;
+    int canopy = M->deployed_bodies && M->stretched;
+    int n = canopy ? (M->quiet ? m->multibody_quiet_substeps : m->multibody_substeps) : 1;
     double peak = 0;
     for (int k = 0; k < n; k++) {
         mb_substep(M, in, dt / n);
         if (M->riser_filt_N > peak) peak = M->riser_filt_N;
     }
+    if (canopy) solver_effort(M, in, dt);
     double mp = M->deployed_bodies ? M->m_uav : M->m_uav + M->m_pack;
     (void)peak;
     s->line_tension_N = M->riser_filt_N;
@@ -992,4 +1051,11 @@ double cs_mb_segment_tension(const void *d, int line, int seg)
 {
     const mb *M = d;
     return M->deployed_bodies ? M->el[1 + line * M->S + seg].tension_N : 0;
+}
+
+void cs_mb_effort_steps(const void *d, long *full, long *quiet)
+{
+    const mb *M = d;
+    *full = M->steps_full;
+    *quiet = M->steps_quiet;
 }

@@ -30,6 +30,8 @@ void cs_mb_confluence_forces(const void *d, double riser[3], double lines[3]);
 double cs_mb_confluence_mass(const void *d);
 /* Tension of segment seg (0 at the confluence) of a line in the last substep [N]. */
 double cs_mb_segment_tension(const void *d, int line, int seg);
+/* Sim steps under canopy taken at full and at quiet solver effort (multibody.quiet_*). */
+void cs_mb_effort_steps(const void *d, long *full, long *quiet);
 /* Validation: fix the canopy body to the world (a pendulum pivot). */
 void cs_mb_pin_canopy(void *d);
 /* Validation: add dv [m/s] to the payload velocity. */
