@@ -110,10 +110,13 @@ void cs_aero_canopy(const cs_model *m, const cs_aero *a, const double va[3], con
     if (alpha_sp_deg) *alpha_sp_deg = asp;
     double q = 0.5 * rho * V2, qs = q * S0 * frac;
     if (m->parachute_aero_model == 1) {
-        /* tangential along the axis, normal along the cross-flow direction */
+        /* tangential along the axis, normal along the cross-flow direction: the part of the
+         * relative wind -va/V normal to the axis, -va/V - cos(alpha_sp) axis, where
+         * cos(alpha_sp) = (-va/V).axis = wa/V. (C_N = C_D sin alpha_sp, C_T = C_D cos alpha_sp
+         * reproduce the drag model.) */
         double ct = cs_aero_ct(a, asp), cn = cs_aero_cn(a, asp);
         double fp[3], fl = 0;
-        for (int i = 0; i < 3; i++) fp[i] = -va[i] / V - (-wa / V) * axis[i];
+        for (int i = 0; i < 3; i++) fp[i] = -va[i] / V - (wa / V) * axis[i];
         fl = sqrt(dot3(fp, fp));
         for (int i = 0; i < 3; i++) F[i] = qs * (ct * axis[i] + (fl > 1e-9 ? cn * fp[i] / fl : 0));
     } else {

@@ -52,28 +52,81 @@ static void test_force_moment(void **st)
     cs_aero_free(a);
 }
 
+/* Steady glide of the tangential/normal option, started tilted 11.5 deg at 300 m, payload
+ * and line drag off so that the canopy force alone carries the weight in both models: averages over the last 10 s of
+ * 40 s of the horizontal and vertical speeds and of alpha_sp. */
+typedef struct {
+    double vh, vz, alpha;
+} glide;
+
+static void glide_run(cs_model *m, const char *dyn, glide *g)
+{
+    cs_sim_options o;
+    dyn_canopy_opts(&o, 300, 0, 0, -4);
+    o.dynamics = dyn;
+    o.quat[0] = cos(0.1), o.quat[2] = sin(0.1); /* tilted 11.5 deg: leave the axis */
+    o.t_max_s = 40;
+    o.keep_log = 0;
+    cs_sim *s = dyn_make(m, &o);
+    memset(g, 0, sizeof *g);
+    int n = 0;
+    while (cs_sim_step(s) == 0) {
+        const cs_dyn_sample *d = cs_sim_state(s);
+        if (cs_sim_time(s) < 30) continue;
+        g->vh += hypot(d->vel[0], d->vel[1]);
+        g->vz += -d->vel[2];
+        g->alpha += d->alpha_sp_deg;
+        n++;
+    }
+    assert_true(n > 1000);
+    g->vh /= n, g->vz /= n, g->alpha /= n;
+    printf("%s, aero_model %d: horizontal %.3f m/s, vertical %.3f m/s, alpha_sp %.2f deg\n", dyn,
+           m->parachute_aero_model, g->vh, g->vz, g->alpha);
+    cs_sim_destroy(s);
+}
+
 static void test_glide(void **st)
 {
     (void)st;
     cs_model m;
     cs_model_default(&m);
-    cs_sim_options o;
-    dyn_canopy_opts(&o, 300, 0, 0, -4);
-    o.quat[0] = cos(0.1), o.quat[2] = sin(0.1); /* tilted 11.5 deg: leave the unstable trim */
-    o.t_max_s = 40;
-    o.keep_log = 0;
-    double vh[2];
+    m.sim_payload_drag = 0;
+    m.multibody_line_cd = 0; /* the lumped model has no line drag */
+    m.multibody_segments = 4;
+    glide d, l, b;
+    m.parachute_aero_model = 0;
+    glide_run(&m, "lumped", &d);
+    assert_true(d.vh < 0.05); /* drag along the velocity: no glide in still air */
+    m.parachute_aero_model = 1;
+    glide_run(&m, "lumped", &l);
+    glide_run(&m, "multibody", &b);
+    /* force balance: the canopy force is vertical, so the glide ratio is L/D of the tables at
+     * the trim alpha: D = C_T cos a + C_N sin a, L = C_T sin a - C_N cos a (C_N along the
+     * cross-flow), within 3 %, in both models */
+    char err[256];
+    cs_aero *a = cs_aero_create(&m, err, sizeof err);
+    assert_non_null(a);
+    const glide *g[2] = {&l, &b};
     for (int k = 0; k < 2; k++) {
-        m.parachute_aero_model = k;
-        cs_sim *s = dyn_make(&m, &o);
-        assert_int_equal(cs_sim_run(s), 0);
-        const cs_dyn_sample *d = cs_sim_state(s);
-        vh[k] = hypot(d->vel[0], d->vel[1]);
-        printf("aero_model %d: horizontal %.3f m/s, vertical %.3f m/s\n", k, vh[k], d->vel[2]);
-        cs_sim_destroy(s);
+        double ar = g[k]->alpha * M_PI / 180, ct = cs_aero_ct(a, g[k]->alpha);
+        double cn = cs_aero_cn(a, g[k]->alpha);
+        double D = ct * cos(ar) + cn * sin(ar), L = ct * sin(ar) - cn * cos(ar);
+        double gam = atan2(g[k]->vz, g[k]->vh) * 180 / M_PI, gam_t = atan2(D, fabs(L)) * 180 / M_PI;
+        printf("%s: glide angle %.2f deg below the horizontal, from L/D of the tables at alpha "
+               "%.2f deg: %.2f deg (tolerance 3 %% of the ratio)\n", k ? "multibody" : "lumped",
+               gam, g[k]->alpha, gam_t);
+        assert_true(g[k]->vh > 0.5);                         /* it glides */
+        assert_true(g[k]->alpha > 10 && g[k]->alpha < 40); /* stable trim, off the table ends */
+        if (rel(g[k]->vh / g[k]->vz, fabs(L) / D) > 0.03)
+            fail_msg("glide ratio %g vs L/D %g", g[k]->vh / g[k]->vz, fabs(L) / D);
     }
-    assert_true(vh[0] < 0.05); /* drag along the velocity: no glide in still air */
-    assert_true(vh[1] > 0.3);  /* axial force at a trim angle: the canopy glides */
+    cs_aero_free(a);
+    /* lumped = multibody: the trim differs (lumped 20.0 deg where C_N = 0, the whole system
+     * one rigid body; multibody 23.9 deg, the canopy turning on its lines under its own C_m):
+     * alpha within 5 deg, vertical speed within 5 %, horizontal within 15 % */
+    if (fabs(l.alpha - b.alpha) > 5) fail_msg("alpha lumped %g, multibody %g", l.alpha, b.alpha);
+    if (rel(b.vz, l.vz) > 0.05) fail_msg("vertical lumped %g, multibody %g", l.vz, b.vz);
+    if (rel(b.vh, l.vh) > 0.15) fail_msg("horizontal lumped %g, multibody %g", l.vh, b.vh);
 }
 
 int main(void)
