@@ -755,14 +755,20 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
     /* under canopy the stiff line system is integrated with multibody.substeps substeps */
     int canopy = M->deployed_bodies && M->stretched;
     int n = canopy ? (M->quiet ? m->multibody_quiet_substeps : m->multibody_substeps) : 1;
-    double peak = 0;
+    /* forces by source logged as their mean over the substeps (the impulse of the step / dt):
+     * a force applied in one substep only (the added mass's momentum term) is not lost */
+    double acc[5][3];
+    double *src[5] = {s->F_canopy, s->F_payload, s->F_gravity, s->F_added, s->M_canopy};
+    memset(acc, 0, sizeof acc);
     for (int k = 0; k < n; k++) {
         mb_substep(M, in, dt / n);
-        if (M->riser_filt_N > peak) peak = M->riser_filt_N;
+        for (int q = 0; q < 5; q++)
+            for (int i = 0; i < 3; i++) acc[q][i] += src[q][i] / n;
     }
+    if (n > 1)
+        for (int q = 0; q < 5; q++) memcpy(src[q], acc[q], sizeof acc[q]);
     if (canopy) solver_effort(M, in, dt);
     double mp = M->deployed_bodies ? M->m_uav : M->m_uav + M->m_pack;
-    (void)peak;
     s->line_tension_N = M->riser_filt_N;
 
     /* sample */

@@ -7,21 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "atmosphere.h"
 #include "dyn.h"
+#include "mb_env.h"
 #include "multibody.h"
-
-static double env_density(const cs_sim_env *e, double alt)
-{
-    return cs_atm_density(e->m, alt);
-}
-
-static void env_wind(const cs_sim_env *e, const double p[3], double out[3])
-{
-    (void)e;
-    (void)p;
-    out[0] = out[1] = out[2] = 0;
-}
 
 int main(int argc, char **argv)
 {
@@ -40,21 +28,14 @@ int main(int argc, char **argv)
         }
     cs_sim_env env = {&m, 0, {0, 0, 0}, env_density, env_wind};
     cs_dyn_init in;
-    memset(&in, 0, sizeof in);
-    in.pos[2] = 150;
-    in.vel[2] = -4.0;
-    in.quat[0] = 1;
-    in.under_canopy = 1;
-    in.force_mask = CS_F_ALL;
+    mb_canopy_init(&in, 150, -4.0, CS_F_ALL);
     void *d = cs_dyn_multibody.create(&m, &env, &in, err, sizeof err);
     if (!d) {
         fprintf(stderr, "%s\n", err);
         return 1;
     }
     cs_dyn_input di;
-    memset(&di, 0, sizeof di);
-    di.inflation = 1;
-    di.quat[0] = 1;
+    mb_full_input(&di);
     double h = m.sim_step_s;
     cs_dyn_sample s;
     for (int k = 0; k < (int)(T / h); k++) {

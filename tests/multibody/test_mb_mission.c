@@ -24,20 +24,35 @@ typedef struct {
     size_t rows;
 } mission;
 
-static void fly(double step, int segs, mission *out)
+/* The Slybird model with the deployment at altitude alt [m] and segs segments per line. */
+static void mb_model(cs_model *m, double alt, int segs)
 {
-    cs_model m;
     char err[512];
-    assert_int_equal(cs_model_load(&m, "models/slybird.ini", err, sizeof err), 0);
-    m.scenario_altitude_m = 40;
-    m.sim_step_s = step;
-    m.multibody_segments = segs;
+    assert_int_equal(cs_model_load(m, "models/slybird.ini", err, sizeof err), 0);
+    m->scenario_altitude_m = alt;
+    m->multibody_segments = segs;
+}
+
+/* A whole multibody mission run to its end (destroy it after use). */
+static cs_sim *mb_run(const cs_model *m, int keep_log)
+{
+    char err[512];
     cs_sim_options o;
     cs_sim_options_default(&o);
     o.dynamics = "multibody";
-    cs_sim *s = cs_sim_create(&m, &o, err, sizeof err);
+    o.keep_log = keep_log;
+    cs_sim *s = cs_sim_create(m, &o, err, sizeof err);
     if (!s) fail_msg("%s", err);
     assert_int_equal(cs_sim_run(s), 0);
+    return s;
+}
+
+static void fly(double step, int segs, mission *out)
+{
+    cs_model m;
+    mb_model(&m, 40, segs);
+    m.sim_step_s = step;
+    cs_sim *s = mb_run(&m, 1);
     cs_summary sum;
     cs_summary_init(&sum);
     cs_sim_fill_summary(s, &sum);
@@ -99,20 +114,11 @@ static void test_convergence(void **st)
 static void under_canopy(int segs, double alt, double quiet_rate, cs_summary *sum)
 {
     cs_model m;
-    char err[512];
-    assert_int_equal(cs_model_load(&m, "models/slybird.ini", err, sizeof err), 0);
-    m.scenario_altitude_m = alt;
+    mb_model(&m, alt, segs);
     m.scenario_failure_time_s = 1;
     m.scenario_deploy_time_s = 1.5;
-    m.multibody_segments = segs;
     m.multibody_quiet_rate = quiet_rate;
-    cs_sim_options o;
-    cs_sim_options_default(&o);
-    o.dynamics = "multibody";
-    o.keep_log = 0;
-    cs_sim *s = cs_sim_create(&m, &o, err, sizeof err);
-    if (!s) fail_msg("%s", err);
-    assert_int_equal(cs_sim_run(s), 0);
+    cs_sim *s = mb_run(&m, 0);
     cs_summary_init(sum);
     cs_sim_fill_summary(s, sum);
     cs_sim_destroy(s);
@@ -136,6 +142,36 @@ static void test_effort_answers(void **st)
         if (fabs(dd) > 0.005) fail_msg("steady descent changed by %g %%", 100 * dd);
         if (fabs(dp) > 0.02) fail_msg("snatch peak changed by %g %%", 100 * dp);
     }
+}
+
+/* Forces by source are logged as their mean over the substeps: the added mass's momentum
+ * force, applied in the first substep of a step, reads the same peak with 2 and 4 substeps
+ * (within 5 %; issue 14: it read 0.003 N against 13.3 N with 2 substeps). */
+static double peak_added(int substeps)
+{
+    cs_model m;
+    mb_model(&m, 40, 4);
+    m.multibody_substeps = substeps;
+    cs_sim *s = mb_run(&m, 1);
+    size_t n;
+    const cs_sim_row *r = cs_sim_rows(s, &n);
+    double best = 0;
+    for (size_t i = 0; i < n; i++) {
+        const double *f = r[i].d.F_added;
+        double v = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        if (v > best) best = v;
+    }
+    cs_sim_destroy(s);
+    return best;
+}
+
+static void test_force_log(void **st)
+{
+    (void)st;
+    double a = peak_added(2), b = peak_added(4);
+    printf("peak logged added-mass force: %.2f N (2 substeps), %.2f N (4 substeps), tolerance 5 %%\n", a, b);
+    assert_true(b > 1);
+    if (fabs(a / b - 1) > 0.05) fail_msg("F_added %g vs %g N", a, b);
 }
 
 static void test_snatch_estimate(void **st)
@@ -169,6 +205,7 @@ int main(void)
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_convergence),
                                        cmocka_unit_test(test_snatch_estimate),
                                        cmocka_unit_test(test_effort_answers),
+                                       cmocka_unit_test(test_force_log),
                                        cmocka_unit_test(test_determinism)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -20,21 +20,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "atmosphere.h"
 #include "dyn.h"
+#include "mb_env.h"
 #include "multibody.h"
-
-static double env_density(const cs_sim_env *e, double alt)
-{
-    return cs_atm_density(e->m, alt);
-}
-
-static void env_wind(const cs_sim_env *e, const double p[3], double out[3])
-{
-    (void)e;
-    (void)p;
-    out[0] = out[1] = out[2] = 0;
-}
 
 static void load(cs_model *m)
 {
@@ -53,19 +41,12 @@ static void descend(const cs_model *m, const cs_dyn_ops *ops, double t_end, desc
 {
     cs_sim_env env = {m, 0, {0, 0, 0}, env_density, env_wind};
     cs_dyn_init in;
-    memset(&in, 0, sizeof in);
-    in.pos[2] = 2000;
-    in.vel[2] = -4.0;
-    in.quat[0] = 1;
-    in.under_canopy = 1;
-    in.force_mask = CS_F_ALL;
+    mb_canopy_init(&in, 2000, -4.0, CS_F_ALL);
     char err[512];
     void *d = ops->create(m, &env, &in, err, sizeof err);
     if (!d) fail_msg("create: %s", err);
     cs_dyn_input di;
-    memset(&di, 0, sizeof di);
-    di.inflation = 1;
-    di.quat[0] = 1;
+    mb_full_input(&di);
     double h = m->sim_step_s;
     int n = (int)(t_end / h);
     int is_mb = ops == &cs_dyn_multibody;
@@ -148,19 +129,12 @@ static void test_slack_lines(void **st)
     load(&m);
     cs_sim_env env = {&m, 0, {0, 0, 0}, env_density, env_wind};
     cs_dyn_init in;
-    memset(&in, 0, sizeof in);
-    in.pos[2] = 500;
-    in.vel[2] = -4.0;
-    in.quat[0] = 1;
-    in.under_canopy = 1;
-    in.force_mask = CS_F_ALL;
+    mb_canopy_init(&in, 500, -4.0, CS_F_ALL);
     char err[512];
     void *d = cs_dyn_multibody.create(&m, &env, &in, err, sizeof err);
     assert_non_null(d);
     cs_dyn_input di;
-    memset(&di, 0, sizeof di);
-    di.inflation = 1;
-    di.quat[0] = 1;
+    mb_full_input(&di);
     double h = m.sim_step_s;
     for (int k = 0; k < (int)(3 / h); k++) cs_dyn_multibody.step(d, &di, h);
     double kick[3] = {0, 0, -6};
@@ -198,19 +172,13 @@ static double pendulum(double h, double *amp)
     m.sim_step_s = h;
     cs_sim_env env = {&m, 0, {0, 0, 0}, env_density, env_wind};
     cs_dyn_init in;
-    memset(&in, 0, sizeof in);
-    in.pos[2] = 100;
-    in.quat[0] = 1;
-    in.under_canopy = 1;
-    in.force_mask = CS_F_GRAVITY;
+    mb_canopy_init(&in, 100, 0, CS_F_GRAVITY);
     char err[512];
     void *d = cs_dyn_multibody.create(&m, &env, &in, err, sizeof err);
     assert_non_null(d);
     cs_mb_pin_canopy(d);
     cs_dyn_input di;
-    memset(&di, 0, sizeof di);
-    di.inflation = 1;
-    di.quat[0] = 1;
+    mb_full_input(&di);
     /* settle to the static stretch with critical damping, then undamped lines */
     cs_mb_set_damping(d, 1.0);
     for (int k = 0; k < (int)(2 / h); k++) cs_dyn_multibody.step(d, &di, h);
