@@ -37,6 +37,12 @@ static void test_model_density(void **st)
     m.env_atmosphere = CS_ATM_ISA;
     m.env_field_elevation_m = 1000;
     assert_true(fabs(cs_atm_density(&m, 0) / 1.11166 - 1) < 5e-4);
+    /* geometric altitude: US Standard Atmosphere 1976 at z = 5000 m and 10000 m geometric
+     * (H = 4996.07 m, 9984.29 m): rho 0.73643 and 0.41351 kg/m^3, within 2e-5 (the
+     * geometric-as-geopotential error is 4e-4 and 2e-3) */
+    m.env_field_elevation_m = 0;
+    assert_true(fabs(cs_atm_density(&m, 5000) / 0.73643 - 1) < 2e-5);
+    assert_true(fabs(cs_atm_density(&m, 10000) / 0.41351 - 1) < 2e-5);
 }
 
 static void test_wind_profiles(void **st)

@@ -10,6 +10,7 @@ typedef struct {
 } cs_atm_state;
 void cs_atm_isa(double h_msl_m, cs_atm_state *out);
 
-/* Air density [kg/m^3] at altitude alt_agl_m above the ground, per the model's atmosphere. */
+/* Air density [kg/m^3] at geometric altitude alt_agl_m above the ground (field elevation
+ * added, converted to geopotential for the ISA), per the model's atmosphere. */
 double cs_atm_density(const cs_model *m, double alt_agl_m);
 #endif
