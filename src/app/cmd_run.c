@@ -14,7 +14,11 @@ static const char *k_usage =
     "                    [--render] [--out DIR] [--force] [--json] [--seed N] [--set S.K=V]...\n"
     "  Simulates the mission and writes DIR (default renders/MODEL-DYNAMICS):\n"
     "  trajectory.csv, summary.json, events.csv, model.ini (every parameter resolved), plots/.\n"
-    "  --json prints summary.json on stdout. Exit 1 if the run diverged.\n";
+    "  --json prints summary.json on stdout. Prints and records (summary.json verdict,\n"
+    "  verdict_reasons) whether the recovery was safe: unsafe when not deployed, not fully\n"
+    "  inflated at touchdown, or the impact energy is above [safety] impact_energy_max_J.\n"
+    "  Exit 0 when the simulation completes, safe or unsafe; 1 if it diverged or its\n"
+    "  outputs could not be written; 2 usage or input error.\n";
 
 static void print_run(void *ctx, const char *final_dir)
 {
@@ -23,13 +27,13 @@ static void print_run(void *ctx, const char *final_dir)
            "time to ground %.2f s\n",
            s->model, s->dynamics, s->landing_speed_mps, s->impact_energy_J,
            cs_faa_category(s->impact_energy_J), s->peak_opening_force_N, s->time_to_ground_s);
+    printf("verdict: %s", s->verdict);
+    for (int i = 0; i < s->n_verdict_reasons; i++)
+        printf("%s%s", i ? "; " : " (", s->verdict_reasons[i]);
+    printf("%s\n", s->n_verdict_reasons ? ")" : "");
     if (s->deployed && !isfinite(s->full_inflation_altitude_m) && s->landed)
-        printf("WARNING: the canopy was not fully inflated at touchdown (deployed at %.1f m); "
-               "see chutesim design for the minimum deployment altitude\n",
+        printf("  deployed at %.1f m: see chutesim design for the minimum deployment altitude\n",
                s->deploy_altitude_m);
-    if (!s->deployed && s->landed)
-        printf("WARNING: no deployment: the aircraft hit the ground at %.1f m/s\n",
-               s->landing_speed_mps);
     printf("outputs in %s/\n", final_dir);
 }
 

@@ -19,7 +19,10 @@ static const char *k_usage =
     "  model.ini). --json prints scenarios.json. Rows run in $CHUTESIM_JOBS processes (2).\n"
     "  --set changes the base model; each row then sets its flight state, failure, mass,\n"
     "  wind and altitude. The firmware runs with its defaults: gps_loss_policy = 0 ignores a\n"
-    "  GPS loss, so the gps_loss rows expect no deployment. Exit 1 if any row fails.\n";
+    "  GPS loss, so the gps_loss rows expect no deployment. A row passes when the run shows\n"
+    "  what it requires: no deployment and no trigger without a failure to act on; else\n"
+    "  deployed by the expected trigger with the verdict of chutesim run safe (the legend\n"
+    "  under the table says each column). Exit 1 if any row fails.\n";
 
 /* Rows selected by --only (all without it). Returns the count; 0 with the message printed. */
 static int select_rows(const cs_cli *c, const cs_scen_row *rows, size_t n, int *sel)
@@ -68,12 +71,14 @@ static void print_scenarios(void *ctx, const char *final_dir)
     printf("chutesim scenarios: %s, firmware %s, lumped dynamics, seed %d\n\n%s\n", p->m->name,
            p->firmware, p->m->sim_seed, p->table);
     double wall = p->tot->wall_s, simt = p->tot->sim_s;
-    printf("%d passed, %d failed; %.0f s simulated in %.1f s of CPU (%.0fx real time)\n",
-           p->tot->passed, p->tot->failed, simt, wall, wall > 0 ? simt / wall : 0.0);
+    printf("%d passed, %d failed, %d not judged; %.0f s simulated in %.1f s of CPU (%.0fx real "
+           "time)\n",
+           p->tot->passed, p->tot->failed, p->tot->not_judged, simt, wall,
+           wall > 0 ? simt / wall : 0.0);
     const cJSON *jrows = cJSON_GetObjectItemCaseSensitive(p->doc, "rows");
     for (int k = 0; k < p->nsel; k++) {
         cJSON *it = cJSON_GetArrayItem(jrows, k);
-        if (!cJSON_IsTrue(cJSON_GetObjectItem(it, "pass")))
+        if (cJSON_IsFalse(cJSON_GetObjectItem(it, "pass")))
             printf("  %s: %s\n", p->rows[p->sel[k]].name, cJSON_GetObjectItem(it, "why")->valuestring);
     }
     printf("outputs in %s/\n", final_dir);

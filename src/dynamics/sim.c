@@ -66,6 +66,12 @@ struct cs_sim {
     double *lines_log; /* multibody: per row, lines x (segments + 1) x 3 node coordinates */
     size_t lines_stride, lines_rows, lines_cap;
     double next_log;
+    /* the largest loads since the last logged row (the row carries them: the log's peaks
+     * are the step-rate peaks of the summary) */
+    struct {
+        int n;
+        double F2, T, a2, F[3], sf[3], sfb[3];
+    } hold;
 };
 
 /* ---- environment ---- */
@@ -276,9 +282,47 @@ void cs_sim_destroy(cs_sim *s)
     free(s);
 }
 
-static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
+/* Track the step's loads for the next logged row (after every step). */
+static void hold_update(cs_sim *s)
+{
+    const cs_dyn_sample *d = &s->st;
+    double F2 = d->F_canopy[0] * d->F_canopy[0] + d->F_canopy[1] * d->F_canopy[1] +
+                d->F_canopy[2] * d->F_canopy[2];
+    double a2 = d->spec_force[0] * d->spec_force[0] + d->spec_force[1] * d->spec_force[1] +
+                d->spec_force[2] * d->spec_force[2];
+    if (!s->hold.n || F2 > s->hold.F2) {
+        s->hold.F2 = F2;
+        memcpy(s->hold.F, d->F_canopy, sizeof s->hold.F);
+    }
+    if (!s->hold.n || d->line_tension_N > s->hold.T) s->hold.T = d->line_tension_N;
+    if (!s->hold.n || a2 > s->hold.a2) {
+        s->hold.a2 = a2;
+        memcpy(s->hold.sf, d->spec_force, sizeof s->hold.sf);
+        memcpy(s->hold.sfb, d->spec_force_body, sizeof s->hold.sfb);
+    }
+    s->hold.n++;
+}
+
+/* The logged sample: the state, with the canopy force, the line tension and the specific
+ * force replaced by their largest values since the last row (peak-hold decimation). */
+static cs_dyn_sample held_sample(cs_sim *s, const cs_dyn_sample *d)
+{
+    cs_dyn_sample x = *d;
+    if (s->hold.n) {
+        memcpy(x.F_canopy, s->hold.F, sizeof x.F_canopy);
+        x.line_tension_N = s->hold.T;
+        memcpy(x.spec_force, s->hold.sf, sizeof x.spec_force);
+        memcpy(x.spec_force_body, s->hold.sfb, sizeof x.spec_force_body);
+    }
+    s->hold.n = 0;
+    return x;
+}
+
+static void log_row(cs_sim *s, double t, const cs_dyn_sample *d0)
 {
     if (!s->o.keep_log) return;
+    cs_dyn_sample dh = held_sample(s, d0);
+    const cs_dyn_sample *d = &dh;
     if (s->n_rows == s->cap_rows) {
         size_t nc = s->cap_rows ? 2 * s->cap_rows : 4096;
         cs_sim_row *r = realloc(s->rows, nc * sizeof *r);
@@ -580,7 +624,7 @@ static void stage_results(cs_sim *s)
     double F2 = fc[0] * fc[0] + fc[1] * fc[1] + fc[2] * fc[2];
     if (F2 > r->peak_F * r->peak_F) {
         r->peak_F = sqrt(F2);
-        r->peak_F_t = ts;
+        r->peak_F_t = s->t;
         r->peak_F_v = norm3(d->vel);
     }
     if (d->line_tension_N > r->peak_T) r->peak_T = d->line_tension_N;
@@ -651,6 +695,7 @@ int cs_sim_step(cs_sim *s)
     memcpy(prev_vel, s->st.vel, sizeof prev_vel);
     if (stage_integrate(s)) return -1;
     if (canopy) stage_results(s);
+    if (s->o.keep_log) hold_update(s);
     if (s->o.stop_at_touchdown && s->st.pos[2] <= 0 && prev_pos[2] > 0) {
         stage_touchdown(s, t, prev_pos, prev_vel);
         return 0;

@@ -53,7 +53,10 @@ typedef struct {
     double pos[3], vel[3], quat[4], omega[3];
     unsigned force_mask;       /* CS_F_* (default CS_F_ALL) */
     double t_max_s;            /* default scenario.duration_s */
-    int keep_log;              /* 1 (default): keep rows at sim.log_hz for the outputs */
+    int keep_log;              /* 1 (default): keep rows at sim.log_hz for the outputs; a row
+                                  carries the largest canopy force, line tension and specific
+                                  force since the previous row (so the log's peaks are the
+                                  summary's step-rate peaks) */
     int stop_at_touchdown;     /* 1 (default): end at touchdown + sim.settle_s */
     /* optional progress callback (frac 0..1), called only for runs longer than a second */
     void (*progress)(const char *what, double frac, int done);
@@ -90,7 +93,7 @@ typedef struct {
                                                      and density at line stretch */
     double deploy_pos[3];          /* position at door open (or at the validation start) */
     double fi_alt;                 /* altitude at full inflation [m] */
-    double peak_F, peak_F_t, peak_F_v; /* peak canopy force [N], its time after stretch, speed */
+    double peak_F, peak_F_t, peak_F_v; /* peak canopy force [N], its (mission) time, speed */
     double peak_T, peak_a2;        /* peak line tension [N], peak |specific force|^2 */
     double min_axis_z;             /* lowest vertical component of the canopy axis (swing) */
     double peak_line1;             /* multibody: most loaded single line [N] */

@@ -182,7 +182,9 @@ int cs_mission_run(const cs_model *m0, const cs_mission_opts *o, cs_mission_resu
         rc = cs_mission_run_2dof(&m, o, r);
     else
         rc = run_6dof(&m, o, r);
-    if (rc == 2 || rc < 0 || !o->out_dir) return r->rc = rc;
+    if (rc == 2) return r->rc = rc;
+    cs_mission_verdict(&m, s);
+    if (rc < 0 || !o->out_dir) return r->rc = rc;
     if ((o->files & CS_MF_MODEL_INI) && cs_mission_write_model_ini(o->out_dir, &m)) rc = -1;
     if ((o->files & CS_MF_SUMMARY) && cs_mission_write_summary(o->out_dir, s)) rc = -1;
     if (rc < 0) snprintf(r->message, sizeof r->message, "cannot write outputs in %s", o->out_dir);

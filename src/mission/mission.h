@@ -82,6 +82,21 @@ int cs_mission_write_model_ini(const char *dir, const cs_model *m);
 /* summary.json into dir. 0 ok, -1 I/O error. */
 int cs_mission_write_summary(const char *dir, const cs_summary *s);
 
+/* The recovery's verdict, the one criterion of run, compare, scenarios and the batch
+ * drivers. Sets s->verdict ("safe" | "unsafe") and s->verdict_reasons from the summary's
+ * run keys and the model's [safety] limit:
+ *   landed:     unsafe when any of "not deployed", "not fully inflated at touchdown" (no
+ *               full inflation above the ground), "impact energy E J above the [safety]
+ *               limit L J" (E = 1/2 m v^2 with v the touchdown speed over ground, wind drift
+ *               included; L = safety.impact_energy_max_J); else safe.
+ *   not landed: nothing reached the ground by scenario.duration_s: "safe" and outcome
+ *               CS_VERDICT_FLYING without a deployment, "unsafe" ("still under canopy ...")
+ *               with one.
+ *   a run that did not complete (status diverged | error) is unsafe.
+ * Returns the outcome: CS_VERDICT_SAFE, CS_VERDICT_UNSAFE or CS_VERDICT_FLYING. */
+enum { CS_VERDICT_SAFE = 0, CS_VERDICT_UNSAFE, CS_VERDICT_FLYING };
+int cs_mission_verdict(const cs_model *m, cs_summary *s);
+
 /* Monotonic wall clock [s]. */
 double cs_wall_now(void);
 #endif

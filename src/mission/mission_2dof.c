@@ -38,7 +38,7 @@ static void fill_summary(const cs_model *m, const cs_2dof_input *in, const cs_2d
     s->deploy_time_s = 0;
     s->deploy_altitude_m = in->altitude_m;
     s->line_stretch_time_s = r->line_stretch_time_s;
-    s->fill_time_s = r->tf_s;
+    s->fill_duration_s = r->tf_s;
     s->mass_ratio = r->mass_ratio;
     s->shock_factor = r->peak_shock_factor;
     if (r->full_inflation_time_s > 0 && r->inflated_before_ground) {
@@ -46,7 +46,8 @@ static void fill_summary(const cs_model *m, const cs_2dof_input *in, const cs_2d
         s->full_inflation_altitude_m = r->full_inflation_altitude_m;
     }
     s->peak_opening_force_N = r->peak_force_N;
-    s->peak_opening_time_s = r->peak_time_s;
+    s->peak_opening_time_s = in->payout_s + r->peak_time_s; /* t = 0 at deployment */
+    s->peak_opening_after_stretch_s = r->peak_time_s;
     s->speed_at_peak_mps = r->speed_at_peak_mps;
     s->peak_payload_accel_g = r->peak_accel_g;
     s->landed = r->landed;

@@ -11,10 +11,10 @@
 
 #include "outdir.h"
 
-static const char *k_outcome[] = {"safe", "unsafe", "flying"};
+static const char *k_outcome[] = {"safe", "unsafe", "flying", "not judged"};
 static const char *k_wind[] = {"calm", "5 m/s", "5 m/s + moderate turbulence"};
 
-const char *cs_scen_outcome_name(int o) { return o >= 0 && o <= CS_SCEN_FLYING ? k_outcome[o] : "?"; }
+const char *cs_scen_outcome_name(int o) { return o >= 0 && o <= CS_SCEN_OUTSIDE ? k_outcome[o] : "?"; }
 
 static const cs_scen_row k_rows[] = {
     /* no failure: the board must stay quiet (no false deployment) */
@@ -40,14 +40,16 @@ static const cs_scen_row k_rows[] = {
     {"approach_battery_calm_max", "approach", "battery", 5.0, CS_SCEN_CALM, 80, 1, "battery", CS_SCEN_SAFE, -1, NULL,
      "battery collapse on the approach (descending 5 deg)"},
     /* motor failure: the airframe tumbles */
-    {"cruise_motor_calm_min", "cruise", "motor", 3.5, CS_SCEN_CALM, 100, 0, "none", CS_SCEN_UNSAFE, -1, NULL,
-     "known firmware limit: a tumbling airframe's drag keeps |a| at 0.5-1 g, above the 0.4 g "
-     "clear level of the free-fall detector, so nothing fires and it crashes (needs the operator)"},
+    {"cruise_motor_calm_min", "cruise", "motor", 3.5, CS_SCEN_CALM, 100, 1, "freefall|sink|tumble",
+     CS_SCEN_SAFE, -1, NULL,
+     "motor failure, no operator: the firmware must detect the fall (a tumbling airframe's "
+     "drag keeps |a| at 0.5-1 g, above the 0.4 g clear level of the free-fall detector)"},
     {"cruise_motor_operator_wind_max", "cruise", "motor", 5.0, CS_SCEN_WIND, 100, 1, "operator", CS_SCEN_SAFE, 1.5,
      NULL, "tumble; the operator sees it and flips the deploy switch 1.5 s later (manual release)"},
     {"climb_motor_operator_turb_min", "climb", "motor", 3.5, CS_SCEN_TURB, 60, 1, "operator", CS_SCEN_SAFE, 1.5,
      NULL, "tumble in the climb, manual release 1.5 s later, turbulence"},
-    {"cruise_drop_clean_max", "cruise", "motor", 5.0, CS_SCEN_CALM, 100, 1, "freefall", CS_SCEN_SAFE, -1,
+    {"cruise_drop_clean_max", "cruise", "motor", 5.0, CS_SCEN_CALM, 100, 1, "freefall|sink|tumble",
+     CS_SCEN_SAFE, -1,
      "uav.tumble_cd=0.05", "motor stop of a low-drag airframe (C_D 0.05): a true free fall, "
      "detected after 553 ms below 0.3 g"},
     /* F3322 free-fall shock-load case: 3 s of uncontrolled fall before the release */
@@ -73,8 +75,9 @@ static const cs_scen_row k_rows[] = {
     {"hand_launch_operator_calm_max", "hand_launch", "operator", 5.0, CS_SCEN_CALM, 60, 1, "operator", CS_SCEN_SAFE, -1,
      NULL, "low: release in the climb-out at ~18 m AGL; the ~12 m from the door to full "
      "inflation still fit (fully open at ~7 m AGL)"},
-    {"cruise_operator_low_min", "cruise", "operator", 3.5, CS_SCEN_CALM, 8, 1, "operator", CS_SCEN_UNSAFE, -1, NULL,
-     "deliberately low: 8 m AGL is below the height needed to inflate: unsafe by physics"},
+    {"cruise_operator_low_min", "cruise", "operator", 3.5, CS_SCEN_CALM, 8, 1, "operator", CS_SCEN_OUTSIDE, -1,
+     NULL, "outside the envelope, not judged: 8 m AGL is below the height the canopy needs "
+     "to inflate (chutesim design: minimum deployment altitude)"},
     /* GPS loss: the firmware's default policy (gps_loss_policy = 0) ignores it */
     {"cruise_gps_loss_calm_min", "cruise", "gps_loss", 3.5, CS_SCEN_CALM, 100, 0, "none", CS_SCEN_FLYING, -1, NULL,
      "GPS lost: the default firmware policy ignores it (no deployment; the aircraft flies on)"},
@@ -138,15 +141,6 @@ int cs_scen_row_model(const cs_model *base, const cs_scen_row *r, cs_model *m, c
     return e ? 2 : 0;
 }
 
-static int outcome(const cs_model *m, const cs_summary *s)
-{
-    if (!s->landed) return CS_SCEN_FLYING;
-    if (s->deployed && isfinite(s->full_inflation_altitude_m) && s->full_inflation_altitude_m > 0 &&
-        s->steady_descent_mps <= CS_SCEN_SAFE_LANDING_FACTOR * m->design_descent_speed_mps)
-        return CS_SCEN_SAFE;
-    return CS_SCEN_UNSAFE;
-}
-
 int cs_scen_run_row(const cs_model *base, const cs_scen_row *r, const char *firmware,
                     const char *dir, cs_scen_result *res)
 {
@@ -191,26 +185,85 @@ int cs_scen_run_row(const cs_model *base, const cs_scen_row *r, const char *firm
                          : NAN;
     res->deploy_time_s = s->deploy_time_s;
     res->full_inflation_alt_m = s->full_inflation_altitude_m;
-    res->altitude_loss_m = res->fail_alt_m - s->full_inflation_altitude_m;
+    /* the height the recovery used: door open to full inflation (>= 0 whatever the aircraft
+     * did before: a climbing fly-away is not negative) */
+    res->altitude_loss_m = s->deploy_altitude_m - s->full_inflation_altitude_m;
     res->landing_speed_mps = s->landed ? s->landing_speed_mps : NAN;
     res->impact_energy_J = s->landed ? s->impact_energy_J : NAN;
     snprintf(res->faa, sizeof res->faa, "%s", cs_faa_category(res->impact_energy_J));
     res->peak_force_N = s->peak_opening_force_N;
     res->sim_time_s = s->sim_time_s;
-    res->outcome = outcome(&m, s);
+    res->outcome = cs_mission_verdict(&m, &mr.summary);
+    for (int i = 0; i < s->n_verdict_reasons; i++) {
+        size_t l = strlen(res->reasons);
+        snprintf(res->reasons + l, sizeof res->reasons - l, "%s%s", i ? "; " : "", s->verdict_reasons[i]);
+    }
     return rc < 0 ? -1 : 0;
 }
 
-int cs_scen_pass(const cs_scen_row *r, const cs_scen_result *x)
+/* 1 when the word t is one of the '|'-separated words of list */
+static int trigger_in(const char *t, const char *list)
 {
-    if (!x->ran || !x->status_ok) return 0;
-    if (x->deployed != r->expect_deploy) return 0;
-    if (r->expect_deploy && strcmp(x->trigger, r->expect_trigger) != 0) return 0;
-    if (!r->expect_deploy && strcmp(x->fw_trigger, "none") != 0) return 0; /* no false trigger */
-    return x->outcome == r->expect_outcome;
+    size_t n = strlen(t);
+    for (const char *p = list; *p;) {
+        const char *e = strchr(p, '|');
+        size_t l = e ? (size_t)(e - p) : strlen(p);
+        if (l == n && !strncmp(p, t, n)) return 1;
+        if (!e) break;
+        p = e + 1;
+    }
+    return 0;
 }
 
-static cJSON *row_json(const cs_scen_row *r, const cs_scen_result *x, int pass)
+/* what the firmware should have caught, by the expected trigger */
+static const char *missed_what(const char *expect_trigger)
+{
+    if (trigger_in("freefall", expect_trigger)) return "fall";
+    if (!strcmp(expect_trigger, "battery")) return "battery collapse";
+    if (!strcmp(expect_trigger, "geofence")) return "fly-away";
+    if (!strcmp(expect_trigger, "operator")) return "operator's release";
+    return expect_trigger;
+}
+
+int cs_scen_judge(const cs_scen_row *r, const cs_scen_result *x, char *why, size_t whysz)
+{
+    char tmp[8];
+    if (!why) why = tmp, whysz = sizeof tmp;
+    why[0] = 0;
+    if (!x->ran || !x->status_ok) {
+        snprintf(why, whysz, "run status %s", x->ran ? x->status : "not run");
+        return r->expect_outcome == CS_SCEN_OUTSIDE ? -1 : 0;
+    }
+    if (r->expect_outcome == CS_SCEN_OUTSIDE) return -1;
+    if (!r->expect_deploy) {
+        if (x->deployed) {
+            snprintf(why, whysz, "false deployment by %s", x->trigger);
+            return 0;
+        }
+        if (strcmp(x->fw_trigger, "none") != 0) {
+            snprintf(why, whysz, "false firmware trigger %s", x->fw_trigger);
+            return 0;
+        }
+        return 1;
+    }
+    if (!x->deployed) {
+        snprintf(why, whysz, "firmware missed the %s", missed_what(r->expect_trigger));
+        return 0;
+    }
+    if (!trigger_in(x->trigger, r->expect_trigger)) {
+        snprintf(why, whysz, "deployed by %s, expected %s", x->trigger, r->expect_trigger);
+        return 0;
+    }
+    if (x->outcome != CS_SCEN_SAFE) {
+        snprintf(why, whysz, "%s", x->reasons[0] ? x->reasons : cs_scen_outcome_name(x->outcome));
+        return 0;
+    }
+    return 1;
+}
+
+int cs_scen_pass(const cs_scen_row *r, const cs_scen_result *x) { return cs_scen_judge(r, x, NULL, 0); }
+
+static cJSON *row_json(const cs_scen_row *r, const cs_scen_result *x, int pass, const char *fail)
 {
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "name", r->name);
@@ -225,19 +278,19 @@ static cJSON *row_json(const cs_scen_row *r, const cs_scen_result *x, int pass)
     cs_json_add_real(o, "altitude_loss_m", x->altitude_loss_m);
     cs_json_add_real(o, "landing_speed_mps", x->landing_speed_mps);
     cs_json_add_real(o, "impact_energy_J", x->impact_energy_J);
-    cJSON_AddBoolToObject(o, "pass", pass);
-    char why[600];
+    if (pass < 0)
+        cJSON_AddNullToObject(o, "pass");
+    else
+        cJSON_AddBoolToObject(o, "pass", pass);
+    char why[1200];
     if (pass)
         snprintf(why, sizeof why, "%s", r->why);
-    else if (!x->ran || !x->status_ok)
-        snprintf(why, sizeof why, "FAILED: run status %s; %s", x->ran ? x->status : "not run", r->why);
     else
-        snprintf(why, sizeof why,
-                 "FAILED: expected %s%s%s, %s; got %s%s%s, %s (firmware trigger %s); %s",
-                 r->expect_deploy ? "deploy by " : "no deployment", r->expect_deploy ? r->expect_trigger : "",
-                 "", k_outcome[r->expect_outcome], x->deployed ? "deploy by " : "no deployment",
-                 x->deployed ? x->trigger : "", "", k_outcome[x->outcome], x->fw_trigger, r->why);
+        snprintf(why, sizeof why, "FAILED: %s; %s", fail, r->why);
     cJSON_AddStringToObject(o, "why", why);
+    cJSON_AddStringToObject(o, "verdict", x->outcome == CS_SCEN_UNSAFE ? "unsafe" : "safe");
+    cJSON *vr = cJSON_AddArrayToObject(o, "verdict_reasons");
+    if (x->reasons[0]) cJSON_AddItemToArray(vr, cJSON_CreateString(x->reasons));
     /* extras */
     cJSON_AddStringToObject(o, "expect_trigger", r->expect_trigger);
     cJSON_AddStringToObject(o, "expect_outcome", k_outcome[r->expect_outcome]);
@@ -374,6 +427,23 @@ int cs_scen_run_matrix(const cs_model *base, const cs_scen_row *rows, const int 
     return p.input_err ? 2 : p.io_err ? -1 : 0;
 }
 
+const char *cs_scen_legend(void)
+{
+    return "\n"
+           "columns: trigger = what deployed the canopy (firmware trigger word, none); expect = the\n"
+           "  trigger the row requires (fall = freefall|sink|tumble; none = no deployment allowed);\n"
+           "  mass = take-off mass [kg]; wind = calm | 5m/s | turb (5 m/s + moderate turbulence);\n"
+           "  deploy / exp = deployed / deployment required; lat = failure to servo-open command [s];\n"
+           "  dh = height lost from door open to full inflation [m] (the recovery's altitude budget;\n"
+           "  - when the canopy never fully inflated); v = touchdown speed over ground [m/s] and\n"
+           "  E = impact energy 1/2 m v^2 [J], wind drift included; outcome = the verdict of chutesim\n"
+           "  run (safe | unsafe | flying: nothing reached the ground).\n"
+           "pass: a row without a failure to act on passes with no deployment and no firmware\n"
+           "  trigger; a row with one passes when the expected trigger deployed and the verdict is\n"
+           "  safe (deployed, fully inflated before touchdown, E within [safety] impact_energy_max_J).\n"
+           "  A failure the firmware missed is a FAIL; n/a = outside the vehicle's envelope, not judged.\n";
+}
+
 static const char *wind_short(int w) { return w == CS_SCEN_CALM ? "calm" : w == CS_SCEN_WIND ? "5m/s" : "turb"; }
 
 cJSON *cs_scen_report(const cs_scen_row *rows, const int *sel, int nsel, const cs_scen_result *res,
@@ -391,12 +461,14 @@ cJSON *cs_scen_report(const cs_scen_row *rows, const int *sel, int nsel, const c
     for (int k = 0; k < nsel; k++) {
         const cs_scen_row *sr = &rows[sel[k]];
         const cs_scen_result *x = &res[sel[k]];
-        int pass = cs_scen_pass(sr, x);
-        tot->passed += pass;
-        tot->failed += !pass;
+        char fail[600];
+        int pass = cs_scen_judge(sr, x, fail, sizeof fail);
+        tot->passed += pass == 1;
+        tot->failed += pass == 0;
+        tot->not_judged += pass < 0;
         tot->wall_s += x->wall_s;
         tot->sim_s += x->sim_time_s;
-        cJSON_AddItemToArray(jrows, row_json(sr, x, pass));
+        cJSON_AddItemToArray(jrows, row_json(sr, x, pass, fail));
         char lat[16], dh[16], v[16], e[16];
         fmt_num(lat, sizeof lat, "%.2f", x->latency_s);
         fmt_num(dh, sizeof dh, "%.1f", x->altitude_loss_m);
@@ -405,12 +477,18 @@ cJSON *cs_scen_report(const cs_scen_row *rows, const int *sel, int nsel, const c
         if (tl < tablesz - 200)
             tl += snprintf(table + tl, tablesz - tl,
                            "%-31s %-11s %-8s %-5.1f %-8s %-6s %-4s %7s %7s %6s %7s %-9s %s\n",
-                           sr->name, x->trigger, sr->expect_deploy ? sr->expect_trigger : "none",
+                           sr->name, x->trigger,
+                           !sr->expect_deploy ? "none"
+                           : strchr(sr->expect_trigger, '|') ? "fall"
+                                                             : sr->expect_trigger,
                            sr->mass_kg, wind_short(sr->wind), x->deployed ? "yes" : "no",
                            sr->expect_deploy ? "yes" : "no", lat, dh, v, e, k_outcome[x->outcome],
-                           pass ? "PASS" : "FAIL");
+                           pass > 0 ? "PASS" : pass < 0 ? "n/a" : "FAIL");
     }
+    if (tl < tablesz)
+        snprintf(table + tl, tablesz - tl, "%s", cs_scen_legend());
     cJSON_AddNumberToObject(doc, "passed", tot->passed);
     cJSON_AddNumberToObject(doc, "failed", tot->failed);
+    cJSON_AddNumberToObject(doc, "not_judged", tot->not_judged);
     return doc;
 }

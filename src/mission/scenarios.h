@@ -1,11 +1,16 @@
 /* The recovery test matrix (after ASTM F3322: flight states x failures x minimum / maximum
  * take-off mass x calm / wind / turbulence, automatic and manual release, the 3 s fall
  * shock-load case) with the firmware in the loop and the lumped dynamics. Each row states
- * what must happen (deploy or not, the firmware's trigger, safe / unsafe / still flying) and
- * passes when the run shows exactly that; rows that are unsafe by physics (too low to
- * inflate) or by a known limit of the firmware (a tumbling airframe is not in free fall) are
- * expected "unsafe", not hidden. The runner takes the rows as data (cs_scen_matrix() is the
- * built-in table). */
+ * what must happen and passes only when the run shows it:
+ *   a row without a failure the firmware must act on (none, gps_loss under the default
+ *   policy): no deployment and no firmware trigger (outcome "flying");
+ *   a row with one: deployed by the expected trigger and the recovery's verdict safe
+ *   (cs_mission_verdict, the same criterion as chutesim run: deployed, fully inflated
+ *   before touchdown, impact energy within [safety] impact_energy_max_J).
+ * A row the firmware should have caught and did not is a failed row ("firmware missed the
+ * fall"), never an expected outcome. A row outside the vehicle's envelope (deployed below
+ * the height the canopy needs to inflate) is run and reported but not judged (pass null).
+ * The runner takes the rows as data (cs_scen_matrix() is the built-in table). */
 #ifndef CS_SCENARIOS_H
 #define CS_SCENARIOS_H
 #include <cjson/cJSON.h>
@@ -14,19 +19,15 @@
 #include "mission.h"
 #include "model.h"
 
-enum { CS_SCEN_SAFE = 0, CS_SCEN_UNSAFE, CS_SCEN_FLYING };  /* outcomes */
+/* outcomes (the verdict's, mission.h); CS_SCEN_OUTSIDE as an expectation: not judged */
+enum { CS_SCEN_SAFE = CS_VERDICT_SAFE, CS_SCEN_UNSAFE = CS_VERDICT_UNSAFE,
+       CS_SCEN_FLYING = CS_VERDICT_FLYING, CS_SCEN_OUTSIDE };
 enum { CS_SCEN_CALM = 0, CS_SCEN_WIND, CS_SCEN_TURB };      /* wind cases */
 const char *cs_scen_outcome_name(int outcome); /* "safe" | "unsafe" | "flying" */
 
 /* The failure comes at 8 s: the board has booted (1 s) and armed on GPS ground speed
  * (>= 4 m/s for 3 s) by ~4.5 s, and the free-fall hold-off (1 s after arming) is over. */
 #define CS_SCEN_T_FAIL 8.0
-
-/* A landing is safe when the canopy was fully inflated above the ground and the vertical
- * descent over the last second (steady_descent_mps) is at most 1.5 x the design descent
- * speed (design.descent_speed_mps, paper 1.2: 4 m/s). The horizontal drift with the wind
- * is in landing_speed_mps / impact_energy_J, reported with its FAA category. */
-#define CS_SCEN_SAFE_LANDING_FACTOR 1.5
 
 typedef struct {
     const char *name, *state, *failure; /* failure word of the row (freefall_3s is a motor
@@ -35,8 +36,9 @@ typedef struct {
     int wind;                   /* CS_SCEN_CALM | _WIND | _TURB */
     double alt_m;
     int expect_deploy;
-    const char *expect_trigger; /* firmware trigger word when a deployment is expected */
-    int expect_outcome;         /* CS_SCEN_SAFE | _UNSAFE | _FLYING */
+    const char *expect_trigger; /* firmware trigger word(s) when a deployment is expected
+                                   ("freefall|sink|tumble": any of them) */
+    int expect_outcome;         /* CS_SCEN_SAFE | _FLYING | _OUTSIDE (not judged) */
     double operator_after_s;    /* the operator moves the RC switch this long after the
                                    failure (< 0: never); the firmware's 0.5 s persistence
                                    follows */
@@ -54,7 +56,8 @@ typedef struct {
     double latency_s, altitude_loss_m, landing_speed_mps, impact_energy_J;
     double fail_alt_m, fail_t_s, servo_open_s, deploy_time_s, full_inflation_alt_m;
     double peak_force_N, sim_time_s, wall_s;
-    int outcome;
+    int outcome;                /* cs_mission_verdict's */
+    char reasons[400];          /* the verdict's reasons, "; "-joined ("" when safe) */
     int input_error;            /* 1: the row could not run (message) */
     char message[600];
 } cs_scen_result;
@@ -75,14 +78,19 @@ int cs_scen_run_matrix(const cs_model *base, const cs_scen_row *rows, const int 
                        const char *firmware, const char *stage_dir, int jobs,
                        cs_mission_progress_fn progress, cs_scen_result *res);
 
-/* Verdict of a row: 1 pass. */
+/* Verdict of a row: 1 pass, 0 fail, -1 not judged (outside the envelope). When why is not
+ * NULL it gets the failure's reason ("firmware missed the fall", "deployed by battery,
+ * expected operator", the verdict's reasons, ...; "" on a pass). */
 int cs_scen_pass(const cs_scen_row *r, const cs_scen_result *x);
+int cs_scen_judge(const cs_scen_row *r, const cs_scen_result *x, char *why, size_t whysz);
 
 /* The report: scenarios.json document (caller frees) and the text table in table; counts. */
 typedef struct {
-    int passed, failed;
+    int passed, failed, not_judged;
     double wall_s, sim_s;
 } cs_scen_totals;
+/* The text under the table: each column and the pass rule. */
+const char *cs_scen_legend(void);
 cJSON *cs_scen_report(const cs_scen_row *rows, const int *sel, int nsel, const cs_scen_result *res,
                       const char *firmware, char *table, size_t tablesz, cs_scen_totals *tot);
 #endif

@@ -224,11 +224,12 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
     o->full_inflation_time_s = ev[CS_EV_FULL_INFLATION];
     o->deploy_altitude_m = o->deployed ? r->deploy_pos[2] : NAN;
     o->full_inflation_altitude_m = NAN;
-    o->fill_time_s = r->tf > 0 ? r->tf : NAN;
+    o->fill_duration_s = r->tf > 0 ? r->tf : NAN;
     double mt = cs_model_total_mass(m);
     if (!isnan(ev[CS_EV_LINE_STRETCH]) && !under) {
         o->peak_opening_force_N = r->peak_F;
         o->peak_opening_time_s = r->peak_F_t;
+        o->peak_opening_after_stretch_s = r->peak_F_t - ev[CS_EV_LINE_STRETCH];
         o->speed_at_peak_mps = r->peak_F_v;
         o->peak_line_tension_N = r->peak_T;
         if (r->line_peaks) {

@@ -58,6 +58,12 @@ cJSON *cs_summary_json(const cs_summary *s)
             cJSON_AddItemToArray(ev, e);
         }
     }
+    if (s->verdict[0]) {
+        cJSON_AddStringToObject(o, "verdict", s->verdict);
+        cJSON *vr = cJSON_AddArrayToObject(o, "verdict_reasons");
+        for (int i = 0; i < s->n_verdict_reasons && i < CS_SUMMARY_MAX_REASONS; i++)
+            cJSON_AddItemToArray(vr, cJSON_CreateString(s->verdict_reasons[i]));
+    }
     cJSON_AddStringToObject(o, "status", s->status);
     if (s->message[0]) cJSON_AddStringToObject(o, "message", s->message);
     return o;

@@ -7,10 +7,10 @@
 #define CS_SUMMARY_REALS(X)                                                                    \
     X(failure_time_s) X(deploy_time_s) X(deploy_altitude_m) X(line_stretch_time_s)            \
     X(full_inflation_time_s) X(full_inflation_altitude_m) X(peak_opening_force_N)             \
-    X(peak_opening_time_s) X(speed_at_peak_mps) X(peak_line_tension_N) X(peak_payload_accel_g) \
+    X(peak_opening_time_s) X(peak_opening_after_stretch_s) X(speed_at_peak_mps) X(peak_line_tension_N) X(peak_payload_accel_g) \
     X(steady_descent_mps) X(landing_speed_mps) X(impact_energy_J) X(time_to_ground_s)         \
     X(drift_m) X(max_swing_deg) X(sim_time_s) X(wall_time_s) X(real_time_factor)             \
-    X(mass_ratio) X(shock_factor) X(fill_time_s) X(snatch_force_N) X(peak_single_line_tension_N)
+    X(mass_ratio) X(shock_factor) X(fill_duration_s) X(snatch_force_N) X(peak_single_line_tension_N)
 
 /* One mission event (failure, detection, motor_cut, door_open, ...) for summary.json. */
 #define CS_SUMMARY_MAX_EVENTS 16
@@ -28,6 +28,12 @@ typedef struct {
     int landed;
     int n_events;        /* events[0..n_events) go into summary.json "events" (6-DOF runs) */
     cs_summary_event events[CS_SUMMARY_MAX_EVENTS];
+    /* the recovery's verdict (src/mission cs_mission_verdict): "safe" | "unsafe" ("" not
+     * judged: not written), with the reasons when unsafe */
+    char verdict[8];
+    int n_verdict_reasons;
+#define CS_SUMMARY_MAX_REASONS 6
+    char verdict_reasons[CS_SUMMARY_MAX_REASONS][128];
 #define CS_S_FIELD(k) double k;
     CS_SUMMARY_REALS(CS_S_FIELD)
 #undef CS_S_FIELD

@@ -1,0 +1,56 @@
+/* The recovery's verdict: one criterion for run, compare, scenarios and the batch drivers.
+ * See mission.h (cs_mission_verdict). */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mission.h"
+
+static void reason(cs_summary *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void reason(cs_summary *s, const char *fmt, ...)
+{
+    if (s->n_verdict_reasons >= CS_SUMMARY_MAX_REASONS) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(s->verdict_reasons[s->n_verdict_reasons++], sizeof s->verdict_reasons[0], fmt, ap);
+    va_end(ap);
+}
+
+/* 3 significant figures without an exponent (700, 73, 78.2, 0.512) */
+static const char *num(char *b, size_t n, double v)
+{
+    if (fabs(v) >= 100)
+        snprintf(b, n, "%.0f", v);
+    else
+        snprintf(b, n, "%.3g", v);
+    return b;
+}
+
+int cs_mission_verdict(const cs_model *m, cs_summary *s)
+{
+    s->n_verdict_reasons = 0;
+    int out;
+    if (strcmp(s->status, "ok") != 0) {
+        reason(s, "the simulation did not complete (status %s)", s->status);
+        out = CS_VERDICT_UNSAFE;
+    } else if (!s->landed) {
+        /* nothing reached the ground within scenario.duration_s */
+        if (s->deployed) reason(s, "still under canopy at the end of the run (touchdown not simulated)");
+        out = s->deployed ? CS_VERDICT_UNSAFE : CS_VERDICT_FLYING;
+    } else {
+        if (!s->deployed) reason(s, "not deployed");
+        if (s->deployed && !(isfinite(s->full_inflation_altitude_m) && s->full_inflation_altitude_m > 0))
+            reason(s, "not fully inflated at touchdown");
+        double lim = m->safety_impact_energy_max_J;
+        if (!(s->impact_energy_J <= lim))
+        {
+            char a[32], b[32];
+            reason(s, "impact energy %s J above the [safety] limit %s J",
+                   num(a, sizeof a, s->impact_energy_J), num(b, sizeof b, lim));
+        }
+        out = s->n_verdict_reasons ? CS_VERDICT_UNSAFE : CS_VERDICT_SAFE;
+    }
+    snprintf(s->verdict, sizeof s->verdict, "%s", out == CS_VERDICT_UNSAFE ? "unsafe" : "safe");
+    return out;
+}
