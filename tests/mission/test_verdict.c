@@ -1,0 +1,197 @@
+/* The recovery verdict (cs_mission_verdict), the one criterion of run and scenarios: a
+ * canopy deployed too low to inflate (unsafe, "not fully inflated at touchdown"), a safe
+ * default landing made unsafe by a low [safety] limit (the reason names the energy and the
+ * limit), no deployment; the scenario rows' judgement (a missed fall is a failure, the 8 m
+ * row is not judged); absolute *_time_s keys; the logged rows carry the step-rate peaks.
+ * Tolerances: the log's peaks equal the summary's to 1e-12 relative (the same numbers,
+ * copied); event times are exact (same clock). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+/* cmocka after the standard headers */
+#include <cmocka.h>
+
+#include "mission.h"
+#include "scenarios.h"
+#include "sim.h"
+#include "sim_report.h"
+
+static int has_reason(const cs_summary *s, const char *frag)
+{
+    for (int i = 0; i < s->n_verdict_reasons; i++)
+        if (strstr(s->verdict_reasons[i], frag)) return 1;
+    return 0;
+}
+
+static cs_mission_result fly(cs_model *m, const char *firmware)
+{
+    cs_mission_opts o;
+    cs_mission_opts_default(&o);
+    o.firmware = firmware;
+    cs_mission_result r;
+    assert_int_equal(cs_mission_run(m, &o, &r), 0);
+    return r;
+}
+
+static void test_safe_default(void **st)
+{
+    (void)st;
+    cs_model m;
+    cs_model_default(&m);
+    assert_true(m.safety_impact_energy_max_J == 73); /* ASTM F3389 */
+    cs_mission_result r = fly(&m, "none");
+    assert_string_equal(r.summary.verdict, "safe");
+    assert_int_equal(r.summary.n_verdict_reasons, 0);
+    assert_true(r.summary.impact_energy_J < 73);
+    /* the same landing with a limit below its energy */
+    double e = r.summary.impact_energy_J;
+    m.safety_impact_energy_max_J = 10;
+    r = fly(&m, "none");
+    assert_string_equal(r.summary.verdict, "unsafe");
+    assert_int_equal(r.summary.n_verdict_reasons, 1);
+    char want[128];
+    snprintf(want, sizeof want, "impact energy %.3g J above the [safety] limit 10 J", e);
+    if (!has_reason(&r.summary, want))
+        fail_msg("want '%s', got '%s'", want, r.summary.verdict_reasons[0]);
+}
+
+static void test_never_inflated(void **st)
+{
+    (void)st;
+    cs_model m;
+    cs_model_default(&m);
+    m.scenario_altitude_m = 4; /* the timer deploys at 4 m: no room to inflate */
+    cs_mission_result r = fly(&m, "none");
+    assert_int_equal(r.summary.deployed, 1);
+    assert_true(isnan(r.summary.full_inflation_altitude_m));
+    assert_string_equal(r.summary.verdict, "unsafe");
+    assert_true(has_reason(&r.summary, "not fully inflated at touchdown"));
+    assert_true(has_reason(&r.summary, "above the [safety] limit 73 J"));
+    assert_false(has_reason(&r.summary, "not deployed"));
+}
+
+static void test_not_deployed(void **st)
+{
+    (void)st;
+    cs_summary s;
+    cs_summary_init(&s);
+    cs_model m;
+    cs_model_default(&m);
+    s.landed = 1;
+    s.impact_energy_J = 700;
+    assert_int_equal(cs_mission_verdict(&m, &s), CS_VERDICT_UNSAFE);
+    assert_string_equal(s.verdict_reasons[0], "not deployed");
+    assert_string_equal(s.verdict_reasons[1], "impact energy 700 J above the [safety] limit 73 J");
+    /* not landed, no deployment: still flying, nothing to judge */
+    s.landed = 0;
+    assert_int_equal(cs_mission_verdict(&m, &s), CS_VERDICT_FLYING);
+    assert_string_equal(s.verdict, "safe");
+    assert_int_equal(s.n_verdict_reasons, 0);
+    /* a diverged run is not a safe one */
+    snprintf(s.status, sizeof s.status, "diverged");
+    assert_int_equal(cs_mission_verdict(&m, &s), CS_VERDICT_UNSAFE);
+}
+
+static const cs_scen_row *row(const char *name)
+{
+    size_t n;
+    const cs_scen_row *rows = cs_scen_matrix(&n);
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(rows[i].name, name)) return &rows[i];
+    fail_msg("no row %s", name);
+    return NULL;
+}
+
+static void test_scenario_judge(void **st)
+{
+    (void)st;
+    cs_scen_result x;
+    memset(&x, 0, sizeof x);
+    x.ran = x.status_ok = x.landed = 1;
+    snprintf(x.trigger, sizeof x.trigger, "none");
+    snprintf(x.fw_trigger, sizeof x.fw_trigger, "none");
+    x.outcome = CS_SCEN_UNSAFE;
+    snprintf(x.reasons, sizeof x.reasons, "not deployed; impact energy 389 J above the [safety] limit 73 J");
+    char why[600];
+    /* the tumbling motor row: the firmware must catch the fall */
+    const cs_scen_row *r = row("cruise_motor_calm_min");
+    assert_int_equal(r->expect_deploy, 1);
+    assert_int_equal(cs_scen_judge(r, &x, why, sizeof why), 0);
+    assert_string_equal(why, "firmware missed the fall");
+    /* a fall detector's deployment (any of its words) with a safe verdict passes */
+    x.deployed = 1;
+    snprintf(x.trigger, sizeof x.trigger, "tumble");
+    x.outcome = CS_SCEN_SAFE;
+    x.reasons[0] = 0;
+    assert_int_equal(cs_scen_judge(r, &x, why, sizeof why), 1);
+    /* deployed by the right trigger, unsafe landing: fails with the verdict's reason */
+    r = row("cruise_battery_wind_max");
+    snprintf(x.trigger, sizeof x.trigger, "battery");
+    x.outcome = CS_SCEN_UNSAFE;
+    snprintf(x.reasons, sizeof x.reasons, "impact energy 122 J above the [safety] limit 73 J");
+    assert_int_equal(cs_scen_judge(r, &x, why, sizeof why), 0);
+    assert_non_null(strstr(why, "impact energy 122 J"));
+    snprintf(x.trigger, sizeof x.trigger, "operator");
+    x.outcome = CS_SCEN_SAFE;
+    assert_int_equal(cs_scen_judge(r, &x, why, sizeof why), 0);
+    assert_string_equal(why, "deployed by operator, expected battery");
+    /* the 8 m row is outside the envelope: not judged */
+    assert_int_equal(cs_scen_pass(row("cruise_operator_low_min"), &x), -1);
+    /* no expected-unsafe rows are left in the matrix */
+    size_t n;
+    const cs_scen_row *rows = cs_scen_matrix(&n);
+    for (size_t i = 0; i < n; i++) assert_int_not_equal(rows[i].expect_outcome, CS_SCEN_UNSAFE);
+    assert_non_null(strstr(cs_scen_legend(), "dh = height lost from door open to full inflation"));
+}
+
+static void test_absolute_times_and_logged_peaks(void **st)
+{
+    (void)st;
+    cs_model m;
+    cs_model_default(&m);
+    cs_sim_options so;
+    cs_sim_options_default(&so);
+    char err[256];
+    cs_sim *sim = cs_sim_create(&m, &so, err, sizeof err);
+    assert_non_null(sim);
+    assert_int_equal(cs_sim_run(sim), 0);
+    cs_summary s;
+    cs_summary_init(&s);
+    cs_sim_fill_summary(sim, &s);
+    /* every *_time_s is mission time: ordered events, the peak after line stretch */
+    assert_true(s.failure_time_s <= s.deploy_time_s);
+    assert_true(s.deploy_time_s < s.line_stretch_time_s);
+    assert_true(s.line_stretch_time_s < s.peak_opening_time_s);
+    assert_true(s.peak_opening_time_s <= s.sim_time_s);
+    assert_true(s.peak_opening_after_stretch_s == s.peak_opening_time_s - s.line_stretch_time_s);
+    assert_true(s.full_inflation_time_s > s.line_stretch_time_s);
+    /* the 100 Hz log carries the 1 ms step's peaks */
+    size_t n;
+    const cs_sim_row *rows = cs_sim_rows(sim, &n);
+    double T = 0, F = 0;
+    for (size_t i = 0; i < n; i++) {
+        const double *f = rows[i].d.F_canopy;
+        if (rows[i].d.line_tension_N > T) T = rows[i].d.line_tension_N;
+        if (rows[i].t_s >= s.line_stretch_time_s) {
+            double fm = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+            if (fm > F) F = fm;
+        }
+    }
+    assert_true(fabs(T - s.peak_line_tension_N) <= 1e-12 * s.peak_line_tension_N);
+    assert_true(fabs(F - s.peak_opening_force_N) <= 1e-12 * s.peak_opening_force_N);
+    cs_sim_destroy(sim);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_safe_default),    cmocka_unit_test(test_never_inflated),
+        cmocka_unit_test(test_not_deployed),    cmocka_unit_test(test_scenario_judge),
+        cmocka_unit_test(test_absolute_times_and_logged_peaks),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
