@@ -98,6 +98,72 @@ int cs_sim_write_scene(const cs_model *m, const char *path)
     return r;
 }
 
+int cs_report_markers(const cs_summary *s, double t_end, cs_plot_marker *mk, int max,
+                      double *t0, double *t1)
+{
+    static const struct {
+        const char *event, *label;
+    } k[] = {{"failure", "failure"},           {"detection", "detection"},
+             {"door_open", "door open"},       {"line_stretch", "line stretch"},
+             {"full_inflation", "full inflation"}, {"touchdown", "touchdown"}};
+    double td = NAN;
+    if (s->landed && isfinite(s->time_to_ground_s))
+        td = (s->deployed && isfinite(s->deploy_time_s) ? s->deploy_time_s : 0) + s->time_to_ground_s;
+    double key_t[] = {s->failure_time_s, NAN, s->deploy_time_s, s->line_stretch_time_s,
+                      s->full_inflation_time_s, td};
+    int n = 0;
+    for (size_t i = 0; i < sizeof k / sizeof k[0] && n < max; i++) {
+        double t = s->n_events ? NAN : key_t[i];
+        for (int e = 0; e < s->n_events && isnan(t); e++)
+            if (!strcmp(s->events[e].name, k[i].event)) t = s->events[e].t_s;
+        if (!isfinite(t)) continue;
+        mk[n].t = t;
+        snprintf(mk[n].label, sizeof mk[n].label, "%s %.2f s", k[i].label, t);
+        n++;
+    }
+    double first = isfinite(s->failure_time_s) ? s->failure_time_s : n ? mk[0].t : 0;
+    *t0 = fmax(0.0, first - CS_PLOT_LEAD_S);
+    *t1 = t_end;
+    return n;
+}
+
+/* A time plot: the window and the markers of the run, and optionally a peak point. */
+static int time_plot(const char *path, const char *title, const char *yl, const cs_series *se,
+                     int ns, const cs_plot_marker *mk, int nm, double t0, double t1,
+                     double peak_t, double peak_v, const char *peak_fmt)
+{
+    cs_plot_opts o;
+    cs_plot_opts_init(&o);
+    o.title = title;
+    o.xlabel = "time [s]";
+    o.ylabel = yl;
+    o.x0 = t0;
+    o.x1 = t1;
+    o.markers = mk;
+    o.n_markers = nm;
+    if (peak_fmt && isfinite(peak_t) && isfinite(peak_v)) {
+        o.has_peak = 1;
+        o.peak_x = peak_t;
+        o.peak_y = peak_v;
+        snprintf(o.peak_label, sizeof o.peak_label, peak_fmt, peak_v, peak_t);
+    }
+    return cs_plot_xy_opts(path, &o, se, ns);
+}
+
+/* A planar view of the path: 1:1 unless one extent is far larger, at least 2 m a side. */
+static int view_plot(const char *path, const char *title, const char *xl, const char *yl,
+                     const cs_series *se)
+{
+    cs_plot_opts o;
+    cs_plot_opts_init(&o);
+    o.title = title;
+    o.xlabel = xl;
+    o.ylabel = yl;
+    o.equal_axes = 1;
+    o.min_span = 2.0;
+    return cs_plot_xy_opts(path, &o, se, 1);
+}
+
 int cs_sim_write_plots(const cs_sim *s, const char *dir)
 {
     size_t n;
@@ -131,36 +197,58 @@ int cs_sim_write_plots(const cs_sim *s, const char *dir)
     }
     char path[1400];
     int rc = 0;
-#define P2(file, title, xl, yl, eq, ...)                                                            \
+    cs_summary sum;
+    cs_summary_init(&sum);
+    cs_sim_fill_summary(s, &sum);
+    cs_plot_marker mk[CS_PLOT_MAX_MARKERS];
+    double t0, t1;
+    int nm = cs_report_markers(&sum, v[T][n - 1], mk, CS_PLOT_MAX_MARKERS, &t0, &t1);
+    /* the step-rate peaks (the logged rows carry them, see cs_sim_options.keep_log) */
+    double pk_T_t = NAN, pk_a_t = NAN, pk_T = 0, pk_a = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (v[LT][i] > pk_T) pk_T = v[LT][i], pk_T_t = v[T][i];
+        if (r[i].t_s >= sum.line_stretch_time_s && v[AG][i] > pk_a) pk_a = v[AG][i], pk_a_t = v[T][i];
+    }
+#define TP(file, title, yl, pt, pv, pf, ...)                                                       \
     do {                                                                                           \
         cs_series se[] = {__VA_ARGS__};                                                            \
         snprintf(path, sizeof path, "%s/%s", dir, file);                                          \
-        rc |= cs_plot_xy(path, title, xl, yl, se, (int)(sizeof se / sizeof se[0]), eq);           \
+        rc |= time_plot(path, title, yl, se, (int)(sizeof se / sizeof se[0]), mk, nm, t0, t1, pt, \
+                        pv, pf);                                                                   \
     } while (0)
-    const char *tl = "time [s]";
-    P2("speed.png", "Speed", tl, "speed [m/s]", 0, {v[T], v[SP], NULL, n, "speed"});
-    P2("altitude.png", "Altitude", tl, "altitude above ground [m]", 0, {v[T], v[Z], NULL, n, "z"});
-    P2("vertical_velocity.png", "Vertical velocity", tl, "vertical velocity [m/s]", 0,
+    TP("speed.png", "Speed", "speed [m/s]", NAN, NAN, NULL, {v[T], v[SP], NULL, n, "speed"});
+    TP("altitude.png", "Altitude", "altitude above ground [m]", NAN, NAN, NULL,
+       {v[T], v[Z], NULL, n, "altitude"});
+    TP("vertical_velocity.png", "Vertical velocity", "vertical velocity [m/s]", NAN, NAN, NULL,
        {v[T], v[VZ], NULL, n, "v_z"});
-    P2("top_view.png", "Top view", "east x [m]", "north y [m]", 1, {v[X], v[Y], NULL, n, "path"});
-    P2("front_view.png", "Front view (from the south)", "east x [m]", "altitude z [m]", 1,
-       {v[X], v[Z], NULL, n, "path"});
-    P2("side_view.png", "Side view (from the east)", "north y [m]", "altitude z [m]", 1,
-       {v[Y], v[Z], NULL, n, "path"});
-    P2("attitude.png", "Roll, pitch and heading", tl, "angle [deg]", 0,
+    TP("attitude.png", "Roll, pitch and heading", "angle [deg]", NAN, NAN, NULL,
        {v[T], v[RO], NULL, n, "roll"}, {v[T], v[PI], NULL, n, "pitch"},
        {v[T], v[YA], NULL, n, "heading"});
-    P2("loads.png", "Loads: canopy force and line tension", tl, "force [N]", 0,
+    TP("loads.png", "Canopy force and line tension", "force [N]", pk_T_t,
+       isnan(sum.peak_line_tension_N) ? NAN : pk_T, "peak tension %.0f N (%.2f s)",
        {v[T], v[FC], NULL, n, "canopy force"}, {v[T], v[LT], NULL, n, "line tension"});
-    P2("payload_accel.png", "Payload specific force", tl, "specific force [g]", 0,
+    TP("payload_accel.png", "Payload specific force", "specific force [g]", pk_a_t,
+       isnan(sum.peak_payload_accel_g) ? NAN : pk_a, "peak %.1f g (%.2f s)",
        {v[T], v[AG], NULL, n, "|f|/g"});
-    P2("inflation.png", "Inflation: drag-area fraction and canopy radius", tl,
-       "fraction [-] / radius [m]", 0, {v[T], v[INF], NULL, n, "drag-area fraction"},
+    TP("inflation.png", "Inflation: drag-area fraction and canopy radius",
+       "fraction [-] / radius [m]", NAN, NAN, NULL, {v[T], v[INF], NULL, n, "drag-area fraction"},
        {v[T], v[RAD], NULL, n, "radius [m]"});
+#undef TP
+    {
+        cs_series se = {v[X], v[Y], NULL, n, "path"};
+        snprintf(path, sizeof path, "%s/top_view.png", dir);
+        rc |= view_plot(path, "Top view", "east x [m]", "north y [m]", &se);
+        cs_series fe = {v[X], v[Z], NULL, n, "path"};
+        snprintf(path, sizeof path, "%s/front_view.png", dir);
+        rc |= view_plot(path, "Front view (from the south)", "east x [m]", "altitude z [m]", &fe);
+        cs_series sd = {v[Y], v[Z], NULL, n, "path"};
+        snprintf(path, sizeof path, "%s/side_view.png", dir);
+        rc |= view_plot(path, "Side view (from the east)", "north y [m]", "altitude z [m]", &sd);
+    }
     {
         cs_series se = {v[X], v[Y], v[Z], n, "path"};
         snprintf(path, sizeof path, "%s/trajectory_3d.png", dir);
-        rc |= cs_plot_3d(path, "3-D trajectory (x east, y north, z up) [m]", &se, 1);
+        rc |= cs_plot_3d(path, "3-D trajectory (x east, y north, z up)", &se, 1);
     }
     for (int k = 0; k < NV; k++) free(v[k]);
     return rc ? -1 : 0;

@@ -4,8 +4,19 @@
 #ifndef CS_SIM_REPORT_H
 #define CS_SIM_REPORT_H
 #include "outdir.h"
+#include "plot.h"
 #include "sim.h"
 #include "summary.h"
+
+/* The event markers of every time plot and its window. Markers, in this order, for each
+ * event the run reached: failure, detection, door open, line stretch, full inflation,
+ * touchdown (from s->events, or from the *_time_s keys when it has none, as in a 2-DOF run
+ * whose clock starts at deployment), labelled "line stretch 16.26 s". The window starts
+ * CS_PLOT_LEAD_S before the failure (before the first marker without a failure; never
+ * before 0) and ends at t_end. Returns the marker count (<= max). */
+#define CS_PLOT_LEAD_S 2.0
+int cs_report_markers(const cs_summary *s, double t_end, cs_plot_marker *mk, int max,
+                      double *t0, double *t1);
 
 /* Fill the summary keys the run determines (leaves model/dynamics/firmware/seed alone). */
 void cs_sim_fill_summary(const cs_sim *s, cs_summary *out);

@@ -4,8 +4,11 @@
 #include <plplot.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
-static void range(const cs_series *s, int ns, int which, double *lo, double *hi)
+/* Range of one coordinate over the points whose x is inside [wx0, wx1] (NaN: all). */
+static void range_w(const cs_series *s, int ns, int which, double wx0, double wx1, double *lo,
+                    double *hi)
 {
     *lo = INFINITY;
     *hi = -INFINITY;
@@ -13,6 +16,7 @@ static void range(const cs_series *s, int ns, int which, double *lo, double *hi)
         const double *v = which == 0 ? s[k].x : which == 1 ? s[k].y : s[k].z;
         for (size_t i = 0; i < s[k].n; i++) {
             if (!isfinite(v[i])) continue;
+            if ((isfinite(wx0) && s[k].x[i] < wx0) || (isfinite(wx1) && s[k].x[i] > wx1)) continue;
             if (v[i] < *lo) *lo = v[i];
             if (v[i] > *hi) *hi = v[i];
         }
@@ -26,6 +30,33 @@ static void range(const cs_series *s, int ns, int which, double *lo, double *hi)
         *lo -= pad;
         *hi += pad;
     }
+}
+
+static void range(const cs_series *s, int ns, int which, double *lo, double *hi)
+{
+    range_w(s, ns, which, NAN, NAN, lo, hi);
+}
+
+static void widen(double *lo, double *hi, double min_span)
+{
+    if (min_span > 0 && *hi - *lo < min_span) {
+        double c = 0.5 * (*lo + *hi);
+        *lo = c - 0.5 * min_span;
+        *hi = c + 0.5 * min_span;
+    }
+}
+
+int cs_plot_keep_equal(double xe, double ye)
+{
+    double a = fabs(xe), b = fabs(ye);
+    if (a <= 0 || b <= 0) return 0;
+    return fmax(a, b) <= 4.0 * fmin(a, b);
+}
+
+void cs_plot_opts_init(cs_plot_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->x0 = o->x1 = NAN;
 }
 
 static const int k_colors[CS_PLOT_MAX_SERIES][3] = {
@@ -42,6 +73,9 @@ static void start(const char *tmp)
     for (int i = 0; i < CS_PLOT_MAX_SERIES; i++)
         plscol0(1 + i, k_colors[i][0], k_colors[i][1], k_colors[i][2]);
     plschr(0, 1.1);
+    /* plain tick labels: up to 7 digits before PLplot switches to "(x10^n)" */
+    plsxax(7, 0);
+    plsyax(7, 0);
 }
 
 static int finish(const char *tmp, const char *path)
@@ -50,40 +84,117 @@ static int finish(const char *tmp, const char *path)
     return rename(tmp, path) == 0 ? 0 : -1;
 }
 
-static void legend(const cs_series *s, int ns)
+/* Colours (cmap0 index) and dash styles of the event markers. */
+#define MK_COLOR0 7
+static const int k_mk_colors[CS_PLOT_MAX_MARKERS][3] = {
+    {120, 120, 120}, {200, 0, 200}, {0, 150, 150}, {160, 100, 0},
+    {0, 90, 220}, {0, 0, 0}, {220, 120, 120}, {90, 160, 90}};
+
+/* The legend: series (solid), then event markers (dashed) and the peak point. inside: in
+ * the top right corner of the frame (3-D plots); else right of the frame, outside it. */
+static void legend_full(const cs_series *s, int ns, const cs_plot_marker *mk, int nm,
+                        const char *peak, int inside)
 {
-    if (ns < 2) return;
-    PLINT opt[CS_PLOT_MAX_SERIES], col[CS_PLOT_MAX_SERIES], lst[CS_PLOT_MAX_SERIES],
-        tcol[CS_PLOT_MAX_SERIES];
-    PLFLT lw[CS_PLOT_MAX_SERIES];
-    const char *txt[CS_PLOT_MAX_SERIES];
-    for (int i = 0; i < ns; i++) {
-        opt[i] = PL_LEGEND_LINE;
-        col[i] = 1 + i;
+    enum { NMAX = CS_PLOT_MAX_SERIES + CS_PLOT_MAX_MARKERS + 1 };
+    PLINT opt[NMAX], col[NMAX], lst[NMAX], tcol[NMAX], scol[NMAX], snum[NMAX];
+    PLFLT lw[NMAX], ssc[NMAX];
+    const char *txt[NMAX], *sym[NMAX];
+    int n = 0;
+    for (int i = 0; i < ns && (ns > 1 || nm || peak); i++, n++) {
+        opt[n] = PL_LEGEND_LINE;
+        col[n] = 1 + i;
+        lst[n] = 1;
+        lw[n] = 2;
+        txt[n] = s[i].label ? s[i].label : "";
+    }
+    for (int i = 0; i < nm; i++, n++) {
+        opt[n] = PL_LEGEND_LINE;
+        col[n] = MK_COLOR0 + i;
+        lst[n] = 2 + i % 7;
+        lw[n] = 1.5;
+        txt[n] = mk[i].label;
+    }
+    if (peak) {
+        opt[n] = PL_LEGEND_SYMBOL;
+        col[n] = 15;
+        lst[n] = 1;
+        lw[n] = 1;
+        txt[n] = peak;
+        n++;
+    }
+    if (n == 0) return;
+    for (int i = 0; i < n; i++) {
         tcol[i] = 15;
-        lst[i] = 1;
-        lw[i] = 2;
-        txt[i] = s[i].label ? s[i].label : "";
+        scol[i] = col[i];
+        snum[i] = 1;
+        ssc[i] = 1.2;
+        sym[i] = "o";
     }
     PLFLT w, h;
     plcol0(15);
-    pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.02,
-             0.02, 0.1, 0, 15, 1, 0, 0, ns, opt, 1.0, 1.0, 2.0, 1.0, tcol, txt, NULL, NULL,
-             NULL, NULL, col, lst, lw, NULL, NULL, NULL, NULL);
+    plschr(0, 0.8);
+    PLINT pos = inside ? PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE
+                       : PL_POSITION_RIGHT | PL_POSITION_OUTSIDE;
+    pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, inside ? 0.02 : 0.015,
+             0.0, 0.06, 0, 15, 1, 0, 0, n, opt, 0.6, 1.0, 1.6, 0.0, tcol, txt, NULL, NULL, NULL,
+             NULL, col, lst, lw, scol, ssc, snum, sym);
+    plschr(0, 1.1);
 }
+
+static void legend(const cs_series *s, int ns) { legend_full(s, ns, NULL, 0, NULL, 1); }
 
 int cs_plot_xy(const char *path, const char *title, const char *xl, const char *yl,
                const cs_series *s, int ns, int equal)
 {
+    cs_plot_opts o;
+    cs_plot_opts_init(&o);
+    o.title = title;
+    o.xlabel = xl;
+    o.ylabel = yl;
+    o.equal_axes = equal;
+    return cs_plot_xy_opts(path, &o, s, ns);
+}
+
+int cs_plot_xy_opts(const char *path, const cs_plot_opts *o, const cs_series *s, int ns)
+{
     char tmp[1200];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     start(tmp);
+    for (int i = 0; i < CS_PLOT_MAX_MARKERS; i++)
+        plscol0(MK_COLOR0 + i, k_mk_colors[i][0], k_mk_colors[i][1], k_mk_colors[i][2]);
     double x0, x1, y0, y1;
     range(s, ns, 0, &x0, &x1);
-    range(s, ns, 1, &y0, &y1);
+    if (isfinite(o->x0)) x0 = o->x0;
+    if (isfinite(o->x1)) x1 = o->x1;
+    range_w(s, ns, 1, x0, x1, &y0, &y1);
+    widen(&x0, &x1, o->min_span);
+    widen(&y0, &y1, o->min_span);
+    int nm = o->markers ? (o->n_markers < CS_PLOT_MAX_MARKERS ? o->n_markers : CS_PLOT_MAX_MARKERS) : 0;
+    int side = ns > 1 || nm > 0 || o->has_peak; /* a legend to the right of the frame */
+    double vx1 = side ? 0.66 : 0.95;
     plcol0(15);
-    plenv(x0, x1, y0, y1, equal ? 1 : 0, 2);
-    pllab(xl, yl, title);
+    pladv(0);
+    if (o->equal_axes && cs_plot_keep_equal(x1 - x0, y1 - y0)) {
+        /* 1:1 in the space left of the legend (the page is 900 x 600 px) */
+        double W = (vx1 - 0.10) * 900, H = 0.80 * 600, a = (y1 - y0) / (x1 - x0);
+        double w = W, h = a * W;
+        if (h > H) h = H, w = H / a;
+        double yb = 0.11 + 0.5 * (0.80 - h / 600);
+        plvpor(0.10, 0.10 + w / 900, yb, yb + h / 600); /* flush left: the legend fits beside */
+    } else {
+        plvpor(0.10, vx1, 0.11, 0.91);
+    }
+    plwind(x0, x1, y0, y1);
+    plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+    pllab(o->xlabel ? o->xlabel : "", o->ylabel ? o->ylabel : "", o->title ? o->title : "");
+    for (int i = 0; i < nm; i++) {
+        if (!(o->markers[i].t >= x0 && o->markers[i].t <= x1)) continue;
+        plcol0(MK_COLOR0 + i);
+        pllsty(2 + i % 7);
+        plwidth(1.5);
+        pljoin(o->markers[i].t, y0, o->markers[i].t, y1);
+    }
+    pllsty(1);
     for (int k = 0; k < ns && k < CS_PLOT_MAX_SERIES; k++) {
         PLFLT *xx = malloc(sizeof(PLFLT) * (s[k].n + 1)), *yy = malloc(sizeof(PLFLT) * (s[k].n + 1));
         if (!xx || !yy) {
@@ -102,8 +213,14 @@ int cs_plot_xy(const char *path, const char *title, const char *xl, const char *
         free(xx);
         free(yy);
     }
+    if (o->has_peak && isfinite(o->peak_x) && isfinite(o->peak_y)) {
+        PLFLT px = o->peak_x, py = o->peak_y;
+        plcol0(15);
+        plwidth(2);
+        plarc(px, py, 0.012 * (x1 - x0), 0.018 * (y1 - y0), 0, 360, 0, 0);
+    }
     plwidth(1);
-    legend(s, ns);
+    legend_full(s, ns, o->markers, nm, o->has_peak ? o->peak_label : NULL, !side);
     return finish(tmp, path);
 }
 
