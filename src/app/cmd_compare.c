@@ -11,6 +11,7 @@
 #include "outdir.h"
 #include "mission.h"
 #include "plot.h"
+#include "sim_report.h"
 #include "summary.h"
 #include "traj_schema.h"
 #include "render.h"
@@ -91,7 +92,9 @@ static const char *reason(const char *key, const cJSON *L, const cJSON *M)
 }
 
 /* Overlay plot of one column pair from both runs. */
-static double g_t_from; /* time plots start here (a second before the door opens) */
+static double g_t_from; /* time plots start here (2 s before the failure) */
+static cs_plot_marker g_mk[CS_PLOT_MAX_MARKERS]; /* the lumped run's events */
+static int g_nm;
 
 /* Drop the leading rows of a time series before g_t_from: returns the first index kept. */
 static size_t first_row(const double *x, size_t n, const char *xc)
@@ -115,10 +118,26 @@ static void overlay(const char *dir, const char *file, const char *title, const 
         size_t ia = first_row(ax, a->nrows, xc), ib = first_row(bx, b->nrows, xc);
         cs_series s[2] = {{ax + ia, ay + ia, az ? az + ia : NULL, a->nrows - ia, "lumped"},
                           {bx + ib, by + ib, bz ? bz + ib : NULL, b->nrows - ib, "multibody"}};
-        if (zc)
+        if (zc) {
             cs_plot_3d(path, title, s, 2);
-        else
-            cs_plot_xy(path, title, xl, yl, s, 2, equal);
+        } else {
+            cs_plot_opts o;
+            cs_plot_opts_init(&o);
+            o.title = title;
+            o.xlabel = xl;
+            o.ylabel = yl;
+            o.equal_axes = equal;
+            if (equal) o.min_span = 2.0;
+            char tt[200];
+            if (!strcmp(xc, cs_traj_names[CS_TC_T])) {
+                snprintf(tt, sizeof tt, "%s (events of the lumped run)", title);
+                o.title = tt;
+                o.x0 = g_t_from;
+                o.markers = g_mk;
+                o.n_markers = g_nm;
+            }
+            cs_plot_xy_opts(path, &o, s, 2);
+        }
     }
     free(ax), free(ay), free(bx), free(by), free(az), free(bz);
 }
@@ -196,22 +215,23 @@ static const struct {
     const char *xl, *yl;
     int equal;
 } k_overlays[] = {
-    {"speed.png", "speed", CS_TC_T, CS_TC_SPEED, -1, "time [s]", "speed [m/s]", 0},
-    {"top_view.png", "top view of the trajectory", CS_TC_X, CS_TC_Y, -1, "east x [m]", "north y [m]", 1},
-    {"trajectory_3d.png", "3-D trajectory", CS_TC_X, CS_TC_Y, CS_TC_Z, NULL, NULL, 0},
-    {"front_view.png", "front view of the trajectory", CS_TC_X, CS_TC_Z, -1, "east x [m]", "altitude z [m]", 1},
-    {"vertical_velocity.png", "vertical velocity", CS_TC_T, CS_TC_VZ, -1, "time [s]", "vertical velocity [m/s]", 0},
-    {"altitude.png", "altitude", CS_TC_T, CS_TC_Z, -1, "time [s]", "altitude [m]", 0},
-    {"roll.png", "roll angle", CS_TC_T, CS_TC_ROLL, -1, "time [s]", "roll [deg]", 0},
-    {"pitch.png", "pitch angle", CS_TC_T, CS_TC_PITCH, -1, "time [s]", "pitch [deg]", 0},
-    {"yaw.png", "yaw angle", CS_TC_T, CS_TC_YAW, -1, "time [s]", "yaw [deg]", 0},
-    {"line_tension.png", "line (riser) tension", CS_TC_T, CS_TC_TENSION, -1, "time [s]", "tension [N]", 0},
-    {"payload_accel.png", "payload acceleration", CS_TC_T, CS_TC_ACCEL_G, -1, "time [s]", "|specific force| [g]", 0},
-    {"inflation.png", "inflation (drag-area fraction)", CS_TC_T, CS_TC_INFL, -1, "time [s]", "C_D S / (C_D S)_0 [-]", 0},
+    {"speed.png", "Speed", CS_TC_T, CS_TC_SPEED, -1, "time [s]", "speed [m/s]", 0},
+    {"top_view.png", "Top view", CS_TC_X, CS_TC_Y, -1, "east x [m]", "north y [m]", 1},
+    {"trajectory_3d.png", "3-D trajectory (x east, y north, z up)", CS_TC_X, CS_TC_Y, CS_TC_Z, NULL, NULL, 0},
+    {"front_view.png", "Front view (from the south)", CS_TC_X, CS_TC_Z, -1, "east x [m]", "altitude z [m]", 1},
+    {"vertical_velocity.png", "Vertical velocity", CS_TC_T, CS_TC_VZ, -1, "time [s]", "vertical velocity [m/s]", 0},
+    {"altitude.png", "Altitude", CS_TC_T, CS_TC_Z, -1, "time [s]", "altitude above ground [m]", 0},
+    {"roll.png", "Roll", CS_TC_T, CS_TC_ROLL, -1, "time [s]", "roll [deg]", 0},
+    {"pitch.png", "Pitch", CS_TC_T, CS_TC_PITCH, -1, "time [s]", "pitch [deg]", 0},
+    {"yaw.png", "Yaw (heading)", CS_TC_T, CS_TC_YAW, -1, "time [s]", "heading [deg]", 0},
+    {"line_tension.png", "Line (riser) tension", CS_TC_T, CS_TC_TENSION, -1, "time [s]", "tension [N]", 0},
+    {"payload_accel.png", "Payload specific force", CS_TC_T, CS_TC_ACCEL_G, -1, "time [s]", "|specific force| [g]", 0},
+    {"inflation.png", "Inflation (drag-area fraction)", CS_TC_T, CS_TC_INFL, -1, "time [s]", "C_D S / (C_D S)_0 [-]", 0},
 };
 
 /* compare.json, compare.txt and the overlay plots into the staging directory. */
-static void write_compare(const cs_outdir *o, const cJSON *doc, const char *table)
+static void write_compare(const cs_outdir *o, const cJSON *doc, const char *table,
+                          const cs_summary *lumped)
 {
     char path[1300], err[1024];
     cs_outdir_path(o, "compare.json", path, sizeof path);
@@ -233,9 +253,8 @@ static void write_compare(const cs_outdir *o, const cJSON *doc, const char *tabl
     cs_outdir_path(o, "plots", pd, sizeof pd);
     cs_mkdirs(pd);
     cs_csv A, B;
-    const cJSON *L = cJSON_GetObjectItemCaseSensitive(doc, "lumped");
-    const cJSON *M = cJSON_GetObjectItemCaseSensitive(doc, "multibody");
-    g_t_from = fmin(jnum(L, "deploy_time_s"), jnum(M, "deploy_time_s")) - 1.0;
+    double t1;
+    g_nm = cs_report_markers(lumped, INFINITY, g_mk, CS_PLOT_MAX_MARKERS, &g_t_from, &t1);
     if (cs_csv_read(la, &A, err, sizeof err) != 0) return;
     if (cs_csv_read(mb, &B, err, sizeof err) == 0) {
         for (size_t k = 0; k < sizeof k_overlays / sizeof k_overlays[0]; k++)
@@ -300,7 +319,7 @@ int cs_cmd_compare(int argc, char **argv)
     }
     char table[8192];
     cJSON *doc = compare_doc(&sl, &sm, table, sizeof table);
-    write_compare(&o, doc, table);
+    write_compare(&o, doc, table, &sl);
     cmp_print pr = {m.name, c.firmware, (long)m.sim_seed, table, doc};
     int fin = cs_app_finish("compare", &o, 0, doc, c.json, print_compare, &pr);
     cJSON_Delete(doc);

@@ -8,6 +8,7 @@
 #include "mission_internal.h"
 #include "outdir.h"
 #include "plot.h"
+#include "sim_report.h"
 #include "twodof.h"
 
 static int write_trajectory(const cs_model *m, const cs_2dof_result *r, const char *dir)
@@ -66,7 +67,7 @@ static void fill_summary(const cs_model *m, const cs_2dof_input *in, const cs_2d
     s->real_time_factor = wall > 0 ? s->sim_time_s / wall : NAN;
 }
 
-static int write_plots(const cs_2dof_result *r, const char *dir)
+static int write_plots(const cs_2dof_result *r, const cs_summary *sum, const char *dir)
 {
     size_t n = r->n_samples;
     double *t = malloc(n * sizeof *t), *v = malloc(n * sizeof *v), *z = malloc(n * sizeof *z),
@@ -86,15 +87,25 @@ static int write_plots(const cs_2dof_result *r, const char *dir)
     struct {
         const char *file, *title, *yl;
         double *y;
-    } figs[] = {{"speed.png", "2-DOF: speed", "speed [m/s]", v},
-                {"altitude.png", "2-DOF: altitude", "altitude [m]", z},
-                {"vertical_velocity.png", "2-DOF: vertical velocity", "vertical velocity [m/s]", vz},
-                {"drag_force.png", "2-DOF: canopy drag force", "drag force [N]", fd},
-                {"shock_factor.png", "2-DOF: shock factor F/(q1 CdS0)", "shock factor [-]", sf}};
+    } figs[] = {{"speed.png", "Speed (2-DOF)", "speed [m/s]", v},
+                {"altitude.png", "Altitude (2-DOF)", "altitude above ground [m]", z},
+                {"vertical_velocity.png", "Vertical velocity (2-DOF)", "vertical velocity [m/s]", vz},
+                {"drag_force.png", "Canopy drag force (2-DOF)", "drag force [N]", fd},
+                {"shock_factor.png", "Shock factor F/(q1 CdS0) (2-DOF)", "shock factor [-]", sf}};
+    cs_plot_marker mk[CS_PLOT_MAX_MARKERS];
+    double t0, t1;
+    int nm = n ? cs_report_markers(sum, t[n - 1], mk, CS_PLOT_MAX_MARKERS, &t0, &t1) : 0;
     for (size_t k = 0; !rc && k < sizeof figs / sizeof figs[0]; k++) {
         cs_series se = {t, figs[k].y, NULL, n, NULL};
         snprintf(path, sizeof path, "%s/%s", pd, figs[k].file);
-        cs_plot_xy(path, figs[k].title, "time since deployment [s]", figs[k].yl, &se, 1, 0);
+        cs_plot_opts po;
+        cs_plot_opts_init(&po);
+        po.title = figs[k].title;
+        po.xlabel = "time since deployment [s]";
+        po.ylabel = figs[k].yl;
+        po.markers = mk;
+        po.n_markers = nm;
+        cs_plot_xy_opts(path, &po, &se, 1);
     }
     free(t), free(v), free(z), free(fd), free(sf), free(vz);
     return rc;
@@ -120,7 +131,7 @@ int cs_mission_run_2dof(const cs_model *m, const cs_mission_opts *o, cs_mission_
     fill_summary(m, &in, &r, wall, s);
     int io = 0;
     if (o->out_dir && (o->files & CS_MF_TRAJECTORY)) io |= write_trajectory(m, &r, o->out_dir);
-    if (o->out_dir && (o->files & CS_MF_PLOTS) && !io) io |= write_plots(&r, o->out_dir);
+    if (o->out_dir && (o->files & CS_MF_PLOTS) && !io) io |= write_plots(&r, s, o->out_dir);
     cs_2dof_free(&r);
     if (io) return -1;
     return strcmp(s->status, "ok") ? 1 : 0;

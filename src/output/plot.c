@@ -171,7 +171,7 @@ int cs_plot_xy_opts(const char *path, const cs_plot_opts *o, const cs_series *s,
     widen(&y0, &y1, o->min_span);
     int nm = o->markers ? (o->n_markers < CS_PLOT_MAX_MARKERS ? o->n_markers : CS_PLOT_MAX_MARKERS) : 0;
     int side = ns > 1 || nm > 0 || o->has_peak; /* a legend to the right of the frame */
-    double vx1 = side ? 0.66 : 0.95;
+    double vx1 = side ? 0.62 : 0.95;
     plcol0(15);
     pladv(0);
     if (o->equal_axes && cs_plot_keep_equal(x1 - x0, y1 - y0)) {
@@ -234,17 +234,18 @@ int cs_plot_3d(const char *path, const char *title, const cs_series *s, int ns)
     range(s, ns, 1, &y0, &y1);
     range(s, ns, 2, &z0, &z1);
     /* keep x and y on a common scale */
-    double span = fmax(x1 - x0, y1 - y0), cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+    /* (10 % wider: the end labels of x and y stay apart at their common corner) */
+    double span = 1.2 * fmax(x1 - x0, y1 - y0), cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
     x0 = cx - span / 2;
     x1 = cx + span / 2;
     y0 = cy - span / 2;
     y1 = cy + span / 2;
     plcol0(15);
     pladv(0);
-    plvpor(0.0, 1.0, 0.0, 0.9);
-    plwind(-1.0, 1.0, -0.9, 1.1);
+    plvpor(0.0, 1.0, 0.0, 0.86);
+    plwind(-1.0, 1.0, -0.9, 1.25);
     plw3d(1.0, 1.0, 1.2, x0, x1, y0, y1, z0, z1, 30, -50);
-    plbox3("bnstu", "east x [m]", 0, 0, "bnstu", "north y [m]", 0, 0, "bcdmnstuv",
+    plbox3("bnstu", "east x [m]", 0, 0, "bnstu", "north y [m]", 0, 0, "bnstu",
            "altitude z [m]", 0, 0);
     plmtex("t", 1.0, 0.5, 0.5, title);
     for (int k = 0; k < ns && k < CS_PLOT_MAX_SERIES; k++) {
