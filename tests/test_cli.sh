@@ -18,6 +18,19 @@ expect_rc 0 "--help" "$CS" --help
 expect_rc 0 "--version" "$CS" --version
 expect_rc 2 "no command" "$CS"
 expect_rc 2 "unknown command" "$CS" fly
+grep -q "did you mean" "$T/err" && bad "suggestion for a far word: $(cat "$T/err")" || ok
+expect_rc 2 "misspelt command" "$CS" desgin
+grep -q "did you mean design?" "$T/err" && ok || bad "nearest command: $(cat "$T/err")"
+expect_rc 2 "misspelt command" "$CS" scenarois
+grep -q "did you mean scenarios?" "$T/err" && ok || bad "nearest command: $(cat "$T/err")"
+# the top-level help lists every option of every command's help
+"$CS" --help > "$T/top"
+for c in design run compare scenarios render params; do
+  "$CS" $c --help | grep -o -- '--[a-z]*' | sort -u | while read -r o; do
+    grep -q -- "$o" "$T/top" || echo "$c $o"
+  done
+done > "$T/missing"
+[ ! -s "$T/missing" ] && ok || bad "top-level --help lacks: $(tr '\n' ' ' < "$T/missing")"
 expect_rc 2 "unknown option" "$CS" design --bogus
 expect_rc 0 "design" "$CS" design
 grep -q "WARNINGS" "$T/out" && ok || bad "design text report"

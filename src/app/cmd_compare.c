@@ -18,11 +18,13 @@
 
 static const char *k_usage =
     "usage: chutesim compare [MODEL] [--firmware none|sil|pil] [--out DIR] [--force] [--json]\n"
-    "                        [--render] [--seed N] [--set S.K=V]...\n"
+    "                        [--seed N] [--set S.K=V]...\n"
+    "                        [--render [--width W] [--height H] [--fps F] [--video]]\n"
     "  Runs the lumped and the multibody model on the same mission and writes DIR (default\n"
     "  renders/MODEL-compare): lumped/ and multibody/ (each a full run directory),\n"
     "  compare.json, compare.txt, plots/ (every paper figure with both models) and, with\n"
-    "  --render, frames/ with lumped | multibody side by side. --json prints compare.json.\n";
+    "  --render, frames/ with lumped | multibody side by side (render's --width, --height,\n"
+    "  --fps, --video). --json prints compare.json. Exit 0 when both runs complete.\n";
 
 /* The quantities compared: summary key, label, unit, physical reason when they differ. */
 typedef struct {

@@ -11,9 +11,11 @@
 
 static const char *k_usage =
     "usage: chutesim run [MODEL] [--dynamics 2dof|lumped|multibody] [--firmware none|sil|pil]\n"
-    "                    [--render] [--out DIR] [--force] [--json] [--seed N] [--set S.K=V]...\n"
+    "                    [--out DIR] [--force] [--json] [--seed N] [--set S.K=V]...\n"
+    "                    [--render [--width W] [--height H] [--fps F] [--video]]\n"
     "  Simulates the mission and writes DIR (default renders/MODEL-DYNAMICS):\n"
     "  trajectory.csv, summary.json, events.csv, model.ini (every parameter resolved), plots/.\n"
+    "  --render also draws the frames (render's --width, --height, --fps, --video).\n"
     "  --json prints summary.json on stdout. Prints and records (summary.json verdict,\n"
     "  verdict_reasons) whether the recovery was safe: unsafe when not deployed, not fully\n"
     "  inflated at touchdown, or the impact energy is above [safety] impact_energy_max_J.\n"

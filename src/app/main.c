@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "model.h"
 
 #ifndef CS_VERSION
 #define CS_VERSION "0.1.0"
@@ -12,17 +13,31 @@ static void usage(FILE *f)
 {
     fputs("chutesim " CS_VERSION " - parachute recovery simulator for small UAVs\n"
           "\n"
-          "usage:\n"
-          "  chutesim design    [MODEL] [--json]\n"
+          "usage (every option; chutesim COMMAND --help explains each):\n"
+          "  chutesim design    [MODEL] [--json] [--set S.K=V]...\n"
           "  chutesim run       [MODEL] [--dynamics 2dof|lumped|multibody] [--firmware none|sil|pil]\n"
-          "                             [--render] [--out DIR] [--force] [--json] [--seed N] [--set S.K=V]...\n"
-          "  chutesim compare   [MODEL] [--out DIR] [--json] [--render] [--set S.K=V]...\n"
-          "  chutesim scenarios [MODEL] [--firmware sil|pil] [--out DIR] [--json] [--only NAME]\n"
-          "  chutesim render    RUN_DIR [--width W] [--height H] [--fps F]\n"
-          "  chutesim params    [MODEL]\n"
+          "                     [--out DIR] [--force] [--json] [--seed N] [--set S.K=V]...\n"
+          "                     [--render [--width W] [--height H] [--fps F] [--video]]\n"
+          "  chutesim compare   [MODEL] [--firmware none|sil|pil] [--out DIR] [--force] [--json]\n"
+          "                     [--seed N] [--set S.K=V]...\n"
+          "                     [--render [--width W] [--height H] [--fps F] [--video]]\n"
+          "  chutesim scenarios [MODEL] [--firmware sil|pil] [--out DIR] [--force] [--json]\n"
+          "                     [--only NAME] [--seed N] [--set S.K=V]...\n"
+          "  chutesim render    RUN_DIR [--width W] [--height H] [--fps F] [--camera chase|ground]\n"
+          "                     [--force] [--video]\n"
+          "  chutesim params    [MODEL] [--markdown] [--set S.K=V]...\n"
           "  chutesim --help | --version;  chutesim COMMAND --help\n"
           "\n"
-          "MODEL defaults to models/slybird.ini. Exit: 0 ok, 1 run failed, 2 usage/input error.\n",
+          "  design     the paper's parachute sizing and the corrected figures, with warnings\n"
+          "  run        one mission; prints and records the verdict (safe, or unsafe and why)\n"
+          "  compare    the lumped and the multibody dynamics on the same mission\n"
+          "  scenarios  the recovery test matrix with the firmware in the loop\n"
+          "  render     frames (and a video) of a run directory\n"
+          "  params     every model parameter with its value, unit and allowed range\n"
+          "\n"
+          "MODEL defaults to models/slybird.ini. Exit: 0 success (run: the simulation completed,\n"
+          "safe or unsafe; the verdict says which), 1 a run diverged or could not write its\n"
+          "outputs, or a scenario row failed, 2 usage or input error.\n",
           f);
 }
 
@@ -49,8 +64,13 @@ int main(int argc, char **argv)
                 {"scenarios", cs_cmd_scenarios}, {"render", cs_cmd_render}};
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
         if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 2, argv + 2);
-    fprintf(stderr, "chutesim: unknown command '%s' (allowed: design, run, compare, scenarios, "
+    const char *names[sizeof cmds / sizeof cmds[0]];
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) names[i] = cmds[i].name;
+    const char *near = cs_nearest_word(cmd, names, sizeof names / sizeof names[0]);
+    char hint[64] = "";
+    if (near) snprintf(hint, sizeof hint, "did you mean %s? ", near);
+    fprintf(stderr, "chutesim: unknown command '%s' (%sallowed: design, run, compare, scenarios, "
                     "render, params)\n",
-            cmd);
+            cmd, hint);
     return 2;
 }

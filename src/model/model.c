@@ -229,6 +229,21 @@ static int lev(const char *a, const char *b)
     return d[la][lb];
 }
 
+int cs_levenshtein(const char *a, const char *b) { return lev(a, b); }
+
+const char *cs_nearest_word(const char *word, const char *const *names, size_t n)
+{
+    const char *best = NULL;
+    int bd = 99;
+    for (size_t i = 0; i < n; i++) {
+        int d = lev(word, names[i]);
+        if (d < bd) bd = d, best = names[i];
+    }
+    int lim = (int)strlen(word) / 3;
+    if (lim < 2) lim = 2;
+    return bd <= lim ? best : NULL;
+}
+
 static void suggest(const char *section, const char *key, char *buf, size_t n)
 {
     char want[160];

@@ -83,4 +83,9 @@ double cs_model_total_mass(const cs_model *m);   /* uav + canopy + lines, kg */
 double cs_model_s0(const cs_model *m);           /* nominal area pi D0^2/4, m^2 */
 double cs_model_cds0(const cs_model *m);         /* cd0 * S0, m^2 */
 
+/* Levenshtein distance of two words (99 when either is longer than 63). */
+int cs_levenshtein(const char *a, const char *b);
+/* The name nearest to word (at most max(2, strlen(word) / 3) edits away), or NULL: for
+ * "did you mean". */
+const char *cs_nearest_word(const char *word, const char *const *names, size_t n);
 #endif
