@@ -1,8 +1,9 @@
-/* The recovery verdict (cs_mission_verdict), the one criterion of run and scenarios: a
+/* The run's report: the recovery verdict (cs_mission_verdict), the one criterion of run and scenarios: a
  * canopy deployed too low to inflate (unsafe, "not fully inflated at touchdown"), a safe
  * default landing made unsafe by a low [safety] limit (the reason names the energy and the
  * limit), no deployment; the scenario rows' judgement (a missed fall is a failure, the 8 m
- * row is not judged); absolute *_time_s keys; the logged rows carry the step-rate peaks.
+ * row is not judged); absolute *_time_s keys; the logged rows carry the step-rate peaks;
+ * the plots' event markers and time window; the nearest-command suggestion.
  * Tolerances: the log's peaks equal the summary's to 1e-12 relative (the same numbers,
  * copied); event times are exact (same clock). */
 #include <math.h>
@@ -186,12 +187,75 @@ static void test_absolute_times_and_logged_peaks(void **st)
     cs_sim_destroy(sim);
 }
 
+static void test_plot_markers(void **st)
+{
+    (void)st;
+    cs_summary s;
+    cs_summary_init(&s);
+    const char *names[] = {"failure", "detection", "motor_cut", "door_open", "pack_ejection",
+                           "line_stretch", "full_inflation", "touchdown"};
+    const double t[] = {6.0, 15.121, 15.121, 15.841, 15.841, 16.257, 18.086, 18.8008};
+    for (int i = 0; i < 8; i++) {
+        s.events[i].t_s = t[i];
+        snprintf(s.events[i].name, sizeof s.events[i].name, "%s", names[i]);
+    }
+    s.n_events = 8;
+    s.failure_time_s = 6.0;
+    cs_plot_marker mk[CS_PLOT_MAX_MARKERS];
+    double t0, t1;
+    int n = cs_report_markers(&s, 20.8, mk, CS_PLOT_MAX_MARKERS, &t0, &t1);
+    assert_int_equal(n, 6); /* motor cut and pack ejection are not marked */
+    assert_string_equal(mk[0].label, "failure 6.00 s");
+    assert_string_equal(mk[1].label, "detection 15.12 s");
+    assert_string_equal(mk[2].label, "door open 15.84 s");
+    assert_string_equal(mk[3].label, "line stretch 16.26 s");
+    assert_string_equal(mk[4].label, "full inflation 18.09 s");
+    assert_string_equal(mk[5].label, "touchdown 18.80 s");
+    assert_true(mk[3].t == 16.257);
+    assert_true(t0 == 4.0 && t1 == 20.8); /* from 2 s before the failure */
+    /* a failure at 1 s: the window does not start before 0 */
+    s.failure_time_s = s.events[0].t_s = 1.0;
+    cs_report_markers(&s, 20.8, mk, CS_PLOT_MAX_MARKERS, &t0, &t1);
+    assert_true(t0 == 0.0);
+    /* a 2-DOF summary (no events): from the keys, the clock starting at deployment */
+    cs_summary_init(&s);
+    s.deployed = s.landed = 1;
+    s.deploy_time_s = 0;
+    s.line_stretch_time_s = 0.42;
+    s.full_inflation_time_s = 2.25;
+    s.time_to_ground_s = 2.9;
+    n = cs_report_markers(&s, 3.0, mk, CS_PLOT_MAX_MARKERS, &t0, &t1);
+    assert_int_equal(n, 4);
+    assert_string_equal(mk[0].label, "door open 0.00 s");
+    assert_string_equal(mk[3].label, "touchdown 2.90 s");
+    assert_true(t0 == 0.0);
+    /* at most max markers */
+    assert_int_equal(cs_report_markers(&s, 3.0, mk, 2, &t0, &t1), 2);
+    /* planar views: 1:1 up to 4:1 */
+    assert_true(cs_plot_keep_equal(200, 60));
+    assert_false(cs_plot_keep_equal(200, 15));
+    assert_false(cs_plot_keep_equal(2, 200));
+}
+
+static void test_nearest_command(void **st)
+{
+    (void)st;
+    const char *cmds[] = {"design", "run", "compare", "scenarios", "render", "params"};
+    assert_int_equal(cs_levenshtein("desgin", "design"), 2);
+    assert_string_equal(cs_nearest_word("desgin", cmds, 6), "design");
+    assert_string_equal(cs_nearest_word("scenario", cmds, 6), "scenarios");
+    assert_string_equal(cs_nearest_word("rn", cmds, 6), "run");
+    assert_null(cs_nearest_word("fly", cmds, 6));
+    assert_null(cs_nearest_word("simulate", cmds, 6));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_safe_default),    cmocka_unit_test(test_never_inflated),
         cmocka_unit_test(test_not_deployed),    cmocka_unit_test(test_scenario_judge),
         cmocka_unit_test(test_absolute_times_and_logged_peaks),
+        cmocka_unit_test(test_plot_markers),    cmocka_unit_test(test_nearest_command),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
