@@ -121,6 +121,50 @@ static void test_bad_input(void **state)
     scen_free(&c);
 }
 
+/* A failed row makes scenarios exit 1, with its reason in the row and under the table. */
+static void test_failed_rows(void **state)
+{
+    (void)state;
+    char args[1024];
+    /* the tumbling motor failure: the firmware misses the fall (until the fall detector) */
+    snprintf(args, sizeof args, "scenarios --only cruise_motor_calm_min --json --force --out %s/miss", g_tmp);
+    scen_cmd c = scen_run(g_tmp, args);
+    cJSON *d = cJSON_Parse(c.out);
+    assert_non_null(d);
+    const cJSON *r = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(d, "rows"), 0);
+    if (cJSON_IsFalse(cJSON_GetObjectItem(r, "pass"))) {
+        assert_int_equal(c.status, 1);
+        assert_non_null(strstr(scen_str(r, "why"), "firmware missed the fall"));
+        assert_string_equal(scen_str(r, "verdict"), "unsafe");
+    } else { /* the fall detector caught it */
+        assert_int_equal(c.status, 0);
+        assert_true(cJSON_IsTrue(cJSON_GetObjectItem(r, "deployed")));
+    }
+    cJSON_Delete(d);
+    scen_free(&c);
+    /* a safe row made unsafe by a low [safety] limit: the run's criterion, exit 1 */
+    snprintf(args, sizeof args,
+             "scenarios --only cruise_battery_calm_min --set safety.impact_energy_max_J=5 --force --out %s/low",
+             g_tmp);
+    c = scen_run(g_tmp, args);
+    assert_int_equal(c.status, 1);
+    assert_non_null(strstr(c.out, "FAIL"));
+    assert_non_null(strstr(c.out, "above the [safety] limit 5 J"));
+    assert_non_null(strstr(c.out, "columns: trigger ="));  /* the legend */
+    assert_non_null(strstr(c.out, "0 passed, 1 failed"));
+    scen_free(&c);
+    /* the 8 m row is outside the envelope: not judged, not a failure */
+    snprintf(args, sizeof args, "scenarios --only cruise_operator_low_min --json --force --out %s/env", g_tmp);
+    c = scen_run(g_tmp, args);
+    assert_int_equal(c.status, 0);
+    d = cJSON_Parse(c.out);
+    r = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(d, "rows"), 0);
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(r, "pass")));
+    assert_int_equal((int)scen_num(d, "not_judged"), 1);
+    cJSON_Delete(d);
+    scen_free(&c);
+}
+
 int main(void)
 {
     snprintf(g_tmp, sizeof g_tmp, "/tmp/scen_cli.XXXXXX");
@@ -129,6 +173,7 @@ int main(void)
         cmocka_unit_test(test_only_pil_three),
         cmocka_unit_test(test_table),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_failed_rows),
     };
     int r = cmocka_run_group_tests(tests, NULL, NULL);
     char cmd[400];
