@@ -25,10 +25,15 @@ static const char *k_usage =
 static void print_run(void *ctx, const char *final_dir)
 {
     const cs_summary *s = ctx;
-    printf("%s %s: landing %.2f m/s, impact %.1f J (%s), peak opening force %.1f N, "
+    char pf[32];
+    if (isfinite(s->peak_opening_force_N))
+        snprintf(pf, sizeof pf, "%.1f N", s->peak_opening_force_N);
+    else
+        snprintf(pf, sizeof pf, "- (no canopy)");
+    printf("%s %s: landing %.2f m/s, impact %.1f J (%s), peak opening force %s, "
            "time to ground %.2f s\n",
            s->model, s->dynamics, s->landing_speed_mps, s->impact_energy_J,
-           cs_faa_category(s->impact_energy_J), s->peak_opening_force_N, s->time_to_ground_s);
+           cs_faa_category(s->impact_energy_J), pf, s->time_to_ground_s);
     printf("verdict: %s", s->verdict);
     for (int i = 0; i < s->n_verdict_reasons; i++)
         printf("%s%s", i ? "; " : " (", s->verdict_reasons[i]);

@@ -41,8 +41,9 @@ static void widen(double *lo, double *hi, double min_span)
 {
     if (min_span > 0 && *hi - *lo < min_span) {
         double c = 0.5 * (*lo + *hi);
-        *lo = c - 0.5 * min_span;
-        *hi = c + 0.5 * min_span;
+        double step = min_span / 4; /* ends on a tick: both end labels are drawn */
+        *lo = floor((c - 0.5 * min_span) / step + 1e-9) * step;
+        *hi = ceil((c + 0.5 * min_span) / step - 1e-9) * step;
     }
 }
 
