@@ -36,15 +36,16 @@ int cs_mission_verdict(const cs_model *m, cs_summary *s)
         out = CS_VERDICT_UNSAFE;
     } else if (!s->landed) {
         /* nothing reached the ground within scenario.duration_s */
-        if (s->deployed) reason(s, "still under canopy at the end of the run (touchdown not simulated)");
+        if (s->deployed)
+            reason(s, "still under canopy at the end of the run (touchdown not simulated)");
         out = s->deployed ? CS_VERDICT_UNSAFE : CS_VERDICT_FLYING;
     } else {
         if (!s->deployed) reason(s, "not deployed");
-        if (s->deployed && !(isfinite(s->full_inflation_altitude_m) && s->full_inflation_altitude_m > 0))
+        if (s->deployed &&
+            !(isfinite(s->full_inflation_altitude_m) && s->full_inflation_altitude_m > 0))
             reason(s, "not fully inflated at touchdown");
         double lim = m->safety_impact_energy_max_J;
-        if (!(s->impact_energy_J <= lim))
-        {
+        if (!(s->impact_energy_J <= lim)) {
             char a[32], b[32];
             reason(s, "impact energy %s J above the [safety] limit %s J",
                    num(a, sizeof a, s->impact_energy_J), num(b, sizeof b, lim));

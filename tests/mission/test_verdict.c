@@ -1,6 +1,6 @@
-/* The run's report: the recovery verdict (cs_mission_verdict), the one criterion of run and scenarios: a
- * canopy deployed too low to inflate (unsafe, "not fully inflated at touchdown"), a safe
- * default landing made unsafe by a low [safety] limit (the reason names the energy and the
+/* The run's report: the recovery verdict (cs_mission_verdict), the one criterion of run and
+ * scenarios: a canopy deployed too low to inflate (unsafe, "not fully inflated at touchdown"), a
+ * safe default landing made unsafe by a low [safety] limit (the reason names the energy and the
  * limit), no deployment; the scenario rows' judgement (a missed fall is a failure, the 8 m
  * row is not judged); absolute *_time_s keys; the logged rows carry the step-rate peaks;
  * the plots' event markers and time window; the nearest-command suggestion.
@@ -116,7 +116,8 @@ static void test_scenario_judge(void **st)
     snprintf(x.trigger, sizeof x.trigger, "none");
     snprintf(x.fw_trigger, sizeof x.fw_trigger, "none");
     x.outcome = CS_SCEN_UNSAFE;
-    snprintf(x.reasons, sizeof x.reasons, "not deployed; impact energy 389 J above the [safety] limit 73 J");
+    snprintf(x.reasons, sizeof x.reasons,
+             "not deployed; impact energy 389 J above the [safety] limit 73 J");
     char why[600];
     /* the tumbling motor row: the firmware must catch the fall */
     const cs_scen_row *r = row("cruise_motor_calm_min");
@@ -145,7 +146,8 @@ static void test_scenario_judge(void **st)
     /* no expected-unsafe rows are left in the matrix */
     size_t n;
     const cs_scen_row *rows = cs_scen_matrix(&n);
-    for (size_t i = 0; i < n; i++) assert_int_not_equal(rows[i].expect_outcome, CS_SCEN_UNSAFE);
+    for (size_t i = 0; i < n; i++)
+        assert_int_not_equal(rows[i].expect_outcome, CS_SCEN_UNSAFE);
     assert_non_null(strstr(cs_scen_legend(), "dh = height lost from door open to full inflation"));
 }
 
@@ -192,8 +194,8 @@ static void test_plot_markers(void **st)
     (void)st;
     cs_summary s;
     cs_summary_init(&s);
-    const char *names[] = {"failure", "detection", "motor_cut", "door_open", "pack_ejection",
-                           "line_stretch", "full_inflation", "touchdown"};
+    const char *names[] = {"failure",       "detection",    "motor_cut",      "door_open",
+                           "pack_ejection", "line_stretch", "full_inflation", "touchdown"};
     const double t[] = {6.0, 15.121, 15.121, 15.841, 15.841, 16.257, 18.086, 18.8008};
     for (int i = 0; i < 8; i++) {
         s.events[i].t_s = t[i];
@@ -252,10 +254,13 @@ static void test_nearest_command(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_safe_default),    cmocka_unit_test(test_never_inflated),
-        cmocka_unit_test(test_not_deployed),    cmocka_unit_test(test_scenario_judge),
+        cmocka_unit_test(test_safe_default),
+        cmocka_unit_test(test_never_inflated),
+        cmocka_unit_test(test_not_deployed),
+        cmocka_unit_test(test_scenario_judge),
         cmocka_unit_test(test_absolute_times_and_logged_peaks),
-        cmocka_unit_test(test_plot_markers),    cmocka_unit_test(test_nearest_command),
+        cmocka_unit_test(test_plot_markers),
+        cmocka_unit_test(test_nearest_command),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
