@@ -11,10 +11,16 @@
 
 static const char *k_usage =
     "usage: chutesim run [MODEL] [--dynamics 2dof|lumped|multibody] [--firmware none|sil|pil]\n"
-    "                    [--render] [--out DIR] [--force] [--json] [--seed N] [--set S.K=V]...\n"
+    "                    [--out DIR] [--force] [--json] [--seed N] [--set S.K=V]...\n"
+    "                    [--render [--width W] [--height H] [--fps F] [--video]]\n"
     "  Simulates the mission and writes DIR (default renders/MODEL-DYNAMICS):\n"
     "  trajectory.csv, summary.json, events.csv, model.ini (every parameter resolved), plots/.\n"
-    "  --json prints summary.json on stdout. Exit 1 if the run diverged.\n";
+    "  --render also draws the frames (render's --width, --height, --fps, --video).\n"
+    "  --json prints summary.json on stdout. Prints and records (summary.json verdict,\n"
+    "  verdict_reasons) whether the recovery was safe: unsafe when not deployed, not fully\n"
+    "  inflated at touchdown, or the impact energy is above [safety] impact_energy_max_J.\n"
+    "  Exit 0 when the simulation completes, safe or unsafe; 1 if it diverged or its\n"
+    "  outputs could not be written; 2 usage or input error.\n";
 
 /* A number for the one-line summary, or `na` when it is undefined (NaN: never reached). */
 static void num_or_na(char *buf, size_t n, const char *fmt, double v, const char *na)
@@ -37,13 +43,13 @@ static void print_run(void *ctx, const char *final_dir)
     num_or_na(ttg, sizeof ttg, "%.2f s", s->time_to_ground_s, "n/a (not landed)");
     printf("%s %s: landing %s, impact %s (%s), peak opening force %s, time to ground %s\n",
            s->model, s->dynamics, land, imp, cs_faa_category(s->impact_energy_J), pk, ttg);
+    printf("verdict: %s", s->verdict);
+    for (int i = 0; i < s->n_verdict_reasons; i++)
+        printf("%s%s", i ? "; " : " (", s->verdict_reasons[i]);
+    printf("%s\n", s->n_verdict_reasons ? ")" : "");
     if (s->deployed && !isfinite(s->full_inflation_altitude_m) && s->landed)
-        printf("WARNING: the canopy was not fully inflated at touchdown (deployed at %.1f m); "
-               "see chutesim design for the minimum deployment altitude\n",
+        printf("  deployed at %.1f m: see chutesim design for the minimum deployment altitude\n",
                s->deploy_altitude_m);
-    if (!s->deployed && s->landed)
-        printf("WARNING: no deployment: the aircraft hit the ground at %.1f m/s\n",
-               s->landing_speed_mps);
     printf("outputs in %s/\n", final_dir);
 }
 
