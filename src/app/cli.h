@@ -36,12 +36,15 @@ int cs_cli_start(cs_cli *c, cs_model *m, int argc, char **argv, const char *cmd,
 /* Progress bar on stderr when it is a terminal. */
 void cs_progress(const char *what, double frac, int done);
 
-/* Output directory of a command: --out, or renders/MODEL-SUFFIX; begins staging.
- * 0, or 2 (printed). */
+/* Output directory of a command: --out, or renders/MODEL-SUFFIX; installs the SIGINT/SIGTERM
+ * handlers, then begins staging. 0, 2 input error or 1 I/O error (printed). */
 int cs_app_begin(const char *cmd, const cs_cli *c, const char *model_name, const char *suffix,
                  cs_outdir *o);
-/* The common ending: commit the staging directory (io_err: abort it instead), then print
- * doc with --json, else call text. 0 ok, 1 error (printed). */
+/* After a stop signal: removes the staging directory, prints why and returns 128 + signal;
+ * 0 when no stop was requested. */
+int cs_app_stopped(const char *cmd, cs_outdir *o);
+/* The common ending (cs_app_stopped first): commit the staging directory (io_err: abort it instead), then print
+ * doc with --json, else call text. 0 ok, 1 error, 128 + signal (printed). */
 int cs_app_finish(const char *cmd, cs_outdir *o, int io_err, const cJSON *doc, int json,
                   void (*text)(void *ctx, const char *final_dir), void *ctx);
 /* Render options from the command line (width, height, fps, force, video) and camera. */

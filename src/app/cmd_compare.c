@@ -40,7 +40,6 @@ static const cmp_key k_keys[] = {
     {"impact_energy_J", "impact energy", "J"},
     {"payout_time_s", "payout (door to stretch)", "s"},
     {"steady_descent_mps", "steady descent", "m/s"},
-    {"real_time_factor", "real-time factor", "x"},
 };
 #define N_KEYS (sizeof k_keys / sizeof k_keys[0])
 
@@ -85,8 +84,6 @@ static const char *reason(const char *key, const cJSON *L, const cJSON *M)
     if (!strcmp(key, "peak_opening_force_N"))
         return "inflation starts at a different speed (later stretch, separate pack path) and "
                "the canopy decelerates alone against its lines, not as one rigid body";
-    if (!strcmp(key, "real_time_factor"))
-        return "cost: dozens of bodies and tension-only constraints against one rigid body";
     return "";
 }
 
@@ -168,7 +165,7 @@ static cJSON *compare_doc(const cs_summary *sl, const cs_summary *sm, char *tabl
         snprintf(lab, sizeof lab, "%s [%s]", k_keys[k].label, k_keys[k].unit);
         tl += (size_t)snprintf(table + tl, tsz - tl, "%-26s %12s %12s %9s\n", lab, da, db, dd);
         int big = isfinite(d) ? fabs(d) > 0.05 : (isfinite(a) != isfinite(b));
-        if (!big || !strcmp(k_keys[k].key, "real_time_factor")) continue;
+        if (!big) continue;
         char v[1024];
         if (isfinite(d))
             snprintf(v, sizeof v, "%s differs by %s (lumped %s, multibody %s %s): %s",
@@ -210,12 +207,14 @@ static const struct {
     {"inflation.png", "inflation (drag-area fraction)", CS_TC_T, CS_TC_INFL, -1, "time [s]", "C_D S / (C_D S)_0 [-]", 0},
 };
 
-/* compare.json, compare.txt and the overlay plots into the staging directory. */
-static void write_compare(const cs_outdir *o, const cJSON *doc, const char *table)
+/* compare.json, compare.txt and the overlay plots into the staging directory. 0 ok, 1 when
+ * compare.json or compare.txt could not be written (a failed plot is not a failed run). */
+static int write_compare(const cs_outdir *o, const cJSON *doc, const char *table)
 {
     char path[1300], err[1024];
+    int io = 0;
     cs_outdir_path(o, "compare.json", path, sizeof path);
-    cs_json_write(path, doc);
+    if (cs_json_write(path, doc)) return 1;
     const cJSON *verdict = cJSON_GetObjectItemCaseSensitive(doc, "verdict");
     cs_outdir_path(o, "compare.txt", path, sizeof path);
     char tmp[1400];
@@ -225,7 +224,9 @@ static void write_compare(const cs_outdir *o, const cJSON *doc, const char *tabl
         fputs("\nverdict:\n", f);
         const cJSON *it;
         cJSON_ArrayForEach(it, verdict) fprintf(f, "- %s\n", it->valuestring);
-        cs_file_commit(f, tmp, path);
+        if (cs_file_commit(f, tmp, path)) return 1;
+    } else {
+        return 1;
     }
     char la[1300], mb[1300], pd[1300];
     snprintf(la, sizeof la, "%s/lumped/trajectory.csv", o->stage_dir);
@@ -236,7 +237,7 @@ static void write_compare(const cs_outdir *o, const cJSON *doc, const char *tabl
     const cJSON *L = cJSON_GetObjectItemCaseSensitive(doc, "lumped");
     const cJSON *M = cJSON_GetObjectItemCaseSensitive(doc, "multibody");
     g_t_from = fmin(jnum(L, "deploy_time_s"), jnum(M, "deploy_time_s")) - 1.0;
-    if (cs_csv_read(la, &A, err, sizeof err) != 0) return;
+    if (cs_csv_read(la, &A, err, sizeof err) != 0) return io;
     if (cs_csv_read(mb, &B, err, sizeof err) == 0) {
         for (size_t k = 0; k < sizeof k_overlays / sizeof k_overlays[0]; k++)
             overlay(pd, k_overlays[k].file, k_overlays[k].title, &A, &B,
@@ -246,6 +247,7 @@ static void write_compare(const cs_outdir *o, const cJSON *doc, const char *tabl
         cs_csv_free(&B);
     }
     cs_csv_free(&A);
+    return io;
 }
 
 typedef struct {
@@ -290,21 +292,28 @@ int cs_cmd_compare(int argc, char **argv)
                          "firmware,render,out,force,json,seed,set,width,height,fps,video", k_usage);
     if (r >= 0) return r;
     cs_outdir o;
-    if (cs_app_begin("compare", &c, m.name, "compare", &o)) return 2;
+    int br = cs_app_begin("compare", &c, m.name, "compare", &o);
+    if (br) return br;
     cs_summary sl, sm;
     int rl = run_one(&m, "lumped", c.firmware, &o, &sl);
-    int rm = rl == 2 || rl < 0 ? rl : run_one(&m, "multibody", c.firmware, &o, &sm);
+    int rm = rl == 2 || rl < 0 || cs_stop_requested() ? rl
+                                                      : run_one(&m, "multibody", c.firmware, &o, &sm);
+    int st = cs_app_stopped("compare", &o);
+    if (st) return st;
     if (rl == 2 || rl < 0 || rm == 2 || rm < 0) {
+        if (rl < 0 || rm < 0)
+            fprintf(stderr, "chutesim compare: cannot write the outputs in %s: %s; nothing written\n",
+                    o.final_dir, cs_output_error());
         cs_outdir_abort(&o);
         return rl == 2 || rm == 2 ? 2 : 1;
     }
     char table[8192];
     cJSON *doc = compare_doc(&sl, &sm, table, sizeof table);
-    write_compare(&o, doc, table);
+    int io = write_compare(&o, doc, table);
     cmp_print pr = {m.name, c.firmware, (long)m.sim_seed, table, doc};
-    int fin = cs_app_finish("compare", &o, 0, doc, c.json, print_compare, &pr);
+    int fin = cs_app_finish("compare", &o, io, doc, c.json, print_compare, &pr);
     cJSON_Delete(doc);
-    if (fin) return 1;
+    if (fin) return fin;
     if (c.render) {
         int rr = render_compare(&c, o.final_dir);
         if (rr) return rr;

@@ -52,7 +52,8 @@ int cs_cmd_run(int argc, char **argv)
         c.firmware = "none";
     }
     cs_outdir o;
-    if (cs_app_begin("run", &c, m.name, c.dynamics, &o)) return 2;
+    int br = cs_app_begin("run", &c, m.name, c.dynamics, &o);
+    if (br) return br;
     cs_mission_opts mo;
     cs_mission_opts_default(&mo);
     mo.dynamics = c.dynamics;
@@ -62,15 +63,19 @@ int cs_cmd_run(int argc, char **argv)
     mo.progress = cs_progress;
     cs_mission_result res;
     int rc = cs_mission_run(&m, &mo, &res);
+    int st = cs_app_stopped("run", &o);
+    if (st) return st;
     if (rc == 2) {
         fprintf(stderr, "chutesim run: %s\n", res.message);
         cs_outdir_abort(&o);
         return 2;
     }
+    /* --json prints summary.json plus the timing (timing.json), which the file leaves out */
     cJSON *j = cs_summary_json(&res.summary);
+    cs_summary_add_timing(j, &res.summary);
     int fin = cs_app_finish("run", &o, rc < 0, j, c.json, print_run, &res.summary);
     cJSON_Delete(j);
-    if (fin) return 1;
+    if (fin) return fin;
     if (c.render) {
         int rr = cs_render_dir_cli(o.final_dir, &c, 0);
         if (rr) return rr;

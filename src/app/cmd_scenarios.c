@@ -109,12 +109,18 @@ int cs_cmd_scenarios(int argc, char **argv)
     int nsel = sel && res ? select_rows(&c, rows, nrows, sel) : 0;
     cs_outdir o;
     int rc = 2;
-    if (!nsel || cs_cli_load_model(&c, &m) || validate(&m, rows, sel, nsel, c.firmware) ||
-        cs_app_begin("scenarios", &c, m.name, "scenarios", &o))
+    if (!nsel || cs_cli_load_model(&c, &m) || validate(&m, rows, sel, nsel, c.firmware))
         goto out;
+    int br = cs_app_begin("scenarios", &c, m.name, "scenarios", &o);
+    if (br) {
+        rc = br;
+        goto out;
+    }
     const char *je = getenv("CHUTESIM_JOBS");
     int jobs = je && atoi(je) > 0 ? atoi(je) : 2;
     int e = cs_scen_run_matrix(&m, rows, sel, nsel, c.firmware, o.stage_dir, jobs, cs_progress, res);
+    if ((rc = cs_app_stopped("scenarios", &o)) != 0) goto out;
+    rc = 2;
     if (e == 2) {
         for (int k = 0; k < nsel; k++)
             if (res[sel[k]].input_error) fprintf(stderr, "chutesim scenarios: %s\n", res[sel[k]].message);
@@ -127,9 +133,8 @@ int cs_cmd_scenarios(int argc, char **argv)
     cs_outdir_path(&o, "scenarios.json", path, sizeof path);
     int io = e < 0 || cs_json_write(path, doc) != 0 || write_table(&o, table);
     scen_print pr = {&m, c.firmware, table, &tot, rows, sel, nsel, doc};
-    rc = cs_app_finish("scenarios", &o, io, doc, c.json, print_scenarios, &pr) ? 1
-         : tot.failed                                                         ? 1
-                                                                              : 0;
+    int fin = cs_app_finish("scenarios", &o, io, doc, c.json, print_scenarios, &pr);
+    rc = fin ? fin : tot.failed ? 1 : 0;
     cJSON_Delete(doc);
 out:
     free(sel);

@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "atmosphere.h"
+#include "outdir.h"
 #include "inflation.h"
 #include "seed.h"
 #include "summary.h"
@@ -65,6 +66,10 @@ struct cs_sim {
     size_t n_rows, cap_rows;
     double *lines_log; /* multibody: per row, lines x (segments + 1) x 3 node coordinates */
     size_t lines_stride, lines_rows, lines_cap;
+    double *node_buf;  /* this row's line nodes (lines_stride doubles) */
+    size_t n_seen;     /* rows logged so far */
+    size_t keep_every; /* rows kept: every keep_every-th logged one (+ the last, tail) */
+    int tail;          /* rows[n_rows] holds the last logged row, not on the keep stride */
     double next_log;
 };
 
@@ -254,6 +259,7 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     double h0 = o->start_under_canopy ? o->pos[2] : pos[2];
     s->e_limit = mt * (0.5 * (v0 + 300) * (v0 + 300) + g * (h0 + 1000)) + 0.5 * 1e5;
     s->next_log = 0;
+    s->keep_every = 1;
     s->r.peak_F = s->r.peak_T = s->r.peak_a2 = 0;
     s->r.min_axis_z = 1;
     s->r.line_peaks = ops->peak_line_tension != NULL;
@@ -273,46 +279,119 @@ void cs_sim_destroy(cs_sim *s)
     cs_turb_free(&s->turb);
     free(s->rows);
     free(s->lines_log);
+    free(s->node_buf);
     free(s);
+}
+
+static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
+
+/* every number of a logged row is finite (nothing else may reach trajectory.csv) */
+static int row_finite(const cs_sim_row *r)
+{
+    const cs_dyn_sample *d = &r->d;
+    return isfinite(r->t_s) && finite3(d->pos) && finite3(d->vel) && finite3(d->quat) &&
+           isfinite(d->quat[3]) && finite3(d->omega_body) && finite3(d->canopy_pos) &&
+           finite3(d->canopy_axis) && isfinite(d->canopy_radius_m) && isfinite(d->inflation) &&
+           finite3(d->F_canopy) && finite3(d->F_payload) && finite3(d->F_gravity) &&
+           finite3(d->F_added) && isfinite(d->line_tension_N) && finite3(d->spec_force) &&
+           finite3(d->spec_force_body) && isfinite(d->alpha_sp_deg) && finite3(r->wind) &&
+           isfinite(r->rho) && isfinite(r->thrust_N) && isfinite(r->battery_v) &&
+           isfinite(r->battery_A);
+}
+
+static void output_error(cs_sim *s, const char *why)
+{
+    if (s->status == 0 || s->status == -1) {
+        snprintf(s->msg, sizeof s->msg, "at t = %.4f s: %s", s->t, why);
+        s->status = -3;
+    }
+    s->finished = 1;
+}
+
+/* Keep a row in the bounded copy (see cs_sim_rows). 0, or -1 out of memory. */
+static int keep_row(cs_sim *s, const cs_sim_row *row, const double *nodes)
+{
+    size_t idx = s->n_seen++;
+    int on_stride = idx % s->keep_every == 0;
+    if (on_stride && s->n_rows == CS_SIM_ROWS_CAP) { /* halve: keep every other row */
+        size_t k = 0;
+        for (size_t i = 0; i < s->n_rows; i += 2, k++) {
+            s->rows[k] = s->rows[i];
+            if (s->lines_log)
+                memcpy(s->lines_log + k * s->lines_stride, s->lines_log + i * s->lines_stride,
+                       s->lines_stride * sizeof *s->lines_log);
+        }
+        s->n_rows = k;
+        s->keep_every *= 2;
+        on_stride = idx % s->keep_every == 0;
+    }
+    if (s->n_rows + 1 > s->cap_rows) {
+        size_t nc = s->cap_rows ? 2 * s->cap_rows : 1024;
+        if (nc > CS_SIM_ROWS_CAP + 1) nc = CS_SIM_ROWS_CAP + 1;
+        cs_sim_row *r = realloc(s->rows, nc * sizeof *r);
+        if (!r) return -1;
+        s->rows = r;
+        s->cap_rows = nc;
+    }
+    if (nodes) {
+        if (s->lines_cap < s->cap_rows) { /* grow with the row buffer, not every row */
+            double *nlg = realloc(s->lines_log, s->cap_rows * s->lines_stride * sizeof *nlg);
+            if (!nlg) return -1;
+            s->lines_log = nlg;
+            s->lines_cap = s->cap_rows;
+        }
+        memcpy(s->lines_log + s->n_rows * s->lines_stride, nodes,
+               s->lines_stride * sizeof *nodes);
+    }
+    s->rows[s->n_rows] = *row;
+    if (on_stride) {
+        s->n_rows++;
+        s->tail = 0;
+    } else {
+        s->tail = 1;
+    }
+    s->lines_rows = s->n_rows + (size_t)s->tail;
+    return 0;
 }
 
 static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
 {
-    if (!s->o.keep_log) return;
-    if (s->n_rows == s->cap_rows) {
-        size_t nc = s->cap_rows ? 2 * s->cap_rows : 4096;
-        cs_sim_row *r = realloc(s->rows, nc * sizeof *r);
-        if (!r) return;
-        s->rows = r;
-        s->cap_rows = nc;
-    }
+    if (!s->o.keep_log && !s->o.on_row) return;
+    cs_sim_row row;
+    row.t_s = t;
+    row.d = *d;
+    row.phase = s->phase;
+    env_wind(&s->env.e, d->pos, row.wind);
+    row.rho = env_density(&s->env.e, d->pos[2]);
+    row.thrust_N = s->uav.thrust_N;
+    row.battery_v = s->uav.bat.v_term;
+    row.battery_A = s->uav.bat.current_A;
+    if (!row_finite(&row)) return; /* never logged: the guard reports the divergence */
+    const double *nodes = NULL;
     if (s->ops->line_nodes) {
         int ns, nl = s->ops->line_count(s->dyn, &ns);
         size_t stride = (size_t)nl * (ns + 1) * 3;
-        if (s->lines_cap < s->cap_rows) { /* grow with the row buffer, not every row */
-            double *nlg = realloc(s->lines_log, s->cap_rows * stride * sizeof *nlg);
-            if (!nlg) return;
-            s->lines_log = nlg;
-            s->lines_cap = s->cap_rows;
+        if (!s->node_buf) {
+            s->node_buf = malloc(stride * sizeof *s->node_buf);
+            if (!s->node_buf) {
+                output_error(s, "out of memory for the line log");
+                return;
+            }
         }
         s->lines_stride = stride;
-        double *row = s->lines_log + s->n_rows * stride;
-        for (int i = 0; i < nl; i++) s->ops->line_nodes(s->dyn, i, row + (size_t)i * (ns + 1) * 3);
-        s->lines_rows = s->n_rows + 1;
+        for (int i = 0; i < nl; i++)
+            s->ops->line_nodes(s->dyn, i, s->node_buf + (size_t)i * (ns + 1) * 3);
+        for (size_t k = 0; k < stride; k++)
+            if (!isfinite(s->node_buf[k])) return;
+        nodes = s->node_buf;
     }
-    cs_sim_row *r = &s->rows[s->n_rows++];
-    r->t_s = t;
-    r->d = *d;
-    r->phase = s->phase;
-    env_wind(&s->env.e, d->pos, r->wind);
-    r->rho = env_density(&s->env.e, d->pos[2]);
-    r->thrust_N = s->uav.thrust_N;
-    r->battery_v = s->uav.bat.v_term;
-    r->battery_A = s->uav.bat.current_A;
+    if (s->o.on_row && s->o.on_row(s->o.row_ctx, s, &row, nodes, s->lines_stride)) {
+        output_error(s, "cannot write the trajectory");
+        return;
+    }
+    if (s->o.keep_log && keep_row(s, &row, nodes)) output_error(s, "out of memory for the log");
 }
 
-
-static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
 
 /* Divergence guard: 0 fine, -1 with the diagnostic in s->msg. */
 static int guard(cs_sim *s, const cs_dyn_sample *d)
@@ -556,10 +635,10 @@ static int stage_integrate(cs_sim *s)
     s->step++;
     s->t = s->step * s->dt;
     if (!guard(s, &s->st)) return 0;
-    log_row(s, s->t, &s->st);
     s->status = -1;
     s->finished = 1;
-    return -1;
+    log_row(s, s->t, &s->st); /* only a finite state: a runaway, never NaN or infinity */
+    return s->status;
 }
 
 /* Full inflation and the peaks under canopy (after the step). */
@@ -675,6 +754,7 @@ int cs_sim_run(cs_sim *s)
     double w0 = wall_now(), last = w0;
     int shown = 0, r = 0;
     while ((r = cs_sim_step(s)) == 0) {
+        if (cs_stop_requested()) break; /* SIGINT/SIGTERM: the caller removes the outputs */
         if (s->o.on_step) s->o.on_step(s->o.step_ctx, s);
         if (s->o.progress && (s->step & 4095) == 0) {
             double now = wall_now();
@@ -687,7 +767,7 @@ int cs_sim_run(cs_sim *s)
     }
     s->r.wall_s = wall_now() - w0;
     if (shown) s->o.progress("simulating", 1, 1);
-    return r < 0 ? 1 : 0;
+    return r < 0 || s->status ? 1 : 0;
 }
 
 const cs_model *cs_sim_model(const cs_sim *s) { return s->m; }
@@ -697,8 +777,15 @@ int cs_sim_phase(const cs_sim *s) { return s->phase; }
 const char *cs_sim_message(const cs_sim *s) { return s->msg; }
 const cs_sim_row *cs_sim_rows(const cs_sim *s, size_t *n)
 {
-    *n = s->n_rows;
+    *n = s->n_rows + (size_t)s->tail;
     return s->rows;
+}
+size_t cs_sim_rows_logged(const cs_sim *s) { return s->n_seen; }
+int cs_sim_line_count(const cs_sim *s, int *segments)
+{
+    int ns = 0, nl = s->ops->line_count ? s->ops->line_count(s->dyn, &ns) : 0;
+    if (segments) *segments = ns;
+    return nl;
 }
 const cs_sim_event *cs_sim_events(const cs_sim *s, size_t *n)
 {

@@ -57,6 +57,12 @@ typedef struct {
     int stop_at_touchdown;     /* 1 (default): end at touchdown + sim.settle_s */
     /* optional progress callback (frac 0..1), called only for runs longer than a second */
     void (*progress)(const char *what, double frac, int done);
+    /* optional sink of every logged row (NULL: none), called as the run goes, before the row
+     * is kept: line_nodes is the multibody line node row (stride doubles, NULL for models
+     * without lines). Non-zero (a write error): the run stops with status -3. */
+    int (*on_row)(void *ctx, const struct cs_sim *s, const cs_sim_row *row,
+                  const double *line_nodes, size_t stride);
+    void *row_ctx;
     /* optional observer, called by cs_sim_run after every step (NULL: none) */
     void (*on_step)(void *ctx, const struct cs_sim *s);
     void *step_ctx;
@@ -69,7 +75,7 @@ void cs_sim_options_default(cs_sim_options *o);
 cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, size_t errsz);
 void cs_sim_destroy(cs_sim *s);
 /* One fixed step: 0 running, 1 finished, -1 diverged (diagnostic in cs_sim_message),
- * -2 trigger error. */
+ * -2 trigger error, -3 output error (the row sink failed, or no memory for the rows). */
 int cs_sim_step(cs_sim *s);
 /* Step until finished. 0 ok, 1 diverged or trigger error. Measures the loop's wall time. */
 int cs_sim_run(cs_sim *s);
@@ -79,7 +85,16 @@ double cs_sim_time(const cs_sim *s);
 const cs_dyn_sample *cs_sim_state(const cs_sim *s);
 int cs_sim_phase(const cs_sim *s);
 const char *cs_sim_message(const cs_sim *s);
+/* The kept rows, in time order: every logged row while there are at most CS_SIM_ROWS_CAP;
+ * beyond that every 2nd, 4th, ... (halved each time the cap is reached) plus always the
+ * last logged row, so memory does not grow with run length (the full-rate log goes to the
+ * on_row sink). A 60 s run at the default 100 Hz (6,001 rows) is never decimated. */
+#define CS_SIM_ROWS_CAP 8192
 const cs_sim_row *cs_sim_rows(const cs_sim *s, size_t *n);
+/* Logged rows offered to the sink (not kept: see cs_sim_rows). */
+size_t cs_sim_rows_logged(const cs_sim *s);
+/* Lines and segments per line of a model with suspension lines (0 for the others). */
+int cs_sim_line_count(const cs_sim *s, int *segments);
 const cs_sim_event *cs_sim_events(const cs_sim *s, size_t *n);
 /* What a run determined, filled as it goes: event times, the peaks under canopy and the
  * touchdown figures (src/mission turns them into summary.json). NaN: not reached. */
@@ -104,11 +119,12 @@ typedef struct {
 } cs_sim_results;
 
 const cs_sim_results *cs_sim_get_results(const cs_sim *s);
-/* 0 ok, -1 diverged, -2 trigger error (diagnostic in cs_sim_message) */
+/* 0 ok, -1 diverged, -2 trigger error, -3 output error (diagnostic in cs_sim_message) */
 int cs_sim_status(const cs_sim *s);
 /* The options the run was created with. */
 const cs_sim_options *cs_sim_get_options(const cs_sim *s);
 
-/* Multibody runs: the line node log, rows x stride doubles (NULL for other models). */
+/* Multibody runs: the line node log, rows x stride doubles, one row per cs_sim_rows row
+ * (NULL for other models). */
 const double *cs_sim_lines_log(const cs_sim *s, size_t *stride, int *lines, int *segments);
 #endif

@@ -12,6 +12,7 @@
 #include "outdir.h"
 #include "sim.h"
 #include "sim_report.h"
+#include "traj_stream.h"
 
 double cs_wall_now(void)
 {
@@ -50,7 +51,13 @@ int cs_mission_write_summary(const char *dir, const cs_summary *s)
     char path[1300];
     dir_path(dir, "summary.json", path, sizeof path);
     cJSON *j = cs_summary_json(s);
-    int rc = cs_json_write(path, j);
+    int rc = j ? cs_json_write(path, j) : -1;
+    cJSON_Delete(j);
+    if (rc) return -1;
+    /* the wall-clock figures apart, so that summary.json is the same for the same run */
+    dir_path(dir, "timing.json", path, sizeof path);
+    j = cs_summary_timing_json(s);
+    rc = j ? cs_json_write(path, j) : -1;
     cJSON_Delete(j);
     return rc ? -1 : 0;
 }
@@ -91,22 +98,18 @@ static void probe_step(void *vctx, const cs_sim *s)
     if (isnan(*p->alt) && cs_sim_time(s) >= p->t_s - 1e-9) *p->alt = cs_sim_state(s)->pos[2];
 }
 
-/* The 6-DOF mission's files. 0 ok, -1 I/O error. */
-static int write_6dof(const cs_sim *sim, const cs_trigger *fw, const cs_mission_opts *o)
+/* The 6-DOF mission's files after the run (trajectory.csv and lines.csv were streamed
+ * during it). 0 ok, -1 I/O error. */
+static int write_6dof(const cs_sim *sim, const cs_trigger *fw, const cs_mission_opts *o,
+                      cs_traj_stream *ts)
 {
     char p[1300];
-    int io = 0;
     if (o->files & CS_MF_TRAJECTORY) {
-        dir_path(o->out_dir, "trajectory.csv", p, sizeof p);
-        io |= cs_sim_write_trajectory(sim, p);
+        if (cs_traj_stream_commit(ts)) return -1;
         dir_path(o->out_dir, "events.csv", p, sizeof p);
-        io |= cs_sim_write_events(sim, p);
+        if (cs_sim_write_events(sim, p)) return -1;
         dir_path(o->out_dir, "scene.json", p, sizeof p);
-        io |= cs_sim_write_scene(cs_sim_model(sim), p);
-        if (cs_sim_lines_log(sim, NULL, NULL, NULL)) {
-            dir_path(o->out_dir, "lines.csv", p, sizeof p);
-            io |= cs_sim_write_lines(sim, p);
-        }
+        if (cs_sim_write_scene(cs_sim_model(sim), p)) return -1;
     }
     if (o->files & CS_MF_PLOTS) {
         dir_path(o->out_dir, "plots", p, sizeof p);
@@ -114,9 +117,9 @@ static int write_6dof(const cs_sim *sim, const cs_trigger *fw, const cs_mission_
     }
     if (fw && (o->files & CS_MF_FW_EVENTS)) {
         dir_path(o->out_dir, "firmware_events.csv", p, sizeof p);
-        io |= cs_fw_trigger_write_events(fw, p);
+        if (cs_fw_trigger_write_events(fw, p)) return -1;
     }
-    return io ? -1 : 0;
+    return 0;
 }
 
 /* Lumped or multibody 6-DOF, with the timer or the firmware in the loop. */
@@ -138,29 +141,51 @@ static int run_6dof(const cs_model *m, const cs_mission_opts *o, cs_mission_resu
     cs_sim_options_default(&so);
     so.dynamics = o->dynamics;
     so.trigger = have_fw ? &op : NULL;
-    so.keep_log = o->keep_log || (o->out_dir && (o->files & (CS_MF_TRAJECTORY | CS_MF_PLOTS)));
     so.progress = o->progress;
     probe_ctx pc = {o->probe_t_s, &r->probe_alt_m};
     if (!isnan(o->probe_t_s)) {
         so.on_step = probe_step;
         so.step_ctx = &pc;
     }
+    /* trajectory.csv and lines.csv stream to disk as the run goes; the sim keeps only a
+     * bounded copy of the rows for the plots (CS_SIM_ROWS_CAP) */
+    cs_traj_stream ts;
+    memset(&ts, 0, sizeof ts);
+    int stream = o->out_dir && (o->files & CS_MF_TRAJECTORY);
+    if (stream) {
+        so.on_row = cs_traj_stream_row;
+        so.row_ctx = &ts;
+    }
+    so.keep_log = o->keep_log || (o->out_dir && (o->files & CS_MF_PLOTS));
     cs_sim *sim = cs_sim_create(m, &so, err, sizeof err);
     if (!sim) {
         snprintf(r->message, sizeof r->message, "%s", err);
         if (have_fw) cs_fw_trigger_destroy(&fw);
         return 2;
     }
+    int io = 0;
+    if (stream && cs_traj_stream_open(&ts, o->out_dir, cs_sim_line_count(sim, NULL) > 0)) {
+        io = -1;
+        ts.failed = 1; /* the sink refuses every row: the sim stops at its first log */
+    }
     int rc = cs_sim_run(sim);
     cs_sim_fill_summary(sim, &r->summary);
-    int io = o->out_dir ? write_6dof(sim, have_fw ? &fw : NULL, o) : 0;
+    if (cs_sim_status(sim) == -3 || ts.failed) io = -1; /* the output, not the flight, failed */
+    if (io || cs_stop_requested())
+        cs_traj_stream_discard(&ts);
+    else if (o->out_dir)
+        io = write_6dof(sim, have_fw ? &fw : NULL, o, &ts);
     if (have_fw) {
         snprintf(r->fw_trigger, sizeof r->fw_trigger, "%s", cs_fw_trigger(cs_fw_trigger_fw(&fw)));
         r->fw_deploy_cmd_s = cs_fw_trigger_event_time(&fw, "deploy");
     }
     cs_sim_destroy(sim);
     if (have_fw) cs_fw_trigger_destroy(&fw);
-    if (io) return -1;
+    if (io) {
+        snprintf(r->message, sizeof r->message, "cannot write outputs in %s: %s", o->out_dir,
+                 cs_output_error()[0] ? cs_output_error() : "write failed");
+        return -1;
+    }
     return rc ? 1 : 0;
 }
 
@@ -182,9 +207,11 @@ int cs_mission_run(const cs_model *m0, const cs_mission_opts *o, cs_mission_resu
         rc = cs_mission_run_2dof(&m, o, r);
     else
         rc = run_6dof(&m, o, r);
-    if (rc == 2 || rc < 0 || !o->out_dir) return r->rc = rc;
+    if (rc == 2 || rc < 0 || !o->out_dir || cs_stop_requested()) return r->rc = rc;
     if ((o->files & CS_MF_MODEL_INI) && cs_mission_write_model_ini(o->out_dir, &m)) rc = -1;
     if ((o->files & CS_MF_SUMMARY) && cs_mission_write_summary(o->out_dir, s)) rc = -1;
-    if (rc < 0) snprintf(r->message, sizeof r->message, "cannot write outputs in %s", o->out_dir);
+    if (rc < 0)
+        snprintf(r->message, sizeof r->message, "cannot write outputs in %s: %s", o->out_dir,
+                 cs_output_error());
     return r->rc = rc;
 }

@@ -251,7 +251,6 @@ static cJSON *row_json(const cs_scen_row *r, const cs_scen_result *x, int pass)
     cs_json_add_real(o, "full_inflation_altitude_m", x->full_inflation_alt_m);
     cs_json_add_real(o, "peak_opening_force_N", x->peak_force_N);
     cs_json_add_real(o, "sim_time_s", x->sim_time_s);
-    cs_json_add_real(o, "wall_time_s", x->wall_s);
     return o;
 }
 

@@ -9,6 +9,7 @@
 #include "plot.h"
 #include "sim_report.h"
 #include "inflation.h"
+#include "traj_stream.h"
 #include "twodof.h"
 
 #define R2D (180.0 / M_PI)
@@ -34,31 +35,10 @@ int cs_sim_write_trajectory(const cs_sim *s, const char *path)
     char tmp[1400];
     FILE *f = cs_file_open(path, tmp, sizeof tmp);
     if (!f) return -1;
-#define CS_TRAJ(id, sep, name, fmt, value, use) sep name
-    fputs(
-#include "traj_schema.def"
-        "\n", f);
-#undef CS_TRAJ
+    cs_traj_write_header(f);
     size_t n;
     const cs_sim_row *rows = cs_sim_rows(s, &n);
-    for (size_t i = 0; i < n; i++) {
-        const cs_sim_row *row = &rows[i];
-        const cs_dyn_sample *d = &row->d;
-        double ro, pi, ya;
-        euler(d->quat, &ro, &pi, &ya);
-        double sp = sqrt(d->vel[0] * d->vel[0] + d->vel[1] * d->vel[1] + d->vel[2] * d->vel[2]);
-        double sf = sqrt(d->spec_force[0] * d->spec_force[0] + d->spec_force[1] * d->spec_force[1] +
-                         d->spec_force[2] * d->spec_force[2]);
-#define CS_TRAJ(id, sep, name, fmt, value, use) sep fmt
-        fprintf(f,
-#include "traj_schema.def"
-                "\n"
-#undef CS_TRAJ
-#define CS_TRAJ(id, sep, name, fmt, value, use) , value
-#include "traj_schema.def"
-#undef CS_TRAJ
-        );
-    }
+    for (size_t i = 0; i < n; i++) cs_traj_write_row(f, &rows[i]);
     return cs_file_commit(f, tmp, path);
 }
 
@@ -275,7 +255,7 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
     o->wall_time_s = r->wall_s;
     o->real_time_factor = r->wall_s > 0 ? t / r->wall_s : NAN;
     int st = cs_sim_status(s);
-    if (st == -1 || st == -2) {
+    if (st == -1 || st == -2 || st == -3) {
         snprintf(o->status, sizeof o->status, "%s", st == -1 ? "diverged" : "error");
         snprintf(o->message, sizeof o->message, "%s", cs_sim_message(s));
     }

@@ -89,6 +89,9 @@ static void reg_del(char *tab, int n, size_t w, const char *p)
 #define FILE_ADD(p) reg_put(&g_files[0][0], REG_FILES, sizeof g_files[0], (p))
 #define FILE_DEL(p) reg_del(&g_files[0][0], REG_FILES, sizeof g_files[0], (p))
 
+void cs_outdir_register_dir(const char *path) { DIR_ADD(path); }
+void cs_outdir_unregister_dir(const char *path) { DIR_DEL(path); }
+
 int cs_outdir_live_count(void)
 {
     int c = 0;

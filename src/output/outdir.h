@@ -65,6 +65,10 @@ void cs_outdir_set_command(int argc, char **argv);
 void cs_outdir_set_version(const char *version);
 /* Number of registered staging directories and .tmp files still alive (for tests). */
 int cs_outdir_live_count(void);
+/* Another staging directory (e.g. the renderer's frames.tmp-PID) removed by
+ * cs_outdir_cleanup_all / the atexit handler unless unregistered first (after its rename). */
+void cs_outdir_register_dir(const char *path);
+void cs_outdir_unregister_dir(const char *path);
 /* Removes every registered staging directory and .tmp file (the atexit handler). */
 void cs_outdir_cleanup_all(void);
 

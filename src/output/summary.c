@@ -42,7 +42,9 @@ cJSON *cs_summary_json(const cs_summary *s)
     cJSON_AddNumberToObject(o, "seed", (double)s->seed);
     cJSON_AddBoolToObject(o, "deployed", s->deployed);
     cJSON_AddStringToObject(o, "deploy_trigger", s->deploy_trigger);
-#define CS_S_ADD(k) cs_json_add_real(o, #k, s->k);
+#define CS_S_ADD(k)                                                                                \
+    if (strcmp(#k, "wall_time_s") != 0 && strcmp(#k, "real_time_factor") != 0)                    \
+        cs_json_add_real(o, #k, s->k);
     CS_SUMMARY_REALS(CS_S_ADD)
 #undef CS_S_ADD
     cJSON_AddBoolToObject(o, "landed", s->landed);
@@ -63,6 +65,20 @@ cJSON *cs_summary_json(const cs_summary *s)
     return o;
 }
 
+void cs_summary_add_timing(cJSON *o, const cs_summary *s)
+{
+    cs_json_add_real(o, "wall_time_s", s->wall_time_s);
+    cs_json_add_real(o, "real_time_factor", s->real_time_factor);
+}
+
+cJSON *cs_summary_timing_json(const cs_summary *s)
+{
+    cJSON *o = cJSON_CreateObject();
+    cs_json_add_real(o, "sim_time_s", s->sim_time_s);
+    cs_summary_add_timing(o, s);
+    return o;
+}
+
 int cs_json_write(const char *path, const cJSON *doc)
 {
     char tmp[1200];
@@ -70,8 +86,7 @@ int cs_json_write(const char *path, const cJSON *doc)
     if (!f) return -1;
     char *txt = cJSON_Print(doc);
     if (!txt) {
-        fclose(f);
-        remove(tmp);
+        cs_file_discard(f, tmp);
         return -1;
     }
     fputs(txt, f);

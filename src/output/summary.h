@@ -35,8 +35,13 @@ typedef struct {
 
 /* All reals NaN, strings empty, status "ok". */
 void cs_summary_init(cs_summary *s);
-/* Build the JSON object (caller frees with cJSON_Delete). */
+/* Build the summary.json object (caller frees with cJSON_Delete). It carries no timing
+ * (wall_time_s, real_time_factor): two identical runs give byte-identical files. */
 cJSON *cs_summary_json(const cs_summary *s);
+/* The timing keys (wall_time_s, real_time_factor, sim_time_s): timing.json. */
+cJSON *cs_summary_timing_json(const cs_summary *s);
+/* Adds wall_time_s and real_time_factor to a summary object (run --json on stdout). */
+void cs_summary_add_timing(cJSON *o, const cs_summary *s);
 /* FAA Part 107 category an impact energy meets: "category 2", "category 3", "none". */
 const char *cs_faa_category(double energy_J);
 /* Add a real to a JSON object: a number, or null when it is NaN or infinite. */
