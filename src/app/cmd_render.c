@@ -31,7 +31,7 @@ int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera)
     char err[1024] = "";
     int r = cs_render_run_dir(dir, &o, err, sizeof err);
     if (r) fprintf(stderr, "chutesim render: %s\n", err);
-    return r;
+    return r ? cs_stop_exit_code(r) : 0; /* 128 + signal after SIGINT/SIGTERM */
 }
 
 int cs_cmd_render(int argc, char **argv)
@@ -62,5 +62,6 @@ int cs_cmd_render(int argc, char **argv)
         fprintf(stderr, "chutesim render: RUN_DIR missing (usage: chutesim render RUN_DIR)\n");
         return 2;
     }
+    cs_outdir_install_signal_handlers(); /* frames.tmp-PID is removed on a stop */
     return cs_render_dir_cli(c.positional[0], &c, camera);
 }

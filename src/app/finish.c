@@ -1,6 +1,7 @@
 /* The common beginning and ending of run, compare and scenarios: stop handlers and the
  * staging directory; commit it (or remove it on an I/O error or a stop signal), then print
  * the JSON document (--json) or the command's text. */
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -56,6 +57,8 @@ int cs_app_begin(const char *cmd, const cs_cli *c, const char *model_name, const
     /* before the staging directory exists: from here on a signal only sets the flag, polled
      * once per step; the command then removes its staging directory and exits 128 + signal */
     cs_outdir_install_signal_handlers();
+    /* a file-size limit (ulimit -f) is a failed write (EFBIG), not a kill by SIGXFSZ */
+    signal(SIGXFSZ, SIG_IGN);
     int rc = cs_outdir_begin(o, outd, c->force, err, sizeof err);
     if (rc) {
         fprintf(stderr, "chutesim %s: %s\n", cmd, err);

@@ -2,6 +2,7 @@
 #include "scenarios.h"
 
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -282,7 +283,18 @@ typedef struct {
     int fd[64], row[64];
     int running;
     int input_err, io_err;
+    int forwarded; /* the stop signal was forwarded to the workers */
 } pool;
+
+/* After SIGINT/SIGTERM: forward the signal once to the running workers (a SIGTERM to the
+ * parent alone; a terminal's SIGINT has reached them already, and a second one would kill
+ * them at once, which is harmless: the parent removes the whole staging directory). */
+static void forward_stop(pool *p)
+{
+    if (!cs_stop_requested() || p->forwarded) return;
+    p->forwarded = 1;
+    for (int k = 0; k < p->running; k++) kill(p->pid[k], cs_stop_requested());
+}
 
 static void note_code(pool *p, int e)
 {
@@ -329,7 +341,11 @@ static int start_row(pool *p, const cs_model *base, const cs_scen_row *row, int 
 static int collect_row(pool *p, cs_scen_result *res)
 {
     int status;
-    pid_t w = wait(&status);
+    pid_t w;
+    while ((w = waitpid(-1, &status, WNOHANG)) == 0) { /* polled: a stop is forwarded at once */
+        forward_stop(p);
+        usleep(10000);
+    }
     int k = 0;
     while (k < p->running && p->pid[k] != w) k++;
     if (k == p->running) return 0;
@@ -357,7 +373,10 @@ int cs_scen_run_matrix(const cs_model *base, const cs_scen_row *rows, const int 
     int next = 0, done = 0;
     if (progress) progress("scenarios", 0, 0);
     while (done < nsel) {
-        while (p.running < jobs && next < nsel) {
+        /* after SIGINT/SIGTERM: no new row; the running ones are told and collected */
+        forward_stop(&p);
+        if (cs_stop_requested() && !p.running) break;
+        while (p.running < jobs && next < nsel && !cs_stop_requested()) {
             int idx = sel[next++];
             char dir[1400];
             snprintf(dir, sizeof dir, "%s/%s", stage_dir, rows[idx].name);
@@ -366,7 +385,7 @@ int cs_scen_run_matrix(const cs_model *base, const cs_scen_row *rows, const int 
                 if (progress) progress("scenarios", (double)done / nsel, done == nsel);
             }
         }
-        if (!p.running || !collect_row(&p, res)) continue;
+        if (!p.running || !collect_row(&p, res)) continue; /* wait() returns on a signal too */
         done++;
         if (progress) progress("scenarios", (double)done / nsel, done == nsel);
     }

@@ -2,6 +2,7 @@
  * rename, progress bar, optional ffmpeg video. */
 #include "render.h"
 #include "render_internal.h"
+#include "outdir.h"
 
 #include <GL/gl.h>
 #include <GL/osmesa.h>
@@ -524,11 +525,13 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
         cs_set_err(err, errsz, "%s: cannot create: %s", tmpdir, strerror(errno));
         return errno == ENOENT || errno == ENOTDIR ? 2 : 1;
     }
+    cs_outdir_register_dir(tmpdir); /* removed at exit whatever happens (atexit, signals) */
 
     int w = o->width, h = o->height;
     OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL);
     if (!ctx) {
         remove_flat_dir(tmpdir);
+        cs_outdir_unregister_dir(tmpdir);
         cs_set_err(err, errsz, "OSMesaCreateContextExt failed");
         return 1;
     }
@@ -551,6 +554,12 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
     }
     double load_end = now_s(), draw_s = 0, wait_s = 0, last_prog = 0;
     for (int k = 0; k < nframes && !rc; k++) {
+        if (cs_stop_requested()) { /* SIGINT/SIGTERM: stop at this frame, nothing published */
+            cs_set_err(err, errsz, "interrupted by signal %d; no frames written",
+                       cs_stop_requested());
+            rc = 1;
+            break;
+        }
         double tw = now_s();
         int si = acquire_slot(&p);
         double td = now_s();
@@ -589,7 +598,7 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
     double end = now_s();
     if (o->progress) progress(nframes, nframes, end - load_end, 1);
     if (!rc && p.failed) rc = 1;
-    if (p.failed) cs_set_err(err, errsz, "%s", p.err);
+    if (p.failed && !cs_stop_requested()) cs_set_err(err, errsz, "%s", p.err);
     OSMesaDestroyContext(ctx);
     free(tids);
     pool_free(&p, font);
@@ -605,9 +614,12 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
     }
     if (rc) {
         remove_flat_dir(tmpdir);
+        cs_outdir_unregister_dir(tmpdir);
         return rc;
     }
-    if (publish_frames(tmpdir, frames, olddir, err, errsz)) return 1;
+    int pub = publish_frames(tmpdir, frames, olddir, err, errsz);
+    cs_outdir_unregister_dir(tmpdir);
+    if (pub) return 1;
     if (o->video) return make_video(out_dir, video_name, o->fps, err, errsz);
     return 0;
 }
