@@ -15,6 +15,8 @@ cs_test(test_twodof cs_physics)
 cs_test(test_design cs_physics)
 add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh ${CMAKE_BINARY_DIR}/chutesim)
 set_tests_properties(test_cli PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME test_cli_robust COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_robust.sh ${CMAKE_BINARY_DIR}/chutesim)
+set_tests_properties(test_cli_robust PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(dynamics)
 add_subdirectory(firmware)

@@ -75,7 +75,7 @@ expect_rc 0 "run lumped --render" "$CS" run --dynamics lumped --firmware none --
 for f in trajectory.csv events.csv scene.json model.ini; do
   cmp -s "$T/nr/$f" "$T/wr/$f" && ok || bad "$f differs with --render"
 done
-python3 -c 'import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); [d.pop(k) for d in (a,b) for k in ("wall_time_s","real_time_factor")]; assert a==b' "$T/nr/summary.json" "$T/wr/summary.json" && ok || bad "summary differs with --render"
+python3 -c 'import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); [d.pop(k, None) for d in (a,b) for k in ("wall_time_s","real_time_factor")]; assert a==b' "$T/nr/summary.json" "$T/wr/summary.json" && ok || bad "summary differs with --render"
 [ -s "$T/wr/frames/frame_00000.png" ] && ok || bad "no frames with --render"
 
 # every shipped model loads and validates

@@ -171,7 +171,9 @@ static int run_6dof(const cs_model *m, const cs_mission_opts *o, cs_mission_resu
     int rc = cs_sim_run(sim);
     cs_sim_fill_summary(sim, &r->summary);
     if (cs_sim_status(sim) == -3 || ts.failed) io = -1; /* the output, not the flight, failed */
-    if (io || cs_stop_requested())
+    if (ts.failed)
+        cs_traj_stream_commit(&ts); /* fails: removes the .tmp files, records the reason */
+    else if (io || cs_stop_requested())
         cs_traj_stream_discard(&ts);
     else if (o->out_dir)
         io = write_6dof(sim, have_fw ? &fw : NULL, o, &ts);

@@ -1,6 +1,7 @@
 /* trajectory.csv and lines.csv streamed as the run goes: see traj_stream.h. */
 #include "traj_stream.h"
 
+#include <errno.h>
 #include <math.h>
 #include <string.h>
 
@@ -93,13 +94,17 @@ int cs_traj_stream_row(void *ctx, const cs_sim *s, const cs_sim_row *row, const 
         fputc('\n', ts->lines);
     }
     ts->rows++;
-    if (ferror(ts->traj) || (ts->lines && ferror(ts->lines))) ts->failed = 1;
+    if (ferror(ts->traj) || (ts->lines && ferror(ts->lines))) {
+        ts->failed = 1;
+        ts->err_no = errno;
+    }
     return ts->failed ? -1 : 0;
 }
 
 int cs_traj_stream_commit(cs_traj_stream *ts)
 {
     int rc = 0;
+    if (ts->failed) errno = ts->err_no; /* the cause, for cs_file_commit's message */
     if (ts->traj && cs_file_commit(ts->traj, ts->traj_tmp, ts->traj_path)) rc = -1;
     ts->traj = NULL;
     if (ts->lines) {

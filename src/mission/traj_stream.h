@@ -13,6 +13,7 @@ typedef struct {
     char traj_path[1300], traj_tmp[1400], lines_path[1300], lines_tmp[1400];
     int want_lines; /* 1: write lines.csv (models with suspension lines) */
     int failed;     /* a write failed (the reason in cs_output_error() after commit) */
+    int err_no;     /* errno of the first failed write */
     size_t rows;
 } cs_traj_stream;
 

@@ -269,7 +269,7 @@ void cs_file_discard(FILE *f, const char *tmp)
 int cs_file_commit(FILE *f, const char *tmp, const char *path)
 {
     const char *what = NULL;
-    int e = 0;
+    int e = 0, e_in = errno; /* a stream already in error: the caller's errno is its cause */
     if (!f) {
         what = "not open";
         e = EBADF;
@@ -278,7 +278,7 @@ int cs_file_commit(FILE *f, const char *tmp, const char *path)
         e = errno;
     } else if (ferror(f)) {
         what = "write failed";
-        e = EIO;
+        e = e_in == ENOSPC || e_in == EFBIG || e_in == EDQUOT || e_in == EIO ? e_in : EIO;
     } else if (g_fsync && fsync(fileno(f)) != 0 && errno != EINVAL && errno != EROFS) {
         what = "fsync failed";
         e = errno;

@@ -82,7 +82,8 @@ int cs_stop_exit_code(int rc);
 void cs_stop_reset(void);
 
 /* Open PATH.tmp for writing (registered); cs_file_commit checks the stream (fflush, ferror,
- * optional fsync, fclose) and renames it to PATH. 0 ok; -1 error: PATH.tmp removed, nothing
+ * optional fsync, fclose) and renames it to PATH (a stream already in error by an earlier
+ * write: errno at the call, when ENOSPC/EFBIG/EDQUOT, is reported as its cause). 0 ok; -1 error: PATH.tmp removed, nothing
  * at PATH changed, the reason in cs_output_error(). NULL from open: reason likewise. */
 FILE *cs_file_open(const char *path, char *tmp, size_t tmpsz);
 int cs_file_commit(FILE *f, const char *tmp, const char *path);

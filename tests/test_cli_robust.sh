@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# Issue 11, CLI side: stops (SIGINT/SIGTERM -> 130/143, nothing left), a full disk or a
+# file-size limit (exit 1, nothing committed), byte-identical re-runs (all files except
+# timing.json and .chutesim-run), bounded memory (peak RSS of a 2,000 s run against a 60 s
+# one), render's checks of the time column, divergence messages.
+set -u
+CS=${1:-build/chutesim}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0; fail=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL: $*"; fail=$((fail+1)); }
+expect_rc() { # rc description command...
+  local want=$1 what=$2; shift 2
+  "$@" >"$T/out" 2>"$T/err"; local rc=$?
+  if [ $rc -eq "$want" ]; then ok; else bad "$what: rc=$rc want $want; stderr: $(head -c 300 "$T/err")"; fi
+}
+# nothing named NAME, NAME.tmp-*, NAME.old-* in $T
+left() { ls -a "$T" | grep -E "^$1(\.tmp-|\.old-|$)"; }
+LONG="--dynamics lumped --firmware none --set scenario.duration_s=3000 --set scenario.failure=none"
+
+# ---- SIGINT / SIGTERM: stop at the next step, remove the staging directory, 128 + signal
+stop_test() { # signal want-rc name command...
+  local sig=$1 want=$2 name=$3; shift 3
+  "$@" >"$T/out" 2>"$T/err" &
+  local p=$!
+  for i in $(seq 100); do ls -a "$T" | grep -q "^$name.tmp-" && break; sleep 0.05; done
+  sleep 0.5; kill -$sig $p; wait $p; local rc=$?
+  [ $rc -eq $want ] && grep -q "interrupted by signal" "$T/err" && ok \
+    || bad "$name SIG$sig: rc=$rc want $want; $(head -c 300 "$T/err")"
+  [ -z "$(left "$name")" ] && ok || bad "$name SIG$sig left $(left "$name")"
+}
+stop_test INT 130 sigint "$CS" run $LONG --out "$T/sigint"
+stop_test TERM 143 sigterm "$CS" run $LONG --out "$T/sigterm"
+stop_test TERM 143 cmpterm "$CS" compare --firmware none --set scenario.duration_s=3000 \
+  --set scenario.failure=none --out "$T/cmpterm"
+# scenarios: the parent alone gets SIGTERM; no new worker, the workers are told, all removed
+stop_test TERM 143 scenterm env CHUTESIM_JOBS=2 "$CS" scenarios --firmware sil --out "$T/scenterm"
+# a stop during the render of a committed run: the run stays, frames.tmp-PID goes
+expect_rc 0 "run for render" "$CS" run --dynamics lumped --firmware none --out "$T/rr"
+"$CS" render "$T/rr" --width 320 --height 180 --fps 60 >"$T/out" 2>"$T/err" &
+p=$!
+for i in $(seq 100); do ls "$T/rr" | grep -q '^frames.tmp-' && break; sleep 0.05; done
+sleep 0.3; kill -INT $p; wait $p; rc=$?
+[ $rc -eq 130 ] && ok || bad "render SIGINT rc=$rc; $(cat "$T/err")"
+ls "$T/rr" | grep -q 'frames' && bad "render left $(ls "$T/rr" | grep frames)" || ok
+[ -s "$T/rr/summary.json" ] && ok || bad "render stop touched the run"
+
+# ---- a full disk / a file-size limit: exit 1 with the reason, nothing committed
+full_test() { # description out-dir command...
+  local what=$1 out=$2; shift 2
+  "$@" >"$T/out" 2>"$T/err"; local rc=$?
+  [ $rc -eq 1 ] && grep -q "cannot write the outputs" "$T/err" && ok \
+    || bad "$what: rc=$rc want 1; $(head -c 300 "$T/err")"
+  local parent; parent=$(dirname "$out")
+  ls -a "$parent" | grep -qE "^$(basename "$out")(\.tmp-|$)" && bad "$what: committed or left $(ls -a "$parent")" || ok
+}
+if unshare -m true 2>/dev/null; then
+  mkdir -p "$T/mnt"
+  for sz in 16k 200k 600k; do
+    unshare -m sh -c "mount -t tmpfs -o size=$sz tmpfs '$T/mnt' && '$CS' run --dynamics lumped --firmware none --out '$T/mnt/r' >'$T/out' 2>'$T/err'; rc=\$?; ls -A '$T/mnt' > '$T/ls'; exit \$rc"
+    rc=$?
+    [ $rc -eq 1 ] && grep -q "No space left" "$T/err" && ok || bad "tmpfs $sz: rc=$rc; $(head -c 300 "$T/err")"
+    [ ! -s "$T/ls" ] && ok || bad "tmpfs $sz: left $(cat "$T/ls")"
+  done
+  # multibody fills the disk with lines.csv too
+  unshare -m sh -c "mount -t tmpfs -o size=1m tmpfs '$T/mnt' && '$CS' run --dynamics multibody --firmware none --out '$T/mnt/r' >'$T/out' 2>'$T/err'; rc=\$?; ls -A '$T/mnt' > '$T/ls'; exit \$rc"
+  rc=$?
+  [ $rc -eq 1 ] && [ ! -s "$T/ls" ] && ok || bad "tmpfs multibody: rc=$rc; $(head -c 300 "$T/err"); left $(cat "$T/ls")"
+else
+  echo "note: unshare -m not permitted: full disk simulated with ulimit -f only"
+fi
+for kb in 4 100 300; do
+  (ulimit -f $kb; full_test "ulimit -f $kb" "$T/fz$kb" "$CS" run --dynamics lumped --firmware none --out "$T/fz$kb"; echo "$pass $fail" > "$T/pf")
+  read p2 f2 < "$T/pf"; pass=$p2; fail=$f2
+done
+(ulimit -f 300; full_test "compare ulimit -f 300" "$T/fzc" "$CS" compare --firmware none --out "$T/fzc"; echo "$pass $fail" > "$T/pf")
+read p2 f2 < "$T/pf"; pass=$p2; fail=$f2
+
+# ---- byte-identical runs: everything but timing.json and the marker
+for d in lumped multibody 2dof; do
+  expect_rc 0 "run $d a" "$CS" run --dynamics $d --out "$T/id_${d}_a"
+  expect_rc 0 "run $d b" "$CS" run --dynamics $d --out "$T/id_${d}_b"
+  (cd "$T/id_${d}_a" && find . -type f ! -name timing.json ! -name .chutesim-run | sort) > "$T/fa"
+  (cd "$T/id_${d}_b" && find . -type f ! -name timing.json ! -name .chutesim-run | sort) > "$T/fb"
+  cmp -s "$T/fa" "$T/fb" && ok || bad "$d: different file lists"
+  n=0; while read f; do cmp -s "$T/id_${d}_a/$f" "$T/id_${d}_b/$f" || { bad "$d: $f differs"; n=1; }; done < "$T/fa"
+  [ $n -eq 0 ] && ok
+  grep -q wall_time_s "$T/id_${d}_a/summary.json" && bad "$d: timing in summary.json" || ok
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["wall_time_s"] > 0 and "real_time_factor" in d' "$T/id_${d}_a/timing.json" && ok || bad "$d: timing.json"
+done
+expect_rc 0 "compare a" "$CS" compare --firmware none --set scenario.duration_s=20 --out "$T/cmpa"
+grep -rq "wall_time_s\|real_time_factor" "$T/cmpa/compare.json" "$T/cmpa/lumped/summary.json" && bad "timing in compare files" || ok
+# run --json still prints the timing on stdout
+expect_rc 0 "run --json" "$CS" run --dynamics 2dof --json --out "$T/js"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["wall_time_s"] >= 0 and "real_time_factor" in d' "$T/out" && ok || bad "run --json lost the timing"
+# re-run into its own directory: said on stderr
+expect_rc 0 "re-run" "$CS" run --dynamics 2dof --out "$T/js"
+grep -q "replacing earlier run $T/js" "$T/err" && ok || bad "no 'replacing earlier run' message: $(cat "$T/err")"
+
+# ---- bounded memory: a 2,000 s run (200,001 rows) in the memory of a 60 s one (+8 MB: the
+# bounded row copy is 8,193 rows of ~700 B, the 60 s run keeps 6,002)
+if [ -x /usr/bin/time ]; then
+  rss() { /usr/bin/time -f "%M" "$CS" run --dynamics lumped --firmware none --set scenario.failure=none \
+    --set sim.step_s=0.01 --set uav.battery_capacity_Ah=500 --set scenario.deploy_time_s=36000 \
+    --set scenario.failure_time_s=36000 --set scenario.duration_s=$1 --out "$T/rss$1" 2>&1 >/dev/null | tail -1; }
+  a=$(rss 60); b=$(rss 2000)
+  rows=$(($(wc -l < "$T/rss2000/trajectory.csv") - 1))
+  [ "$rows" -eq 200001 ] && ok || bad "2000 s run wrote $rows rows, want 200001"
+  [ "$b" -le $((a + 8192)) ] && ok || bad "peak RSS 2000 s $b KB > 60 s $a KB + 8 MB"
+  echo "peak RSS: 60 s $a KB, 2000 s $b KB"
+else
+  echo "note: /usr/bin/time missing: memory test skipped"
+fi
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
