@@ -19,10 +19,25 @@ static const char *k_usage =
 static void print_run(void *ctx, const char *final_dir)
 {
     const cs_summary *s = ctx;
-    printf("%s %s: landing %.2f m/s, impact %.1f J (%s), peak opening force %.1f N, "
-           "time to ground %.2f s\n",
-           s->model, s->dynamics, s->landing_speed_mps, s->impact_energy_J,
-           cs_faa_category(s->impact_energy_J), s->peak_opening_force_N, s->time_to_ground_s);
+    /* a figure the run did not reach is said in words, never printed as nan */
+    char land[96], force[48], ttg[40];
+    if (s->landed && isfinite(s->landing_speed_mps))
+        snprintf(land, sizeof land, "landing %.2f m/s, impact %.1f J (%s)", s->landing_speed_mps,
+                 s->impact_energy_J, cs_faa_category(s->impact_energy_J));
+    else
+        snprintf(land, sizeof land, "not landed");
+    if (!s->deployed)
+        snprintf(force, sizeof force, "not deployed");
+    else if (isfinite(s->peak_opening_force_N))
+        snprintf(force, sizeof force, "%.1f N", s->peak_opening_force_N);
+    else
+        snprintf(force, sizeof force, "no line stretch");
+    if (isfinite(s->time_to_ground_s))
+        snprintf(ttg, sizeof ttg, "%.2f s", s->time_to_ground_s);
+    else
+        snprintf(ttg, sizeof ttg, "n/a");
+    printf("%s %s: %s, peak opening force %s, time to ground %s\n", s->model, s->dynamics, land,
+           force, ttg);
     if (s->deployed && !isfinite(s->full_inflation_altitude_m) && s->landed)
         printf("WARNING: the canopy was not fully inflated at touchdown (deployed at %.1f m); "
                "see chutesim design for the minimum deployment altitude\n",

@@ -54,7 +54,7 @@ struct cs_sim {
     double t, dt, t_end;
     long step;
     int phase, finished, status; /* status 0 ok, -1 diverged, -2 trigger error */
-    char msg[512];
+    char msg[1024];
     /* events */
     cs_sim_event events[32];
     size_t n_events;
@@ -393,6 +393,112 @@ static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
 }
 
 
+/* The body that diverged, in the words of the model: the lumped model has one rigid body
+ * (the UAV, then the parachute system from line stretch); the multibody model has the
+ * payload (the UAV), the line nodes and the canopy. */
+static void diverged_body(const cs_sim *s, const cs_dyn_sample *d, const char *bad, char *buf,
+                          size_t n)
+{
+    int stretched = s->r.ev_t[CS_EV_LINE_STRETCH] <= s->t;
+    if (!s->ops->line_nodes) {
+        snprintf(buf, n, "%s", stretched ? "parachute system (lumped body)" : "UAV (lumped body)");
+        return;
+    }
+    int payload_bad = !finite3(d->pos) || !finite3(d->vel) || !finite3(d->omega_body) ||
+                      dot3(d->vel, d->vel) > 500 * 500 ||
+                      dot3(d->omega_body, d->omega_body) > 1000 * 1000;
+    if (payload_bad || isnan(s->r.ev_t[CS_EV_PACK_EJECT])) {
+        snprintf(buf, n, "payload (the UAV, multibody)");
+        return;
+    }
+    if (!finite3(d->canopy_pos)) {
+        snprintf(buf, n, "canopy (multibody)");
+        return;
+    }
+    /* the line nodes: the first non-finite one, else the most stretched segment */
+    int ns, nl = s->ops->line_count(s->dyn, &ns);
+    double *xyz = ns > 0 ? malloc(sizeof(double) * 3 * (size_t)(ns + 1)) : NULL;
+    int bl = -1, bk = -1, nonfinite = 0;
+    double worst = 1.5, rest = s->m->parachute_line_length_m / (ns > 0 ? ns : 1);
+    for (int l = 0; xyz && l < nl && !nonfinite; l++) {
+        s->ops->line_nodes(s->dyn, l, xyz);
+        for (int k = 0; k <= ns && !nonfinite; k++)
+            if (!finite3(xyz + 3 * k)) {
+                nonfinite = 1;
+                bl = l;
+                bk = k;
+            }
+        for (int k = 0; !nonfinite && k < ns; k++) {
+            double dd[3] = {xyz[3 * k + 3] - xyz[3 * k], xyz[3 * k + 4] - xyz[3 * k + 1],
+                            xyz[3 * k + 5] - xyz[3 * k + 2]};
+            double st = norm3(dd) / rest;
+            if (st > worst) {
+                worst = st;
+                bl = l;
+                bk = k + 1;
+            }
+        }
+    }
+    free(xyz);
+    (void)bad;
+    if (nonfinite)
+        snprintf(buf, n, "line %d node %d (multibody; non-finite position)", bl, bk);
+    else if (bl >= 0)
+        snprintf(buf, n, "line %d node %d (multibody; its segment stretched to %.3g times %.3g m)",
+                 bl, bk, worst, rest);
+    else
+        snprintf(buf, n, "parachute system (multibody: canopy, %d lines and payload; no line "
+                         "segment stretched beyond 1.5 times its length)", nl);
+}
+
+/* What to check, when the state and the inputs say (empty when nothing is known). */
+static void diverged_cause(const cs_sim *s, const cs_dyn_sample *d, const char *which, char *buf,
+                           size_t n)
+{
+    const cs_model *m = s->m;
+    buf[0] = 0;
+    /* Table 7.1 geometry of the lumped system: the lines run from the inflated skirt (radius
+     * Rp) to the payload cube's upper corners (a / sqrt 2 from the axis) */
+    double Rp = m->parachute_inflated_radius_ratio * m->parachute_diameter_m / 2;
+    double hd = m->uav_payload_side_m / sqrt(2), sg = (Rp - hd) / m->parachute_line_length_m;
+    if (!s->ops->line_nodes && fabs(sg) > 1) {
+        snprintf(buf, n,
+                 "cause: an input out of range, not the step (a smaller sim.step_s does not "
+                 "help): the lines (parachute.line_length_m = %.3g m) cannot reach from the "
+                 "inflated skirt (radius %.3g m) to the payload's corners (uav.payload_side_m = "
+                 "%g m: %.3g m off the axis); need |radius - payload_side_m/sqrt(2)| < "
+                 "line_length_m",
+                 m->parachute_line_length_m, Rp, m->uav_payload_side_m, hd);
+        return;
+    }
+    if (d->fault || !strcmp(which, "none (state itself)")) {
+        static const struct {
+            const char *force, *keys;
+        } k_keys[] = {
+            {"canopy aerodynamics", "parachute.diameter_m, parachute.ct_table, parachute.cn_table, "
+                                    "parachute.inflated_radius_ratio"},
+            {"canopy moment", "parachute.cn_table, parachute.shape_ratio, parachute.diameter_m"},
+            {"payload/airframe aerodynamics", "uav.payload_cd, uav.payload_area_m2, "
+                                              "uav.payload_side_m, uav.wing_area_m2"},
+            {"added mass", "parachute.added_mass, parachute.shape_ratio, parachute.diameter_m"},
+            {"gravity", "env.gravity_mps2"}};
+        const char *keys = NULL;
+        for (size_t i = 0; i < sizeof k_keys / sizeof k_keys[0]; i++)
+            if (d->fault && !strcmp(d->fault, k_keys[i].force)) keys = k_keys[i].keys;
+        if (d->fault)
+            snprintf(buf, n,
+                     "cause: the %s became non-finite from a finite state: an input the model "
+                     "cannot represent, not the step (a smaller sim.step_s does not help); "
+                     "check %s",
+                     d->fault, keys ? keys : "the inputs of that force");
+        return;
+    }
+    /* a finite runaway: the step can be the cause; the mission verifies with half the step */
+    snprintf(buf, n, "check sim.step_s (%g s) and the stiffest inputs (parachute.line_ea_N, "
+                     "parachute.lines_mass_kg, parachute.mass_kg)",
+             m->sim_step_s);
+}
+
 /* Divergence guard: 0 fine, -1 with the diagnostic in s->msg. */
 static int guard(cs_sim *s, const cs_dyn_sample *d)
 {
@@ -430,13 +536,14 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
             which = src[i].name;
         }
     }
-    const char *body = s->r.ev_t[CS_EV_LINE_STRETCH] <= s->t ? "parachute system (lumped body)"
-                                                           : "UAV (lumped body)";
+    char body[160], cause[400];
+    diverged_body(s, d, bad, body, sizeof body);
+    diverged_cause(s, d, which, cause, sizeof cause);
     snprintf(s->msg, sizeof s->msg,
              "diverged at t = %.4f s (%s, phase %s): %s; body: %s; largest force: %s (%.3g N); "
-             "speed %.3g m/s, rate %.3g rad/s, energy %.3g J; try a smaller sim.step_s",
+             "speed %.3g m/s, rate %.3g rad/s, energy %.3g J%s%s",
              s->t, s->o.dynamics, cs_phase_name(s->phase), bad, body, which, big, norm3(d->vel),
-             norm3(d->omega_body), d->energy_J);
+             norm3(d->omega_body), d->energy_J, cause[0] ? "; " : "", cause);
     return -1;
 }
 

@@ -191,6 +191,45 @@ static int run_6dof(const cs_model *m, const cs_mission_opts *o, cs_mission_resu
     return rc ? 1 : 0;
 }
 
+/* A divergence whose cause the sim could not pin on an input: fly the mission again, with no
+ * file, at half the step up to a second past the divergence, and say whether that helps, so
+ * that the advice is true. */
+static _Thread_local int g_verifying;
+
+static void verify_step(const cs_model *m, const cs_mission_opts *o, cs_mission_result *r)
+{
+    cs_summary *s = &r->summary;
+    if (g_verifying || strcmp(s->status, "diverged") != 0 || strstr(s->message, "not the step") ||
+        !strcmp(o->firmware, "pil") || cs_stop_requested() || m->sim_step_s / 2 < 1e-6)
+        return;
+    double t_div = s->sim_time_s;
+    cs_model h = *m;
+    h.sim_step_s = m->sim_step_s / 2;
+    h.scenario_duration_s = fmin(m->scenario_duration_s, t_div + 1.0);
+    cs_mission_opts ho = *o;
+    ho.out_dir = NULL;
+    ho.files = 0;
+    ho.keep_log = 0;
+    ho.progress = NULL;
+    ho.probe_t_s = NAN;
+    cs_mission_result hr;
+    g_verifying = 1;
+    int rc = cs_mission_run(&h, &ho, &hr);
+    g_verifying = 0;
+    if (rc == 2 || cs_stop_requested()) return;
+    size_t l = strlen(s->message);
+    if (strcmp(hr.summary.status, "diverged") != 0)
+        snprintf(s->message + l, sizeof s->message - l,
+                 "; with half the step (sim.step_s = %g s) the run passes t = %.4f s without "
+                 "diverging: use a smaller sim.step_s",
+                 h.sim_step_s, hr.summary.sim_time_s);
+    else
+        snprintf(s->message + l, sizeof s->message - l,
+                 "; with half the step (sim.step_s = %g s) it diverges too, at t = %.4f s: the "
+                 "step is not the cause, check the inputs",
+                 h.sim_step_s, hr.summary.sim_time_s);
+}
+
 int cs_mission_run(const cs_model *m0, const cs_mission_opts *o, cs_mission_result *r)
 {
     cs_model m = *m0;
@@ -209,6 +248,7 @@ int cs_mission_run(const cs_model *m0, const cs_mission_opts *o, cs_mission_resu
         rc = cs_mission_run_2dof(&m, o, r);
     else
         rc = run_6dof(&m, o, r);
+    if (rc == 1) verify_step(&m, o, r);
     if (rc == 2 || rc < 0 || !o->out_dir || cs_stop_requested()) return r->rc = rc;
     if ((o->files & CS_MF_MODEL_INI) && cs_mission_write_model_ini(o->out_dir, &m)) rc = -1;
     if ((o->files & CS_MF_SUMMARY) && cs_mission_write_summary(o->out_dir, s)) rc = -1;

@@ -22,7 +22,7 @@ typedef struct {
 
 typedef struct {
     char model[64], dynamics[16], firmware[8], deploy_trigger[16], status[16], faa_category[32];
-    char message[512];   /* diagnostic when status is "diverged" */
+    char message[1024];  /* diagnostic when status is "diverged" */
     long seed;
     int deployed;        /* 1, 0 */
     int landed;
