@@ -113,5 +113,60 @@ else
   echo "note: /usr/bin/time missing: memory test skipped"
 fi
 
+# ---- render checks the time column before drawing; scene.json / summary.json are optional
+expect_rc 0 "run for render checks" "$CS" run --dynamics lumped --firmware none --set scenario.duration_s=12 --out "$T/rc0"
+last=$(wc -l < "$T/rc0/trajectory.csv")
+edit_t() { # dir value line: copy rc0 and set t_s on that line
+  rm -rf "$1"; cp -r "$T/rc0" "$1"
+  awk -F, -v OFS=, -v v="$2" -v l="$3" 'NR==l{$1=v}1' "$T/rc0/trajectory.csv" > "$1/trajectory.csv"
+}
+RO="--width 160 --height 90 --fps 2"
+edit_t "$T/rc1" 160000 $last
+expect_rc 2 "render t_s=160000" "$CS" render "$T/rc1" $RO
+grep -q "trajectory.csv:$last:1: t_s = 160000 is past the end of the run" "$T/err" && ok || bad "t_s=160000 message: $(cat "$T/err")"
+ls "$T/rc1" | grep -q frames && bad "render t_s=160000 left $(ls "$T/rc1" | grep frames)" || ok
+rm "$T/rc1/summary.json"
+expect_rc 2 "render t_s=160000 without summary" "$CS" render "$T/rc1" $RO
+grep -q "trajectory.csv:$last:1: t_s jumps" "$T/err" && ok || bad "t_s=160000 without summary: $(cat "$T/err")"
+edit_t "$T/rc2" nan 50
+expect_rc 2 "render t_s=nan" "$CS" render "$T/rc2" $RO
+grep -q "trajectory.csv:50:1: t_s = nan is not a finite time" "$T/err" && ok || bad "t_s=nan: $(cat "$T/err")"
+t49=$(awk -F, 'NR==49{print $1}' "$T/rc0/trajectory.csv")
+edit_t "$T/rc3" "$t49" 50
+expect_rc 2 "render repeated t_s" "$CS" render "$T/rc3" $RO
+grep -q "trajectory.csv:50:1: t_s does not increase" "$T/err" && ok || bad "repeated t_s: $(cat "$T/err")"
+edit_t "$T/rc4" 0.001 50
+expect_rc 2 "render t_s backwards" "$CS" render "$T/rc4" $RO
+grep -q "trajectory.csv:50:1: t_s goes backwards" "$T/err" && ok || bad "t_s backwards: $(cat "$T/err")"
+rm -rf "$T/rc5"; cp -r "$T/rc0" "$T/rc5"; rm "$T/rc5/scene.json" "$T/rc5/summary.json"
+expect_rc 0 "render without scene.json, summary.json" "$CS" render "$T/rc5" $RO
+grep -q "warning: .*scene.json missing" "$T/err" && grep -q "warning: .*summary.json missing" "$T/err" && ok || bad "missing-file warnings: $(cat "$T/err")"
+[ -s "$T/rc5/frames/frame_00000.png" ] && ok || bad "no frames without scene/summary"
+# every trajectory.csv chutesim writes has a strictly increasing time column
+for f in "$T"/id_*_a/trajectory.csv "$T/rc0/trajectory.csv"; do
+  awk -F, 'NR>2 && $1+0 <= p+0 {exit 1} NR>1 {p=$1}' "$f" && ok || bad "$f: t_s not strictly increasing"
+done
+
+# ---- divergences: the right body and model, a true cause, no NaN in any file
+expect_rc 1 "lumped payload_side_m=5" "$CS" run --dynamics lumped --firmware none --set uav.payload_side_m=5 --out "$T/dv1"
+grep -q "body: parachute system (lumped body)" "$T/err" && grep -q "uav.payload_side_m = 5" "$T/err" \
+  && grep -q "a smaller sim.step_s does not help" "$T/err" && ok || bad "payload_side_m=5 message: $(cat "$T/err")"
+grep -q "try a smaller sim.step_s" "$T/err" && bad "payload_side_m=5 advises a smaller step" || ok
+grep -qi "nan" "$T/out" && bad "payload_side_m=5 prints nan: $(cat "$T/out")" || ok
+grep -rqiE "(^|,)-?(nan|inf)" "$T/dv1" --include=*.csv && bad "NaN/inf in a CSV of the diverged run" || ok
+# the same at a tenth of the step: the same divergence, the same cause
+expect_rc 1 "lumped payload_side_m=5 step 1e-4" "$CS" run --dynamics lumped --firmware none --set uav.payload_side_m=5 --set sim.step_s=0.0001 --out "$T/dv2"
+grep -q "a smaller sim.step_s does not help" "$T/err" && ok || bad "payload_side_m=5 at 1e-4 s: $(cat "$T/err")"
+# a multibody divergence from too large a step: a multibody body, and the half-step check says so
+expect_rc 1 "multibody step 0.05" "$CS" run --dynamics multibody --firmware none --set sim.step_s=0.05 --out "$T/dv3"
+grep -q "lumped body" "$T/err" && bad "multibody divergence names the lumped body: $(cat "$T/err")" || ok
+grep -qE "body: (line [0-9]+ node [0-9]+|canopy|payload)" "$T/err" && ok || bad "multibody body: $(cat "$T/err")"
+grep -q "with half the step (sim.step_s = 0.025 s) the run passes" "$T/err" && ok || bad "half-step check: $(cat "$T/err")"
+grep -rqiE "(^|,)-?(nan|inf)" "$T/dv3" --include=*.csv && bad "NaN/inf in a multibody CSV" || ok
+# a crash without deployment: "not deployed", never "nan N"
+expect_rc 0 "no deployment" "$CS" run --dynamics lumped --firmware none --set scenario.deploy_time_s=100 --set scenario.failure=motor --out "$T/nd"
+grep -q "peak opening force not deployed" "$T/out" && ok || bad "no-deployment text: $(cat "$T/out")"
+grep -qi nan "$T/out" && bad "no-deployment prints nan" || ok
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -67,9 +67,11 @@ struct cs_sim {
     double *lines_log; /* multibody: per row, lines x (segments + 1) x 3 node coordinates */
     size_t lines_stride, lines_rows, lines_cap;
     double *node_buf;  /* this row's line nodes (lines_stride doubles) */
-    size_t n_seen;     /* rows logged so far */
+    size_t n_seen;     /* rows offered to the bounded copy */
+    size_t n_logged;   /* rows logged (sink and copy) */
     size_t keep_every; /* rows kept: every keep_every-th logged one (+ the last, tail) */
     int tail;          /* rows[n_rows] holds the last logged row, not on the keep stride */
+    long long last_t4; /* time of the last logged row in 1e-4 s (trajectory.csv's %.4f) */
     double next_log;
 };
 
@@ -367,6 +369,10 @@ static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
     row.battery_v = s->uav.bat.v_term;
     row.battery_A = s->uav.bat.current_A;
     if (!row_finite(&row)) return; /* never logged: the guard reports the divergence */
+    /* strictly increasing in the file's resolution: a row that would print the time of the
+     * previous one (a touchdown within 1e-4 s of a logged row) is not logged */
+    long long t4 = llround(t * 1e4);
+    if (s->n_logged > 0 && t4 <= s->last_t4) return;
     const double *nodes = NULL;
     if (s->ops->line_nodes) {
         int ns, nl = s->ops->line_count(s->dyn, &ns);
@@ -385,6 +391,8 @@ static void log_row(cs_sim *s, double t, const cs_dyn_sample *d)
             if (!isfinite(s->node_buf[k])) return;
         nodes = s->node_buf;
     }
+    s->last_t4 = t4;
+    s->n_logged++;
     if (s->o.on_row && s->o.on_row(s->o.row_ctx, s, &row, nodes, s->lines_stride)) {
         output_error(s, "cannot write the trajectory");
         return;
@@ -887,7 +895,7 @@ const cs_sim_row *cs_sim_rows(const cs_sim *s, size_t *n)
     *n = s->n_rows + (size_t)s->tail;
     return s->rows;
 }
-size_t cs_sim_rows_logged(const cs_sim *s) { return s->n_seen; }
+size_t cs_sim_rows_logged(const cs_sim *s) { return s->n_logged; }
 int cs_sim_line_count(const cs_sim *s, int *segments)
 {
     int ns = 0, nl = s->ops->line_count ? s->ops->line_count(s->dyn, &ns) : 0;

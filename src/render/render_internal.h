@@ -46,12 +46,18 @@ typedef struct {
     /* summary.json */
     char model[64], dynamics[32], trigger[32];
     double summary_peak_tension_N; /* < 0 when absent/null */
+    double summary_sim_time_s;     /* NaN when absent: the time column's end is checked
+                                      against it */
     /* lines.csv */
     int lines_n, lines_nodes; /* lines, nodes per line (S+1) */
     int lines_rows;
     double *lines_t; /* lines_rows */
     float *lines_p;  /* lines_rows * lines_n * lines_nodes * 3 */
 } cs_run_data;
+
+/* Longest gap between two rows of trajectory.csv the renderer accepts [s] (chutesim logs at
+ * sim.log_hz >= 1 Hz: a longer gap is an edit or corruption, not a run). */
+#define CS_RENDER_MAX_GAP_S 60
 
 /* Loads RUN_DIR; returns 0, or 2 (input error) / 1 with a message in err. */
 int cs_run_data_load(cs_run_data *rd, const char *dir, char *err, size_t errsz);

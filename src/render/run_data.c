@@ -156,17 +156,44 @@ static int load_trajectory(cs_run_data *rd, const char *path, char *err, size_t 
             }
         }
         if (status) break;
+        /* the time column, before anything is drawn: finite, strictly increasing, within the
+         * run's simulated time (summary.json), no gap a log could not have: it bounds the
+         * frame count */
+        int tk = 0;
+        while (tk < nf && map[tk] != CS_C_T)
+            tk++;
+        double tv = row[CS_C_T], tp = rd->nrows > 0 ? row[CS_C_T - CS_C_COUNT] : NAN;
+        if (!isfinite(tv)) {
+            cs_set_err(err, errsz, "%s:%d:%d: t_s = %s is not a finite time", path, rp->line_no,
+                       rp->cols[tk], rp->fields[tk]);
+            status = 2;
+            break;
+        }
+        if (isfinite(rd->summary_sim_time_s) && tv > rd->summary_sim_time_s + 1e-3) {
+            cs_set_err(err, errsz,
+                       "%s:%d:%d: t_s = %g is past the end of the run (summary.json sim_time_s = "
+                       "%g s)",
+                       path, rp->line_no, rp->cols[tk], tv, rd->summary_sim_time_s);
+            status = 2;
+            break;
+        }
+        if (rd->nrows > 0 && tv - tp > CS_RENDER_MAX_GAP_S) {
+            cs_set_err(err, errsz,
+                       "%s:%d:%d: t_s jumps from %g to %g s (more than %g s between two logged "
+                       "rows: edited or corrupted)",
+                       path, rp->line_no, rp->cols[tk], tp, tv, (double)CS_RENDER_MAX_GAP_S);
+            status = 2;
+            break;
+        }
         if (!finite) {
             fprintf(stderr, "render: %s:%d: non-finite value; rendering the %d rows before it\n",
                     path, rp->line_no, rd->nrows);
             break;
         }
-        if (rd->nrows > 0 && row[CS_C_T] < row[CS_C_T - CS_C_COUNT]) {
-            int k = 0;
-            while (map[k] != CS_C_T)
-                k++;
-            cs_set_err(err, errsz, "%s:%d:%d: t_s goes backwards (%g after %g)", path, rp->line_no,
-                       rp->cols[k], row[CS_C_T], row[CS_C_T - CS_C_COUNT]);
+        if (rd->nrows > 0 && row[CS_C_T] <= row[CS_C_T - CS_C_COUNT]) {
+            cs_set_err(err, errsz, "%s:%d:%d: t_s %s (%g after %g)", path, rp->line_no,
+                       rp->cols[tk], row[CS_C_T] < tp ? "goes backwards" : "does not increase",
+                       row[CS_C_T], row[CS_C_T - CS_C_COUNT]);
             status = 2;
             break;
         }
@@ -408,6 +435,9 @@ static int load_summary(cs_run_data *rd, const char *path, char *err, size_t err
     json_string(j, "model", rd->model, sizeof rd->model);
     json_string(j, "dynamics", rd->dynamics, sizeof rd->dynamics);
     json_string(j, "deploy_trigger", rd->trigger, sizeof rd->trigger);
+    const cJSON *stt = cJSON_GetObjectItemCaseSensitive(j, "sim_time_s");
+    if (stt && cJSON_IsNumber(stt) && isfinite(stt->valuedouble))
+        rd->summary_sim_time_s = stt->valuedouble;
     const cJSON *pk = cJSON_GetObjectItemCaseSensitive(j, "peak_line_tension_N");
     if (pk && cJSON_IsNumber(pk)) rd->summary_peak_tension_N = pk->valuedouble;
     cJSON_Delete(j);
@@ -419,6 +449,7 @@ int cs_run_data_load(cs_run_data *rd, const char *dir, char *err, size_t errsz)
     memset(rd, 0, sizeof *rd);
     rd->scene = (cs_scene_params){16, 2.68, 0.8, 2.19, 1.2, 0.9, 16, 0, 0};
     rd->summary_peak_tension_N = -1;
+    rd->summary_sim_time_s = NAN;
     snprintf(rd->dir, sizeof rd->dir, "%s", dir);
     struct stat st;
     if (stat(dir, &st) != 0) {
@@ -435,14 +466,23 @@ int cs_run_data_load(cs_run_data *rd, const char *dir, char *err, size_t errsz)
         cs_set_err(err, errsz, "%s: missing (a run directory needs trajectory.csv)", path);
         return 2;
     }
-    int rc = load_trajectory(rd, path, err, errsz);
+    /* summary.json first: its sim_time_s bounds the time column */
+    int rc = 0;
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    if (file_exists(path))
+        rc = load_summary(rd, path, err, errsz);
+    else
+        fprintf(stderr, "chutesim render: warning: %s missing: no model name in the HUD, the "
+                        "time column not checked against the run's end\n", path);
+    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    if (!rc) rc = load_trajectory(rd, path, err, errsz);
     if (!rc) {
         snprintf(path, sizeof path, "%s/scene.json", dir);
-        if (file_exists(path)) rc = load_scene(rd, path, err, errsz);
-    }
-    if (!rc) {
-        snprintf(path, sizeof path, "%s/summary.json", dir);
-        if (file_exists(path)) rc = load_summary(rd, path, err, errsz);
+        if (file_exists(path))
+            rc = load_scene(rd, path, err, errsz);
+        else
+            fprintf(stderr, "chutesim render: warning: %s missing: default canopy and airframe "
+                            "sizes\n", path);
     }
     if (!rc) {
         snprintf(path, sizeof path, "%s/lines.csv", dir);
