@@ -153,7 +153,7 @@ grep -q "body: parachute system (lumped body)" "$T/err" && grep -q "uav.payload_
   && grep -q "a smaller sim.step_s does not help" "$T/err" && ok || bad "payload_side_m=5 message: $(cat "$T/err")"
 grep -q "try a smaller sim.step_s" "$T/err" && bad "payload_side_m=5 advises a smaller step" || ok
 grep -qi "nan" "$T/out" && bad "payload_side_m=5 prints nan: $(cat "$T/out")" || ok
-grep -rqiE "(^|,)-?(nan|inf)" "$T/dv1" --include=*.csv && bad "NaN/inf in a CSV of the diverged run" || ok
+grep -rqiE "(^|,)[-+]?(nan|inf|infinity)(,|$)" "$T/dv1" --include=*.csv && bad "NaN/inf in a CSV of the diverged run" || ok
 # the same at a tenth of the step: the same divergence, the same cause
 expect_rc 1 "lumped payload_side_m=5 step 1e-4" "$CS" run --dynamics lumped --firmware none --set uav.payload_side_m=5 --set sim.step_s=0.0001 --out "$T/dv2"
 grep -q "a smaller sim.step_s does not help" "$T/err" && ok || bad "payload_side_m=5 at 1e-4 s: $(cat "$T/err")"
@@ -162,7 +162,7 @@ expect_rc 1 "multibody step 0.05" "$CS" run --dynamics multibody --firmware none
 grep -q "lumped body" "$T/err" && bad "multibody divergence names the lumped body: $(cat "$T/err")" || ok
 grep -qE "body: (line [0-9]+ node [0-9]+|canopy|payload)" "$T/err" && ok || bad "multibody body: $(cat "$T/err")"
 grep -q "with half the step (sim.step_s = 0.025 s) the run passes" "$T/err" && ok || bad "half-step check: $(cat "$T/err")"
-grep -rqiE "(^|,)-?(nan|inf)" "$T/dv3" --include=*.csv && bad "NaN/inf in a multibody CSV" || ok
+grep -rqiE "(^|,)[-+]?(nan|inf|infinity)(,|$)" "$T/dv3" --include=*.csv && bad "NaN/inf in a multibody CSV" || ok
 # a crash without deployment: "not deployed", never "nan N"
 expect_rc 0 "no deployment" "$CS" run --dynamics lumped --firmware none --set scenario.deploy_time_s=100 --set scenario.failure=motor --out "$T/nd"
 grep -q "peak opening force not deployed" "$T/out" && ok || bad "no-deployment text: $(cat "$T/out")"
