@@ -22,27 +22,28 @@ static const char *k_usage =
     "  Exit 0 when the simulation completes, safe or unsafe; 1 if it diverged or its\n"
     "  outputs could not be written; 2 usage or input error.\n";
 
-/* A number for the one-line summary, or `na` when it is undefined (NaN: never reached). */
-static void num_or_na(char *buf, size_t n, const char *fmt, double v, const char *na)
-    __attribute__((format(printf, 3, 0)));
-static void num_or_na(char *buf, size_t n, const char *fmt, double v, const char *na)
-{
-    if (isfinite(v))
-        snprintf(buf, n, fmt, v);
-    else
-        snprintf(buf, n, "%s", na);
-}
-
 static void print_run(void *ctx, const char *final_dir)
 {
     const cs_summary *s = ctx;
-    char land[32], imp[32], pk[32], ttg[32];
-    num_or_na(land, sizeof land, "%.2f m/s", s->landing_speed_mps, "n/a (not landed)");
-    num_or_na(imp, sizeof imp, "%.1f J", s->impact_energy_J, "n/a");
-    num_or_na(pk, sizeof pk, "%.1f N", s->peak_opening_force_N, "n/a (no canopy)");
-    num_or_na(ttg, sizeof ttg, "%.2f s", s->time_to_ground_s, "n/a (not landed)");
-    printf("%s %s: landing %s, impact %s (%s), peak opening force %s, time to ground %s\n",
-           s->model, s->dynamics, land, imp, cs_faa_category(s->impact_energy_J), pk, ttg);
+    /* a figure the run did not reach is said in words, never printed as nan */
+    char land[96], force[48], ttg[40];
+    if (s->landed && isfinite(s->landing_speed_mps))
+        snprintf(land, sizeof land, "landing %.2f m/s, impact %.1f J (%s)", s->landing_speed_mps,
+                 s->impact_energy_J, cs_faa_category(s->impact_energy_J));
+    else
+        snprintf(land, sizeof land, "not landed");
+    if (!s->deployed)
+        snprintf(force, sizeof force, "not deployed");
+    else if (isfinite(s->peak_opening_force_N))
+        snprintf(force, sizeof force, "%.1f N", s->peak_opening_force_N);
+    else
+        snprintf(force, sizeof force, "no line stretch");
+    if (isfinite(s->time_to_ground_s))
+        snprintf(ttg, sizeof ttg, "%.2f s", s->time_to_ground_s);
+    else
+        snprintf(ttg, sizeof ttg, "n/a");
+    printf("%s %s: %s, peak opening force %s, time to ground %s\n", s->model, s->dynamics, land,
+           force, ttg);
     printf("verdict: %s", s->verdict);
     for (int i = 0; i < s->n_verdict_reasons; i++)
         printf("%s%s", i ? "; " : " (", s->verdict_reasons[i]);
@@ -72,7 +73,8 @@ int cs_cmd_run(int argc, char **argv)
         c.firmware = "none";
     }
     cs_outdir o;
-    if (cs_app_begin("run", &c, m.name, c.dynamics, &o)) return 2;
+    int br = cs_app_begin("run", &c, m.name, c.dynamics, &o);
+    if (br) return br;
     cs_mission_opts mo;
     cs_mission_opts_default(&mo);
     mo.dynamics = c.dynamics;
@@ -82,15 +84,19 @@ int cs_cmd_run(int argc, char **argv)
     mo.progress = cs_progress;
     cs_mission_result res;
     int rc = cs_mission_run(&m, &mo, &res);
+    int st = cs_app_stopped("run", &o);
+    if (st) return st;
     if (rc == 2) {
         fprintf(stderr, "chutesim run: %s\n", res.message);
         cs_outdir_abort(&o);
         return 2;
     }
+    /* --json prints summary.json plus the timing (timing.json), which the file leaves out */
     cJSON *j = cs_summary_json(&res.summary);
+    cs_summary_add_timing(j, &res.summary);
     int fin = cs_app_finish("run", &o, rc < 0, j, c.json, print_run, &res.summary);
     cJSON_Delete(j);
-    if (fin) return 1;
+    if (fin) return fin;
     if (c.render) {
         int rr = cs_render_dir_cli(o.final_dir, &c, 0);
         if (rr) return rr;

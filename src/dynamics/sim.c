@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "atmosphere.h"
+#include "outdir.h"
 #include "inflation.h"
 #include "seed.h"
 #include "summary.h"
@@ -53,7 +54,7 @@ struct cs_sim {
     double t, dt, t_end;
     long step;
     int phase, finished, status; /* status 0 ok, -1 diverged, -2 trigger error */
-    char msg[512];
+    char msg[1024];
     /* events */
     cs_sim_event events[32];
     size_t n_events;
@@ -65,6 +66,12 @@ struct cs_sim {
     size_t n_rows, cap_rows;
     double *lines_log; /* multibody: per row, lines x (segments + 1) x 3 node coordinates */
     size_t lines_stride, lines_rows, lines_cap;
+    double *node_buf;  /* this row's line nodes (lines_stride doubles) */
+    size_t n_seen;     /* rows offered to the bounded copy */
+    size_t n_logged;   /* rows logged (sink and copy) */
+    size_t keep_every; /* rows kept: every keep_every-th logged one (+ the last, tail) */
+    int tail;          /* rows[n_rows] holds the last logged row, not on the keep stride */
+    long long last_t4; /* time of the last logged row in 1e-4 s (trajectory.csv's %.4f) */
     double next_log;
     /* the largest loads since the last logged row (the row carries them: the log's peaks
      * are the step-rate peaks of the summary) */
@@ -260,6 +267,7 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     double h0 = o->start_under_canopy ? o->pos[2] : pos[2];
     s->e_limit = mt * (0.5 * (v0 + 300) * (v0 + 300) + g * (h0 + 1000)) + 0.5 * 1e5;
     s->next_log = 0;
+    s->keep_every = 1;
     s->r.peak_F = s->r.peak_T = s->r.peak_a2 = 0;
     s->r.min_axis_z = 1;
     s->r.line_peaks = ops->peak_line_tension != NULL;
@@ -279,6 +287,7 @@ void cs_sim_destroy(cs_sim *s)
     cs_turb_free(&s->turb);
     free(s->rows);
     free(s->lines_log);
+    free(s->node_buf);
     free(s);
 }
 
@@ -318,45 +327,229 @@ static cs_dyn_sample held_sample(cs_sim *s, const cs_dyn_sample *d)
     return x;
 }
 
-static void log_row(cs_sim *s, double t, const cs_dyn_sample *d0)
+static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
+
+/* every number of a logged row is finite (nothing else may reach trajectory.csv) */
+static int row_finite(const cs_sim_row *r)
 {
-    if (!s->o.keep_log) return;
-    cs_dyn_sample dh = held_sample(s, d0);
-    const cs_dyn_sample *d = &dh;
-    if (s->n_rows == s->cap_rows) {
-        size_t nc = s->cap_rows ? 2 * s->cap_rows : 4096;
+    const cs_dyn_sample *d = &r->d;
+    return isfinite(r->t_s) && finite3(d->pos) && finite3(d->vel) && finite3(d->quat) &&
+           isfinite(d->quat[3]) && finite3(d->omega_body) && finite3(d->canopy_pos) &&
+           finite3(d->canopy_axis) && isfinite(d->canopy_radius_m) && isfinite(d->inflation) &&
+           finite3(d->F_canopy) && finite3(d->F_payload) && finite3(d->F_gravity) &&
+           finite3(d->F_added) && isfinite(d->line_tension_N) && finite3(d->spec_force) &&
+           finite3(d->spec_force_body) && isfinite(d->alpha_sp_deg) && finite3(r->wind) &&
+           isfinite(r->rho) && isfinite(r->thrust_N) && isfinite(r->battery_v) &&
+           isfinite(r->battery_A);
+}
+
+static void output_error(cs_sim *s, const char *why)
+{
+    if (s->status == 0 || s->status == -1) {
+        snprintf(s->msg, sizeof s->msg, "at t = %.4f s: %s", s->t, why);
+        s->status = -3;
+    }
+    s->finished = 1;
+}
+
+/* Keep a row in the bounded copy (see cs_sim_rows). 0, or -1 out of memory. */
+static int keep_row(cs_sim *s, const cs_sim_row *row, const double *nodes)
+{
+    size_t idx = s->n_seen++;
+    int on_stride = idx % s->keep_every == 0;
+    if (on_stride && s->n_rows == CS_SIM_ROWS_CAP) { /* halve: keep every other row */
+        size_t k = 0;
+        for (size_t i = 0; i < s->n_rows; i += 2, k++) {
+            s->rows[k] = s->rows[i];
+            if (s->lines_log)
+                memcpy(s->lines_log + k * s->lines_stride, s->lines_log + i * s->lines_stride,
+                       s->lines_stride * sizeof *s->lines_log);
+        }
+        s->n_rows = k;
+        s->keep_every *= 2;
+        on_stride = idx % s->keep_every == 0;
+    }
+    if (s->n_rows + 1 > s->cap_rows) {
+        size_t nc = s->cap_rows ? 2 * s->cap_rows : 1024;
+        if (nc > CS_SIM_ROWS_CAP + 1) nc = CS_SIM_ROWS_CAP + 1;
         cs_sim_row *r = realloc(s->rows, nc * sizeof *r);
-        if (!r) return;
+        if (!r) return -1;
         s->rows = r;
         s->cap_rows = nc;
     }
-    if (s->ops->line_nodes) {
-        int ns, nl = s->ops->line_count(s->dyn, &ns);
-        size_t stride = (size_t)nl * (ns + 1) * 3;
+    if (nodes) {
         if (s->lines_cap < s->cap_rows) { /* grow with the row buffer, not every row */
-            double *nlg = realloc(s->lines_log, s->cap_rows * stride * sizeof *nlg);
-            if (!nlg) return;
+            double *nlg = realloc(s->lines_log, s->cap_rows * s->lines_stride * sizeof *nlg);
+            if (!nlg) return -1;
             s->lines_log = nlg;
             s->lines_cap = s->cap_rows;
         }
-        s->lines_stride = stride;
-        double *row = s->lines_log + s->n_rows * stride;
-        for (int i = 0; i < nl; i++) s->ops->line_nodes(s->dyn, i, row + (size_t)i * (ns + 1) * 3);
-        s->lines_rows = s->n_rows + 1;
+        memcpy(s->lines_log + s->n_rows * s->lines_stride, nodes,
+               s->lines_stride * sizeof *nodes);
     }
-    cs_sim_row *r = &s->rows[s->n_rows++];
-    r->t_s = t;
-    r->d = *d;
-    r->phase = s->phase;
-    env_wind(&s->env.e, d->pos, r->wind);
-    r->rho = env_density(&s->env.e, d->pos[2]);
-    r->thrust_N = s->uav.thrust_N;
-    r->battery_v = s->uav.bat.v_term;
-    r->battery_A = s->uav.bat.current_A;
+    s->rows[s->n_rows] = *row;
+    if (on_stride) {
+        s->n_rows++;
+        s->tail = 0;
+    } else {
+        s->tail = 1;
+    }
+    s->lines_rows = s->n_rows + (size_t)s->tail;
+    return 0;
+}
+
+static void log_row(cs_sim *s, double t, const cs_dyn_sample *d0)
+{
+    if (!s->o.keep_log && !s->o.on_row) return;
+    cs_dyn_sample dh = held_sample(s, d0);
+    const cs_dyn_sample *d = &dh;
+    cs_sim_row row;
+    row.t_s = t;
+    row.d = *d;
+    row.phase = s->phase;
+    env_wind(&s->env.e, d->pos, row.wind);
+    row.rho = env_density(&s->env.e, d->pos[2]);
+    row.thrust_N = s->uav.thrust_N;
+    row.battery_v = s->uav.bat.v_term;
+    row.battery_A = s->uav.bat.current_A;
+    if (!row_finite(&row)) return; /* never logged: the guard reports the divergence */
+    /* strictly increasing in the file's resolution: a row that would print the time of the
+     * previous one (a touchdown within 1e-4 s of a logged row) is not logged */
+    long long t4 = llround(t * 1e4);
+    if (s->n_logged > 0 && t4 <= s->last_t4) return;
+    const double *nodes = NULL;
+    if (s->ops->line_nodes) {
+        int ns, nl = s->ops->line_count(s->dyn, &ns);
+        size_t stride = (size_t)nl * (ns + 1) * 3;
+        if (!s->node_buf) {
+            s->node_buf = malloc(stride * sizeof *s->node_buf);
+            if (!s->node_buf) {
+                output_error(s, "out of memory for the line log");
+                return;
+            }
+        }
+        s->lines_stride = stride;
+        for (int i = 0; i < nl; i++)
+            s->ops->line_nodes(s->dyn, i, s->node_buf + (size_t)i * (ns + 1) * 3);
+        for (size_t k = 0; k < stride; k++)
+            if (!isfinite(s->node_buf[k])) return;
+        nodes = s->node_buf;
+    }
+    s->last_t4 = t4;
+    s->n_logged++;
+    if (s->o.on_row && s->o.on_row(s->o.row_ctx, s, &row, nodes, s->lines_stride)) {
+        output_error(s, "cannot write the trajectory");
+        return;
+    }
+    if (s->o.keep_log && keep_row(s, &row, nodes)) output_error(s, "out of memory for the log");
 }
 
 
-static int finite3(const double a[3]) { return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]); }
+/* The body that diverged, in the words of the model: the lumped model has one rigid body
+ * (the UAV, then the parachute system from line stretch); the multibody model has the
+ * payload (the UAV), the line nodes and the canopy. */
+static void diverged_body(const cs_sim *s, const cs_dyn_sample *d, const char *bad, char *buf,
+                          size_t n)
+{
+    int stretched = s->r.ev_t[CS_EV_LINE_STRETCH] <= s->t;
+    if (!s->ops->line_nodes) {
+        snprintf(buf, n, "%s", stretched ? "parachute system (lumped body)" : "UAV (lumped body)");
+        return;
+    }
+    int payload_bad = !finite3(d->pos) || !finite3(d->vel) || !finite3(d->omega_body) ||
+                      dot3(d->vel, d->vel) > 500 * 500 ||
+                      dot3(d->omega_body, d->omega_body) > 1000 * 1000;
+    if (payload_bad || isnan(s->r.ev_t[CS_EV_PACK_EJECT])) {
+        snprintf(buf, n, "payload (the UAV, multibody)");
+        return;
+    }
+    if (!finite3(d->canopy_pos)) {
+        snprintf(buf, n, "canopy (multibody)");
+        return;
+    }
+    /* the line nodes: the first non-finite one, else the most stretched segment */
+    int ns, nl = s->ops->line_count(s->dyn, &ns);
+    double *xyz = ns > 0 ? malloc(sizeof(double) * 3 * (size_t)(ns + 1)) : NULL;
+    int bl = -1, bk = -1, nonfinite = 0;
+    double worst = 1.5, rest = s->m->parachute_line_length_m / (ns > 0 ? ns : 1);
+    for (int l = 0; xyz && l < nl && !nonfinite; l++) {
+        s->ops->line_nodes(s->dyn, l, xyz);
+        for (int k = 0; k <= ns && !nonfinite; k++)
+            if (!finite3(xyz + 3 * k)) {
+                nonfinite = 1;
+                bl = l;
+                bk = k;
+            }
+        for (int k = 0; !nonfinite && k < ns; k++) {
+            double dd[3] = {xyz[3 * k + 3] - xyz[3 * k], xyz[3 * k + 4] - xyz[3 * k + 1],
+                            xyz[3 * k + 5] - xyz[3 * k + 2]};
+            double st = norm3(dd) / rest;
+            if (st > worst) {
+                worst = st;
+                bl = l;
+                bk = k + 1;
+            }
+        }
+    }
+    free(xyz);
+    (void)bad;
+    if (nonfinite)
+        snprintf(buf, n, "line %d node %d (multibody; non-finite position)", bl, bk);
+    else if (bl >= 0)
+        snprintf(buf, n, "line %d node %d (multibody; its segment stretched to %.3g times %.3g m)",
+                 bl, bk, worst, rest);
+    else
+        snprintf(buf, n, "parachute system (multibody: canopy, %d lines and payload; no line "
+                         "segment stretched beyond 1.5 times its length)", nl);
+}
+
+/* What to check, when the state and the inputs say (empty when nothing is known). */
+static void diverged_cause(const cs_sim *s, const cs_dyn_sample *d, const char *which, char *buf,
+                           size_t n)
+{
+    const cs_model *m = s->m;
+    buf[0] = 0;
+    /* Table 7.1 geometry of the lumped system: the lines run from the inflated skirt (radius
+     * Rp) to the payload cube's upper corners (a / sqrt 2 from the axis) */
+    double Rp = m->parachute_inflated_radius_ratio * m->parachute_diameter_m / 2;
+    double hd = m->uav_payload_side_m / sqrt(2), sg = (Rp - hd) / m->parachute_line_length_m;
+    if (!s->ops->line_nodes && fabs(sg) > 1) {
+        snprintf(buf, n,
+                 "cause: an input out of range, not the step (a smaller sim.step_s does not "
+                 "help): the lines (parachute.line_length_m = %.3g m) cannot reach from the "
+                 "inflated skirt (radius %.3g m) to the payload's corners (uav.payload_side_m = "
+                 "%g m: %.3g m off the axis); need |radius - payload_side_m/sqrt(2)| < "
+                 "line_length_m",
+                 m->parachute_line_length_m, Rp, m->uav_payload_side_m, hd);
+        return;
+    }
+    if (d->fault || !strcmp(which, "none (state itself)")) {
+        static const struct {
+            const char *force, *keys;
+        } k_keys[] = {
+            {"canopy aerodynamics", "parachute.diameter_m, parachute.ct_table, parachute.cn_table, "
+                                    "parachute.inflated_radius_ratio"},
+            {"canopy moment", "parachute.cn_table, parachute.shape_ratio, parachute.diameter_m"},
+            {"payload/airframe aerodynamics", "uav.payload_cd, uav.payload_area_m2, "
+                                              "uav.payload_side_m, uav.wing_area_m2"},
+            {"added mass", "parachute.added_mass, parachute.shape_ratio, parachute.diameter_m"},
+            {"gravity", "env.gravity_mps2"}};
+        const char *keys = NULL;
+        for (size_t i = 0; i < sizeof k_keys / sizeof k_keys[0]; i++)
+            if (d->fault && !strcmp(d->fault, k_keys[i].force)) keys = k_keys[i].keys;
+        if (d->fault)
+            snprintf(buf, n,
+                     "cause: the %s became non-finite from a finite state: an input the model "
+                     "cannot represent, not the step (a smaller sim.step_s does not help); "
+                     "check %s",
+                     d->fault, keys ? keys : "the inputs of that force");
+        return;
+    }
+    /* a finite runaway: the step can be the cause; the mission verifies with half the step */
+    snprintf(buf, n, "check sim.step_s (%g s) and the stiffest inputs (parachute.line_ea_N, "
+                     "parachute.lines_mass_kg, parachute.mass_kg)",
+             m->sim_step_s);
+}
 
 /* Divergence guard: 0 fine, -1 with the diagnostic in s->msg. */
 static int guard(cs_sim *s, const cs_dyn_sample *d)
@@ -395,28 +588,14 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
             which = src[i].name;
         }
     }
-    int mb = s->o.dynamics && !strcmp(s->o.dynamics, "multibody");
-    const char *body = s->r.ev_t[CS_EV_LINE_STRETCH] <= s->t
-                           ? (mb ? "parachute system (multibody: canopy, line nodes, payload)"
-                                 : "parachute system (lumped body)")
-                           : (mb ? "UAV (multibody payload body)" : "UAV (lumped body)");
-    /* a step-size problem grows; a force law that returns NaN/inf does so at any step */
-    const char *advice = d->fault || big != big || isinf(big)
-                             ? "a force law gave a non-finite value: check the model's geometry "
-                               "and coefficients (a smaller sim.step_s will not help)"
-                             : "try a smaller sim.step_s (if it diverges at the same time, the "
-                               "model itself is unstable: check the canopy tables and "
-                               "coefficients)";
-    char force[48];
-    if (isfinite(big))
-        snprintf(force, sizeof force, "%.3g N", big);
-    else
-        snprintf(force, sizeof force, "non-finite");
+    char body[160], cause[400];
+    diverged_body(s, d, bad, body, sizeof body);
+    diverged_cause(s, d, which, cause, sizeof cause);
     snprintf(s->msg, sizeof s->msg,
-             "diverged at t = %.4f s (%s, phase %s): %s; body: %s; largest force: %s (%s); "
-             "speed %.3g m/s, rate %.3g rad/s, energy %.3g J; %s",
-             s->t, s->o.dynamics, cs_phase_name(s->phase), bad, body, which, force, norm3(d->vel),
-             norm3(d->omega_body), d->energy_J, advice);
+             "diverged at t = %.4f s (%s, phase %s): %s; body: %s; largest force: %s (%.3g N); "
+             "speed %.3g m/s, rate %.3g rad/s, energy %.3g J%s%s",
+             s->t, s->o.dynamics, cs_phase_name(s->phase), bad, body, which, big, norm3(d->vel),
+             norm3(d->omega_body), d->energy_J, cause[0] ? "; " : "", cause);
     return -1;
 }
 
@@ -615,10 +794,10 @@ static int stage_integrate(cs_sim *s)
     s->step++;
     s->t = s->step * s->dt;
     if (!guard(s, &s->st)) return 0;
-    log_row(s, s->t, &s->st);
     s->status = -1;
     s->finished = 1;
-    return -1;
+    log_row(s, s->t, &s->st); /* only a finite state: a runaway, never NaN or infinity */
+    return s->status;
 }
 
 /* Full inflation and the peaks under canopy (after the step). */
@@ -735,6 +914,7 @@ int cs_sim_run(cs_sim *s)
     double w0 = wall_now(), last = w0;
     int shown = 0, r = 0;
     while ((r = cs_sim_step(s)) == 0) {
+        if (cs_stop_requested()) break; /* SIGINT/SIGTERM: the caller removes the outputs */
         if (s->o.on_step) s->o.on_step(s->o.step_ctx, s);
         if (s->o.progress && (s->step & 4095) == 0) {
             double now = wall_now();
@@ -747,7 +927,7 @@ int cs_sim_run(cs_sim *s)
     }
     s->r.wall_s = wall_now() - w0;
     if (shown) s->o.progress("simulating", 1, 1);
-    return r < 0 ? 1 : 0;
+    return r < 0 || s->status ? 1 : 0;
 }
 
 const cs_model *cs_sim_model(const cs_sim *s) { return s->m; }
@@ -757,8 +937,15 @@ int cs_sim_phase(const cs_sim *s) { return s->phase; }
 const char *cs_sim_message(const cs_sim *s) { return s->msg; }
 const cs_sim_row *cs_sim_rows(const cs_sim *s, size_t *n)
 {
-    *n = s->n_rows;
+    *n = s->n_rows + (size_t)s->tail;
     return s->rows;
+}
+size_t cs_sim_rows_logged(const cs_sim *s) { return s->n_logged; }
+int cs_sim_line_count(const cs_sim *s, int *segments)
+{
+    int ns = 0, nl = s->ops->line_count ? s->ops->line_count(s->dyn, &ns) : 0;
+    if (segments) *segments = ns;
+    return nl;
 }
 const cs_sim_event *cs_sim_events(const cs_sim *s, size_t *n)
 {

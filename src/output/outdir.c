@@ -89,6 +89,9 @@ static void reg_del(char *tab, int n, size_t w, const char *p)
 #define FILE_ADD(p) reg_put(&g_files[0][0], REG_FILES, sizeof g_files[0], (p))
 #define FILE_DEL(p) reg_del(&g_files[0][0], REG_FILES, sizeof g_files[0], (p))
 
+void cs_outdir_register_dir(const char *path) { DIR_ADD(path); }
+void cs_outdir_unregister_dir(const char *path) { DIR_DEL(path); }
+
 int cs_outdir_live_count(void)
 {
     int c = 0;
@@ -266,7 +269,7 @@ void cs_file_discard(FILE *f, const char *tmp)
 int cs_file_commit(FILE *f, const char *tmp, const char *path)
 {
     const char *what = NULL;
-    int e = 0;
+    int e = 0, e_in = errno; /* a stream already in error: the caller's errno is its cause */
     if (!f) {
         what = "not open";
         e = EBADF;
@@ -275,7 +278,7 @@ int cs_file_commit(FILE *f, const char *tmp, const char *path)
         e = errno;
     } else if (ferror(f)) {
         what = "write failed";
-        e = EIO;
+        e = e_in == ENOSPC || e_in == EFBIG || e_in == EDQUOT || e_in == EIO ? e_in : EIO;
     } else if (g_fsync && fsync(fileno(f)) != 0 && errno != EINVAL && errno != EROFS) {
         what = "fsync failed";
         e = errno;

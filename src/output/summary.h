@@ -22,7 +22,7 @@ typedef struct {
 
 typedef struct {
     char model[64], dynamics[16], firmware[8], deploy_trigger[16], status[16], faa_category[32];
-    char message[512];   /* diagnostic when status is "diverged" */
+    char message[1024];  /* diagnostic when status is "diverged" */
     long seed;
     int deployed;        /* 1, 0 */
     int landed;
@@ -41,8 +41,13 @@ typedef struct {
 
 /* All reals NaN, strings empty, status "ok". */
 void cs_summary_init(cs_summary *s);
-/* Build the JSON object (caller frees with cJSON_Delete). */
+/* Build the summary.json object (caller frees with cJSON_Delete). It carries no timing
+ * (wall_time_s, real_time_factor): two identical runs give byte-identical files. */
 cJSON *cs_summary_json(const cs_summary *s);
+/* The timing keys (wall_time_s, real_time_factor, sim_time_s): timing.json. */
+cJSON *cs_summary_timing_json(const cs_summary *s);
+/* Adds wall_time_s and real_time_factor to a summary object (run --json on stdout). */
+void cs_summary_add_timing(cJSON *o, const cs_summary *s);
 /* FAA Part 107 category an impact energy meets: "category 2", "category 3", "none". */
 const char *cs_faa_category(double energy_J);
 /* Add a real to a JSON object: a number, or null when it is NaN or infinite. */

@@ -1,0 +1,172 @@
+#!/usr/bin/env bash
+# Issue 11, CLI side: stops (SIGINT/SIGTERM -> 130/143, nothing left), a full disk or a
+# file-size limit (exit 1, nothing committed), byte-identical re-runs (all files except
+# timing.json and .chutesim-run), bounded memory (peak RSS of a 2,000 s run against a 60 s
+# one), render's checks of the time column, divergence messages.
+set -u
+CS=${1:-build/chutesim}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0; fail=0
+ok() { pass=$((pass+1)); }
+bad() { echo "FAIL: $*"; fail=$((fail+1)); }
+expect_rc() { # rc description command...
+  local want=$1 what=$2; shift 2
+  "$@" >"$T/out" 2>"$T/err"; local rc=$?
+  if [ $rc -eq "$want" ]; then ok; else bad "$what: rc=$rc want $want; stderr: $(head -c 300 "$T/err")"; fi
+}
+# nothing named NAME, NAME.tmp-*, NAME.old-* in $T
+left() { ls -a "$T" | grep -E "^$1(\.tmp-|\.old-|$)"; }
+LONG="--dynamics lumped --firmware none --set scenario.duration_s=3000 --set scenario.failure=none"
+
+# ---- SIGINT / SIGTERM: stop at the next step, remove the staging directory, 128 + signal
+stop_test() { # signal want-rc name command...
+  local sig=$1 want=$2 name=$3; shift 3
+  "$@" >"$T/out" 2>"$T/err" &
+  local p=$!
+  for i in $(seq 100); do ls -a "$T" | grep -q "^$name.tmp-" && break; sleep 0.05; done
+  sleep 0.5; kill -$sig $p; wait $p; local rc=$?
+  [ $rc -eq $want ] && grep -q "interrupted by signal" "$T/err" && ok \
+    || bad "$name SIG$sig: rc=$rc want $want; $(head -c 300 "$T/err")"
+  [ -z "$(left "$name")" ] && ok || bad "$name SIG$sig left $(left "$name")"
+}
+stop_test INT 130 sigint "$CS" run $LONG --out "$T/sigint"
+stop_test TERM 143 sigterm "$CS" run $LONG --out "$T/sigterm"
+stop_test TERM 143 cmpterm "$CS" compare --firmware none --set scenario.duration_s=3000 \
+  --set scenario.failure=none --out "$T/cmpterm"
+# scenarios: the parent alone gets SIGTERM; no new worker, the workers are told, all removed
+stop_test TERM 143 scenterm env CHUTESIM_JOBS=2 "$CS" scenarios --firmware sil --out "$T/scenterm"
+# a stop during the render of a committed run: the run stays, frames.tmp-PID goes
+expect_rc 0 "run for render" "$CS" run --dynamics lumped --firmware none --out "$T/rr"
+"$CS" render "$T/rr" --width 320 --height 180 --fps 60 >"$T/out" 2>"$T/err" &
+p=$!
+for i in $(seq 100); do ls "$T/rr" | grep -q '^frames.tmp-' && break; sleep 0.05; done
+sleep 0.3; kill -INT $p; wait $p; rc=$?
+[ $rc -eq 130 ] && ok || bad "render SIGINT rc=$rc; $(cat "$T/err")"
+ls "$T/rr" | grep -q 'frames' && bad "render left $(ls "$T/rr" | grep frames)" || ok
+[ -s "$T/rr/summary.json" ] && ok || bad "render stop touched the run"
+
+# ---- a full disk / a file-size limit: exit 1 with the reason, nothing committed
+full_test() { # description out-dir command...
+  local what=$1 out=$2; shift 2
+  "$@" >"$T/out" 2>"$T/err"; local rc=$?
+  [ $rc -eq 1 ] && grep -q "cannot write the outputs" "$T/err" && ok \
+    || bad "$what: rc=$rc want 1; $(head -c 300 "$T/err")"
+  local parent; parent=$(dirname "$out")
+  ls -a "$parent" | grep -qE "^$(basename "$out")(\.tmp-|$)" && bad "$what: committed or left $(ls -a "$parent")" || ok
+}
+if unshare -m true 2>/dev/null; then
+  mkdir -p "$T/mnt"
+  for sz in 16k 200k 600k; do
+    unshare -m sh -c "mount -t tmpfs -o size=$sz tmpfs '$T/mnt' && '$CS' run --dynamics lumped --firmware none --out '$T/mnt/r' >'$T/out' 2>'$T/err'; rc=\$?; ls -A '$T/mnt' > '$T/ls'; exit \$rc"
+    rc=$?
+    [ $rc -eq 1 ] && grep -q "No space left" "$T/err" && ok || bad "tmpfs $sz: rc=$rc; $(head -c 300 "$T/err")"
+    [ ! -s "$T/ls" ] && ok || bad "tmpfs $sz: left $(cat "$T/ls")"
+  done
+  # multibody fills the disk with lines.csv too
+  unshare -m sh -c "mount -t tmpfs -o size=1m tmpfs '$T/mnt' && '$CS' run --dynamics multibody --firmware none --out '$T/mnt/r' >'$T/out' 2>'$T/err'; rc=\$?; ls -A '$T/mnt' > '$T/ls'; exit \$rc"
+  rc=$?
+  [ $rc -eq 1 ] && [ ! -s "$T/ls" ] && ok || bad "tmpfs multibody: rc=$rc; $(head -c 300 "$T/err"); left $(cat "$T/ls")"
+else
+  echo "note: unshare -m not permitted: full disk simulated with ulimit -f only"
+fi
+for kb in 4 100 300; do
+  (ulimit -f $kb; full_test "ulimit -f $kb" "$T/fz$kb" "$CS" run --dynamics lumped --firmware none --out "$T/fz$kb"; echo "$pass $fail" > "$T/pf")
+  read p2 f2 < "$T/pf"; pass=$p2; fail=$f2
+done
+(ulimit -f 300; full_test "compare ulimit -f 300" "$T/fzc" "$CS" compare --firmware none --out "$T/fzc"; echo "$pass $fail" > "$T/pf")
+read p2 f2 < "$T/pf"; pass=$p2; fail=$f2
+
+# ---- byte-identical runs: everything but timing.json and the marker
+for d in lumped multibody 2dof; do
+  expect_rc 0 "run $d a" "$CS" run --dynamics $d --out "$T/id_${d}_a"
+  expect_rc 0 "run $d b" "$CS" run --dynamics $d --out "$T/id_${d}_b"
+  (cd "$T/id_${d}_a" && find . -type f ! -name timing.json ! -name .chutesim-run | sort) > "$T/fa"
+  (cd "$T/id_${d}_b" && find . -type f ! -name timing.json ! -name .chutesim-run | sort) > "$T/fb"
+  cmp -s "$T/fa" "$T/fb" && ok || bad "$d: different file lists"
+  n=0; while read f; do cmp -s "$T/id_${d}_a/$f" "$T/id_${d}_b/$f" || { bad "$d: $f differs"; n=1; }; done < "$T/fa"
+  [ $n -eq 0 ] && ok
+  grep -q wall_time_s "$T/id_${d}_a/summary.json" && bad "$d: timing in summary.json" || ok
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["wall_time_s"] > 0 and "real_time_factor" in d' "$T/id_${d}_a/timing.json" && ok || bad "$d: timing.json"
+done
+expect_rc 0 "compare a" "$CS" compare --firmware none --set scenario.duration_s=20 --out "$T/cmpa"
+grep -rq "wall_time_s\|real_time_factor" "$T/cmpa/compare.json" "$T/cmpa/lumped/summary.json" && bad "timing in compare files" || ok
+# run --json still prints the timing on stdout
+expect_rc 0 "run --json" "$CS" run --dynamics 2dof --json --out "$T/js"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["wall_time_s"] >= 0 and "real_time_factor" in d' "$T/out" && ok || bad "run --json lost the timing"
+# re-run into its own directory: said on stderr
+expect_rc 0 "re-run" "$CS" run --dynamics 2dof --out "$T/js"
+grep -q "replacing earlier run $T/js" "$T/err" && ok || bad "no 'replacing earlier run' message: $(cat "$T/err")"
+
+# ---- bounded memory: a 2,000 s run (200,001 rows) in the memory of a 60 s one (+8 MB: the
+# bounded row copy is 8,193 rows of ~700 B, the 60 s run keeps 6,002)
+if [ -x /usr/bin/time ]; then
+  rss() { /usr/bin/time -f "%M" "$CS" run --dynamics lumped --firmware none --set scenario.failure=none \
+    --set sim.step_s=0.01 --set uav.battery_capacity_Ah=500 --set scenario.deploy_time_s=36000 \
+    --set scenario.failure_time_s=36000 --set scenario.duration_s=$1 --out "$T/rss$1" 2>&1 >/dev/null | tail -1; }
+  a=$(rss 60); b=$(rss 2000)
+  rows=$(($(wc -l < "$T/rss2000/trajectory.csv") - 1))
+  [ "$rows" -eq 200001 ] && ok || bad "2000 s run wrote $rows rows, want 200001"
+  [ "$b" -le $((a + 8192)) ] && ok || bad "peak RSS 2000 s $b KB > 60 s $a KB + 8 MB"
+  echo "peak RSS: 60 s $a KB, 2000 s $b KB"
+else
+  echo "note: /usr/bin/time missing: memory test skipped"
+fi
+
+# ---- render checks the time column before drawing; scene.json / summary.json are optional
+expect_rc 0 "run for render checks" "$CS" run --dynamics lumped --firmware none --set scenario.duration_s=12 --out "$T/rc0"
+last=$(wc -l < "$T/rc0/trajectory.csv")
+edit_t() { # dir value line: copy rc0 and set t_s on that line
+  rm -rf "$1"; cp -r "$T/rc0" "$1"
+  awk -F, -v OFS=, -v v="$2" -v l="$3" 'NR==l{$1=v}1' "$T/rc0/trajectory.csv" > "$1/trajectory.csv"
+}
+RO="--width 160 --height 90 --fps 2"
+edit_t "$T/rc1" 160000 $last
+expect_rc 2 "render t_s=160000" "$CS" render "$T/rc1" $RO
+grep -q "trajectory.csv:$last:1: t_s = 160000 is past the end of the run" "$T/err" && ok || bad "t_s=160000 message: $(cat "$T/err")"
+ls "$T/rc1" | grep -q frames && bad "render t_s=160000 left $(ls "$T/rc1" | grep frames)" || ok
+rm "$T/rc1/summary.json"
+expect_rc 2 "render t_s=160000 without summary" "$CS" render "$T/rc1" $RO
+grep -q "trajectory.csv:$last:1: t_s jumps" "$T/err" && ok || bad "t_s=160000 without summary: $(cat "$T/err")"
+edit_t "$T/rc2" nan 50
+expect_rc 2 "render t_s=nan" "$CS" render "$T/rc2" $RO
+grep -q "trajectory.csv:50:1: t_s = nan is not a finite time" "$T/err" && ok || bad "t_s=nan: $(cat "$T/err")"
+t49=$(awk -F, 'NR==49{print $1}' "$T/rc0/trajectory.csv")
+edit_t "$T/rc3" "$t49" 50
+expect_rc 2 "render repeated t_s" "$CS" render "$T/rc3" $RO
+grep -q "trajectory.csv:50:1: t_s does not increase" "$T/err" && ok || bad "repeated t_s: $(cat "$T/err")"
+edit_t "$T/rc4" 0.001 50
+expect_rc 2 "render t_s backwards" "$CS" render "$T/rc4" $RO
+grep -q "trajectory.csv:50:1: t_s goes backwards" "$T/err" && ok || bad "t_s backwards: $(cat "$T/err")"
+rm -rf "$T/rc5"; cp -r "$T/rc0" "$T/rc5"; rm "$T/rc5/scene.json" "$T/rc5/summary.json"
+expect_rc 0 "render without scene.json, summary.json" "$CS" render "$T/rc5" $RO
+grep -q "warning: .*scene.json missing" "$T/err" && grep -q "warning: .*summary.json missing" "$T/err" && ok || bad "missing-file warnings: $(cat "$T/err")"
+[ -s "$T/rc5/frames/frame_00000.png" ] && ok || bad "no frames without scene/summary"
+# every trajectory.csv chutesim writes has a strictly increasing time column
+for f in "$T"/id_*_a/trajectory.csv "$T/rc0/trajectory.csv"; do
+  awk -F, 'NR>2 && $1+0 <= p+0 {exit 1} NR>1 {p=$1}' "$f" && ok || bad "$f: t_s not strictly increasing"
+done
+
+# ---- divergences: the right body and model, a true cause, no NaN in any file
+expect_rc 1 "lumped payload_side_m=5" "$CS" run --dynamics lumped --firmware none --set uav.payload_side_m=5 --out "$T/dv1"
+grep -q "body: parachute system (lumped body)" "$T/err" && grep -q "uav.payload_side_m = 5" "$T/err" \
+  && grep -q "a smaller sim.step_s does not help" "$T/err" && ok || bad "payload_side_m=5 message: $(cat "$T/err")"
+grep -q "try a smaller sim.step_s" "$T/err" && bad "payload_side_m=5 advises a smaller step" || ok
+grep -qi "nan" "$T/out" && bad "payload_side_m=5 prints nan: $(cat "$T/out")" || ok
+grep -rqiE "(^|,)[-+]?(nan|inf|infinity)(,|$)" "$T/dv1" --include=*.csv && bad "NaN/inf in a CSV of the diverged run" || ok
+# the same at a tenth of the step: the same divergence, the same cause
+expect_rc 1 "lumped payload_side_m=5 step 1e-4" "$CS" run --dynamics lumped --firmware none --set uav.payload_side_m=5 --set sim.step_s=0.0001 --out "$T/dv2"
+grep -q "a smaller sim.step_s does not help" "$T/err" && ok || bad "payload_side_m=5 at 1e-4 s: $(cat "$T/err")"
+# a multibody divergence from too large a step: a multibody body, and the half-step check says so
+expect_rc 1 "multibody step 0.05" "$CS" run --dynamics multibody --firmware none --set sim.step_s=0.05 --out "$T/dv3"
+grep -q "lumped body" "$T/err" && bad "multibody divergence names the lumped body: $(cat "$T/err")" || ok
+grep -qE "body: (line [0-9]+ node [0-9]+|canopy|payload)" "$T/err" && ok || bad "multibody body: $(cat "$T/err")"
+grep -q "with half the step (sim.step_s = 0.025 s) the run passes" "$T/err" && ok || bad "half-step check: $(cat "$T/err")"
+grep -rqiE "(^|,)[-+]?(nan|inf|infinity)(,|$)" "$T/dv3" --include=*.csv && bad "NaN/inf in a multibody CSV" || ok
+# a crash without deployment: "not deployed", never "nan N"
+expect_rc 0 "no deployment" "$CS" run --dynamics lumped --firmware none --set scenario.deploy_time_s=100 --set scenario.failure=motor --out "$T/nd"
+grep -q "peak opening force not deployed" "$T/out" && ok || bad "no-deployment text: $(cat "$T/out")"
+grep -qi nan "$T/out" && bad "no-deployment prints nan" || ok
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
