@@ -507,9 +507,8 @@ int cs_sim_step(cs_sim *s)
                                       env_density(&s->env.e, s->st.pos[2]), in->uav_force,
                                       in->quat);
         if (s->uav.failed && !was_failed) {
-            static const char *fw[] = {"none", "battery", "motor", "flyaway", "operator", "gps_loss"};
             add_event(s, CS_EV_FAILURE, t, "%s failure at %.1f m, %.1f m/s",
-                      fw[m->scenario_failure], s->st.pos[2], norm3(s->st.vel));
+                      cs_uav_failure_name(m->scenario_failure), s->st.pos[2], norm3(s->st.vel));
             if (s->phase == CS_PH_CRUISE) s->phase = CS_PH_FAILURE;
         }
         if (s->uav.tumble_started) {

@@ -43,9 +43,14 @@ void cs_uav_init(const cs_model *m, cs_uav *u, double pos[3], double vel[3])
     memset(u, 0, sizeof *u);
     cs_battery_init(m, &u->bat);
     u->gps_valid = 1;
+    u->t_fail = NAN;
+    u->quat_last[0] = 1;
     double V = m->scenario_speed_mps, h = m->scenario_altitude_m;
     double gam = m->scenario_flight_path_deg * D2R;
-    if (m->scenario_flight_state == CS_FS_HAND_LAUNCH) {
+    int guided = m->scenario_flight_state == CS_FS_LOITER || m->scenario_flight_state == CS_FS_MISSION;
+    if (guided) gam = 0;
+    if (m->scenario_flight_state == CS_FS_HAND_LAUNCH ||
+        (guided && m->guidance_start == CS_GSTART_HAND_LAUNCH)) {
         /* thrown from shoulder height; a wing that cannot fly at the throw speed would just
          * fall, so the throw is raised to 1.1 x the stall speed (a stronger throw/bungee) */
         double vs = sqrt(2 * uav_mass(m) * m->env_gravity_mps2 /
@@ -63,6 +68,14 @@ void cs_uav_init(const cs_model *m, cs_uav *u, double pos[3], double vel[3])
     vel[2] = V * sin(gam);
     memcpy(u->home, pos, sizeof u->home);
     u->mode = CS_UAV_FLYING;
+    if (guided) cs_guidance_init(m, &u->gd, pos);
+}
+
+const char *cs_uav_failure_name(int f)
+{
+    static const char *w[] = {"none",     "battery",  "motor",           "flyaway",
+                              "operator", "gps_loss", "loss_of_control", "tumble"};
+    return f >= 0 && f < (int)(sizeof w / sizeof w[0]) ? w[f] : "?";
 }
 
 void cs_uav_tumble_rates(const cs_model *m, double w[3])
@@ -131,25 +144,125 @@ static double gamma_cmd(const cs_model *m, double h)
     }
 }
 
+/* lift direction n (perpendicular to the air velocity in the vertical plane, banked by phi)
+ * and the attitude quaternion with the nose alpha above the air velocity */
+static void lift_frame(const double vh[3], double phi, double alpha, double n[3], double quat[4])
+{
+    double up[3] = {0, 0, 1}, n0[3], right[3], y[3], x[3], z[3];
+    double c = vh[2];
+    for (int i = 0; i < 3; i++) n0[i] = up[i] - c * vh[i];
+    double nn = norm3(n0);
+    if (nn < 1e-6) {
+        n0[0] = -vh[2], n0[1] = 0, n0[2] = vh[0];
+        nn = norm3(n0);
+    }
+    for (int i = 0; i < 3; i++) n0[i] /= nn;
+    cross(vh, n0, right);
+    for (int i = 0; i < 3; i++) n[i] = cos(phi) * n0[i] + sin(phi) * right[i];
+    if (alpha == 0) {
+        cross(n, vh, y);
+        cs_quat_from_axes(vh, y, n, quat);
+        return;
+    }
+    for (int i = 0; i < 3; i++) {
+        x[i] = cos(alpha) * vh[i] + sin(alpha) * n[i];
+        z[i] = cos(alpha) * n[i] - sin(alpha) * vh[i];
+    }
+    cross(z, x, y);
+    cs_quat_from_axes(x, y, z, quat);
+}
+
+static double clampd(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
+
+/* Loss of control: hand the attitude to the 6-DOF airframe, trimmed at the current state. */
+static void start_departure(const cs_model *m, cs_uav *u, const double vel[3],
+                            const double wind[3], double rho)
+{
+    cs_airframe *a = &u->af;
+    memset(a, 0, sizeof *a);
+    memcpy(a->q, u->quat_last, sizeof a->q);
+    double F[3];
+    cs_airframe_force(m, a, vel, wind, rho, 0, F); /* alpha, V of the handover */
+    /* body rates of the steady turn the point-mass was flying: omega = -g tan(phi)/V about up */
+    double V = a->V > 3 ? a->V : 3, wz = -m->env_gravity_mps2 * tan(u->bank_rad) / V;
+    double R0[3], R1[3], R2[3], qq[4];
+    memcpy(qq, a->q, sizeof qq);
+    /* body axes' up components = third row of R */
+    double w = qq[0], x = qq[1], y = qq[2], z = qq[3];
+    R0[2] = 2 * (x * z - w * y), R1[2] = 2 * (y * z + w * x), R2[2] = 1 - 2 * (x * x + y * y);
+    a->w[0] = wz * R0[2], a->w[1] = wz * R1[2], a->w[2] = wz * R2[2];
+    u->de_trim = -(m->airframe_cm0 + m->airframe_cm_alpha * sin(a->alpha)) / m->airframe_cm_de;
+    u->loc = 1;
+    u->jam_active = 1;
+}
+
+/* The autopilot's inner loops on the 6-DOF airframe: wings level with the ailerons, a
+ * shallow glide attitude with the elevator, motor idle; a jammed surface stays jammed. */
+static void departure_step(const cs_model *m, cs_uav *u, double t, double dt, const double vel[3],
+                           const double wind[3], double rho, double F[3], double quat[4])
+{
+    cs_airframe *a = &u->af;
+    const double lim = 30 * D2R, jam = m->airframe_jam_deflection_deg * D2R;
+    if (u->jam_active && m->airframe_jam_release_s > 0 &&
+        t >= u->t_fail + m->airframe_jam_release_s - 1e-9)
+        u->jam_active = 0;
+    double th, ph;
+    cs_airframe_euler(a->q, &th, &ph);
+    double p = a->w[0], q = -a->w[1];
+    a->de = clampd(u->de_trim + 0.6 * (th + 3 * D2R) + 0.08 * q, -lim, lim);
+    a->da = clampd(-1.0 * ph - 0.15 * p, -lim, lim);
+    if (u->jam_active) {
+        if (m->airframe_jam_surface == CS_JAM_AILERON)
+            a->da = jam;
+        else
+            a->de = jam;
+    }
+    cs_airframe_force(m, a, vel, wind, rho, 0, F);
+    cs_airframe_rotate(m, a, dt);
+    memcpy(quat, a->q, 4 * sizeof *quat);
+    memcpy(u->quat_last, a->q, sizeof u->quat_last);
+    u->thrust_N = 0;
+    u->throttle = 0;
+    u->bank_rad = ph;
+    cs_battery_step(m, &u->bat, 0, dt);
+}
+
 int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const double pos[3],
                   const double vel[3], const double wind[3], double rho, double F[3],
                   double quat[4])
 {
     const double g = m->env_gravity_mps2, mass = uav_mass(m), S = m->uav_wing_area_m2;
+    const int fs = m->scenario_flight_state;
+    const int guided = fs == CS_FS_LOITER || fs == CS_FS_MISSION;
+    /* guidance first: a failure may be tied to reaching a waypoint */
+    double lat_acc = 0;
+    int wp_hit = 0;
+    if (guided && dt > 0 && !u->loc) wp_hit = cs_guidance_update(m, &u->gd, pos, vel, &lat_acc);
+    (void)wp_hit;
     /* failure injection */
-    if (!u->failed && m->scenario_failure != CS_FAIL_NONE && t >= m->scenario_failure_time_s) {
+    int due = m->guidance_failure_waypoint > 0 && fs == CS_FS_MISSION
+                  ? u->gd.reached >= m->guidance_failure_waypoint
+                  : t >= m->scenario_failure_time_s;
+    if (!u->failed && m->scenario_failure != CS_FAIL_NONE && due && dt > 0) {
         u->failed = 1;
+        u->t_fail = t;
         switch (m->scenario_failure) {
         case CS_FAIL_BATTERY: u->bat.fault = 1; break;
-        case CS_FAIL_MOTOR:
+        case CS_FAIL_MOTOR: u->motor_stopped = 1; break; /* thrust lost: the autopilot glides */
+        case CS_FAIL_TUMBLE:
             u->motor_stopped = 1;
             u->mode = CS_UAV_TUMBLING;
             u->tumble_started = 1;
             break;
+        case CS_FAIL_LOSS_OF_CONTROL: start_departure(m, u, vel, wind, rho); break;
         case CS_FAIL_OPERATOR: u->rc_deploy = 1; break;
         case CS_FAIL_GPS_LOSS: u->gps_valid = 0; break;
         default: break; /* flyaway: keeps flying straight away from home */
         }
+    }
+    if (u->loc) {
+        departure_step(m, u, t, dt, vel, wind, rho, F, quat);
+        return 1;
     }
     double va[3] = {vel[0] - wind[0], vel[1] - wind[1], vel[2] - wind[2]};
     double V = norm3(va);
@@ -177,46 +290,62 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
 
     double k_ind = 1 / (4 * m->uav_cd0 * m->uav_glide_ratio * m->uav_glide_ratio);
     double gam = V > 1e-6 ? asin(fmax(-1, fmin(1, vh[2]))) : 0;
-    double gc = gamma_cmd(m, pos[2]);
-    double Vc = m->scenario_speed_mps;
-    /* drag estimate at the current lift (weight support) */
-    double cl_est = q > 1e-6 ? mass * g * cos(gam) / (q * S) : 0;
-    if (cl_est > m->uav_cl_max) cl_est = m->uav_cl_max;
-    double D = q * S * (m->uav_cd0 + k_ind * cl_est * cl_est);
-    const double kv = 0.5, kg = 2.0;
-    /* total-energy limit: with the thrust available, keep the speed by trading height */
-    double sg = (u->thrust_avail_N - D - mass * kv * (Vc - V)) / (mass * g);
-    sg = fmax(-1, fmin(1, sg));
-    if (gc > asin(sg)) gc = asin(sg);
-    double T = D + mass * g * sin(gc) + mass * kv * (Vc - V);
-    if (T < 0) T = 0;
-    if (T > u->thrust_avail_N) T = u->thrust_avail_N;
+    double gc, T, phi, alpha = 0;
+    const double kg = 2.0;
+    if (!guided) {
+        gc = gamma_cmd(m, pos[2]);
+        double Vc = m->scenario_speed_mps;
+        /* drag estimate at the current lift (weight support) */
+        double cl_est = q > 1e-6 ? mass * g * cos(gam) / (q * S) : 0;
+        if (cl_est > m->uav_cl_max) cl_est = m->uav_cl_max;
+        double D = q * S * (m->uav_cd0 + k_ind * cl_est * cl_est);
+        const double kv = 0.5;
+        /* total-energy limit: with the thrust available, keep the speed by trading height */
+        double sg = (u->thrust_avail_N - D - mass * kv * (Vc - V)) / (mass * g);
+        sg = fmax(-1, fmin(1, sg));
+        if (gc > asin(sg)) gc = asin(sg);
+        T = D + mass * g * sin(gc) + mass * kv * (Vc - V);
+        if (T < 0) T = 0;
+        if (T > u->thrust_avail_N) T = u->thrust_avail_N;
+        phi = fs == CS_FS_TURN && u->mode == CS_UAV_FLYING ? 30 * D2R : 0;
+    } else {
+        /* L1 bank demand (a fly-away holds wings level and flies on), first-order roll */
+        if (u->failed && m->scenario_failure == CS_FAIL_FLYAWAY) lat_acc = 0;
+        double pmax = m->uav_bank_max_deg * D2R;
+        double pc = clampd(atan(lat_acc / g), -pmax, pmax);
+        if (dt > 0) u->phi += (pc - u->phi) * (1 - exp(-dt / m->uav_roll_tau_s));
+        phi = u->phi;
+        double h_cmd = u->gd.h_cmd;
+        if (u->gd.climbing_out) h_cmd = pos[2] + 50; /* climb-out: steepest climb the thrust allows */
+        double cl_est = q > 1e-6 ? mass * g * cos(gam) / (q * S * cos(phi)) : 0;
+        if (cl_est > m->uav_cl_max) cl_est = m->uav_cl_max;
+        double D = q * S * (m->uav_cd0 + k_ind * cl_est * cl_est);
+        cs_tecs(m, pos[2], h_cmd, V, u->gd.v_cmd, D, u->thrust_avail_N, mass, &T, &gc);
+        /* policy: a powerless glide is flown home; at the minimum altitude the autopilot asks
+         * the recovery board to deploy through its RC input (docs/FAILURES.md) */
+        if (u->motor_stopped && !u->relay_cut && m->guidance_min_glide_alt_m > 0 &&
+            pos[2] < m->guidance_min_glide_alt_m && !u->glide_deploy) {
+            u->glide_deploy = 1;
+            u->rc_deploy = 1;
+        }
+    }
     u->thrust_N = T;
     u->throttle = m->uav_max_thrust_N > 0 ? T / m->uav_max_thrust_N : 0;
-
-    double phi = m->scenario_flight_state == CS_FS_TURN && u->mode == CS_UAV_FLYING ? 30 * D2R : 0;
     u->bank_rad = phi;
     double L = mass * (g * cos(gam) + V * kg * (gc - gam)) / cos(phi);
     double Lmax = m->uav_cl_max * q * S;
     if (L > Lmax) L = Lmax;
     if (L < -0.3 * Lmax) L = -0.3 * Lmax;
     double cl = q > 1e-6 ? L / (q * S) : 0;
-    D = q * S * (m->uav_cd0 + k_ind * cl * cl);
-    /* lift direction: perpendicular to the air velocity in the vertical plane, banked */
-    double up[3] = {0, 0, 1}, n0[3], right[3], n[3], y[3];
-    double c = vh[2];
-    for (int i = 0; i < 3; i++) n0[i] = up[i] - c * vh[i];
-    double nn = norm3(n0);
-    if (nn < 1e-6) {
-        n0[0] = -vh[2], n0[1] = 0, n0[2] = vh[0];
-        nn = norm3(n0);
+    double D = q * S * (m->uav_cd0 + k_ind * cl * cl);
+    if (guided) {
+        double a0 = (m->uav_cl_max - m->airframe_cl0) / m->airframe_cl_alpha;
+        alpha = clampd((cl - m->airframe_cl0) / m->airframe_cl_alpha, -a0, a0);
     }
-    for (int i = 0; i < 3; i++) n0[i] /= nn;
-    cross(vh, n0, right);
-    for (int i = 0; i < 3; i++) n[i] = cos(phi) * n0[i] + sin(phi) * right[i];
+    double n[3];
+    lift_frame(vh, phi, alpha, n, quat);
     for (int i = 0; i < 3; i++) F[i] = T * vh[i] + L * n[i] - D * vh[i];
-    cross(n, vh, y);
-    cs_quat_from_axes(vh, y, n, quat);
+    memcpy(u->quat_last, quat, sizeof u->quat_last);
     /* electrical power for the thrust (momentum-theory-like: T (V + 5 m/s) / eff) */
     double vt = u->bat.v_term > 1 ? u->bat.v_term : 1;
     double I = T * (V + 5) / m->uav_motor_efficiency / vt;

@@ -4,6 +4,8 @@
  * wing, z up. */
 #ifndef CS_UAV_H
 #define CS_UAV_H
+#include "airframe.h"
+#include "guidance.h"
 #include "model.h"
 
 /* Main battery: open-circuit voltage from the state of charge, sag I*R under load. */
@@ -34,6 +36,16 @@ typedef struct {
     double bank_rad;
     cs_battery bat;
     double home[3];      /* take-off point */
+    /* guided flight (loiter, mission) and the 6-DOF departure */
+    cs_guidance gd;
+    double phi;          /* bank of the point-mass flight [rad] (guided states) */
+    double quat_last[4]; /* attitude of the last update */
+    double t_fail;       /* time of the failure (NaN before) */
+    int loc;             /* 1: loss of control, the 6-DOF airframe flies (af) */
+    int jam_active;      /* loss of control: the surface is still jammed */
+    int glide_deploy;    /* the autopilot asked for deployment at guidance.min_glide_alt_m */
+    double de_trim;      /* elevator trim at the failure [rad] */
+    cs_airframe af;
 } cs_uav;
 
 /* Initial state from the scenario: position pos (m), velocity vel (m/s, ground frame). */
@@ -48,7 +60,12 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
                   const double vel[3], const double wind[3], double rho, double force[3],
                   double quat[4]);
 
-/* Body-frame angular velocity [rad/s] the airframe departs with after a motor failure. */
+/* Name of a scenario.failure index ("none", "motor", ..., "loss_of_control", "tumble"). */
+const char *cs_uav_failure_name(int failure);
+
+/* Body-frame angular velocity [rad/s] the airframe departs with after a "tumble" failure
+ * (the prescribed tumble of the F3322 shock-load case; not used by motor or
+ * loss_of_control, whose attitude follows from the flight model). */
 void cs_uav_tumble_rates(const cs_model *m, double omega_body[3]);
 
 /* Quaternion (w,x,y,z) of a body->ground rotation matrix given by its columns. */

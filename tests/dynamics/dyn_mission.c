@@ -53,7 +53,7 @@ static void test_motor_tumbles(void **st)
     (void)st;
     cs_model m;
     cs_model_default(&m);
-    m.scenario_failure = CS_FAIL_MOTOR;
+    m.scenario_failure = CS_FAIL_TUMBLE; /* the prescribed tumble (motor now glides) */
     m.scenario_altitude_m = 60;
     m.scenario_deploy_time_s = 3;
     cs_sim_options o;
