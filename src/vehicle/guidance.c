@@ -52,16 +52,20 @@ double cs_l1_loiter(const double pos[2], const double vg[2], const double c[2], 
     if (lv > 0 && vt < 0) pd = fmax(pd, 0); /* flying the wrong way: do not turn back outward */
     double ctr = vt * vt / fmax(0.5 * R, R + e);
     double a_circ = dir * (pd + ctr);
-    int use_circ = dir > 0 ? a_cap < a_circ : a_cap > a_circ;
+    /* capture only from outside the circle while it asks for less turn than the circle law
+     * (ArduPilot AP_L1_Control::update_loiter) */
+    int use_circ = !(e > 0 && dir * a_cap < dir * a_circ);
     if (circle) *circle = use_circ;
     return use_circ ? a_circ : a_cap;
 }
 
-void cs_tecs(const cs_model *m, double h, double h_cmd, double V, double V_cmd, double D,
-             double T_avail, double mass, double *thrust, double *gamma_cmd)
+void cs_tecs(const cs_model *m, double h, double h_cmd, double wz, double V, double V_cmd,
+             double D, double T_avail, double mass, double *thrust, double *gamma_cmd)
 {
     double g = m->env_gravity_mps2, gmax = m->guidance_climb_max_deg * D2R;
-    double gam_h = clampd(m->guidance_height_gain * (h_cmd - h) / fmax(V, 3), -gmax, gmax);
+    /* climb-rate demand over ground, less the vertical wind the air path need not fly */
+    double hdot = m->guidance_height_gain * (h_cmd - h) - wz;
+    double gam_h = clampd(asin(clampd(hdot / fmax(V, 3), -1, 1)), -gmax, gmax);
     double vdot = clampd(m->guidance_speed_gain * (V_cmd - V), -0.3 * g, 0.3 * g);
     double T = D + mass * g * sin(gam_h) + mass * vdot;
     T = clampd(T, 0, T_avail);

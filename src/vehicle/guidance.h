@@ -35,11 +35,13 @@ double cs_l1_track(const double pos[2], const double vg[2], const double a[2], c
 double cs_l1_loiter(const double pos[2], const double vg[2], const double c[2], double R, int dir,
                     double period_s, double damping, int *circle);
 
-/* TECS-like energy controller. In: height h and demand h_cmd [m], airspeed V and demand
+/* TECS-like energy controller. In: height h and demand h_cmd [m], vertical wind wz [m/s]
+ * (what the autopilot estimates as GPS climb rate minus air-path climb rate), airspeed V and demand
  * V_cmd [m/s], drag D [N] at the current lift, thrust available
  * T_avail [N], mass [kg]. Out: thrust [N] in [0, T_avail] and the flight-path angle demand
  * [rad] the pitch loop follows. With thrust saturated the flight path holds the speed. */
-void cs_tecs(const cs_model *m, double h, double h_cmd, double V, double V_cmd, double D, double T_avail, double mass, double *thrust, double *gamma_cmd);
+void cs_tecs(const cs_model *m, double h, double h_cmd, double wz, double V, double V_cmd,
+             double D, double T_avail, double mass, double *thrust, double *gamma_cmd);
 
 /* Start of a loiter or mission flight from position pos. */
 void cs_guidance_init(const cs_model *m, cs_guidance *g, const double pos[3]);

@@ -320,7 +320,7 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
         double cl_est = q > 1e-6 ? mass * g * cos(gam) / (q * S * cos(phi)) : 0;
         if (cl_est > m->uav_cl_max) cl_est = m->uav_cl_max;
         double D = q * S * (m->uav_cd0 + k_ind * cl_est * cl_est);
-        cs_tecs(m, pos[2], h_cmd, V, u->gd.v_cmd, D, u->thrust_avail_N, mass, &T, &gc);
+        cs_tecs(m, pos[2], h_cmd, wind[2], V, u->gd.v_cmd, D, u->thrust_avail_N, mass, &T, &gc);
         /* policy: a powerless glide is flown home; at the minimum altitude the autopilot asks
          * the recovery board to deploy through its RC input (docs/FAILURES.md) */
         if (u->motor_stopped && !u->relay_cut && m->guidance_min_glide_alt_m > 0 &&

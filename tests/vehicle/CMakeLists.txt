@@ -1,0 +1,11 @@
+# Vehicle tests: guidance (L1, TECS), 6-DOF airframe, failures in the sim, scenario tables.
+set(CS_VEH_TESTS veh_guidance veh_failures veh_scenario_table)
+foreach(t ${CS_VEH_TESTS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
+    add_executable(${t} ${t}.c)
+    target_link_libraries(${t} PRIVATE cs_dynamics cs_vehicle cs_physics cs_output cs_model
+                          PkgConfig::CMOCKA m)
+    add_test(NAME ${t} COMMAND ${t})
+    set_tests_properties(${t} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
+endforeach()

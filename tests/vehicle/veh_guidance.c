@@ -1,0 +1,118 @@
+/* Guidance: L1 laws against their analytic fixed points, and the loiter in the full sim
+ * (8 m/s wind, moderate turbulence) inside the 300 m geofence. */
+#include "veh_util.h"
+
+#include "guidance.h"
+
+/* On the circle, flying tangentially clockwise, the demand is the centripetal V^2/R
+ * (ArduPilot's circle law has no other term there): exact to 1e-9. */
+static void test_loiter_on_circle(void **st)
+{
+    (void)st;
+    double c[2] = {0, 0}, R = 80, V = 15;
+    for (int k = 0; k < 8; k++) {
+        double th = k * M_PI / 4;
+        double pos[2] = {R * cos(th), R * sin(th)};
+        double vg[2] = {V * sin(th), -V * cos(th)}; /* clockwise tangent */
+        int circ = 0;
+        double a = cs_l1_loiter(pos, vg, c, R, 1, 17, 0.75, &circ);
+        assert_int_equal(circ, 1);
+        assert_true(fabs(a - V * V / R) < 1e-9);
+    }
+}
+
+/* On the track with the velocity along it the demand is 0; off to the left it turns right,
+ * and the demand is Park's 2 V^2/L1 sin(eta) with damping 1/sqrt(2) (K = 4 zeta^2 = 2). */
+static void test_l1_track_signs(void **st)
+{
+    (void)st;
+    double a[2] = {0, 0}, b[2] = {0, 1000}, vg[2] = {0, 12};
+    double on[2] = {0, 100}, left[2] = {-20, 100};
+    assert_true(fabs(cs_l1_track(on, vg, a, b, 17, 0.75)) < 1e-12);
+    double z = sqrt(0.5);
+    double acc = cs_l1_track(left, vg, a, b, 17, z);
+    double L1 = cs_l1_distance(17, z, 12);
+    double eta = asin(20 / L1); /* reference point L1 ahead on the line */
+    assert_true(acc > 0);
+    assert_true(fabs(acc - 2 * 144 / L1 * sin(eta)) < 1e-9);
+}
+
+/* A unicycle with the bank limit converges on the line from 60 m off (L1 guidance is
+ * asymptotically stable; Park 2004): cross-track error below 1 m after 90 s. */
+static void test_l1_track_converges(void **st)
+{
+    (void)st;
+    double a[2] = {0, 0}, b[2] = {0, 1e5}, p[2] = {-60, 0}, psi = 0, V = 12, dt = 0.01;
+    double amax = 9.81 * tan(40 * M_PI / 180);
+    for (int i = 0; i < 9000; i++) {
+        double vg[2] = {V * sin(psi), V * cos(psi)};
+        double acc = cs_l1_track(p, vg, a, b, 17, 0.75);
+        if (acc > amax) acc = amax;
+        if (acc < -amax) acc = -amax;
+        psi += acc / V * dt;
+        p[0] += vg[0] * dt, p[1] += vg[1] * dt;
+    }
+    printf("cross-track error after 90 s: %.3f m\n", p[0]);
+    assert_true(fabs(p[0]) < 1);
+}
+
+/* The loiter in the full sim: 10 min in an 8 m/s wind with moderate turbulence; stays inside
+ * 300 m of home (geofence) and within 20 m of the commanded altitude after the capture (peak:
+ * a headwind gust near the airspeed is traded for height, as TECS does; rms below 6 m). */
+static void loiter_run(double t_end, double *rmax, double *dh, double *rmean, double *rms)
+{
+    cs_model m;
+    veh_slybird(&m);
+    m.scenario_flight_state = CS_FS_LOITER;
+    m.scenario_altitude_m = 80;
+    m.scenario_failure = CS_FAIL_NONE;
+    m.scenario_deploy_time_s = 36000;
+    m.wind_speed_mps = 8;
+    m.wind_turbulence = CS_TURB_MODERATE;
+    m.wind_direction_deg = 250;
+    m.sim_seed = 7;
+    cs_sim *s = veh_sim(&m, t_end);
+    *rmax = *dh = 0;
+    double rs = 0, es = 0;
+    long n = 0;
+    int rc;
+    while ((rc = cs_sim_step(s)) == 0) {
+        const cs_dyn_sample *d = cs_sim_state(s);
+        double r = hypot(d->pos[0], d->pos[1]);
+        if (r > *rmax) *rmax = r;
+        if (cs_sim_time(s) > 60) {
+            double e = fabs(d->pos[2] - m.scenario_altitude_m);
+            if (e > *dh) *dh = e;
+            es += e * e;
+            rs += r;
+            n++;
+        }
+    }
+    assert_int_equal(rc, 1);
+    assert_int_equal(cs_sim_phase(s), CS_PH_CRUISE);
+    *rmean = rs / n;
+    *rms = sqrt(es / n);
+    cs_sim_destroy(s);
+}
+
+static void test_loiter_wind_10min(void **st)
+{
+    (void)st;
+    double rmax, dh, rmean, rms;
+    loiter_run(600, &rmax, &dh, &rmean, &rms);
+    printf("loiter 600 s, 8 m/s wind, moderate turbulence: max radius %.1f m, mean %.1f m "
+           "(R = 80), altitude error max %.1f m, rms %.2f m\n", rmax, rmean, dh, rms);
+    assert_true(rmax < 300 - 10); /* inside the geofence with its hysteresis */
+    assert_true(fabs(rmean - 80) < 15);
+    assert_true(dh < 20);
+    assert_true(rms < 6);
+}
+
+int main(void)
+{
+    const struct CMUnitTest t[] = {cmocka_unit_test(test_loiter_on_circle),
+                                   cmocka_unit_test(test_l1_track_signs),
+                                   cmocka_unit_test(test_l1_track_converges),
+                                   cmocka_unit_test(test_loiter_wind_10min)};
+    return cmocka_run_group_tests(t, NULL, NULL);
+}
