@@ -1,0 +1,301 @@
+#include "scenario_table.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int fail(char *err, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail(char *err, size_t n, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, n, fmt, ap);
+    va_end(ap);
+    return 2;
+}
+
+/* index of word w in "a|b|c", or -1 */
+static int word_index(const char *words, const char *w)
+{
+    size_t lw = strlen(w);
+    int i = 0;
+    for (const char *p = words; *p; i++) {
+        const char *e = strchr(p, '|');
+        size_t l = e ? (size_t)(e - p) : strlen(p);
+        if (l == lw && !strncmp(p, w, l)) return i;
+        if (!e) break;
+        p = e + 1;
+    }
+    return -1;
+}
+
+static int enum_col(const char *sec, const char *key, const char *w, int *out, const char *where,
+                    const char *col, char *err, size_t n)
+{
+    const cs_param_info *p = cs_param_find(sec, key);
+    int k = p ? word_index(p->words, w) : -1;
+    if (k < 0)
+        return fail(err, n, "%s: column %s = '%s': unknown (allowed: %s)", where, col, w,
+                    p ? p->words : "?");
+    *out = k;
+    return 0;
+}
+
+static int num(const char *s, double *v)
+{
+    char *e;
+    *v = strtod(s, &e);
+    return e != s && *e == 0 && isfinite(*v);
+}
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s)) s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1])) *--e = 0;
+    return s;
+}
+
+static int parse_row(const char *path, int line, char *s, const cs_model *m, cs_scen_row *r,
+                     char *err, size_t n)
+{
+    char *tok[8 + CS_SCEN_SET_MAX + 1];
+    int nt = 0;
+    for (char *p = strtok(s, " \t"); p; p = strtok(NULL, " \t")) {
+        if (nt == (int)(sizeof tok / sizeof tok[0]))
+            return fail(err, n, "%s:%d: more than %d overrides in a row", path, line,
+                        CS_SCEN_SET_MAX);
+        tok[nt++] = p;
+    }
+    if (nt < 8)
+        return fail(err, n, "%s:%d: %d columns; a row is NAME STATE FAILURE MASS WIND "
+                    "ALTITUDE_M AT EXPECT [section.key=value ...]", path, line, nt);
+    memset(r, 0, sizeof *r);
+    r->line = line;
+    if (strlen(tok[0]) >= sizeof r->name)
+        return fail(err, n, "%s:%d: name longer than %zu characters", path, line,
+                    sizeof r->name - 1);
+    snprintf(r->name, sizeof r->name, "%s", tok[0]);
+    char where[600];
+    snprintf(where, sizeof where, "%s:%d: row %s", path, line, r->name);
+    if (enum_col("scenario", "flight_state", tok[1], &r->flight_state, where, "STATE", err, n) ||
+        enum_col("scenario", "failure", tok[2], &r->failure, where, "FAILURE", err, n))
+        return 2;
+    /* mass: min | max | kg, from the model's declared take-off range */
+    double lo = m->uav_mass_min_kg, hi = m->uav_mass_max_kg;
+    if (!strcmp(tok[3], "min") || !strcmp(tok[3], "max")) {
+        if (lo <= 0 || hi <= 0)
+            return fail(err, n, "%s: column MASS = %s: the model %s declares no take-off mass "
+                        "range (set uav.mass_min_kg and uav.mass_max_kg)", where, tok[3], m->source);
+        r->mass_sel = tok[3][1] == 'i' ? CS_SCEN_MASS_MIN : CS_SCEN_MASS_MAX;
+        r->mass_kg = r->mass_sel == CS_SCEN_MASS_MIN ? lo : hi;
+    } else {
+        const cs_param_info *p = cs_param_find("uav", "mass_kg");
+        if (!num(tok[3], &r->mass_kg) || r->mass_kg < p->lo || r->mass_kg > p->hi)
+            return fail(err, n, "%s: column MASS = '%s' (allowed: min, max or %g..%g kg)", where,
+                        tok[3], p->lo, p->hi);
+        if (lo > 0 && hi > 0 && (r->mass_kg < lo - 1e-9 || r->mass_kg > hi + 1e-9))
+            return fail(err, n, "%s: column MASS = %g kg outside the model's take-off range "
+                        "%g..%g kg", where, r->mass_kg, lo, hi);
+        r->mass_sel = CS_SCEN_MASS_GIVEN;
+    }
+    static const char *winds = "calm|wind|turb";
+    r->wind = word_index(winds, tok[4]);
+    if (r->wind < 0) return fail(err, n, "%s: column WIND = '%s' (allowed: %s)", where, tok[4], winds);
+    const cs_param_info *pa = cs_param_find("scenario", "altitude_m");
+    if (!num(tok[5], &r->altitude_m) || r->altitude_m < pa->lo || r->altitude_m > pa->hi)
+        return fail(err, n, "%s: column ALTITUDE_M = '%s' (allowed: %g..%g m)", where, tok[5],
+                    pa->lo, pa->hi);
+    double v;
+    r->failure_time_s = NAN;
+    if (!strncmp(tok[6], "t=", 2) && num(tok[6] + 2, &v) && v >= 0 && v <= 36000) {
+        r->failure_time_s = v;
+    } else if (!strncmp(tok[6], "wp=", 3) && num(tok[6] + 3, &v) && v >= 1 && v <= 1000 &&
+               v == floor(v)) {
+        if (r->flight_state != CS_FS_MISSION)
+            return fail(err, n, "%s: column AT = %s: a waypoint needs STATE mission", where, tok[6]);
+        r->failure_waypoint = (int)v;
+    } else {
+        return fail(err, n, "%s: column AT = '%s' (allowed: t=0..36000 seconds or wp=1..1000)",
+                    where, tok[6]);
+    }
+    static const char *expects = "deploy|no_deploy|outside";
+    r->expect = word_index(expects, tok[7]);
+    if (r->expect < 0)
+        return fail(err, n, "%s: column EXPECT = '%s' (allowed: %s)", where, tok[7], expects);
+    /* a failure that leaves the aircraft falling must call for a deployment */
+    if (r->expect == CS_SCEN_EXPECT_NO_DEPLOY &&
+        (r->failure == CS_FAIL_LOSS_OF_CONTROL || r->failure == CS_FAIL_TUMBLE ||
+         r->failure == CS_FAIL_FLYAWAY || r->failure == CS_FAIL_OPERATOR))
+        return fail(err, n, "%s: EXPECT no_deploy for failure %s: that failure calls for a "
+                    "deployment (use deploy, or outside below the envelope)", where, tok[2]);
+    if (r->expect == CS_SCEN_EXPECT_DEPLOY && r->failure == CS_FAIL_NONE)
+        return fail(err, n, "%s: EXPECT deploy with failure none", where);
+    cs_model tmp = *m;
+    for (int i = 8; i < nt; i++) {
+        char e2[512];
+        if (cs_model_set(&tmp, tok[i], e2, sizeof e2))
+            return fail(err, n, "%s: override %s: %s", where, tok[i], e2);
+        snprintf(r->set[r->n_set++], sizeof r->set[0], "%s", tok[i]);
+    }
+    return 0;
+}
+
+int cs_scen_table_load(const char *path, const cs_model *m, cs_scen_table *t, char *err,
+                       size_t errsz)
+{
+    memset(t, 0, sizeof *t);
+    snprintf(t->path, sizeof t->path, "%s", path);
+    t->impact_limit_J = 33.9;
+    t->descent_max_mps = 6.0;
+    t->wind_mps = 5.0;
+    FILE *f = fopen(path, "r");
+    if (!f) return fail(err, errsz, "%s: cannot open", path);
+    char buf[2048];
+    int line = 0, sec = 0; /* 1 matrix, 2 rows */
+    size_t cap = 0;
+    int rc = 0;
+    while (!rc && fgets(buf, sizeof buf, f)) {
+        line++;
+        char *h = strchr(buf, '#');
+        if (h) *h = 0;
+        char *s = trim(buf);
+        if (!*s) continue;
+        if (*s == '[') {
+            if (!strcmp(s, "[matrix]")) sec = 1;
+            else if (!strcmp(s, "[rows]")) sec = 2;
+            else rc = fail(err, errsz, "%s:%d: section %s (allowed: [matrix], [rows])", path, line, s);
+            continue;
+        }
+        if (sec == 1) {
+            char *eq = strchr(s, '=');
+            double v;
+            if (!eq) {
+                rc = fail(err, errsz, "%s:%d: [matrix] expects key = value", path, line);
+                break;
+            }
+            *eq = 0;
+            char *k = trim(s), *val = trim(eq + 1);
+            struct { const char *k; double *p, lo, hi; } keys[] = {
+                {"impact_limit_J", &t->impact_limit_J, 0.1, 1e4},
+                {"descent_max_mps", &t->descent_max_mps, 0.5, 30},
+                {"wind_mps", &t->wind_mps, 0, 60}};
+            size_t i;
+            for (i = 0; i < sizeof keys / sizeof keys[0]; i++)
+                if (!strcmp(k, keys[i].k)) break;
+            if (i == sizeof keys / sizeof keys[0])
+                rc = fail(err, errsz, "%s:%d: [matrix] %s: unknown key (allowed: impact_limit_J, "
+                          "descent_max_mps, wind_mps)", path, line, k);
+            else if (!num(val, &v) || v < keys[i].lo || v > keys[i].hi)
+                rc = fail(err, errsz, "%s:%d: [matrix] %s = %s (allowed: %g..%g)", path, line, k,
+                          val, keys[i].lo, keys[i].hi);
+            else
+                *keys[i].p = v;
+            continue;
+        }
+        if (sec != 2) {
+            rc = fail(err, errsz, "%s:%d: row outside [rows]", path, line);
+            break;
+        }
+        if (t->n == cap) {
+            size_t nc = cap ? 2 * cap : 32;
+            cs_scen_row *nr = realloc(t->rows, nc * sizeof *nr);
+            if (!nr) {
+                rc = fail(err, errsz, "%s: out of memory", path);
+                break;
+            }
+            t->rows = nr;
+            cap = nc;
+        }
+        cs_scen_row *r = &t->rows[t->n];
+        rc = parse_row(path, line, s, m, r, err, errsz);
+        for (size_t i = 0; !rc && i < t->n; i++)
+            if (!strcmp(t->rows[i].name, r->name))
+                rc = fail(err, errsz, "%s:%d: row %s: name already used on line %d", path, line,
+                          r->name, t->rows[i].line);
+        if (!rc) t->n++;
+    }
+    fclose(f);
+    if (!rc && t->n == 0) rc = fail(err, errsz, "%s: no rows (a [rows] section is needed)", path);
+    if (rc) cs_scen_table_free(t);
+    return rc;
+}
+
+void cs_scen_table_free(cs_scen_table *t)
+{
+    free(t->rows);
+    t->rows = NULL;
+    t->n = 0;
+}
+
+int cs_scen_row_model(const cs_scen_table *t, const cs_scen_row *r, const cs_model *base,
+                      cs_model *out, char *err, size_t errsz)
+{
+    *out = *base;
+    out->scenario_flight_state = r->flight_state;
+    out->scenario_failure = r->failure;
+    out->uav_mass_kg = r->mass_kg;
+    out->scenario_altitude_m = r->altitude_m;
+    if (r->failure_waypoint > 0) {
+        out->guidance_failure_waypoint = r->failure_waypoint;
+    } else {
+        out->guidance_failure_waypoint = 0;
+        out->scenario_failure_time_s = r->failure_time_s;
+    }
+    out->wind_speed_mps = r->wind == CS_SCEN_CALM ? 0 : t->wind_mps;
+    out->wind_turbulence = r->wind == CS_SCEN_TURB ? CS_TURB_MODERATE : CS_TURB_NONE;
+    for (int i = 0; i < r->n_set; i++) {
+        char e2[512];
+        if (cs_model_set(out, r->set[i], e2, sizeof e2))
+            return fail(err, errsz, "%s:%d: row %s: override %s: %s", t->path, r->line, r->name,
+                        r->set[i], e2);
+    }
+    return 0;
+}
+
+const char *cs_scen_verdict_name(int v)
+{
+    return v == CS_SCEN_PASS ? "pass" : v == CS_SCEN_FAIL ? "fail" : "outside";
+}
+
+int cs_scen_judge(const cs_scen_table *t, const cs_scen_row *r, const cs_scen_outcome *o,
+                  char *why, size_t n)
+{
+    if (r->expect == CS_SCEN_EXPECT_OUTSIDE) {
+        snprintf(why, n, "outside the recovery envelope (%s; %s)",
+                 o->deployed ? "deployed" : "no deployment",
+                 o->inflated ? "inflated before touchdown" : "not inflated before touchdown");
+        return CS_SCEN_OUTSIDE;
+    }
+    if (r->expect == CS_SCEN_EXPECT_NO_DEPLOY) {
+        if (o->deployed) {
+            snprintf(why, n, "false deployment");
+            return CS_SCEN_FAIL;
+        }
+        snprintf(why, n, "no deployment, as required");
+        return CS_SCEN_PASS;
+    }
+    if (!o->deployed) {
+        snprintf(why, n, "missed: the failure called for a deployment and none came");
+        return CS_SCEN_FAIL;
+    }
+    if (!o->inflated) {
+        snprintf(why, n, "deployed, but the canopy was not fully inflated before touchdown");
+        return CS_SCEN_FAIL;
+    }
+    if (!o->landed || !isfinite(o->impact_J)) {
+        snprintf(why, n, "deployed and inflated, but no touchdown within the run");
+        return CS_SCEN_FAIL;
+    }
+    if (o->impact_J > t->impact_limit_J || o->descent_mps > t->descent_max_mps) {
+        snprintf(why, n, "impact %.1f J (limit %.1f J), descent %.2f m/s (limit %.2f m/s)",
+                 o->impact_J, t->impact_limit_J, o->descent_mps, t->descent_max_mps);
+        return CS_SCEN_FAIL;
+    }
+    snprintf(why, n, "deployed, inflated, impact %.1f J, descent %.2f m/s", o->impact_J,
+             o->descent_mps);
+    return CS_SCEN_PASS;
+}

@@ -1,0 +1,87 @@
+/* The scenario matrix as the vehicle's data (issue 13 item 6): a text file beside the model
+ * (models/NAME.scenarios) lists flight states x failures x minimum / maximum take-off mass
+ * (uav.mass_min_kg / uav.mass_max_kg of the model) x calm / wind / turbulence x altitudes,
+ * with what the recovery system must do. This module parses and validates it (errors name
+ * FILE:LINE, the column and the allowed words or range), turns a row into the model of its
+ * run, and judges a run's outcome on safety alone. The runner (src/mission) calls it.
+ *
+ * File format (one row per line; '#' starts a comment):
+ *   [matrix]                  header keys: impact_limit_J (J), descent_max_mps (m/s),
+ *   impact_limit_J = 33.9       wind_mps (speed of "wind" and "turb", m/s)
+ *   [rows]
+ *   NAME STATE FAILURE MASS WIND ALTITUDE_M AT EXPECT [section.key=value ...]
+ *     STATE    a scenario.flight_state word (cruise, turn, loiter, mission, ...)
+ *     FAILURE  a scenario.failure word
+ *     MASS     min | max | a mass in kg (uav.mass_kg of the run)
+ *     WIND     calm | wind | turb (turb: wind_mps plus moderate Dryden turbulence)
+ *     AT       t=SECONDS (failure time) or wp=K (mission: on reaching waypoint K)
+ *     EXPECT   deploy | no_deploy | outside (outside: below the recovery envelope; reported
+ *              as outside whatever happens, never as a pass)
+ *   Extra columns are model overrides as --set takes them. */
+#ifndef CS_SCENARIO_TABLE_H
+#define CS_SCENARIO_TABLE_H
+#include <stddef.h>
+
+#include "model.h"
+
+#define CS_SCEN_SET_MAX 8
+
+enum { CS_SCEN_MASS_MIN = 0, CS_SCEN_MASS_MAX, CS_SCEN_MASS_GIVEN };
+enum { CS_SCEN_CALM = 0, CS_SCEN_WIND, CS_SCEN_TURB };
+enum { CS_SCEN_EXPECT_DEPLOY = 0, CS_SCEN_EXPECT_NO_DEPLOY, CS_SCEN_EXPECT_OUTSIDE };
+enum { CS_SCEN_PASS = 0, CS_SCEN_FAIL, CS_SCEN_OUTSIDE };
+
+typedef struct {
+    char name[64];
+    int line;               /* line in the file */
+    int flight_state;       /* CS_FS_* */
+    int failure;            /* CS_FAIL_* */
+    int mass_sel;           /* CS_SCEN_MASS_* */
+    double mass_kg;         /* resolved airframe mass (uav.mass_kg of the run) */
+    int wind;               /* CS_SCEN_CALM / WIND / TURB */
+    double altitude_m;
+    double failure_time_s;  /* AT t=... (NaN when wp) */
+    int failure_waypoint;   /* AT wp=K (0 when t) */
+    int expect;             /* CS_SCEN_EXPECT_* */
+    int n_set;
+    char set[CS_SCEN_SET_MAX][96]; /* extra section.key=value overrides */
+} cs_scen_row;
+
+typedef struct {
+    char path[512];
+    double impact_limit_J;  /* [matrix] impact_limit_J (default 33.9 J: FAA category 3) */
+    double descent_max_mps; /* [matrix] descent_max_mps (default 6 m/s) */
+    double wind_mps;        /* [matrix] wind_mps (default 5 m/s) */
+    size_t n;
+    cs_scen_row *rows;
+} cs_scen_table;
+
+/* Parse and validate path against the model m (masses, enum words, overrides). 0, or 2 with
+ * "FILE:LINE: ..." in err; *t is then empty. Free with cs_scen_table_free. */
+int cs_scen_table_load(const char *path, const cs_model *m, cs_scen_table *t, char *err,
+                       size_t errsz);
+void cs_scen_table_free(cs_scen_table *t);
+
+/* The model of a row's run: base with the row's state, failure, time or waypoint, mass,
+ * wind, altitude and overrides. 0, or 2 with a message naming FILE:LINE. */
+int cs_scen_row_model(const cs_scen_table *t, const cs_scen_row *r, const cs_model *base,
+                      cs_model *out, char *err, size_t errsz);
+
+/* What a run produced, as the runner measures it. */
+typedef struct {
+    int deployed;             /* the firmware commanded the release */
+    int inflated;             /* full inflation happened before touchdown */
+    int landed;               /* touched down within the run */
+    double impact_J;          /* impact energy at touchdown */
+    double descent_mps;       /* steady descent speed before touchdown */
+} cs_scen_outcome;
+
+/* The pass rule, on the safety outcome only: a deploy row passes when the system deployed,
+ * the canopy was fully inflated before touchdown and the impact was within the limits; a
+ * deploy row without a deployment fails ("missed"); a no_deploy row fails on any deployment
+ * ("false deployment"); an outside row is CS_SCEN_OUTSIDE whatever happened. Returns
+ * CS_SCEN_PASS / FAIL / OUTSIDE with the reason in why. */
+int cs_scen_judge(const cs_scen_table *t, const cs_scen_row *r, const cs_scen_outcome *o,
+                  char *why, size_t n);
+const char *cs_scen_verdict_name(int v); /* "pass", "fail", "outside" */
+#endif
