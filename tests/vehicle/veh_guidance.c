@@ -71,6 +71,7 @@ static void loiter_run(double t_end, double *rmax, double *dh, double *rmean, do
     m.wind_turbulence = CS_TURB_MODERATE;
     m.wind_direction_deg = 250;
     m.sim_seed = 7;
+    m.uav_battery_soc = 1; /* a full pack lasts ~15 min in this loiter */
     cs_sim *s = veh_sim(&m, t_end);
     *rmax = *dh = 0;
     double rs = 0, es = 0;
