@@ -9,3 +9,12 @@ foreach(t ${CS_VEH_TESTS})
     set_tests_properties(${t} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endif()
 endforeach()
+
+# the false-alarm campaign, short: 3 nominal flights x 120 s with the firmware in SIL
+# (loiter, mission, hand launch; turbulence, gusts, GPS dropouts); fails on any deployment
+if(TARGET chutesim)
+  add_test(NAME veh_false_alarm_short
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/false_alarm.sh --hours 0.1 --flight-s 120
+                   --firmware sil --chutesim ${CMAKE_BINARY_DIR}/chutesim)
+  set_tests_properties(veh_false_alarm_short PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
