@@ -71,7 +71,12 @@ void cs_tecs(const cs_model *m, double h, double h_cmd, double wz, double V, dou
     T = clampd(T, 0, T_avail);
     *thrust = T;
     /* the flight path spends what the thrust leaves after the speed demand */
-    *gamma_cmd = asin(clampd((T - D - mass * vdot) / (mass * g), -1, 1));
+    double gc = asin(clampd((T - D - mass * vdot) / (mass * g), -1, 1));
+    /* idle thrust and too much energy (an updraft, a headwind gust): up to 4 m/s over the
+     * speed demand the height demand keeps priority and the surplus goes into speed, rather
+     * than zooming the aircraft up to shed it */
+    if (T <= 0 && V < V_cmd + 4 && gc > gam_h) gc = gam_h;
+    *gamma_cmd = gc;
 }
 
 void cs_guidance_init(const cs_model *m, cs_guidance *g, const double pos[3])
@@ -88,6 +93,20 @@ void cs_guidance_init(const cs_model *m, cs_guidance *g, const double pos[3])
     g->h_cmd = m->scenario_altitude_m;
     if (m->scenario_flight_state == CS_FS_MISSION && n > 0) g->h_cmd = g->wp[0][2];
     g->climbing_out = m->guidance_start == CS_GSTART_HAND_LAUNCH;
+}
+
+void cs_guidance_wind(const cs_model *m, cs_guidance *g, const double wind[3], double dt)
+{
+    double k = dt > 0 ? 1 - exp(-dt / 20.0) : 0;
+    if (!g->wind_init) {
+        g->wind_est[0] = wind[0], g->wind_est[1] = wind[1];
+        g->wind_init = 1;
+    }
+    g->wind_est[0] += k * (wind[0] - g->wind_est[0]);
+    g->wind_est[1] += k * (wind[1] - g->wind_est[1]);
+    double w = sqrt(dot2(g->wind_est, g->wind_est));
+    g->v_cmd = clampd(w + m->guidance_wind_margin_mps, m->scenario_speed_mps,
+                      fmax(m->scenario_speed_mps, m->guidance_speed_max_mps));
 }
 
 int cs_guidance_update(const cs_model *m, cs_guidance *g, const double pos[3],

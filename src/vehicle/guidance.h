@@ -21,6 +21,8 @@ typedef struct {
     double h_cmd, v_cmd;      /* height and airspeed demands */
     double lat_acc;           /* last lateral acceleration demand [m/s^2], right positive */
     int mode_circle;          /* loiter: 1 once the circle law has captured */
+    double wind_est[2];       /* horizontal wind estimate (GPS minus air velocity, 20 s filter) */
+    int wind_init;
 } cs_guidance;
 
 /* L1 distance for ground speed vg: period * damping * vg / pi. */
@@ -45,6 +47,12 @@ void cs_tecs(const cs_model *m, double h, double h_cmd, double wz, double V, dou
 
 /* Start of a loiter or mission flight from position pos. */
 void cs_guidance_init(const cs_model *m, cs_guidance *g, const double pos[3]);
+
+/* Wind estimate update (the autopilot's GPS velocity minus its air velocity, filtered over
+ * 20 s) and the airspeed demand: scenario.speed_mps, raised to the estimated wind plus
+ * guidance.wind_margin_mps (at most guidance.speed_max_mps) so the aircraft can hold its
+ * circle upwind. */
+void cs_guidance_wind(const cs_model *m, cs_guidance *g, const double wind[3], double dt);
 
 /* One guidance update: lateral acceleration demand (right positive, m/s^2) from the position
  * and ground velocity; height and speed demands in g->h_cmd, g->v_cmd. Advances the mission

@@ -237,7 +237,10 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
     /* guidance first: a failure may be tied to reaching a waypoint */
     double lat_acc = 0;
     int wp_hit = 0;
-    if (guided && dt > 0 && !u->loc) wp_hit = cs_guidance_update(m, &u->gd, pos, vel, &lat_acc);
+    if (guided && !u->loc) {
+        cs_guidance_wind(m, &u->gd, wind, dt);
+        if (dt > 0) wp_hit = cs_guidance_update(m, &u->gd, pos, vel, &lat_acc);
+    }
     (void)wp_hit;
     /* failure injection */
     int due = m->guidance_failure_waypoint > 0 && fs == CS_FS_MISSION
