@@ -4,18 +4,19 @@
 # (turns, climbs and descents between 60 and 100 m) under L1/TECS guidance, in wind 0-8 m/s
 # with light or moderate Dryden turbulence, a (1-cos) gust, sensor noise and GPS dropouts;
 # every third flight starts from a hand launch. Nothing fails: any deployment is a false alarm.
-# Each flight starts on a full battery (uav.battery_soc = 1): the Slybird's 5 Ah 3S pack lasts
-# ~15 min in a turbulent loiter (~20 A), after which the firmware rightly deploys on the
-# battery cut-off, so the default flight is 600 s and the hours come from many flights.
+# The Slybird's 5 Ah 3S pack lasts ~12 min in a turbulent loiter (~25 A), after which the
+# firmware rightly deploys on its battery trigger; the flights therefore carry a full 100 Ah
+# pack (an endurance stand-in: what is tested is the flight, turbulence and sensors, not the
+# end of the charge; the battery trigger stays live and sees the sag I R under load).
 #
 #   scripts/false_alarm.sh [--hours H] [--flight-s S] [--firmware sil|pil] [--jobs J]
 #                          [--chutesim PATH] [--model FILE] [--out DIR] [--seed N]
-# Defaults: 10 h of SIL in flights of 600 s, 1 job. Prints one line per flight and a
+# Defaults: 10 h of SIL in flights of 900 s, 1 job. Prints one line per flight and a
 # summary; exit status 0 with zero deployments, 1 with any, 2 on a usage or run error.
 # Rerun after a firmware change with the same arguments: the flights are reproducible
 # (seed per flight = base seed + index).
 set -u
-hours=10; flight_s=600; fw=sil; jobs=1; seed=1
+hours=10; flight_s=900; fw=sil; jobs=1; seed=1
 chutesim=${CHUTESIM:-build/chutesim}; model=models/slybird.ini; out=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -52,7 +53,7 @@ flight() { # index -> one result line "i kind wind turb deployed trigger status 
     --set scenario.deploy_time_s=36000 --set guidance.start=$start \
     --set wind.speed_mps=$wind --set wind.direction_deg=$dir --set wind.turbulence=$turb \
     --set wind.gust_mps=$gust --set wind.gust_start_s=$gt --set wind.gust_duration_s=3 \
-    --set sensors.gps_dropout_prob=0.02 --set uav.battery_soc=1 --set sim.log_hz=1 >"$d.log" 2>&1
+    --set sensors.gps_dropout_prob=0.02 --set uav.battery_capacity_Ah=100 --set uav.battery_soc=1 --set sim.log_hz=1 >"$d.log" 2>&1
   local rc=$?
   python3 - "$d" "$i" "$kind" "$wind" "$turb" "$start" "$rc" <<'PY'
 import json, sys, csv, math

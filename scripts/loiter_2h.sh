@@ -4,7 +4,7 @@
 # home (geofence 300 m), the altitude error and whether anything deployed.
 #   scripts/loiter_2h.sh [--firmware sil|pil|none] [--seconds S] [--chutesim PATH]
 # exit 0: inside the geofence and no deployment; 1 otherwise; 2 on a run error.
-# The Slybird's 5 Ah pack lasts ~15 min in this loiter: the run gives it a 60 Ah full pack
+# The Slybird's 5 Ah pack lasts ~15 min in this loiter: the run gives it a 100 Ah full pack
 # (an endurance stand-in) so that the guidance, not the battery, is what is measured.
 set -u
 fw=sil; secs=7200; chutesim=${CHUTESIM:-build/chutesim}
@@ -21,7 +21,7 @@ out=$(mktemp -d /tmp/loiter_2h.XXXXXX)
   --set scenario.flight_state=loiter --set scenario.failure=none --set scenario.altitude_m=80 \
   --set scenario.duration_s="$secs" --set scenario.deploy_time_s=36000 \
   --set wind.speed_mps=8 --set wind.direction_deg=250 --set wind.turbulence=moderate \
-  --set uav.battery_capacity_Ah=60 --set uav.battery_soc=1 --set sim.log_hz=5 >"$out/log.txt" 2>&1 || { cat "$out/log.txt" >&2; exit 2; }
+  --set uav.battery_capacity_Ah=100 --set uav.battery_soc=1 --set sim.log_hz=5 >"$out/log.txt" 2>&1 || { cat "$out/log.txt" >&2; exit 2; }
 python3 - "$out" "$secs" "$fw" <<'PY'
 import csv, json, math, sys
 d, secs, fw = sys.argv[1], float(sys.argv[2]), sys.argv[3]

@@ -323,7 +323,25 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
         double cl_est = q > 1e-6 ? mass * g * cos(gam) / (q * S * cos(phi)) : 0;
         if (cl_est > m->uav_cl_max) cl_est = m->uav_cl_max;
         double D = q * S * (m->uav_cd0 + k_ind * cl_est * cl_est);
-        cs_tecs(m, pos[2], h_cmd, wind[2], V, u->gd.v_cmd, D, u->thrust_avail_N, mass, &T, &gc);
+        /* the autopilot's throttle limit (THR_MAX) and a 1 s thrust lag: turbulence must not
+         * drive the motor to full power in spikes (the pack sags I R under them) */
+        double Tmax = fmin(u->thrust_avail_N, m->guidance_throttle_max * m->uav_max_thrust_N);
+        /* and its current limit (ArduPlane BATT_CURR_LIMIT-like), with the power model below */
+        double vt0 = u->bat.v_term > 1 ? u->bat.v_term : 1;
+        double Ti = m->guidance_current_max_A * m->uav_motor_efficiency * vt0 / (V + 5);
+        if (Ti < Tmax) Tmax = Ti;
+        cs_tecs(m, pos[2], h_cmd, wind[2], V, u->gd.v_cmd, D, Tmax, mass, &T, &gc);
+        if (dt > 0) {
+            u->thrust_f += (T - u->thrust_f) * (1 - exp(-dt / 1.0));
+            if (u->thrust_f > Tmax) u->thrust_f = Tmax;
+            /* the flight path spends the thrust the motor actually gives */
+            double vdot = fmax(-0.3 * g, fmin(0.3 * g, m->guidance_speed_gain * (u->gd.v_cmd - V)));
+            double gq = asin(fmax(-1, fmin(1, (u->thrust_f - D - mass * vdot) / (mass * g))));
+            if (gq < gc) gc = gq;
+            T = u->thrust_f;
+        } else {
+            u->thrust_f = T;
+        }
         /* policy: a powerless glide is flown home; at the minimum altitude the autopilot asks
          * the recovery board to deploy through its RC input (docs/FAILURES.md) */
         if (u->motor_stopped && !u->relay_cut && m->guidance_min_glide_alt_m > 0 &&

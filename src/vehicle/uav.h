@@ -45,6 +45,7 @@ typedef struct {
     int jam_active;      /* loss of control: the surface is still jammed */
     int glide_deploy;    /* the autopilot asked for deployment at guidance.min_glide_alt_m */
     double de_trim;      /* elevator trim at the failure [rad] */
+    double thrust_f;     /* guided flight: thrust after the autopilot's 1 s lag [N] */
     cs_airframe af;
 } cs_uav;
 

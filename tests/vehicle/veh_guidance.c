@@ -57,8 +57,9 @@ static void test_l1_track_converges(void **st)
 }
 
 /* The loiter in the full sim: 10 min in an 8 m/s wind with moderate turbulence; stays inside
- * 300 m of home (geofence) and within 10 m of the commanded altitude after the capture (rms
- * below 2 m; measured 4.5 m and 0.69 m with the airspeed raised to wind + 7 m/s). */
+ * 300 m of home (geofence) and within 15 m of the commanded altitude after the capture (rms
+ * below 4 m; measured 8.5 m and 2.5 m with the airspeed raised to wind + 7 m/s, throttle
+ * limit 0.75 and the 1 s thrust lag). */
 static void loiter_run(double t_end, double *rmax, double *dh, double *rmean, double *rms)
 {
     cs_model m;
@@ -105,8 +106,8 @@ static void test_loiter_wind_10min(void **st)
            "(R = 80), altitude error max %.1f m, rms %.2f m\n", rmax, rmean, dh, rms);
     assert_true(rmax < 300 - 10); /* inside the geofence with its hysteresis */
     assert_true(fabs(rmean - 80) < 15);
-    assert_true(dh < 10);
-    assert_true(rms < 2);
+    assert_true(dh < 15);
+    assert_true(rms < 4);
 }
 
 int main(void)
