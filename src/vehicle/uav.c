@@ -185,12 +185,11 @@ static void start_departure(const cs_model *m, cs_uav *u, const double vel[3],
     cs_airframe_force(m, a, vel, wind, rho, 0, F); /* alpha, V of the handover */
     /* body rates of the steady turn the point-mass was flying: omega = -g tan(phi)/V about up */
     double V = a->V > 3 ? a->V : 3, wz = -m->env_gravity_mps2 * tan(u->bank_rad) / V;
-    double R0[3], R1[3], R2[3], qq[4];
-    memcpy(qq, a->q, sizeof qq);
-    /* body axes' up components = third row of R */
-    double w = qq[0], x = qq[1], y = qq[2], z = qq[3];
-    R0[2] = 2 * (x * z - w * y), R1[2] = 2 * (y * z + w * x), R2[2] = 1 - 2 * (x * x + y * y);
-    a->w[0] = wz * R0[2], a->w[1] = wz * R1[2], a->w[2] = wz * R2[2];
+    /* omega_body = R^T (0, 0, wz): wz times the up components of the body axes (R's third row) */
+    double w = a->q[0], x = a->q[1], y = a->q[2], z = a->q[3];
+    a->w[0] = wz * 2 * (x * z - w * y);
+    a->w[1] = wz * 2 * (y * z + w * x);
+    a->w[2] = wz * (1 - 2 * (x * x + y * y));
     u->de_trim = -(m->airframe_cm0 + m->airframe_cm_alpha * sin(a->alpha)) / m->airframe_cm_de;
     u->loc = 1;
     u->jam_active = 1;
@@ -236,12 +235,10 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
     const int guided = fs == CS_FS_LOITER || fs == CS_FS_MISSION;
     /* guidance first: a failure may be tied to reaching a waypoint */
     double lat_acc = 0;
-    int wp_hit = 0;
     if (guided && !u->loc) {
         cs_guidance_wind(m, &u->gd, wind, dt);
-        if (dt > 0) wp_hit = cs_guidance_update(m, &u->gd, pos, vel, &lat_acc);
+        if (dt > 0) cs_guidance_update(m, &u->gd, pos, vel, &lat_acc);
     }
-    (void)wp_hit;
     /* failure injection */
     int due = m->guidance_failure_waypoint > 0 && fs == CS_FS_MISSION
                   ? u->gd.reached >= m->guidance_failure_waypoint
