@@ -110,11 +110,41 @@ static void test_loiter_wind_10min(void **st)
     assert_true(rms < 4);
 }
 
+/* Hand launch into the loiter: thrown at 1.1 x the stall speed from 1.5 m, climbs at the
+ * thrust the autopilot allows and settles on the 80 m circle at 80 m within 150 s. */
+static void test_hand_launch_into_loiter(void **st)
+{
+    (void)st;
+    cs_model m;
+    veh_slybird(&m);
+    m.scenario_flight_state = CS_FS_LOITER;
+    m.guidance_start = CS_GSTART_HAND_LAUNCH;
+    m.scenario_altitude_m = 80;
+    m.scenario_failure = CS_FAIL_NONE;
+    veh_free f;
+    veh_free_init(&m, &f);
+    double wind[3] = {0, 0, 0}, zmin = 1e9, t80 = NAN;
+    assert_true(f.pos[2] < 2);
+    while (f.t < 150) {
+        veh_free_step(&m, &f, wind, 1.225, 1e-3);
+        if (f.t > 0.5 && f.pos[2] < zmin) zmin = f.pos[2];
+        if (isnan(t80) && f.pos[2] > 78) t80 = f.t;
+    }
+    double r = hypot(f.pos[0], f.pos[1]);
+    printf("hand launch: lowest %.2f m after the throw, at 78 m after %.1f s; at 150 s: %.1f m "
+           "altitude, %.1f m from home\n", zmin, t80, f.pos[2], r);
+    assert_true(zmin > 1.0);
+    assert_true(t80 < 100);
+    assert_true(fabs(f.pos[2] - 80) < 3);
+    assert_true(fabs(r - 80) < 10);
+}
+
 int main(void)
 {
     const struct CMUnitTest t[] = {cmocka_unit_test(test_loiter_on_circle),
                                    cmocka_unit_test(test_l1_track_signs),
                                    cmocka_unit_test(test_l1_track_converges),
+                                   cmocka_unit_test(test_hand_launch_into_loiter),
                                    cmocka_unit_test(test_loiter_wind_10min)};
     return cmocka_run_group_tests(t, NULL, NULL);
 }
