@@ -139,12 +139,38 @@ static void test_hand_launch_into_loiter(void **st)
     assert_true(fabs(r - 80) < 10);
 }
 
+/* Steady loiter in calm air: the bank needed for the 80 m circle at 12 m/s is
+ * atan(V^2/(g R)) = 10.4 deg and the turn rate is g tan(phi)/V (0.15 rad/s); 1 %. */
+static void test_turn_rate(void **st)
+{
+    (void)st;
+    cs_model m;
+    veh_slybird(&m);
+    m.scenario_flight_state = CS_FS_LOITER;
+    m.scenario_altitude_m = 80;
+    m.scenario_failure = CS_FAIL_NONE;
+    veh_free f;
+    veh_free_init(&m, &f);
+    double wind[3] = {0, 0, 0}, dt = 1e-3;
+    while (f.t < 200) veh_free_step(&m, &f, wind, 1.225, dt);
+    double psi0 = atan2(f.vel[0], f.vel[1]);
+    veh_free_step(&m, &f, wind, 1.225, dt);
+    double psi1 = atan2(f.vel[0], f.vel[1]);
+    double rate = (psi1 - psi0) / dt, V = sqrt(f.vel[0] * f.vel[0] + f.vel[1] * f.vel[1]);
+    double phi = f.u.bank_rad, ref = 9.81 * tan(phi) / V;
+    printf("loiter: bank %.2f deg (circle needs %.2f), turn rate %.4f rad/s, g tan(phi)/V %.4f\n",
+           phi * 180 / M_PI, atan(V * V / (9.81 * 80)) * 180 / M_PI, rate, ref);
+    assert_true(fabs(rate - ref) < 0.01 * ref);
+    assert_true(fabs(tan(phi) - V * V / (9.81 * 80)) < 0.02 * V * V / (9.81 * 80));
+}
+
 int main(void)
 {
     const struct CMUnitTest t[] = {cmocka_unit_test(test_loiter_on_circle),
                                    cmocka_unit_test(test_l1_track_signs),
                                    cmocka_unit_test(test_l1_track_converges),
                                    cmocka_unit_test(test_hand_launch_into_loiter),
+                                   cmocka_unit_test(test_turn_rate),
                                    cmocka_unit_test(test_loiter_wind_10min)};
     return cmocka_run_group_tests(t, NULL, NULL);
 }
