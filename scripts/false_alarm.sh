@@ -44,7 +44,7 @@ flight() { # index -> one result line "i kind wind turb deployed trigger status 
   if [ $((i % 2)) -eq 0 ]; then kind=loiter; else kind=mission; fi
   if [ $((i % 3)) -eq 1 ]; then turb=light; else turb=moderate; fi
   if [ $((i % 3)) -eq 2 ]; then start=hand_launch; else start=airborne; fi
-  wind=$(( (i * 3) % 9 )); dir=$(( (i * 47) % 360 )); gust=$(( 2 + i % 4 ))
+  wind=$(( (i * 5) % 9 )); dir=$(( (i * 47) % 360 )); gust=$(( 2 + i % 4 ))
   gt=$(( 60 + (i * 137) % (flight_s > 120 ? flight_s - 100 : 20) ))
   d="$out/f$i"
   "$chutesim" run "$model" --firmware "$fw" --out "$d" --seed $((seed + i)) \
@@ -65,8 +65,10 @@ try:
         r = csv.DictReader(f)
         for row in r:
             rmax = max(rmax, math.hypot(float(row["x_m"]), float(row["y_m"])))
-    print(i, kind, start, wind, turb, "deployed" if s["deployed"] else "quiet", s["deploy_trigger"],
-          s["status"], "%.0f" % rmax, rc)
+    # a touchdown without a deployment is a crash: not a nominal flight, and its hours do not count
+    out = "deployed" if s["deployed"] else "crashed" if s.get("landed") else "quiet"
+    print(i, kind, start, wind, turb, out, s["deploy_trigger"], s["status"], "%.0f" % rmax, rc,
+          "%.1f" % float(s.get("sim_time_s") or 0))
 except Exception as e:
     print(i, kind, start, wind, turb, "error", "-", "error:%s" % e, "-", rc)
 PY
@@ -76,12 +78,14 @@ export -f flight
 export out fw flight_s seed chutesim model
 
 echo "# false-alarm campaign: $n flights x $flight_s s = $(awk -v n=$n -v s=$flight_s 'BEGIN{printf "%.2f", n*s/3600}') h, firmware $fw, model $model"
-echo "# i kind start wind_mps turbulence outcome trigger status max_radius_m rc"
+echo "# i kind start wind_mps turbulence outcome trigger status max_radius_m rc sim_s"
 seq 0 $((n - 1)) | xargs -P "$jobs" -I{} bash -c 'flight {}' | tee "$out/results.txt"
 dep=$(grep -c ' deployed ' "$out/results.txt")
 err=$(grep -c ' error ' "$out/results.txt")
 fence=$(awk '$9 != "-" && $9 + 0 > 300 { c++ } END { print c + 0 }' "$out/results.txt")
-echo "# summary: $n flights, $(awk -v n=$n -v s=$flight_s 'BEGIN{printf "%.2f", n*s/3600}') h, firmware $fw: $dep deployments, $fence flights beyond 300 m, $err errors"
+crash=$(grep -c ' crashed ' "$out/results.txt")
+flown=$(awk '$6 == "quiet" { s += $11 } END { printf "%.2f", s / 3600 }' "$out/results.txt")
+echo "# summary: $n flights, $flown h of nominal flight counted (quiet flights), firmware $fw: $dep deployments, $crash crashes, $fence flights beyond 300 m, $err errors"
 [ "$err" -eq 0 ] || exit 2
-[ "$dep" -eq 0 ] && [ "$fence" -eq 0 ] || exit 1
+[ "$dep" -eq 0 ] && [ "$fence" -eq 0 ] && [ "$crash" -eq 0 ] || exit 1
 exit 0

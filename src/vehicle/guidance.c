@@ -122,7 +122,12 @@ int cs_guidance_update(const cs_model *m, cs_guidance *g, const double pos[3],
         double pb[2] = {b[0] - pos[0], b[1] - pos[1]};
         double n = sqrt(dot2(ab, ab));
         double along = n > 1e-6 ? (dot2(ab, ab) - dot2(pb, ab)) / n : n;
-        if (sqrt(dot2(pb, pb)) < m->guidance_wp_radius_m || along >= n) {
+        /* accepted within the waypoint radius or the turn radius at this ground speed and
+         * the bank limit (ArduPilot's turn distance), or once passed */
+        double vg2 = dot2(vg, vg);
+        double acc = fmax(m->guidance_wp_radius_m,
+                          vg2 / (m->env_gravity_mps2 * tan(m->uav_bank_max_deg * D2R)));
+        if (sqrt(dot2(pb, pb)) < acc || along >= n) {
             hit = 1;
             g->reached++;
             g->leg_from[0] = b[0];

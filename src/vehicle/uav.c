@@ -61,6 +61,10 @@ void cs_uav_init(const cs_model *m, cs_uav *u, double pos[3], double vel[3])
         gam = 10 * D2R;
     }
     double psi = m->scenario_heading_deg * D2R;
+    /* a guided hand launch is thrown into the wind (the operator faces it): the throw speed is
+     * over ground, the airspeed throw + wind */
+    if (guided && m->guidance_start == CS_GSTART_HAND_LAUNCH && m->wind_speed_mps > 0.1)
+        psi = m->wind_direction_deg * D2R;
     pos[0] = pos[1] = 0;
     pos[2] = h;
     vel[0] = V * cos(gam) * sin(psi);

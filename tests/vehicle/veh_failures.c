@@ -201,6 +201,7 @@ static void test_failure_on_waypoint(void **st)
     cs_model m;
     veh_slybird(&m);
     m.scenario_flight_state = CS_FS_MISSION;
+    m.scenario_altitude_m = 80;
     m.scenario_failure = CS_FAIL_MOTOR;
     m.guidance_failure_waypoint = 2;
     m.guidance_min_glide_alt_m = 0;
