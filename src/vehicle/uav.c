@@ -57,6 +57,9 @@ void cs_uav_init(const cs_model *m, cs_uav *u, double pos[3], double vel[3])
                          (1.225 * m->uav_wing_area_m2 * m->uav_cl_max));
         V = m->scenario_launch_speed_mps;
         if (V < 1.1 * vs) V = 1.1 * vs;
+        /* the guided launch is a run-up throw at 1.25 x the stall speed: the margin a gust of
+         * near-ground turbulence (sigma_u ~3 m/s at 1.5 m in moderate) takes away */
+        if (guided && V < 1.25 * vs) V = 1.25 * vs;
         h = m->scenario_launch_altitude_m;
         gam = 10 * D2R;
     }
@@ -331,8 +334,12 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
         double vt0 = u->bat.v_term > 1 ? u->bat.v_term : 1;
         double Ti = m->guidance_current_max_A * m->uav_motor_efficiency * vt0 / (V + 5);
         if (Ti < Tmax) Tmax = Ti;
+        /* take-off: full throttle until 20 m above the launch (ArduPlane TKOFF_THR_MAX) */
+        if (u->gd.climbing_out && pos[2] < 20) Tmax = u->thrust_avail_N;
         cs_tecs(m, pos[2], h_cmd, wind[2], V, u->gd.v_cmd, D, Tmax, mass, &T, &gc);
         if (dt > 0) {
+            if (!u->thrust_init || (u->gd.climbing_out && pos[2] < 20)) u->thrust_f = T;
+            u->thrust_init = 1;
             u->thrust_f += (T - u->thrust_f) * (1 - exp(-dt / 1.0));
             if (u->thrust_f > Tmax) u->thrust_f = Tmax;
             /* the flight path spends the thrust the motor actually gives */

@@ -46,6 +46,7 @@ typedef struct {
     int glide_deploy;    /* the autopilot asked for deployment at guidance.min_glide_alt_m */
     double de_trim;      /* elevator trim at the failure [rad] */
     double thrust_f;     /* guided flight: thrust after the autopilot's 1 s lag [N] */
+    int thrust_init;     /* thrust_f set (first guided update) */
     cs_airframe af;
 } cs_uav;
 
