@@ -41,15 +41,15 @@ static const cs_scen_row k_rows[] = {
     {"approach_battery_calm_max", "approach", "battery", 5.0, CS_SCEN_CALM, 80, 1, "battery", CS_SCEN_SAFE, -1, NULL,
      "battery collapse on the approach (descending 5 deg)"},
     /* motor failure: the airframe tumbles */
-    {"cruise_motor_calm_min", "cruise", "motor", 3.5, CS_SCEN_CALM, 100, 1, "freefall|sink|tumble",
+    {"cruise_tumble_calm_min", "cruise", "tumble", 3.5, CS_SCEN_CALM, 100, 1, "freefall|sink|tumble",
      CS_SCEN_SAFE, -1, NULL,
      "a tumbling airframe's drag keeps |a| at 0.5-1 g (no free fall), but its specific force "
      "turns at hundreds of deg/s in body axes: the tumble detector releases"},
-    {"cruise_motor_operator_wind_max", "cruise", "motor", 5.0, CS_SCEN_WIND, 100, 1, "tumble", CS_SCEN_SAFE, 1.5,
+    {"cruise_tumble_operator_wind_max", "cruise", "tumble", 5.0, CS_SCEN_WIND, 100, 1, "tumble", CS_SCEN_SAFE, 1.5,
      NULL, "tumble; the tumble detector releases before the operator's switch 1.5 s later"},
-    {"climb_motor_operator_turb_min", "climb", "motor", 3.5, CS_SCEN_TURB, 60, 1, "tumble", CS_SCEN_SAFE, 1.5,
+    {"climb_tumble_operator_turb_min", "climb", "tumble", 3.5, CS_SCEN_TURB, 60, 1, "tumble", CS_SCEN_SAFE, 1.5,
      NULL, "tumble in the climb, turbulence: the tumble detector releases before the operator"},
-    {"cruise_drop_clean_max", "cruise", "motor", 5.0, CS_SCEN_CALM, 100, 1, "freefall|sink|tumble",
+    {"cruise_drop_clean_max", "cruise", "tumble", 5.0, CS_SCEN_CALM, 100, 1, "freefall|sink|tumble",
      CS_SCEN_SAFE, -1,
      "uav.tumble_cd=0.05", "motor stop of a low-drag airframe (C_D 0.05): a true free fall, "
      "detected after 553 ms below 0.3 g"},
@@ -59,6 +59,19 @@ static const cs_scen_row k_rows[] = {
      "2.5 s + 0.5 s persistence); the tumble detector now releases within ~0.6 s"},
     {"freefall_3s_calm_min", "cruise", "freefall_3s", 3.5, CS_SCEN_CALM, 120, 1, "tumble", CS_SCEN_SAFE, 2.5,
      NULL, "F3322 shock load at minimum mass (the tumble detector now releases within ~0.6 s)"},
+    /* loss of control (a surface jammed hard over: the departure follows from the airframe's
+     * aerodynamics) and a powerless glide, at F3322-style altitudes */
+    {"cruise_loc_elevator_calm_min", "cruise", "loss_of_control", 3.5, CS_SCEN_CALM, 110, 1,
+     "freefall|sink|tumble", CS_SCEN_SAFE, -1, "airframe.jam_surface=elevator",
+     "elevator jammed nose-up: deep stall, sink > 8 m/s at 0.6-1 g (no free fall): the sink "
+     "trigger releases"},
+    {"cruise_loc_aileron_calm_max", "cruise", "loss_of_control", 5.0, CS_SCEN_CALM, 110, 1,
+     "freefall|sink|tumble", CS_SCEN_SAFE, -1, "airframe.jam_surface=aileron",
+     "aileron jammed: spiral dive, the fall detector releases"},
+    {"loiter_motor_glide_calm_min", "loiter", "motor", 3.5, CS_SCEN_CALM, 100, 1, "operator",
+     CS_SCEN_SAFE, -1, NULL,
+     "thrust lost in the loiter: a powerless glide is not a fall; the autopilot glides and "
+     "asks for the release at guidance.min_glide_alt_m (30 m) through the RC deploy input"},
     /* fly-away: straight away from home past the 300 m geofence */
     {"cruise_flyaway_calm_min", "cruise", "flyaway", 3.5, CS_SCEN_CALM, 100, 1, "geofence", CS_SCEN_SAFE, -1, NULL,
      "fly-away: beyond 300 m from home (set at arming) for 2 s"},
@@ -110,7 +123,7 @@ int cs_scen_row_model(const cs_model *base, const cs_scen_row *r, cs_model *m, c
                       size_t errsz)
 {
     *m = *base;
-    const char *fail = !strcmp(r->failure, "freefall_3s") ? "motor" : r->failure;
+    const char *fail = !strcmp(r->failure, "freefall_3s") ? "tumble" : r->failure;
     /* rows without a deployment end while the aircraft is still inside the 300 m geofence
      * (a straight flight leaves it ~30 s after arming); the turn loiters on a 25 m circle */
     int quiet = !strcmp(r->failure, "none") || !strcmp(r->failure, "gps_loss");
@@ -128,7 +141,11 @@ int cs_scen_row_model(const cs_model *base, const cs_scen_row *r, cs_model *m, c
     SET("scenario.duration_s=%g", dur);
     SET("wind.direction_deg=270");
     SET("scenario.heading_deg=%g", r->wind == CS_SCEN_CALM ? 90.0 : 270.0);
-    SET("uav.mass_kg=%g", r->mass_kg);
+    /* the vehicle's own take-off masses: the row's minimum / maximum is the model's
+     * uav.mass_min_kg / uav.mass_max_kg (0 there: the model's uav.mass_kg) */
+    double mmin = base->uav_mass_min_kg > 0 ? base->uav_mass_min_kg : base->uav_mass_kg;
+    double mmax = base->uav_mass_max_kg > 0 ? base->uav_mass_max_kg : base->uav_mass_kg;
+    SET("uav.mass_kg=%.17g", r->mass_kg < CS_SCEN_MASS_SPLIT_KG ? mmin : mmax);
     SET("wind.speed_mps=%g", r->wind == CS_SCEN_CALM ? 0.0 : 5.0);
     SET("wind.turbulence=%s", r->wind == CS_SCEN_TURB ? "moderate" : "none");
     SET("sim.log_hz=10");

@@ -28,6 +28,7 @@ const char *cs_scen_outcome_name(int outcome); /* "safe" | "unsafe" | "flying" *
 /* The failure comes at 8 s: the board has booted (1 s) and armed on GPS ground speed
  * (>= 4 m/s for 3 s) by ~4.5 s, and the free-fall hold-off (1 s after arming) is over. */
 #define CS_SCEN_T_FAIL 8.0
+#define CS_SCEN_MASS_SPLIT_KG 4.25 /* rows below this nominal mass are the vehicle's minimum-mass rows */
 
 typedef struct {
     const char *name, *state, *failure; /* failure word of the row (freefall_3s is a motor

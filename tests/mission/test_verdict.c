@@ -119,8 +119,8 @@ static void test_scenario_judge(void **st)
     snprintf(x.reasons, sizeof x.reasons,
              "not deployed; impact energy 389 J above the [safety] limit 73 J");
     char why[600];
-    /* the tumbling motor row: the firmware must catch the fall */
-    const cs_scen_row *r = row("cruise_motor_calm_min");
+    /* the tumbling row: the firmware must catch the fall */
+    const cs_scen_row *r = row("cruise_tumble_calm_min");
     assert_int_equal(r->expect_deploy, 1);
     assert_int_equal(cs_scen_judge(r, &x, why, sizeof why), 0);
     assert_string_equal(why, "firmware missed the fall");

@@ -127,7 +127,7 @@ static void test_failed_rows(void **state)
     (void)state;
     char args[1024];
     /* the tumbling motor failure: the firmware misses the fall (until the fall detector) */
-    snprintf(args, sizeof args, "scenarios --only cruise_motor_calm_min --json --force --out %s/miss", g_tmp);
+    snprintf(args, sizeof args, "scenarios --only cruise_loc_elevator_calm_min --json --force --out %s/miss", g_tmp);
     scen_cmd c = scen_run(g_tmp, args);
     cJSON *d = cJSON_Parse(c.out);
     assert_non_null(d);

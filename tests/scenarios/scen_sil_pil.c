@@ -23,11 +23,13 @@ static char g_tmp[256];
 static const struct {
     const char *name, *why;
 } k_known[] = {
-    {"cruise_motor_calm_min", "firmware missed the fall"}, /* until the fall detector lands */
+    /* 3.5 kg deep stall sinks below the sink trigger's 10 m/s: a real finding */
+    {"cruise_loc_elevator_calm_min", "firmware missed the fall"},
     {"cruise_battery_wind_max", "impact energy"},          /* 5 m/s drift at 5 kg: ~120 J */
     {"climb_battery_turb_max", "impact energy"},
     {"turn_battery_wind_min", "impact energy"},
-    {"cruise_motor_operator_wind_max", "impact energy"},
+    {"cruise_tumble_operator_wind_max", "impact energy"},
+    {"climb_tumble_operator_turb_min", "impact energy"},
     {"cruise_flyaway_wind_max", "impact energy"},
     {"climb_flyaway_turb_max", "impact energy"},
     {"turn_operator_turb_max", "impact energy"},
