@@ -148,15 +148,12 @@ for f in "$T"/id_*_a/trajectory.csv "$T/rc0/trajectory.csv"; do
 done
 
 # ---- divergences: the right body and model, a true cause, no NaN in any file
-expect_rc 1 "lumped payload_side_m=5" "$CS" run --dynamics lumped --firmware none --set uav.payload_side_m=5 --out "$T/dv1"
-grep -q "body: parachute system (lumped body)" "$T/err" && grep -q "uav.payload_side_m = 5" "$T/err" \
-  && grep -q "a smaller sim.step_s does not help" "$T/err" && ok || bad "payload_side_m=5 message: $(cat "$T/err")"
-grep -q "try a smaller sim.step_s" "$T/err" && bad "payload_side_m=5 advises a smaller step" || ok
-grep -qi "nan" "$T/out" && bad "payload_side_m=5 prints nan: $(cat "$T/out")" || ok
-grep -rqiE "(^|,)[-+]?(nan|inf|infinity)(,|$)" "$T/dv1" --include=*.csv && bad "NaN/inf in a CSV of the diverged run" || ok
-# the same at a tenth of the step: the same divergence, the same cause
-expect_rc 1 "lumped payload_side_m=5 step 1e-4" "$CS" run --dynamics lumped --firmware none --set uav.payload_side_m=5 --set sim.step_s=0.0001 --out "$T/dv2"
-grep -q "a smaller sim.step_s does not help" "$T/err" && ok || bad "payload_side_m=5 at 1e-4 s: $(cat "$T/err")"
+# payload_side_m = 5 (item 8): the model reader refuses it as an input error naming the
+# geometric limit (exit 2, nothing written); no run, so no NaN and no step advice
+expect_rc 2 "lumped payload_side_m=5" "$CS" run --dynamics lumped --firmware none --set uav.payload_side_m=5 --out "$T/dv1"
+grep -q "payload_side_m <= sqrt(2) (Rp + line_length_m)" "$T/err" && ok || bad "payload_side_m=5 message: $(cat "$T/err")"
+grep -q "step_s" "$T/err" && bad "payload_side_m=5 advises a step" || ok
+[ ! -e "$T/dv1" ] && ok || bad "payload_side_m=5 wrote $T/dv1"
 # a multibody divergence from too large a step: a multibody body, and the half-step check says so
 expect_rc 1 "multibody step 0.05" "$CS" run --dynamics multibody --firmware none --set sim.step_s=0.05 --out "$T/dv3"
 grep -q "lumped body" "$T/err" && bad "multibody divergence names the lumped body: $(cat "$T/err")" || ok

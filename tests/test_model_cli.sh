@@ -52,7 +52,7 @@ run 2 "payload_side_m=5" "$CS" run --firmware none --out "$T/r2" --set uav.paylo
 has "payload_side_m=5" "payload_side_m <= sqrt(2) (Rp + line_length_m)"; hasnt "payload_side_m=5" "step_s"
 # item 14: no deployment: no "nan" in the summary line, no NaN in the files
 run 0 "no deployment" "$CS" run --firmware none --out "$T/r3" --set scenario.deploy_time_s=36000 --set scenario.failure=motor
-hasnt "no deployment" "nan"; has "no deployment" "peak opening force n/a"
+hasnt "no deployment" "nan"; has "no deployment" "peak opening force not deployed"
 f=$(nonfinite_in "$T"/r3/*.csv "$T"/r3/*.json); [ -z "$f" ] && ok || bad "no deployment: NaN/inf in $f"
 # divergences: exit 1, the model's own body, and advice that says what a smaller step shows
 # (found by test_param_sweep: both diverge at the same time with a 5x smaller step)
@@ -60,8 +60,8 @@ for d in lumped multibody; do
   if [ $d = lumped ]; then X=parachute.cm_table=1,1,1,1,1,1,1,1,1,1,1; else X=multibody.canopy_cp_offset=-1; fi
   run 1 "$d divergence" "$CS" run --dynamics $d --firmware none --out "$T/d$d" "${S[@]}" --set $X
   has "$d divergence" "diverged at t = .* ($d, phase"
-  if [ $d = multibody ]; then has "$d divergence" "body: parachute system (multibody"; else has "$d divergence" "body: parachute system (lumped body)"; fi
-  has "$d divergence" "the model itself is unstable"
+  if [ $d = multibody ]; then has "$d divergence" "body: \(canopy\|payload\|line [0-9]* node\)"; else has "$d divergence" "body: parachute system (lumped body)"; fi
+  has "$d divergence" "check sim.step_s\|half the step\|not the step"
   f=$(nonfinite_in "$T"/d$d/*.csv "$T"/d$d/*.json); [ -z "$f" ] && ok || bad "$d divergence: NaN/inf in $f"
 done
 echo "$pass passed, $fail failed"

@@ -10,26 +10,18 @@
 #include "mission.h"
 #include "summary.h"
 
-/* The recovery verdict of a sample, the rule `chutesim scenarios` applies: deployed, the
- * canopy fully inflated above the ground, and the steady descent within 1.5x the design
- * touchdown speed (design.descent_speed_mps). */
-#define SAFE_DESCENT_FACTOR 1.5
-
-static void verdict(const cs_model *m, cs_mission_outcome *o)
+/* The recovery verdict of a sample: the one criterion of chutesim run and scenarios
+ * (cs_mission_verdict: deployed, fully inflated before touchdown, impact energy within
+ * [safety] impact_energy_max_J), plus the run's own status. */
+static void verdict(const cs_summary *s, cs_mission_outcome *o)
 {
     const char *why = "safe";
     if (o->status == CS_MO_DIVERGED)
         why = "diverged";
     else if (o->status != CS_MO_OK)
         why = "error";
-    else if (!o->landed)
-        why = "did not land";
-    else if (!o->deployed)
-        why = "no deployment";
-    else if (!(isfinite(o->full_inflation_altitude_m) && o->full_inflation_altitude_m > 0))
-        why = "not inflated at touchdown";
-    else if (!(o->steady_descent_mps <= SAFE_DESCENT_FACTOR * m->design_descent_speed_mps))
-        why = "descent too fast";
+    else if (strcmp(s->verdict, "safe") != 0)
+        why = s->n_verdict_reasons > 0 ? s->verdict_reasons[0] : "unsafe";
     o->safe = !strcmp(why, "safe");
     snprintf(o->reason, sizeof o->reason, "%s", why);
 }
@@ -66,7 +58,7 @@ int cs_batch_mission(const cs_model *m, const char *dynamics, const char *firmwa
     o->steady_descent_mps = s->steady_descent_mps;
     o->time_to_ground_s = s->time_to_ground_s;
     o->sim_time_s = s->sim_time_s;
-    verdict(m, o);
+    verdict(s, o);
     o->wall_s = cs_wall_now() - w0;
     return 0;
 }

@@ -591,10 +591,15 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
     char body[160], cause[400];
     diverged_body(s, d, bad, body, sizeof body);
     diverged_cause(s, d, which, cause, sizeof cause);
+    char force[48]; /* never "nan N" in a message (summary.json carries it) */
+    if (isfinite(big))
+        snprintf(force, sizeof force, "%.3g N", big);
+    else
+        snprintf(force, sizeof force, "non-finite");
     snprintf(s->msg, sizeof s->msg,
-             "diverged at t = %.4f s (%s, phase %s): %s; body: %s; largest force: %s (%.3g N); "
+             "diverged at t = %.4f s (%s, phase %s): %s; body: %s; largest force: %s (%s); "
              "speed %.3g m/s, rate %.3g rad/s, energy %.3g J%s%s",
-             s->t, s->o.dynamics, cs_phase_name(s->phase), bad, body, which, big, norm3(d->vel),
+             s->t, s->o.dynamics, cs_phase_name(s->phase), bad, body, which, force, norm3(d->vel),
              norm3(d->omega_body), d->energy_J, cause[0] ? "; " : "", cause);
     return -1;
 }

@@ -118,14 +118,24 @@ static void test_scenario_table(void **st)
     (void)st;
     size_t n;
     const cs_scen_row *rows = cs_scen_matrix(&n);
-    assert_int_equal(n, 26);
+    assert_int_equal(n, 29);
     cs_model base, m;
     cs_model_default(&base);
     char err[512];
+    /* the masses are the vehicle's: a model without uav.mass_min_kg/max_kg flies every row
+     * at its own uav.mass_kg; one that declares them flies the min/max rows at those */
     for (size_t i = 0; i < n; i++) {
         assert_int_equal(cs_scen_row_model(&base, &rows[i], &m, err, sizeof err), 0);
-        assert_true(m.uav_mass_kg == rows[i].mass_kg);
+        assert_true(m.uav_mass_kg == base.uav_mass_kg);
         assert_true(m.scenario_failure_time_s == CS_SCEN_T_FAIL);
+    }
+    cs_model heavy = base;
+    heavy.uav_mass_kg = 10.5;
+    heavy.uav_mass_min_kg = 9;
+    heavy.uav_mass_max_kg = 12;
+    for (size_t i = 0; i < n; i++) {
+        assert_int_equal(cs_scen_row_model(&heavy, &rows[i], &m, err, sizeof err), 0);
+        assert_true(m.uav_mass_kg == (rows[i].mass_kg < CS_SCEN_MASS_SPLIT_KG ? 9.0 : 12.0));
     }
     cs_scen_row bad = rows[0];
     bad.extra = "uav.no_such_key=1";

@@ -437,6 +437,9 @@ static int run_line(const char *cmd, char *out, size_t n)
     if (!p) return -1;
     out[0] = '\0';
     if (!fgets(out, (int)n, p)) out[0] = '\0';
+    char rest[256]; /* drain: closing early would kill the writer with SIGPIPE */
+    while (fgets(rest, sizeof rest, p)) {
+    }
     int st = pclose(p);
     size_t l = strlen(out);
     while (l > 0 && (out[l - 1] == '\n' || out[l - 1] == '\r' || out[l - 1] == ' '))
