@@ -44,6 +44,140 @@ static cJSON *inertia_json(const cs_inertia *i)
     return o;
 }
 
+/* --json: the design document on stdout */
+static void design_print_json(const cs_model *m, const cs_design *d)
+{
+    /* "paper" is null unless the model is the paper's case; the method's figures for
+     * any other vehicle are under "method_7_2". */
+    cJSON *o = cJSON_CreateObject(),
+          *p = cJSON_AddObjectToObject(o, m->design_paper_case ? "paper" : "method_7_2"),
+          *k = cJSON_AddObjectToObject(o, "corrected"), *in = cJSON_AddObjectToObject(o, "inertia");
+    if (!m->design_paper_case) cJSON_AddNullToObject(o, "paper");
+    cJSON_AddStringToObject(o, "model", m->name);
+    cs_json_add_real(p, "cds0_m2", d->cds0_m2);
+    cs_json_add_real(p, "d0_m", d->d0_m);
+    cs_json_add_real(p, "line_length_m", d->line_length_m);
+    cs_json_add_real(p, "fill_time_s", d->fill_time_s);
+    cs_json_add_real(p, "dynamic_pressure_Pa", d->q_Pa);
+    cs_json_add_real(p, "opening_force_N", d->paper_opening_force_N);
+    cs_json_add_real(p, "line_strength_N", d->paper_line_strength_N);
+    cs_json_add_real(p, "impact_force_N", d->paper_impact_force_N);
+    cs_json_add_real(p, "opening_force_si_N", d->opening_force_si_N);
+    cs_json_add_real(k, "opening_force_N", d->opening_force_N);
+    cs_json_add_real(k, "opening_time_s", d->opening_time_s);
+    cs_json_add_real(k, "opening_force_no_gravity_N", d->twodof_nograv_force_N);
+    cs_json_add_real(k, "pflanz_opening_force_N", d->pflanz_force_N);
+    cs_json_add_real(k, "knacke_flat_circular_force_N", d->knacke_cx_force_N);
+    cs_json_add_real(k, "mass_ratio", d->mass_ratio);
+    cs_json_add_real(k, "pflanz_x1", d->pflanz_x1);
+    cs_json_add_real(k, "snatch_force_N", d->snatch_force_N);
+    cs_json_add_real(k, "line_strength_N", d->line_strength_req_N);
+    cs_json_add_real(k, "line_angle_deg", d->line_angle_deg);
+    cs_json_add_real(k, "line_rated_strength_N", d->line_strength_N);
+    cs_json_add_real(k, "steady_descent_mps", d->steady_descent_mps);
+    cs_json_add_real(k, "impact_energy_J", d->impact_energy_J);
+    cs_json_add_real(k, "impact_force_N", d->impact_force_N);
+    cs_json_add_real(k, "faa_cat2_limit_J", CS_FAA_CAT2_J);
+    cs_json_add_real(k, "faa_cat3_limit_J", CS_FAA_CAT3_J);
+    cs_json_add_real(k, "full_inflation_altitude_m", d->full_inflation_altitude_m);
+    cs_json_add_real(k, "min_deploy_altitude_m", d->min_deploy_altitude_m);
+    cs_json_add_real(k, "d0_with_text_cd_m", d->d0_cd_text_m);
+    cJSON_AddItemToObject(in, "table_7_1", inertia_json(&d->table_7_1));
+    cJSON_AddItemToObject(in, "appendix", inertia_json(&d->appendix));
+    cJSON *w = cJSON_AddArrayToObject(o, "warnings");
+    for (int i = 0; i < d->n_warnings; i++)
+        cJSON_AddItemToArray(w, cJSON_CreateString(d->warnings[i]));
+    char *t = cJSON_Print(o);
+    puts(t);
+    free(t);
+    cJSON_Delete(o);
+}
+
+/* the text report: the paper's Phase I method */
+static void design_print_paper(const cs_model *m, const cs_design *d)
+{
+    g_paper = m->design_paper_case;
+    printf("chutesim design: %s (%s)\n\n", m->name, m->source);
+    printf("PHASE I BY THE PAPER'S METHOD (paper section 7.2), m = %.2f kg, rho = %.3f kg/m^3\n",
+           cs_model_total_mass(m), m->design_density_kgpm3);
+    if (g_paper)
+        printf("  %-26s %10s %10s %-6s %8s\n", "quantity", "paper", "chutesim", "unit", "diff");
+    else
+        printf("  %-26s %10s %-6s (no paper column: design.paper_case = 0)\n", "quantity",
+               "chutesim", "unit");
+    row("C_D*S0 (eq. 7.10)", 4.504, d->cds0_m2, "m^2", "");
+    row("nominal diameter D0", 2.68, d->d0_m, "m", "");
+    char note[256];
+    snprintf(note, sizeof note,
+             "D0 = %.2f ft rounded up to %.0f ft, times C_D = %.2f (the paper's odd rule)",
+             d->d0_ft, d->d0_ft_rounded, m->parachute_cd0);
+    row("suspension line length", 7.2, d->line_length_ft, "ft", note);
+    snprintf(note, sizeof note, "paper rounds %.3f s to 1.8 s", d->fill_time_s);
+    row("fill time t_f (eq. 7.12)", 1.8, d->fill_time_s, "s",
+        g_paper && fabs(pct(d->fill_time_s, 1.8)) > 0.5 ? note : "");
+    row("dynamic pressure (7.15)", 88.2, d->q_Pa, "Pa", "");
+    if (g_paper)
+        snprintf(note, sizeof note,
+                 "computed in psf and ft^2 as the paper does; in SI directly %.2f N (%.2f %%)",
+                 d->opening_force_si_N, pct(d->opening_force_si_N, 43.9));
+    else
+        snprintf(note, sizeof note, "computed in psf and ft^2 as the paper does; in SI directly %.2f N",
+                 d->opening_force_si_N);
+    row("F_max (eq. 7.13)", 43.9, d->paper_opening_force_N, "N", note);
+    row("line strength (eq. 7.17)", 16.45, d->paper_line_strength_N, "N", "");
+    row("impact force (dp/dt)", 180, d->paper_impact_force_N, "N", "");
+
+}
+
+/* the text report: corrected figures, inertia, warnings */
+static void design_print_corrected(const cs_model *m, const cs_design *d)
+{
+    printf("\nCORRECTED ENGINEERING FIGURES (model canopy D0 = %.2f m, C_D = %.2f)\n",
+           m->parachute_diameter_m, m->parachute_cd0);
+    printf("  opening force, 2-DOF with gravity      %8.1f N  at %.2f s after line stretch, %.1f m/s, %.1f g\n",
+           d->opening_force_N, d->opening_time_s, d->opening_speed_mps, d->opening_accel_g);
+    printf("      deployment: %.1f m, %.1f m/s, flight path %.0f deg; line stretch after %.2f s at %.1f m/s, %.1f m\n",
+           m->scenario_altitude_m, m->scenario_speed_mps, m->scenario_flight_path_deg, d->payout_s,
+           d->line_stretch_speed_mps, d->line_stretch_altitude_m);
+    printf("  opening force, 2-DOF without gravity   %8.1f N  (mass ratio A = %.4f)\n",
+           d->twodof_nograv_force_N, d->mass_ratio);
+    printf("  Pflanz closed form (no gravity)        %8.1f N  (X1 = %.4f, j = %g)\n",
+           d->pflanz_force_N, d->pflanz_x1, m->parachute_inflation_exponent);
+    printf("  Knacke with flat-circular C_x = %.1f    %8.1f N\n", m->design_cx_flat_circular,
+           d->knacke_cx_force_N);
+    printf("  snatch force at line stretch           %8.1f N  (dv = %.1f m/s, k = %.0f N/m, m_eff = %.2f kg)\n",
+           d->snatch_force_N, d->snatch_dv_mps, d->snatch_k_Npm, d->snatch_meff_kg);
+    printf("  line strength required, per line       %8.1f N  (max load %.0f N / (%d cos %.1f deg) x DF %.0f / eff %.2f); rated %.0f N\n",
+           d->line_strength_req_N, d->governing_force_N, m->parachute_line_count, d->line_angle_deg,
+           m->design_design_factor, m->parachute_joint_efficiency, d->line_strength_N);
+    if (g_paper)
+        printf("  steady descent at the ground           %8.2f m/s (with the text's C_D %.2f: %.2f m/s)\n",
+               d->steady_descent_mps, m->design_cd_text, d->steady_descent_cd_text_mps);
+    else
+        printf("  steady descent at the ground           %8.2f m/s\n", d->steady_descent_mps);
+    printf("  impact energy 1/2 m v^2                %8.1f J  (FAA cat. 2 <= %.1f J, cat. 3 <= %.1f J, F3389 %.0f J)\n",
+           d->impact_energy_J, CS_FAA_CAT2_J, CS_FAA_CAT3_J, CS_F3389_J);
+    printf("  impact force m v/dt + m g              %8.1f N  (%s %.0f N)\n", d->impact_force_N,
+           g_paper ? "paper" : "without m g", d->paper_impact_force_N);
+    printf("  full-inflation altitude                %8.1f m  (%s)\n", d->full_inflation_altitude_m,
+           d->full_inflation_altitude_m > 0 ? "inflated before touchdown" : "NOT inflated before touchdown");
+    printf("  minimum deployment altitude            %8.1f m  (full inflation at the ground; GSL Brent)\n",
+           d->min_deploy_altitude_m);
+    printf("\nSYSTEM INERTIA (Table 7.1 shells, parallel-axis theorem)%s\n",
+           g_paper ? " vs the Matlab appendix" : "");
+    printf("  %-22s %10s %10s %10s %10s\n", "", "Ixx kgm^2", "Iyy kgm^2", "Izz kgm^2", "cg_z m");
+    printf("  %-22s %10.4f %10.4f %10.4f %10.4f\n", "Table 7.1 about CG", d->table_7_1.Ixx_kgm2,
+           d->table_7_1.Iyy_kgm2, d->table_7_1.Izz_kgm2, d->table_7_1.cg_z_m);
+    printf("  %-22s %10.4f %10.4f %10.4f %10s\n", "Table 7.1 about O", d->table_7_1.Ixx_O_kgm2,
+           d->table_7_1.Ixx_O_kgm2, d->table_7_1.Izz_O_kgm2, "0 (skirt)");
+    if (g_paper)
+        printf("  %-22s %10.4f %10.4f %10.4f %10.4f\n", "appendix (as coded)", d->appendix.Ixx_kgm2,
+               d->appendix.Iyy_kgm2, d->appendix.Izz_kgm2, d->appendix.cg_z_m);
+    printf("  (Rp = %.3f m, line half-angle gamma = %.1f deg from eq. 7.19)\n", d->rp_m, d->gamma_deg);
+    printf("\nWARNINGS\n");
+    for (int i = 0; i < d->n_warnings; i++) printf("  - %s\n", d->warnings[i]);
+}
+
 int cs_cmd_design(int argc, char **argv)
 {
     cs_cli c;
@@ -57,126 +191,11 @@ int cs_cmd_design(int argc, char **argv)
         return 1;
     }
     if (c.json) {
-        /* "paper" is null unless the model is the paper's case; the method's figures for
-         * any other vehicle are under "method_7_2". */
-        cJSON *o = cJSON_CreateObject(),
-              *p = cJSON_AddObjectToObject(o, m.design_paper_case ? "paper" : "method_7_2"),
-              *k = cJSON_AddObjectToObject(o, "corrected"), *in = cJSON_AddObjectToObject(o, "inertia");
-        if (!m.design_paper_case) cJSON_AddNullToObject(o, "paper");
-        cJSON_AddStringToObject(o, "model", m.name);
-        cs_json_add_real(p, "cds0_m2", d.cds0_m2);
-        cs_json_add_real(p, "d0_m", d.d0_m);
-        cs_json_add_real(p, "line_length_m", d.line_length_m);
-        cs_json_add_real(p, "fill_time_s", d.fill_time_s);
-        cs_json_add_real(p, "dynamic_pressure_Pa", d.q_Pa);
-        cs_json_add_real(p, "opening_force_N", d.paper_opening_force_N);
-        cs_json_add_real(p, "line_strength_N", d.paper_line_strength_N);
-        cs_json_add_real(p, "impact_force_N", d.paper_impact_force_N);
-        cs_json_add_real(p, "opening_force_si_N", d.opening_force_si_N);
-        cs_json_add_real(k, "opening_force_N", d.opening_force_N);
-        cs_json_add_real(k, "opening_time_s", d.opening_time_s);
-        cs_json_add_real(k, "opening_force_no_gravity_N", d.twodof_nograv_force_N);
-        cs_json_add_real(k, "pflanz_opening_force_N", d.pflanz_force_N);
-        cs_json_add_real(k, "knacke_flat_circular_force_N", d.knacke_cx_force_N);
-        cs_json_add_real(k, "mass_ratio", d.mass_ratio);
-        cs_json_add_real(k, "pflanz_x1", d.pflanz_x1);
-        cs_json_add_real(k, "snatch_force_N", d.snatch_force_N);
-        cs_json_add_real(k, "line_strength_N", d.line_strength_req_N);
-        cs_json_add_real(k, "line_angle_deg", d.line_angle_deg);
-        cs_json_add_real(k, "line_rated_strength_N", d.line_strength_N);
-        cs_json_add_real(k, "steady_descent_mps", d.steady_descent_mps);
-        cs_json_add_real(k, "impact_energy_J", d.impact_energy_J);
-        cs_json_add_real(k, "impact_force_N", d.impact_force_N);
-        cs_json_add_real(k, "faa_cat2_limit_J", CS_FAA_CAT2_J);
-        cs_json_add_real(k, "faa_cat3_limit_J", CS_FAA_CAT3_J);
-        cs_json_add_real(k, "full_inflation_altitude_m", d.full_inflation_altitude_m);
-        cs_json_add_real(k, "min_deploy_altitude_m", d.min_deploy_altitude_m);
-        cs_json_add_real(k, "d0_with_text_cd_m", d.d0_cd_text_m);
-        cJSON_AddItemToObject(in, "table_7_1", inertia_json(&d.table_7_1));
-        cJSON_AddItemToObject(in, "appendix", inertia_json(&d.appendix));
-        cJSON *w = cJSON_AddArrayToObject(o, "warnings");
-        for (int i = 0; i < d.n_warnings; i++)
-            cJSON_AddItemToArray(w, cJSON_CreateString(d.warnings[i]));
-        char *t = cJSON_Print(o);
-        puts(t);
-        free(t);
-        cJSON_Delete(o);
+        design_print_json(&m, &d);
         return 0;
     }
-    g_paper = m.design_paper_case;
-    printf("chutesim design: %s (%s)\n\n", m.name, m.source);
-    printf("PHASE I BY THE PAPER'S METHOD (paper section 7.2), m = %.2f kg, rho = %.3f kg/m^3\n",
-           cs_model_total_mass(&m), m.design_density_kgpm3);
-    if (g_paper)
-        printf("  %-26s %10s %10s %-6s %8s\n", "quantity", "paper", "chutesim", "unit", "diff");
-    else
-        printf("  %-26s %10s %-6s (no paper column: design.paper_case = 0)\n", "quantity",
-               "chutesim", "unit");
-    row("C_D*S0 (eq. 7.10)", 4.504, d.cds0_m2, "m^2", "");
-    row("nominal diameter D0", 2.68, d.d0_m, "m", "");
-    char note[256];
-    snprintf(note, sizeof note,
-             "D0 = %.2f ft rounded up to %.0f ft, times C_D = %.2f (the paper's odd rule)",
-             d.d0_ft, d.d0_ft_rounded, m.parachute_cd0);
-    row("suspension line length", 7.2, d.line_length_ft, "ft", note);
-    snprintf(note, sizeof note, "paper rounds %.3f s to 1.8 s", d.fill_time_s);
-    row("fill time t_f (eq. 7.12)", 1.8, d.fill_time_s, "s",
-        g_paper && fabs(pct(d.fill_time_s, 1.8)) > 0.5 ? note : "");
-    row("dynamic pressure (7.15)", 88.2, d.q_Pa, "Pa", "");
-    if (g_paper)
-        snprintf(note, sizeof note,
-                 "computed in psf and ft^2 as the paper does; in SI directly %.2f N (%.2f %%)",
-                 d.opening_force_si_N, pct(d.opening_force_si_N, 43.9));
-    else
-        snprintf(note, sizeof note, "computed in psf and ft^2 as the paper does; in SI directly %.2f N",
-                 d.opening_force_si_N);
-    row("F_max (eq. 7.13)", 43.9, d.paper_opening_force_N, "N", note);
-    row("line strength (eq. 7.17)", 16.45, d.paper_line_strength_N, "N", "");
-    row("impact force (dp/dt)", 180, d.paper_impact_force_N, "N", "");
-
-    printf("\nCORRECTED ENGINEERING FIGURES (model canopy D0 = %.2f m, C_D = %.2f)\n",
-           m.parachute_diameter_m, m.parachute_cd0);
-    printf("  opening force, 2-DOF with gravity      %8.1f N  at %.2f s after line stretch, %.1f m/s, %.1f g\n",
-           d.opening_force_N, d.opening_time_s, d.opening_speed_mps, d.opening_accel_g);
-    printf("      deployment: %.1f m, %.1f m/s, flight path %.0f deg; line stretch after %.2f s at %.1f m/s, %.1f m\n",
-           m.scenario_altitude_m, m.scenario_speed_mps, m.scenario_flight_path_deg, d.payout_s,
-           d.line_stretch_speed_mps, d.line_stretch_altitude_m);
-    printf("  opening force, 2-DOF without gravity   %8.1f N  (mass ratio A = %.4f)\n",
-           d.twodof_nograv_force_N, d.mass_ratio);
-    printf("  Pflanz closed form (no gravity)        %8.1f N  (X1 = %.4f, j = %g)\n",
-           d.pflanz_force_N, d.pflanz_x1, m.parachute_inflation_exponent);
-    printf("  Knacke with flat-circular C_x = %.1f    %8.1f N\n", m.design_cx_flat_circular,
-           d.knacke_cx_force_N);
-    printf("  snatch force at line stretch           %8.1f N  (dv = %.1f m/s, k = %.0f N/m, m_eff = %.2f kg)\n",
-           d.snatch_force_N, d.snatch_dv_mps, d.snatch_k_Npm, d.snatch_meff_kg);
-    printf("  line strength required, per line       %8.1f N  (max load %.0f N / (%d cos %.1f deg) x DF %.0f / eff %.2f); rated %.0f N\n",
-           d.line_strength_req_N, d.governing_force_N, m.parachute_line_count, d.line_angle_deg,
-           m.design_design_factor, m.parachute_joint_efficiency, d.line_strength_N);
-    if (g_paper)
-        printf("  steady descent at the ground           %8.2f m/s (with the text's C_D %.2f: %.2f m/s)\n",
-               d.steady_descent_mps, m.design_cd_text, d.steady_descent_cd_text_mps);
-    else
-        printf("  steady descent at the ground           %8.2f m/s\n", d.steady_descent_mps);
-    printf("  impact energy 1/2 m v^2                %8.1f J  (FAA cat. 2 <= %.1f J, cat. 3 <= %.1f J, F3389 %.0f J)\n",
-           d.impact_energy_J, CS_FAA_CAT2_J, CS_FAA_CAT3_J, CS_F3389_J);
-    printf("  impact force m v/dt + m g              %8.1f N  (%s %.0f N)\n", d.impact_force_N,
-           g_paper ? "paper" : "without m g", d.paper_impact_force_N);
-    printf("  full-inflation altitude                %8.1f m  (%s)\n", d.full_inflation_altitude_m,
-           d.full_inflation_altitude_m > 0 ? "inflated before touchdown" : "NOT inflated before touchdown");
-    printf("  minimum deployment altitude            %8.1f m  (full inflation at the ground; GSL Brent)\n",
-           d.min_deploy_altitude_m);
-    printf("\nSYSTEM INERTIA (Table 7.1 shells, parallel-axis theorem)%s\n",
-           g_paper ? " vs the Matlab appendix" : "");
-    printf("  %-22s %10s %10s %10s %10s\n", "", "Ixx kgm^2", "Iyy kgm^2", "Izz kgm^2", "cg_z m");
-    printf("  %-22s %10.4f %10.4f %10.4f %10.4f\n", "Table 7.1 about CG", d.table_7_1.Ixx_kgm2,
-           d.table_7_1.Iyy_kgm2, d.table_7_1.Izz_kgm2, d.table_7_1.cg_z_m);
-    printf("  %-22s %10.4f %10.4f %10.4f %10s\n", "Table 7.1 about O", d.table_7_1.Ixx_O_kgm2,
-           d.table_7_1.Ixx_O_kgm2, d.table_7_1.Izz_O_kgm2, "0 (skirt)");
-    if (g_paper)
-        printf("  %-22s %10.4f %10.4f %10.4f %10.4f\n", "appendix (as coded)", d.appendix.Ixx_kgm2,
-               d.appendix.Iyy_kgm2, d.appendix.Izz_kgm2, d.appendix.cg_z_m);
-    printf("  (Rp = %.3f m, line half-angle gamma = %.1f deg from eq. 7.19)\n", d.rp_m, d.gamma_deg);
-    printf("\nWARNINGS\n");
-    for (int i = 0; i < d.n_warnings; i++) printf("  - %s\n", d.warnings[i]);
+    design_print_paper(&m, &d);
+    design_print_corrected(&m, &d);
     return 0;
 }
+

@@ -260,6 +260,164 @@ static void kml_ring(FILE *f, const cs_model *m, const char *name, const char *s
     fprintf(f, "</coordinates></LineString></Placemark>\n");
 }
 
+/* the model and its dispersion set (model file, then --disperse). 0, or 2 (reported) */
+static int mc_load_inputs(const cs_mc_args *a, cs_model *base, cs_disp_set *ds, int quiet)
+{
+    if (cs_mc_load_model(a, base, quiet)) return 2;
+    char err[2048];
+    if (cs_disp_load_file(ds, a->model_path, base, err, sizeof err)) {
+        if (!quiet) fprintf(stderr, "chutesim montecarlo: %s\n", err);
+        return 2;
+    }
+    for (int i = 0; i < a->ndisperse; i++)
+        if (cs_disp_add_arg(ds, a->disperse[i], base, err, sizeof err)) {
+            if (!quiet) fprintf(stderr, "chutesim montecarlo: %s\n", err);
+            return 2;
+        }
+    return 0;
+}
+
+/* the run's statistics once every sample is in */
+typedef struct {
+    double lo, hi, ea[3], eb[3], eang[3], geofence, wall;
+    int sig;
+} mc_stats;
+
+/* KML: ellipses and geofence, then close */
+static void mc_kml_finish(mc_acc *acc, const cs_model *base, const mc_stats *st)
+{
+    fprintf(acc->kml, "</Folder>\n");
+    for (int k = 0; k < 3 && isfinite(st->ea[k]); k++) {
+        char nm[32];
+        snprintf(nm, sizeof nm, "%d-sigma landing ellipse", k + 1);
+        kml_ring(acc->kml, base, nm, "ellipse", acc->mx, acc->my, st->ea[k], st->eb[k],
+                 st->eang[k]);
+    }
+    if (st->geofence > 0)
+        kml_ring(acc->kml, base, "geofence", "fence", 0, 0, st->geofence, st->geofence, 0);
+    fprintf(acc->kml, "</Document>\n</kml>\n");
+}
+
+/* montecarlo.json's document; re/rd/keys get each dispersed key's rank correlations */
+static cJSON *mc_doc(mc_acc *acc, const cs_model *base, const cs_mc_args *a,
+                     const cs_disp_set *ds, const cs_batch_exec *ex, const mc_stats *st,
+                     double *re, double *rd, const char **keys)
+{
+    cJSON *doc = cJSON_CreateObject();
+    cJSON_AddStringToObject(doc, "model", base->name);
+    cJSON_AddStringToObject(doc, "dynamics", a->dynamics);
+    cJSON_AddStringToObject(doc, "firmware", a->firmware);
+    cJSON_AddNumberToObject(doc, "seed", base->sim_seed);
+    cJSON_AddNumberToObject(doc, "samples", (double)acc->n);
+    cJSON_AddNumberToObject(doc, "requested_samples", (double)a->samples);
+    cJSON_AddStringToObject(doc, "stopped_by", st->sig ? "interrupt" : acc->stopped_ci ? "until_ci"
+                                                                                    : "samples");
+    cs_json_add_real(doc, "safe_fraction", acc->n ? (double)acc->safe / acc->n : NAN);
+    cJSON *ci = cJSON_AddArrayToObject(doc, "safe_ci95");
+    cJSON_AddItemToArray(ci, cJSON_CreateNumber(st->lo));
+    cJSON_AddItemToArray(ci, cJSON_CreateNumber(st->hi));
+    cs_json_add_real(doc, "deploy_fraction", acc->n ? (double)acc->deployed / acc->n : NAN);
+    cJSON_AddNumberToObject(doc, "diverged", (double)acc->diverged);
+    cJSON_AddNumberToObject(doc, "errors", (double)acc->errors);
+    cJSON *el = cJSON_AddArrayToObject(doc, "landing_ellipses");
+    for (int k = 0; k < 3 && isfinite(st->ea[k]); k++) {
+        cJSON *e = cJSON_CreateObject();
+        cJSON_AddNumberToObject(e, "sigma", k + 1);
+        cJSON_AddNumberToObject(e, "center_x_m", acc->mx);
+        cJSON_AddNumberToObject(e, "center_y_m", acc->my);
+        cJSON_AddNumberToObject(e, "semi_major_m", st->ea[k]);
+        cJSON_AddNumberToObject(e, "semi_minor_m", st->eb[k]);
+        cJSON_AddNumberToObject(e, "angle_deg", st->eang[k]);
+        cJSON_AddItemToArray(el, e);
+    }
+    cJSON_AddItemToObject(doc, "impact_energy_J", pct_json(&acc->energy));
+    cJSON_AddItemToObject(doc, "landing_speed_mps", pct_json(&acc->speed));
+    cJSON *ff = cJSON_AddObjectToObject(doc, "faa_category_fraction");
+    for (int q = 0; q < 4; q++)
+        cs_json_add_real(ff, k_faa[q], acc->n ? (double)acc->faa[q] / acc->n : NAN);
+    cJSON *sens = cJSON_AddObjectToObject(doc, "sensitivity");
+    for (int k = 0; k < ds->n; k++) {
+        re[k] = cs_spearman(acc->in[k].v, acc->energy.v, acc->n);
+        rd[k] = cs_spearman(acc->in[k].v, acc->dist.v, acc->n);
+        keys[k] = ds->d[k].key;
+        cJSON *s = cJSON_AddObjectToObject(sens, ds->d[k].key);
+        cs_json_add_real(s, "impact_energy_J", re[k]);
+        cs_json_add_real(s, "landing_distance_m", rd[k]);
+    }
+    cJSON *dj = cJSON_AddObjectToObject(doc, "dispersion");
+    for (int k = 0; k < ds->n; k++) {
+        char t[1024];
+        spec_text(&ds->d[k], t, sizeof t);
+        cJSON_AddStringToObject(dj, ds->d[k].key, t);
+    }
+    cJSON_AddNumberToObject(doc, "geofence_m", st->geofence);
+    double wall = st->wall;
+    cs_json_add_real(doc, "runs_per_min", wall > 0 ? 60.0 * acc->n / wall : NAN);
+    cJSON_AddNumberToObject(doc, "wall_time_s", wall);
+    /* CPU seconds of this process and its (reaped) workers: with MPI rank 0's only */
+    struct rusage ru_s, ru_c;
+    getrusage(RUSAGE_SELF, &ru_s);
+    getrusage(RUSAGE_CHILDREN, &ru_c);
+    double cpu = ru_s.ru_utime.tv_sec + ru_s.ru_stime.tv_sec + ru_c.ru_utime.tv_sec +
+                 ru_c.ru_stime.tv_sec + 1e-6 * (ru_s.ru_utime.tv_usec + ru_s.ru_stime.tv_usec +
+                                                ru_c.ru_utime.tv_usec + ru_c.ru_stime.tv_usec);
+    cJSON_AddNumberToObject(doc, "cpu_time_s", cpu);
+    if (ex->ranks == 1) cs_json_add_real(doc, "runs_per_cpu_min", cpu > 0 ? 60.0 * acc->n / cpu : NAN);
+    cJSON_AddNumberToObject(doc, "jobs", ex->ranks > 1 ? 1 : a->jobs);
+    cJSON_AddNumberToObject(doc, "ranks", ex->ranks);
+    return doc;
+}
+
+/* plots/: landing, impact energy, sensitivity (with dispersed keys). Nonzero on I/O error */
+static int mc_plots(cs_outdir *o, mc_acc *acc, const cs_model *base, const cs_disp_set *ds,
+                    const mc_stats *st, const double *re, const double *rd, const char **keys)
+{
+    char pd[1300], title[256], path[1300];
+    int io = 0;
+    cs_outdir_path(o, "plots", pd, sizeof pd);
+    cs_mkdirs(pd);
+    snprintf(title, sizeof title, "%s: %ld samples, safe %.1f %% [%.1f, %.1f]", base->name,
+             acc->n, acc->n ? 100.0 * acc->safe / acc->n : 0.0, 100 * st->lo, 100 * st->hi);
+    cs_mc_landing_plot lp = {acc->lx.v, acc->ly.v, acc->safe_l, acc->lx.n, acc->mx, acc->my,
+                             {st->ea[0], st->ea[1], st->ea[2]}, {st->eb[0], st->eb[1], st->eb[2]},
+                             {st->eang[0], st->eang[1], st->eang[2]}, st->geofence, title};
+    snprintf(path, sizeof path, "%s/landing.png", pd);
+    io |= cs_mc_plot_landing(path, &lp);
+    snprintf(path, sizeof path, "%s/impact_energy.png", pd);
+    io |= cs_mc_plot_energy(path, acc->energy.v, acc->energy.n, title);
+    if (ds->n > 0) {
+        snprintf(path, sizeof path, "%s/sensitivity.png", pd);
+        io |= cs_mc_plot_sensitivity(path, keys, re, rd, ds->n, title);
+    }
+    return io;
+}
+
+/* the text summary on stdout */
+static void mc_print(const mc_acc *acc, const cs_model *base, const cs_mc_args *a,
+                     const cs_disp_set *ds, const cs_batch_exec *ex, const mc_stats *st,
+                     cJSON *doc, const cs_outdir *o)
+{
+    printf("chutesim montecarlo: %s, %s + %s, %ld samples (seed %d, %d dispersed keys)%s\n",
+           base->name, a->dynamics, a->firmware, acc->n, base->sim_seed, ds->n,
+           st->sig ? ", interrupted" : acc->stopped_ci ? ", stopped by --until-ci" : "");
+    printf("  safe %.1f %% (95 %% Wilson interval %.1f .. %.1f %%), deployed %.1f %%, "
+           "diverged %ld\n",
+           acc->n ? 100.0 * acc->safe / acc->n : 0.0, 100 * st->lo, 100 * st->hi,
+           acc->n ? 100.0 * acc->deployed / acc->n : 0.0, acc->diverged);
+    cJSON *ie = cJSON_GetObjectItem(doc, "impact_energy_J");
+    cJSON *p50 = cJSON_GetObjectItem(ie, "p50"), *p95 = cJSON_GetObjectItem(ie, "p95");
+    if (cJSON_IsNumber(p50))
+        printf("  impact energy p50 %.1f J, p95 %.1f J\n", p50->valuedouble,
+               p95->valuedouble);
+    if (isfinite(st->ea[0]))
+        printf("  landing 1-sigma ellipse %.1f x %.1f m at %.0f deg, centre (%.1f, "
+               "%.1f) m\n", st->ea[0], st->eb[0], st->eang[0], acc->mx, acc->my);
+    double wall = st->wall;
+    printf("  %.0f missions/min (%s %d)\noutputs in %s/\n",
+           wall > 0 ? 60.0 * acc->n / wall : 0.0, ex->ranks > 1 ? "ranks" : "jobs",
+           ex->ranks > 1 ? ex->ranks : a->jobs, o->final_dir);
+}
+
 int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
 {
     int quiet = !ex->is_root;
@@ -267,18 +425,9 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     int rc = cs_mc_parse(&a, argc, argv, "montecarlo", k_usage, quiet);
     if (rc) return rc == 3 ? 0 : rc;
     static cs_model base, tmp;
-    if (cs_mc_load_model(&a, &base, quiet)) return 2;
     static cs_disp_set ds;
+    if (mc_load_inputs(&a, &base, &ds, quiet)) return 2;
     char err[2048];
-    if (cs_disp_load_file(&ds, a.model_path, &base, err, sizeof err)) {
-        if (!quiet) fprintf(stderr, "chutesim montecarlo: %s\n", err);
-        return 2;
-    }
-    for (int i = 0; i < a.ndisperse; i++)
-        if (cs_disp_add_arg(&ds, a.disperse[i], &base, err, sizeof err)) {
-            if (!quiet) fprintf(stderr, "chutesim montecarlo: %s\n", err);
-            return 2;
-        }
     mc_ctx mc = {&ds, (uint64_t)base.sim_seed};
     cs_batch_job job = {&base, a.dynamics, a.firmware, make_mc, &mc};
     {   /* input errors before any output: sample 0's model and one mission setup */
@@ -325,10 +474,11 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     write_header(&acc);
     cs_mc_stop = 0;
     cs_mc_signals_install();
+    mc_stats st;
     double w0 = cs_mc_now();
     int64_t got = ex->run(ex->self, &job, a.samples, a.jobs, sink_mc, &acc, &cs_mc_stop);
-    double wall = cs_mc_now() - w0;
-    int sig = (int)cs_mc_stop;
+    st.wall = cs_mc_now() - w0;
+    st.sig = (int)cs_mc_stop;
     if (acc.n) cs_mc_progress("montecarlo", acc.n, acc.total, "", 1);
     if (got < 0 || acc.oom) {
         fprintf(stderr, "chutesim montecarlo: %s\n",
@@ -341,109 +491,22 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     }
 
     /* ---- statistics ---- */
-    double lo, hi;
-    cs_wilson(acc.safe, acc.n, Z95, &lo, &hi);
-    double ea[3], eb[3], eang[3];
-    for (int k = 0; k < 3; k++) ellipse(&acc, k + 1, &ea[k], &eb[k], &eang[k]);
-    double geofence = cs_mc_geofence_m();
+    cs_wilson(acc.safe, acc.n, Z95, &st.lo, &st.hi);
+    for (int k = 0; k < 3; k++) ellipse(&acc, k + 1, &st.ea[k], &st.eb[k], &st.eang[k]);
+    st.geofence = cs_mc_geofence_m();
 
-    /* KML: ellipses and geofence, then close */
-    fprintf(acc.kml, "</Folder>\n");
-    for (int k = 0; k < 3 && isfinite(ea[k]); k++) {
-        char nm[32];
-        snprintf(nm, sizeof nm, "%d-sigma landing ellipse", k + 1);
-        kml_ring(acc.kml, &base, nm, "ellipse", acc.mx, acc.my, ea[k], eb[k], eang[k]);
-    }
-    if (geofence > 0)
-        kml_ring(acc.kml, &base, "geofence", "fence", 0, 0, geofence, geofence, 0);
-    fprintf(acc.kml, "</Document>\n</kml>\n");
+    mc_kml_finish(&acc, &base, &st);
     int io = cs_file_commit(acc.csv, acc.csv_tmp, acc.csv_path);
     io |= cs_file_commit(acc.kml, acc.kml_tmp, acc.kml_path);
 
-    cJSON *doc = cJSON_CreateObject();
-    cJSON_AddStringToObject(doc, "model", base.name);
-    cJSON_AddStringToObject(doc, "dynamics", a.dynamics);
-    cJSON_AddStringToObject(doc, "firmware", a.firmware);
-    cJSON_AddNumberToObject(doc, "seed", base.sim_seed);
-    cJSON_AddNumberToObject(doc, "samples", (double)acc.n);
-    cJSON_AddNumberToObject(doc, "requested_samples", (double)a.samples);
-    cJSON_AddStringToObject(doc, "stopped_by", sig ? "interrupt" : acc.stopped_ci ? "until_ci"
-                                                                                : "samples");
-    cs_json_add_real(doc, "safe_fraction", acc.n ? (double)acc.safe / acc.n : NAN);
-    cJSON *ci = cJSON_AddArrayToObject(doc, "safe_ci95");
-    cJSON_AddItemToArray(ci, cJSON_CreateNumber(lo));
-    cJSON_AddItemToArray(ci, cJSON_CreateNumber(hi));
-    cs_json_add_real(doc, "deploy_fraction", acc.n ? (double)acc.deployed / acc.n : NAN);
-    cJSON_AddNumberToObject(doc, "diverged", (double)acc.diverged);
-    cJSON_AddNumberToObject(doc, "errors", (double)acc.errors);
-    cJSON *el = cJSON_AddArrayToObject(doc, "landing_ellipses");
-    for (int k = 0; k < 3 && isfinite(ea[k]); k++) {
-        cJSON *e = cJSON_CreateObject();
-        cJSON_AddNumberToObject(e, "sigma", k + 1);
-        cJSON_AddNumberToObject(e, "center_x_m", acc.mx);
-        cJSON_AddNumberToObject(e, "center_y_m", acc.my);
-        cJSON_AddNumberToObject(e, "semi_major_m", ea[k]);
-        cJSON_AddNumberToObject(e, "semi_minor_m", eb[k]);
-        cJSON_AddNumberToObject(e, "angle_deg", eang[k]);
-        cJSON_AddItemToArray(el, e);
-    }
-    cJSON_AddItemToObject(doc, "impact_energy_J", pct_json(&acc.energy));
-    cJSON_AddItemToObject(doc, "landing_speed_mps", pct_json(&acc.speed));
-    cJSON *ff = cJSON_AddObjectToObject(doc, "faa_category_fraction");
-    for (int q = 0; q < 4; q++)
-        cs_json_add_real(ff, k_faa[q], acc.n ? (double)acc.faa[q] / acc.n : NAN);
-    cJSON *sens = cJSON_AddObjectToObject(doc, "sensitivity");
     double re[CS_BATCH_MAX_DISP], rd[CS_BATCH_MAX_DISP];
     const char *keys[CS_BATCH_MAX_DISP];
-    for (int k = 0; k < ds.n; k++) {
-        re[k] = cs_spearman(acc.in[k].v, acc.energy.v, acc.n);
-        rd[k] = cs_spearman(acc.in[k].v, acc.dist.v, acc.n);
-        keys[k] = ds.d[k].key;
-        cJSON *s = cJSON_AddObjectToObject(sens, ds.d[k].key);
-        cs_json_add_real(s, "impact_energy_J", re[k]);
-        cs_json_add_real(s, "landing_distance_m", rd[k]);
-    }
-    cJSON *dj = cJSON_AddObjectToObject(doc, "dispersion");
-    for (int k = 0; k < ds.n; k++) {
-        char t[1024];
-        spec_text(&ds.d[k], t, sizeof t);
-        cJSON_AddStringToObject(dj, ds.d[k].key, t);
-    }
-    cJSON_AddNumberToObject(doc, "geofence_m", geofence);
-    cs_json_add_real(doc, "runs_per_min", wall > 0 ? 60.0 * acc.n / wall : NAN);
-    cJSON_AddNumberToObject(doc, "wall_time_s", wall);
-    /* CPU seconds of this process and its (reaped) workers: with MPI rank 0's only */
-    struct rusage ru_s, ru_c;
-    getrusage(RUSAGE_SELF, &ru_s);
-    getrusage(RUSAGE_CHILDREN, &ru_c);
-    double cpu = ru_s.ru_utime.tv_sec + ru_s.ru_stime.tv_sec + ru_c.ru_utime.tv_sec +
-                 ru_c.ru_stime.tv_sec + 1e-6 * (ru_s.ru_utime.tv_usec + ru_s.ru_stime.tv_usec +
-                                                ru_c.ru_utime.tv_usec + ru_c.ru_stime.tv_usec);
-    cJSON_AddNumberToObject(doc, "cpu_time_s", cpu);
-    if (ex->ranks == 1) cs_json_add_real(doc, "runs_per_cpu_min", cpu > 0 ? 60.0 * acc.n / cpu : NAN);
-    cJSON_AddNumberToObject(doc, "jobs", ex->ranks > 1 ? 1 : a.jobs);
-    cJSON_AddNumberToObject(doc, "ranks", ex->ranks);
+    cJSON *doc = mc_doc(&acc, &base, &a, &ds, ex, &st, re, rd, keys);
     char path[1300];
     cs_outdir_path(&o, "montecarlo.json", path, sizeof path);
     io |= cs_json_write(path, doc);
 
-    /* plots */
-    char pd[1300], title[256];
-    cs_outdir_path(&o, "plots", pd, sizeof pd);
-    cs_mkdirs(pd);
-    snprintf(title, sizeof title, "%s: %ld samples, safe %.1f %% [%.1f, %.1f]", base.name, acc.n,
-             acc.n ? 100.0 * acc.safe / acc.n : 0.0, 100 * lo, 100 * hi);
-    cs_mc_landing_plot lp = {acc.lx.v, acc.ly.v, acc.safe_l, acc.lx.n, acc.mx, acc.my,
-                             {ea[0], ea[1], ea[2]}, {eb[0], eb[1], eb[2]},
-                             {eang[0], eang[1], eang[2]}, geofence, title};
-    snprintf(path, sizeof path, "%s/landing.png", pd);
-    io |= cs_mc_plot_landing(path, &lp);
-    snprintf(path, sizeof path, "%s/impact_energy.png", pd);
-    io |= cs_mc_plot_energy(path, acc.energy.v, acc.energy.n, title);
-    if (ds.n > 0) {
-        snprintf(path, sizeof path, "%s/sensitivity.png", pd);
-        io |= cs_mc_plot_sensitivity(path, keys, re, rd, ds.n, title);
-    }
+    io |= mc_plots(&o, &acc, &base, &ds, &st, re, rd, keys);
     int ret = 0;
     if (io || cs_outdir_commit(&o, err, sizeof err)) {
         fprintf(stderr, "chutesim montecarlo: cannot write the outputs in %s%s%s\n", o.stage_dir,
@@ -456,24 +519,7 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
             puts(t);
             free(t);
         } else {
-            printf("chutesim montecarlo: %s, %s + %s, %ld samples (seed %d, %d dispersed keys)%s\n",
-                   base.name, a.dynamics, a.firmware, acc.n, base.sim_seed, ds.n,
-                   sig ? ", interrupted" : acc.stopped_ci ? ", stopped by --until-ci" : "");
-            printf("  safe %.1f %% (95 %% Wilson interval %.1f .. %.1f %%), deployed %.1f %%, "
-                   "diverged %ld\n",
-                   acc.n ? 100.0 * acc.safe / acc.n : 0.0, 100 * lo, 100 * hi,
-                   acc.n ? 100.0 * acc.deployed / acc.n : 0.0, acc.diverged);
-            cJSON *ie = cJSON_GetObjectItem(doc, "impact_energy_J");
-            cJSON *p50 = cJSON_GetObjectItem(ie, "p50"), *p95 = cJSON_GetObjectItem(ie, "p95");
-            if (cJSON_IsNumber(p50))
-                printf("  impact energy p50 %.1f J, p95 %.1f J\n", p50->valuedouble,
-                       p95->valuedouble);
-            if (isfinite(ea[0]))
-                printf("  landing 1-sigma ellipse %.1f x %.1f m at %.0f deg, centre (%.1f, "
-                       "%.1f) m\n", ea[0], eb[0], eang[0], acc.mx, acc.my);
-            printf("  %.0f missions/min (%s %d)\noutputs in %s/\n",
-                   wall > 0 ? 60.0 * acc.n / wall : 0.0, ex->ranks > 1 ? "ranks" : "jobs",
-                   ex->ranks > 1 ? ex->ranks : a.jobs, o.final_dir);
+            mc_print(&acc, &base, &a, &ds, ex, &st, doc, &o);
         }
     }
     cJSON_Delete(doc);
@@ -482,11 +528,11 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     for (int k = 0; k < ds.n; k++) free(acc.in[k].v);
     cs_mc_signals_restore();
     if (ret) return ret;
-    if (sig) return 128 + sig;
-    if (!isnan(a.require) && lo < a.require) {
+    if (st.sig) return 128 + st.sig;
+    if (!isnan(a.require) && st.lo < a.require) {
         if (!a.json)
             fprintf(stderr, "chutesim montecarlo: --require %g not met: the safe fraction's "
-                            "95 %% lower bound is %.4f\n", a.require, lo);
+                            "95 %% lower bound is %.4f\n", a.require, st.lo);
         return 1;
     }
     return 0;

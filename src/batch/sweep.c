@@ -179,6 +179,48 @@ static int sink_sw(void *ctx, const cs_batch_result *r)
     return 0;
 }
 
+/* the grid of every --grid; its point count checked. 0, or 2 (reported) */
+static int sw_load_grid(grid *g, const cs_mc_args *a, const cs_model *base, int quiet)
+{
+    memset(g, 0, sizeof *g);
+    char err[2048];
+    for (int i = 0; i < a->ngrid; i++)
+        if (parse_grid(g, a->grid[i], base, err, sizeof err)) {
+            if (!quiet) fprintf(stderr, "chutesim sweep: %s\n", err);
+            return 2;
+        }
+    g->total = 1;
+    for (int k = 0; k < g->nk; k++) {
+        g->total *= g->count[k];
+        if (g->total > MAX_POINTS) {
+            if (!quiet) fprintf(stderr, "chutesim sweep: the grid has more than %d points\n", MAX_POINTS);
+            return 2;
+        }
+    }
+    return 0;
+}
+
+/* the text summary on stdout */
+static void sw_print(const grid *g, const sw_acc *acc, const cs_model *base, const cs_mc_args *a,
+                     const cs_outdir *o)
+{
+    printf("chutesim sweep: %s, %s + %s, %ld grid points, %ld safe\n", base->name, a->dynamics,
+           a->firmware, acc->n, acc->nsafe);
+    if (g->nk >= 2) {
+        printf("  lowest safe %s for each %s:\n", g->key[1], g->key[0]);
+        for (long c = 0; c < g->count[0]; c++) {
+            double xv = g->lo[0] + c * g->step[0], best = INFINITY;
+            for (long i = 0; i < acc->n; i++)
+                if (acc->x[i] == xv && acc->safe[i] && acc->y[i] < best) best = acc->y[i];
+            if (isfinite(best))
+                printf("    %g: %g\n", xv, best);
+            else
+                printf("    %g: none safe\n", xv);
+        }
+    }
+    printf("outputs in %s/\n", o->final_dir);
+}
+
 int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
 {
     int quiet = !ex->is_root;
@@ -188,21 +230,8 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     static cs_model base;
     if (cs_mc_load_model(&a, &base, quiet)) return 2;
     static grid g;
-    memset(&g, 0, sizeof g);
+    if (sw_load_grid(&g, &a, &base, quiet)) return 2;
     char err[2048];
-    for (int i = 0; i < a.ngrid; i++)
-        if (parse_grid(&g, a.grid[i], &base, err, sizeof err)) {
-            if (!quiet) fprintf(stderr, "chutesim sweep: %s\n", err);
-            return 2;
-        }
-    g.total = 1;
-    for (int k = 0; k < g.nk; k++) {
-        g.total *= g.count[k];
-        if (g.total > MAX_POINTS) {
-            if (!quiet) fprintf(stderr, "chutesim sweep: the grid has more than %d points\n", MAX_POINTS);
-            return 2;
-        }
-    }
     cs_batch_job job = {&base, a.dynamics, a.firmware, make_sw, &g};
     if (!ex->is_root) {
         if (ex->sync && ex->sync(ex->self, 0)) return 2;
@@ -285,21 +314,7 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
         puts(t);
         free(t);
     } else {
-        printf("chutesim sweep: %s, %s + %s, %ld grid points, %ld safe\n", base.name, a.dynamics,
-               a.firmware, acc.n, acc.nsafe);
-        if (g.nk >= 2) {
-            printf("  lowest safe %s for each %s:\n", g.key[1], g.key[0]);
-            for (long c = 0; c < g.count[0]; c++) {
-                double xv = g.lo[0] + c * g.step[0], best = INFINITY;
-                for (long i = 0; i < acc.n; i++)
-                    if (acc.x[i] == xv && acc.safe[i] && acc.y[i] < best) best = acc.y[i];
-                if (isfinite(best))
-                    printf("    %g: %g\n", xv, best);
-                else
-                    printf("    %g: none safe\n", xv);
-            }
-        }
-        printf("outputs in %s/\n", o.final_dir);
+        sw_print(&g, &acc, &base, &a, &o);
     }
     cJSON_Delete(doc);
     free(acc.x), free(acc.y), free(acc.v), free(acc.safe);

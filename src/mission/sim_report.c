@@ -12,24 +12,6 @@
 #include "traj_stream.h"
 #include "twodof.h"
 
-#define R2D (180.0 / M_PI)
-
-/* roll (right wing down +), pitch (nose up +), heading (deg true) of body->ground q */
-static void euler(const double q[4], double *roll, double *pitch, double *yaw)
-{
-    double w = q[0], x = q[1], y = q[2], z = q[3];
-    double r00 = 1 - 2 * (y * y + z * z), r10 = 2 * (x * y + w * z), r20 = 2 * (x * z - w * y);
-    double r21 = 2 * (y * z + w * x), r22 = 1 - 2 * (x * x + y * y);
-    *roll = atan2(r21, r22) * R2D;
-    double s = -r20;
-    *pitch = -asin(s > 1 ? 1 : s < -1 ? -1 : s) * R2D;
-    double yaw_enu = atan2(r10, r00) * R2D;
-    double h = 90 - yaw_enu;
-    while (h < 0) h += 360;
-    while (h >= 360) h -= 360;
-    *yaw = h;
-}
-
 int cs_sim_write_trajectory(const cs_sim *s, const char *path)
 {
     char tmp[1400];
@@ -166,7 +148,7 @@ int cs_sim_write_plots(const cs_sim *s, const char *dir)
         v[Z][i] = d->pos[2];
         v[VZ][i] = d->vel[2];
         v[SP][i] = sqrt(d->vel[0] * d->vel[0] + d->vel[1] * d->vel[1] + d->vel[2] * d->vel[2]);
-        euler(d->quat, &v[RO][i], &v[PI][i], &v[YA][i]);
+        cs_traj_euler(d->quat, &v[RO][i], &v[PI][i], &v[YA][i]);
         v[FC][i] = sqrt(d->F_canopy[0] * d->F_canopy[0] + d->F_canopy[1] * d->F_canopy[1] +
                         d->F_canopy[2] * d->F_canopy[2]);
         v[LT][i] = d->line_tension_N;

@@ -9,8 +9,8 @@
 
 #define R2D (180.0 / M_PI)
 
-/* roll (right wing down +), pitch (nose up +), heading (deg true) of body->ground q */
-static void euler(const double q[4], double *roll, double *pitch, double *yaw)
+/* see traj_stream.h */
+void cs_traj_euler(const double q[4], double *roll, double *pitch, double *yaw)
 {
     double w = q[0], x = q[1], y = q[2], z = q[3];
     double r00 = 1 - 2 * (y * y + z * z), r10 = 2 * (x * y + w * z), r20 = 2 * (x * z - w * y);
@@ -38,7 +38,7 @@ void cs_traj_write_row(FILE *f, const cs_sim_row *row)
 {
     const cs_dyn_sample *d = &row->d;
     double ro, pi, ya;
-    euler(d->quat, &ro, &pi, &ya);
+    cs_traj_euler(d->quat, &ro, &pi, &ya);
     double sp = sqrt(d->vel[0] * d->vel[0] + d->vel[1] * d->vel[1] + d->vel[2] * d->vel[2]);
     double sf = sqrt(d->spec_force[0] * d->spec_force[0] + d->spec_force[1] * d->spec_force[1] +
                      d->spec_force[2] * d->spec_force[2]);

@@ -30,4 +30,7 @@ void cs_traj_stream_discard(cs_traj_stream *ts);
 /* The header line and one data line of trajectory.csv (the schema, traj_schema.def). */
 void cs_traj_write_header(FILE *f);
 void cs_traj_write_row(FILE *f, const cs_sim_row *row);
+/* roll (right wing down +), pitch (nose up +), heading (deg true) of body->ground q, deg:
+ * the attitude columns of trajectory.csv and the attitude plot. */
+void cs_traj_euler(const double q[4], double *roll, double *pitch, double *yaw);
 #endif
