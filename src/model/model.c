@@ -607,17 +607,90 @@ static int only_comment(const char *s, size_t n)
     return n == 0 || s[0] == ';' || s[0] == '#';
 }
 
+static const char *const k_forms =
+    "allowed: '[section]', 'key = value', '; comment' or '# comment'";
+
+/* Reject a line holding a control byte (a NUL or other, tab allowed): 2 with err, or 0. */
+static int check_control(const char *name, int line, const char *s, size_t n, char *err,
+                         size_t errsz)
+{
+    long bad = control_at(s, n);
+    if (bad >= 0) {
+        unsigned char c = (unsigned char)s[bad];
+        if (c == 0)
+            snprintf(err, errsz,
+                     "%s:%d: NUL byte at column %ld (allowed: text; a model file has no "
+                     "NUL bytes)",
+                     name, line, bad + 1);
+        else
+            snprintf(err, errsz,
+                     "%s:%d: control character 0x%02x at column %ld (allowed: printable "
+                     "text and tabs)",
+                     name, line, c, bad + 1);
+        return 2;
+    }
+    return 0;
+}
+
+/* A '[section]' header line (s[0] == '['): the name into section (secsz bytes) and
+ * whether it is [dispersion]; 2 with err if malformed or unknown, else 0. */
+static int parse_section_header(const char *name, int line, const char *s, size_t n,
+                                char *section, size_t secsz, int *in_dispersion, char *err,
+                                size_t errsz)
+{
+    char q[96];
+    const char *close = memchr(s, ']', n);
+    if (!close) {
+        quote(q, sizeof q, s, n, 60);
+        snprintf(err, errsz, "%s:%d: malformed section header '%s': no ']' (%s)", name,
+                 line, q, k_forms);
+        return 2;
+    }
+    const char *nm = s + 1;
+    size_t nn = (size_t)(close - nm);
+    trim(&nm, &nn);
+    size_t rest = n - (size_t)(close + 1 - s);
+    if (!only_comment(close + 1, rest)) {
+        quote(q, sizeof q, close + 1, rest, 40);
+        snprintf(err, errsz,
+                 "%s:%d: malformed section header: '%s' after ']' (%s; a header may be "
+                 "followed by a comment only)",
+                 name, line, q, k_forms);
+        return 2;
+    }
+    int okc = nn > 0 && nn < secsz;
+    for (size_t i = 0; okc && i < nn; i++) okc = is_name_char(nm[i]);
+    quote(q, sizeof q, nm, nn, 60);
+    if (!okc) {
+        char help[700];
+        section_help("", help, sizeof help);
+        snprintf(err, errsz, "%s:%d: [%s]: malformed section name (%s)", name, line, q,
+                 help);
+        return 2;
+    }
+    memcpy(section, nm, nn);
+    section[nn] = 0;
+    /* [dispersion] holds Monte Carlo specs, read by src/batch (cs_disp_load_file) */
+    *in_dispersion = strcmp(section, "dispersion") == 0;
+    if (!(*in_dispersion || section_known(section))) {
+        char help[700];
+        section_help(section, help, sizeof help);
+        snprintf(err, errsz, "%s:%d: [%s]: unknown section (%s)", name, line, section,
+                 help);
+        return 2;
+    }
+    return 0;
+}
+
 /* Parse one model text into m (over its current contents). name: file name in messages. */
 static int parse_text(cs_model *m, const char *name, const char *text, size_t len, char *err,
                       size_t errsz)
 {
     char section[64] = "";
-    int have_section = 0, section_ok = 0, in_dispersion = 0;
+    int have_section = 0, in_dispersion = 0;
     size_t pos = 0;
     int line = 0;
     if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3)) pos = 3; /* UTF-8 byte-order mark */
-    static const char *k_forms =
-        "allowed: '[section]', 'key = value', '; comment' or '# comment'";
     while (pos < len) {
         line++;
         const char *nl = memchr(text + pos, '\n', len - pos);
@@ -626,67 +699,15 @@ static int parse_text(cs_model *m, const char *name, const char *text, size_t le
         size_t n = end - pos;
         pos = nl ? end + 1 : len;
         if (n && s[n - 1] == '\r') n--; /* CRLF */
-        long bad = control_at(s, n);
-        if (bad >= 0) {
-            unsigned char c = (unsigned char)s[bad];
-            if (c == 0)
-                snprintf(err, errsz,
-                         "%s:%d: NUL byte at column %ld (allowed: text; a model file has no "
-                         "NUL bytes)",
-                         name, line, bad + 1);
-            else
-                snprintf(err, errsz,
-                         "%s:%d: control character 0x%02x at column %ld (allowed: printable "
-                         "text and tabs)",
-                         name, line, c, bad + 1);
-            return 2;
-        }
+        if (check_control(name, line, s, n, err, errsz)) return 2;
         trim(&s, &n);
         if (n == 0 || s[0] == ';' || s[0] == '#') continue;
         char q[96];
         if (s[0] == '[') {
-            const char *close = memchr(s, ']', n);
-            if (!close) {
-                quote(q, sizeof q, s, n, 60);
-                snprintf(err, errsz, "%s:%d: malformed section header '%s': no ']' (%s)", name,
-                         line, q, k_forms);
+            if (parse_section_header(name, line, s, n, section, sizeof section, &in_dispersion,
+                                     err, errsz))
                 return 2;
-            }
-            const char *nm = s + 1;
-            size_t nn = (size_t)(close - nm);
-            trim(&nm, &nn);
-            size_t rest = n - (size_t)(close + 1 - s);
-            if (!only_comment(close + 1, rest)) {
-                quote(q, sizeof q, close + 1, rest, 40);
-                snprintf(err, errsz,
-                         "%s:%d: malformed section header: '%s' after ']' (%s; a header may be "
-                         "followed by a comment only)",
-                         name, line, q, k_forms);
-                return 2;
-            }
-            int okc = nn > 0 && nn < sizeof section;
-            for (size_t i = 0; okc && i < nn; i++) okc = is_name_char(nm[i]);
-            quote(q, sizeof q, nm, nn, 60);
-            if (!okc) {
-                char help[700];
-                section_help("", help, sizeof help);
-                snprintf(err, errsz, "%s:%d: [%s]: malformed section name (%s)", name, line, q,
-                         help);
-                return 2;
-            }
-            memcpy(section, nm, nn);
-            section[nn] = 0;
             have_section = 1;
-            /* [dispersion] holds Monte Carlo specs, read by src/batch (cs_disp_load_file) */
-            in_dispersion = strcmp(section, "dispersion") == 0;
-            section_ok = in_dispersion || section_known(section);
-            if (!section_ok) {
-                char help[700];
-                section_help(section, help, sizeof help);
-                snprintf(err, errsz, "%s:%d: [%s]: unknown section (%s)", name, line, section,
-                         help);
-                return 2;
-            }
             continue;
         }
         if (in_dispersion) continue;

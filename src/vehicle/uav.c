@@ -233,20 +233,10 @@ static void departure_step(const cs_model *m, cs_uav *u, double t, double dt, co
     cs_battery_step(m, &u->bat, 0, dt);
 }
 
-int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const double pos[3],
-                  const double vel[3], const double wind[3], double rho, double F[3],
-                  double quat[4])
+/* Failure injection: trip the scenario's failure once it is due. */
+static void inject_failure(const cs_model *m, cs_uav *u, double t, double dt, int fs,
+                           const double vel[3], const double wind[3], double rho)
 {
-    const double g = m->env_gravity_mps2, mass = uav_mass(m), S = m->uav_wing_area_m2;
-    const int fs = m->scenario_flight_state;
-    const int guided = fs == CS_FS_LOITER || fs == CS_FS_MISSION;
-    /* guidance first: a failure may be tied to reaching a waypoint */
-    double lat_acc = 0;
-    if (guided && !u->loc) {
-        cs_guidance_wind(m, &u->gd, wind, dt);
-        if (dt > 0) cs_guidance_update(m, &u->gd, pos, vel, &lat_acc);
-    }
-    /* failure injection */
     int due = m->guidance_failure_waypoint > 0 && fs == CS_FS_MISSION
                   ? u->gd.reached >= m->guidance_failure_waypoint
                   : t >= m->scenario_failure_time_s;
@@ -267,6 +257,77 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
         default: break; /* flyaway: keeps flying straight away from home */
         }
     }
+}
+
+/* Guided flight (loiter, mission): L1 bank, TECS thrust and flight-path demand, the
+ * thrust lag, and the low-glide deploy policy. Sets *T, *gc and *phi. */
+static void guided_step(const cs_model *m, cs_uav *u, double dt, const double pos[3],
+                        const double wind[3], double lat_acc, double V, double q, double gam,
+                        double k_ind, double *T_out, double *gc_out, double *phi_out)
+{
+    const double g = m->env_gravity_mps2, mass = uav_mass(m), S = m->uav_wing_area_m2;
+    double gc, T, phi;
+    /* L1 bank demand (a fly-away holds wings level and flies on), first-order roll */
+    if (u->failed && m->scenario_failure == CS_FAIL_FLYAWAY) lat_acc = 0;
+    double pmax = m->uav_bank_max_deg * D2R;
+    double pc = clampd(atan(lat_acc / g), -pmax, pmax);
+    if (dt > 0) u->phi += (pc - u->phi) * (1 - exp(-dt / m->uav_roll_tau_s));
+    phi = u->phi;
+    double h_cmd = u->gd.h_cmd;
+    if (u->gd.climbing_out) h_cmd = pos[2] + 50; /* climb-out: steepest climb the thrust allows */
+    double cl_est = q > 1e-6 ? mass * g * cos(gam) / (q * S * cos(phi)) : 0;
+    if (cl_est > m->uav_cl_max) cl_est = m->uav_cl_max;
+    double D = q * S * (m->uav_cd0 + k_ind * cl_est * cl_est);
+    /* the autopilot's throttle limit (THR_MAX) and a 1 s thrust lag: turbulence must not
+     * drive the motor to full power in spikes (the pack sags I R under them) */
+    double Tmax = fmin(u->thrust_avail_N, m->guidance_throttle_max * m->uav_max_thrust_N);
+    /* and its current limit (ArduPlane BATT_CURR_LIMIT-like), with the power model below */
+    double vt0 = u->bat.v_term > 1 ? u->bat.v_term : 1;
+    double Ti = m->guidance_current_max_A * m->uav_motor_efficiency * vt0 / (V + 5);
+    if (Ti < Tmax) Tmax = Ti;
+    /* take-off: full throttle until 20 m above the launch (ArduPlane TKOFF_THR_MAX) */
+    if (u->gd.climbing_out && pos[2] < 20) Tmax = u->thrust_avail_N;
+    cs_tecs(m, pos[2], h_cmd, wind[2], V, u->gd.v_cmd, D, Tmax, mass, &T, &gc);
+    if (dt > 0) {
+        if (!u->thrust_init || (u->gd.climbing_out && pos[2] < 20)) u->thrust_f = T;
+        u->thrust_init = 1;
+        u->thrust_f += (T - u->thrust_f) * (1 - exp(-dt / 1.0));
+        if (u->thrust_f > Tmax) u->thrust_f = Tmax;
+        /* the flight path spends the thrust the motor actually gives */
+        double vdot = fmax(-0.3 * g, fmin(0.3 * g, m->guidance_speed_gain * (u->gd.v_cmd - V)));
+        double gq = asin(fmax(-1, fmin(1, (u->thrust_f - D - mass * vdot) / (mass * g))));
+        if (gq < gc) gc = gq;
+        T = u->thrust_f;
+    } else {
+        u->thrust_f = T;
+    }
+    /* policy: a powerless glide is flown home; at the minimum altitude the autopilot asks
+     * the recovery board to deploy through its RC input (docs/FAILURES.md) */
+    if (u->motor_stopped && !u->relay_cut && m->guidance_min_glide_alt_m > 0 &&
+        pos[2] < m->guidance_min_glide_alt_m && !u->glide_deploy) {
+        u->glide_deploy = 1;
+        u->rc_deploy = 1;
+    }
+    *T_out = T;
+    *gc_out = gc;
+    *phi_out = phi;
+}
+
+int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const double pos[3],
+                  const double vel[3], const double wind[3], double rho, double F[3],
+                  double quat[4])
+{
+    const double g = m->env_gravity_mps2, mass = uav_mass(m), S = m->uav_wing_area_m2;
+    const int fs = m->scenario_flight_state;
+    const int guided = fs == CS_FS_LOITER || fs == CS_FS_MISSION;
+    /* guidance first: a failure may be tied to reaching a waypoint */
+    double lat_acc = 0;
+    if (guided && !u->loc) {
+        cs_guidance_wind(m, &u->gd, wind, dt);
+        if (dt > 0) cs_guidance_update(m, &u->gd, pos, vel, &lat_acc);
+    }
+    /* failure injection */
+    inject_failure(m, u, t, dt, fs, vel, wind, rho);
     if (u->loc) {
         departure_step(m, u, t, dt, vel, wind, rho, F, quat);
         return 1;
@@ -316,47 +377,7 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
         if (T > u->thrust_avail_N) T = u->thrust_avail_N;
         phi = fs == CS_FS_TURN && u->mode == CS_UAV_FLYING ? 30 * D2R : 0;
     } else {
-        /* L1 bank demand (a fly-away holds wings level and flies on), first-order roll */
-        if (u->failed && m->scenario_failure == CS_FAIL_FLYAWAY) lat_acc = 0;
-        double pmax = m->uav_bank_max_deg * D2R;
-        double pc = clampd(atan(lat_acc / g), -pmax, pmax);
-        if (dt > 0) u->phi += (pc - u->phi) * (1 - exp(-dt / m->uav_roll_tau_s));
-        phi = u->phi;
-        double h_cmd = u->gd.h_cmd;
-        if (u->gd.climbing_out) h_cmd = pos[2] + 50; /* climb-out: steepest climb the thrust allows */
-        double cl_est = q > 1e-6 ? mass * g * cos(gam) / (q * S * cos(phi)) : 0;
-        if (cl_est > m->uav_cl_max) cl_est = m->uav_cl_max;
-        double D = q * S * (m->uav_cd0 + k_ind * cl_est * cl_est);
-        /* the autopilot's throttle limit (THR_MAX) and a 1 s thrust lag: turbulence must not
-         * drive the motor to full power in spikes (the pack sags I R under them) */
-        double Tmax = fmin(u->thrust_avail_N, m->guidance_throttle_max * m->uav_max_thrust_N);
-        /* and its current limit (ArduPlane BATT_CURR_LIMIT-like), with the power model below */
-        double vt0 = u->bat.v_term > 1 ? u->bat.v_term : 1;
-        double Ti = m->guidance_current_max_A * m->uav_motor_efficiency * vt0 / (V + 5);
-        if (Ti < Tmax) Tmax = Ti;
-        /* take-off: full throttle until 20 m above the launch (ArduPlane TKOFF_THR_MAX) */
-        if (u->gd.climbing_out && pos[2] < 20) Tmax = u->thrust_avail_N;
-        cs_tecs(m, pos[2], h_cmd, wind[2], V, u->gd.v_cmd, D, Tmax, mass, &T, &gc);
-        if (dt > 0) {
-            if (!u->thrust_init || (u->gd.climbing_out && pos[2] < 20)) u->thrust_f = T;
-            u->thrust_init = 1;
-            u->thrust_f += (T - u->thrust_f) * (1 - exp(-dt / 1.0));
-            if (u->thrust_f > Tmax) u->thrust_f = Tmax;
-            /* the flight path spends the thrust the motor actually gives */
-            double vdot = fmax(-0.3 * g, fmin(0.3 * g, m->guidance_speed_gain * (u->gd.v_cmd - V)));
-            double gq = asin(fmax(-1, fmin(1, (u->thrust_f - D - mass * vdot) / (mass * g))));
-            if (gq < gc) gc = gq;
-            T = u->thrust_f;
-        } else {
-            u->thrust_f = T;
-        }
-        /* policy: a powerless glide is flown home; at the minimum altitude the autopilot asks
-         * the recovery board to deploy through its RC input (docs/FAILURES.md) */
-        if (u->motor_stopped && !u->relay_cut && m->guidance_min_glide_alt_m > 0 &&
-            pos[2] < m->guidance_min_glide_alt_m && !u->glide_deploy) {
-            u->glide_deploy = 1;
-            u->rc_deploy = 1;
-        }
+        guided_step(m, u, dt, pos, wind, lat_acc, V, q, gam, k_ind, &T, &gc, &phi);
     }
     u->thrust_N = T;
     u->throttle = m->uav_max_thrust_N > 0 ? T / m->uav_max_thrust_N : 0;
