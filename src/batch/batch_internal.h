@@ -2,6 +2,7 @@
 #ifndef CS_BATCH_INTERNAL_H
 #define CS_BATCH_INTERNAL_H
 #include "batch.h"
+#include "outdir.h"
 
 #define CS_MC_MAX_ARGS 64
 #define CS_SWEEP_MAX_GRID 4
@@ -28,6 +29,10 @@ int cs_mc_parse(cs_mc_args *a, int argc, char **argv, const char *cmd, const cha
                 int quiet);
 /* Load the model and apply --set / --seed. 0 or 2 (printed unless quiet). */
 int cs_mc_load_model(const cs_mc_args *a, cs_model *m, int quiet);
+/* Rank 0's output directory: --out DIR or renders/MODEL-SUFFIX, staged by cs_outdir_begin.
+ * On failure prints "chutesim CMD: ...", tells the other ranks (ex->sync 2) and returns 2. */
+int cs_batch_outdir_begin(const char *cmd, const cs_mc_args *a, const char *model,
+                          const char *suffix, const cs_batch_exec *ex, cs_outdir *o);
 
 /* SIGINT/SIGTERM: sets the flag (the signal number), restored by cs_mc_signals_restore. */
 extern volatile sig_atomic_t cs_mc_stop;

@@ -206,3 +206,19 @@ void cs_mc_progress(const char *what, long done, long total, const char *extra, 
     if (final) fputc('\n', stderr);
     fflush(stderr);
 }
+
+int cs_batch_outdir_begin(const char *cmd, const cs_mc_args *a, const char *model,
+                          const char *suffix, const cs_batch_exec *ex, cs_outdir *o)
+{
+    char outd[1100], err[2048];
+    if (a->out_dir)
+        snprintf(outd, sizeof outd, "%s", a->out_dir);
+    else
+        snprintf(outd, sizeof outd, "renders/%s-%s", model, suffix);
+    if (cs_outdir_begin(o, outd, a->force, err, sizeof err)) {
+        fprintf(stderr, "chutesim %s: %s\n", cmd, err);
+        if (ex->sync) ex->sync(ex->self, 2);
+        return 2;
+    }
+    return 0;
+}

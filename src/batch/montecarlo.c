@@ -443,17 +443,8 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
         ex->run(ex->self, &job, a.samples, a.jobs, NULL, NULL, &cs_mc_stop);
         return 0;
     }
-    char outd[1100];
-    if (a.out_dir)
-        snprintf(outd, sizeof outd, "%s", a.out_dir);
-    else
-        snprintf(outd, sizeof outd, "renders/%s-montecarlo", base.name);
     cs_outdir o;
-    if (cs_outdir_begin(&o, outd, a.force, err, sizeof err)) {
-        fprintf(stderr, "chutesim montecarlo: %s\n", err);
-        if (ex->sync) ex->sync(ex->self, 2);
-        return 2;
-    }
+    if (cs_batch_outdir_begin("montecarlo", &a, base.name, "montecarlo", ex, &o)) return 2;
     static mc_acc acc;
     memset(&acc, 0, sizeof acc);
     acc.base = &base;

@@ -238,17 +238,8 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
         ex->run(ex->self, &job, g.total, a.jobs, NULL, NULL, &cs_mc_stop);
         return 0;
     }
-    char outd[1100];
-    if (a.out_dir)
-        snprintf(outd, sizeof outd, "%s", a.out_dir);
-    else
-        snprintf(outd, sizeof outd, "renders/%s-sweep", base.name);
     cs_outdir o;
-    if (cs_outdir_begin(&o, outd, a.force, err, sizeof err)) {
-        fprintf(stderr, "chutesim sweep: %s\n", err);
-        if (ex->sync) ex->sync(ex->self, 2);
-        return 2;
-    }
+    if (cs_batch_outdir_begin("sweep", &a, base.name, "sweep", ex, &o)) return 2;
     sw_acc acc = {&g, NULL, NULL, NULL, NULL, NULL, 0, 0, g.total};
     cJSON *doc = cJSON_CreateObject();
     cJSON_AddStringToObject(doc, "model", base.name);
