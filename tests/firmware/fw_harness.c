@@ -173,3 +173,34 @@ int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev)
     }
     return found;
 }
+
+void fw_sim_boot_pack(fw_sim *s, uint32_t t0, int cells, double v)
+{
+    fw_sim_init(s, t0);
+    if (cells >= 0) s->p.batt_cells = (uint8_t)cells;
+    s->batt_v = v;
+    fw_sim_run_until(s, REC_ST_DISARMED, 3000);
+}
+
+void fw_sim_boot_acc(fw_sim *s, uint32_t t0, int x, int y, int z)
+{
+    fw_sim_init(s, t0);
+    s->adc_force[1] = x;
+    s->adc_force[2] = y;
+    s->adc_force[3] = z;
+    fw_sim_run_until(s, REC_ST_DISARMED, 3000);
+}
+
+void fw_sim_thrown_on_pack(fw_sim *s, uint32_t t0, double v)
+{
+    fw_sim_init(s, t0);
+    s->batt_v = v;
+    fw_sim_arm_by_throw(s);
+}
+
+int fw_sim_restore(fw_sim *s, rec_keep *k, int sign, uint8_t flags, uint32_t now_ms)
+{
+    if (sign) rec_keep_sign(k);
+    rec_init(&s->p, &s->st);
+    return rec_keep_restore(&s->p, &s->st, k, flags, now_ms);
+}

@@ -59,4 +59,17 @@ void fw_sim_gps_confirm(fw_sim *s);
 /* Index of the last logged event with `to` state (or -1). */
 int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev);
 
+/* Fixtures of the flight tests (test_fw_flight): fw_sim_init(s, t0), then ... */
+/* ... the main pack at v volts (the board set for `cells` cells; < 0: the default) and
+ * steps to the end of the self-test (DISARMED, at most 3 s). */
+void fw_sim_boot_pack(fw_sim *s, uint32_t t0, int cells, double v);
+/* ... the accelerometer pins A1, A2, A3 at raw counts x, y, z (-1: the physical value) and
+ * steps to the end of the self-test (DISARMED, at most 3 s). */
+void fw_sim_boot_acc(fw_sim *s, uint32_t t0, int x, int y, int z);
+/* ... the main pack at v volts, then fw_sim_arm_by_throw. */
+void fw_sim_thrown_on_pack(fw_sim *s, uint32_t t0, double v);
+/* A reset restoring block k: k signed first when sign (a crafted block), the core
+ * re-initialised (rec_init), then rec_keep_restore(k, flags, now_ms): its result. */
+int fw_sim_restore(fw_sim *s, rec_keep *k, int sign, uint8_t flags, uint32_t now_ms);
+
 #endif

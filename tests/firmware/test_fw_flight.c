@@ -43,6 +43,14 @@ static void flying(fw_sim *s)
     fw_sim_run(s, 3000);
 }
 
+/* Flying 5 m over the settled ground with the sink trigger off (nothing stepped yet). */
+static void low_without_sink(fw_sim *s)
+{
+    flying(s);
+    s->p.sink_rate_cms = 0;
+    s->alt_m = s->st.ground_alt_cm / 100.0 + 5.0;
+}
+
 /* Tumble: the specific force (|a| = 0.7 g) turning at 360 deg/s in body axes while the GPS
  * altitude falls at 14 m/s. */
 static void tumble_for(fw_sim *s, double rate_dps, double g, double secs, uint8_t stop_state)
@@ -399,11 +407,7 @@ static void test_failed_accelerometer(void **u)
     size_t k;
     (void)u;
     for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-        fw_sim_init(&s, T0);
-        s.adc_force[1] = cases[k][0];
-        s.adc_force[2] = cases[k][1];
-        s.adc_force[3] = cases[k][2];
-        fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+        fw_sim_boot_acc(&s, T0, cases[k][0], cases[k][1], cases[k][2]);
         fw_find_event(&s.st, REC_ST_DISARMED, &ev);
         assert_int_equal(ev.cause, REC_CAUSE_SELFTEST);
         assert_true(s.st.faults & REC_FAULT_ACC);
@@ -429,8 +433,7 @@ static void reset_board(fw_sim *s, uint8_t flags)
 {
     rec_keep k;
     rec_keep_save(&s->st, &k);
-    rec_init(&s->p, &s->st);
-    rec_keep_restore(&s->p, &s->st, &k, flags, s->in.now_ms);
+    fw_sim_restore(s, &k, 0, flags, s->in.now_ms);
 }
 
 static void test_reset_in_flight(void **u)
@@ -488,9 +491,8 @@ static void test_reset_in_flight(void **u)
         rec_keep k;
         flying(&s);
         rec_keep_save(&s.st, &k);
-        k.events[0].cause ^= 1U;
-        rec_init(&s.p, &s.st);
-        assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, s.in.now_ms), 0);
+        k.events[0].cause ^= 1U; /* not re-signed: the checksum no longer matches */
+        assert_int_equal(fw_sim_restore(&s, &k, 0, REC_RST_WATCHDOG, s.in.now_ms), 0);
         assert_int_equal(s.st.state, REC_ST_BOOT);
     }
 }
@@ -537,9 +539,7 @@ static void test_reset_keeps_detectors(void **u)
     flying(&s);
     rec_keep_save(&s.st, &k);
     k.fix_age_ms = 0xFFFFU;
-    rec_keep_sign(&k);
-    rec_init(&s.p, &s.st);
-    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, s.in.now_ms), 1);
+    assert_int_equal(fw_sim_restore(&s, &k, 1, REC_RST_WATCHDOG, s.in.now_ms), 1);
     assert_int_equal(s.st.gps.ever_fix, 0);
     assert_int_equal(s.st.sink_n, 0);
     rec_keep_save(&s.st, &k);
@@ -555,9 +555,7 @@ static void test_reset_keeps_detectors(void **u)
     assert_int_equal(k.sink_rel_cm[1], -32767);
     /* a sample count beyond the ring (a block from another build) is cut to the ring */
     k.sink_n = 200;
-    rec_keep_sign(&k);
-    rec_init(&s.p, &s.st);
-    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_EXT, s.in.now_ms), 1);
+    assert_int_equal(fw_sim_restore(&s, &k, 1, REC_RST_EXT, s.in.now_ms), 1);
     assert_int_equal(s.st.sink_n, REC_SINK_SAMPLES);
     assert_int_equal(s.st.sink_head, 0);
 }
@@ -666,9 +664,7 @@ static void test_cell_count(void **u)
     fw_sim s;
     (void)u;
     /* full 2S (8.2 V) does not cut; 6.4 V (3.2 V/cell) does */
-    fw_sim_init(&s, T0);
-    s.batt_v = 8.2;
-    fw_sim_arm_by_throw(&s);
+    fw_sim_thrown_on_pack(&s, T0, 8.2);
     assert_int_equal(s.st.cells, 2);
     fw_sim_run(&s, 10000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
@@ -676,23 +672,16 @@ static void test_cell_count(void **u)
     fw_sim_run(&s, 4000);
     assert_string_equal(rec_trigger_name(&s.st), "battery");
     /* 4S at 16.8 V, discharged to 3.0 V/cell: triggers */
-    fw_sim_init(&s, T0);
-    s.batt_v = 16.8;
-    fw_sim_arm_by_throw(&s);
+    fw_sim_thrown_on_pack(&s, T0, 16.8);
     assert_int_equal(s.st.cells, 4);
     s.batt_v = 12.0;
     fw_sim_run(&s, 4000);
     assert_string_equal(rec_trigger_name(&s.st), "battery");
     /* a parameter that does not match the pack: fault, logged */
-    fw_sim_init(&s, T0);
-    s.p.batt_cells = 4;
-    s.batt_v = 8.2; /* a 2S pack on a board set for 4S */
-    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    fw_sim_boot_pack(&s, T0, 4, 8.2); /* a 2S pack on a board set for 4S */
     assert_true(s.st.faults & REC_FAULT_BATT);
     /* no main pack at boot: fault, battery trigger off */
-    fw_sim_init(&s, T0);
-    s.batt_v = 0.0;
-    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    fw_sim_boot_pack(&s, T0, -1, 0.0);
     assert_int_equal(s.st.cells, 0);
     assert_true(s.st.faults & REC_FAULT_BATT);
     assert_int_equal(rec_cells_for_mv(2400), 0);
@@ -756,12 +745,8 @@ static void test_adxl335_cal(void **u)
     fw_sim s;
     rec_console c;
     (void)u;
-    fw_sim_init(&s, T0);
+    fw_sim_boot_acc(&s, T0, 338, 338, 406);
     rec_console_init(&c);
-    s.adc_force[1] = 338;
-    s.adc_force[2] = 338;
-    s.adc_force[3] = 406;
-    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
     assert_true(s.st.faults & REC_FAULT_ACC);
     assert_true(s.st.acc_sq_mg2 > 1500UL * 1500UL);
     fw_sim_run(&s, 2000);
@@ -907,35 +892,25 @@ static void test_keep_blocks(void **u)
     rec_keep_save(&s.st, &g);
     k = g;
     k.state = 9;
-    rec_keep_sign(&k);
-    rec_init(&s.p, &s.st);
-    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 0);
+    assert_int_equal(fw_sim_restore(&s, &k, 1, REC_RST_WATCHDOG, 0), 0);
     k = g;
     k.ev_head = REC_EVENT_CAP;
-    rec_keep_sign(&k);
-    rec_init(&s.p, &s.st);
-    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 0);
+    assert_int_equal(fw_sim_restore(&s, &k, 1, REC_RST_WATCHDOG, 0), 0);
     k = g;
     k.ev_count = REC_EVENT_CAP + 1;
-    rec_keep_sign(&k);
-    rec_init(&s.p, &s.st);
-    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 0);
+    assert_int_equal(fw_sim_restore(&s, &k, 1, REC_RST_WATCHDOG, 0), 0);
     k = g;
-    k.magic = 0;
-    rec_init(&s.p, &s.st);
-    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 0);
+    k.magic = 0; /* not signed: a block that was never written */
+    assert_int_equal(fw_sim_restore(&s, &k, 0, REC_RST_WATCHDOG, 0), 0);
     k = g;
     k.state = REC_ST_TRIGGERED;
-    rec_keep_sign(&k);
-    rec_init(&s.p, &s.st);
-    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_WATCHDOG, 0), 1);
+    assert_int_equal(fw_sim_restore(&s, &k, 1, REC_RST_WATCHDOG, 0), 1);
     assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
     /* saved while disarmed: the log survives, the board boots normally */
     fw_sim_init(&s, T0);
     fw_sim_run(&s, 2000);
     rec_keep_save(&s.st, &k);
-    rec_init(&s.p, &s.st);
-    assert_int_equal(rec_keep_restore(&s.p, &s.st, &k, REC_RST_EXT | REC_RST_BROWNOUT, 0), 0);
+    assert_int_equal(fw_sim_restore(&s, &k, 0, REC_RST_EXT | REC_RST_BROWNOUT, 0), 0);
     assert_int_equal(s.st.state, REC_ST_BOOT);
     assert_int_equal(rec_event_count(&s.st), 3); /* boot_done + reset_external + reset_brownout */
 }
@@ -966,27 +941,16 @@ static void test_selftest_axes_and_pack(void **u)
     size_t k;
     (void)u;
     for (k = 0; k < 2; k++) {
-        fw_sim_init(&s, T0);
-        s.adc_force[1] = cases[k][0];
-        s.adc_force[3] = 512;
-        fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+        fw_sim_boot_acc(&s, T0, cases[k][0], -1, 512);
         assert_true(s.st.faults & REC_FAULT_ACC);
     }
-    fw_sim_init(&s, T0);
-    s.p.batt_cells = 4;
-    s.batt_v = 18.0;
-    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    fw_sim_boot_pack(&s, T0, 4, 18.0);
     assert_true(s.st.faults & REC_FAULT_BATT);
-    fw_sim_init(&s, T0); /* a matching parameter: no fault */
-    s.p.batt_cells = 3;
-    s.batt_v = 12.4;
-    fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
+    fw_sim_boot_pack(&s, T0, 3, 12.4); /* a matching parameter: no fault */
     assert_int_equal(s.st.faults, 0);
     assert_int_equal(s.st.cells, 3);
     /* no main pack: the battery trigger is off even when armed and at 0 V */
-    fw_sim_init(&s, T0);
-    s.batt_v = 0.0;
-    fw_sim_arm_by_throw(&s);
+    fw_sim_thrown_on_pack(&s, T0, 0.0);
     assert_int_equal(s.st.state, REC_ST_ARMED);
     fw_sim_run(&s, 5000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
@@ -1063,18 +1027,14 @@ static void test_priorities_and_gate(void **u)
     fw_sim_run(&s, 600);
     assert_string_equal(rec_trigger_name(&s.st), "operator");
     /* the same with the gate off (alt_min_m = 0): free fall */
-    flying(&s);
+    low_without_sink(&s);
     s.p.alt_min_m = 0;
-    s.p.sink_rate_cms = 0;
-    s.alt_m = s.st.ground_alt_cm / 100.0 + 5.0;
     fw_sim_run(&s, 3000);
     s.acc_g[2] = 0.0;
     fw_sim_run(&s, 1000);
     assert_string_equal(rec_trigger_name(&s.st), "freefall");
     /* GPS lost (stale): the gate is open, a fall is caught */
-    flying(&s);
-    s.p.sink_rate_cms = 0;
-    s.alt_m = s.st.ground_alt_cm / 100.0 + 5.0;
+    low_without_sink(&s);
     fw_sim_run(&s, 3000);
     s.gps_on = 0;
     fw_sim_run(&s, 3000);
@@ -1088,9 +1048,7 @@ static void test_priorities_and_gate(void **u)
     fw_sim_run(&s, 30000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
     /* deployed with a fault: the LED is steady on (state pattern, not the code) */
-    fw_sim_init(&s, T0);
-    s.batt_v = 0.0;
-    fw_sim_arm_by_throw(&s);
+    fw_sim_thrown_on_pack(&s, T0, 0.0);
     s.rc_us = 2000;
     fw_sim_run(&s, 3000);
     assert_int_equal(s.st.state, REC_ST_DEPLOYED);

@@ -34,7 +34,7 @@ endif()
 
 # flight situations through the simulator's firmware trigger (model knobs), SIL and PIL
 if(REC_AVR_BUILT AND TARGET cs_fwtrigger)
-  add_executable(fwl_cases fwl_cases.c)
+  add_executable(fwl_cases fwl_cases.c fwl_case.c)
   target_link_libraries(fwl_cases PRIVATE cs_fwtrigger cs_fwlink cs_vehicle cs_model cs_physics
                         PkgConfig::GSL PkgConfig::CMOCKA m)
   add_test(NAME fwl_cases COMMAND fwl_cases)
