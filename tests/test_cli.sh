@@ -1,18 +1,7 @@
 #!/usr/bin/env bash
 # CLI contract: exit codes, no output on bad input, --json is pure JSON, --force,
 # atomic outputs, README model reference in step with the parameter table.
-set -u
-CS=${1:-build/chutesim}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0; fail=0
-ok() { pass=$((pass+1)); }
-bad() { echo "FAIL: $*"; fail=$((fail+1)); }
-expect_rc() { # rc description command...
-  local want=$1 what=$2; shift 2
-  "$@" >"$T/out" 2>"$T/err"; local rc=$?
-  if [ $rc -eq "$want" ]; then ok; else bad "$what: rc=$rc want $want; stderr: $(head -c 300 "$T/err")"; fi
-}
+. "$(dirname "$0")/lib.sh" "$@"
 
 expect_rc 0 "--help" "$CS" --help
 expect_rc 0 "--version" "$CS" --version
@@ -101,5 +90,4 @@ grep -q "parachute.diameter_m" "$T/out" && ok || bad "params lists keys"
 awk '/<!-- params:begin -->/{f=1;next}/<!-- params:end -->/{f=0}f' README.md > "$T/readme_ref.md"
 cmp -s "$T/ref.md" "$T/readme_ref.md" && ok || bad "README model-file reference is stale: run scripts/gen-docs.sh"
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+finish

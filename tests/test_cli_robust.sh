@@ -3,18 +3,7 @@
 # file-size limit (exit 1, nothing committed), byte-identical re-runs (all files except
 # timing.json and .chutesim-run), bounded memory (peak RSS of a 2,000 s run against a 60 s
 # one), render's checks of the time column, divergence messages.
-set -u
-CS=${1:-build/chutesim}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0; fail=0
-ok() { pass=$((pass+1)); }
-bad() { echo "FAIL: $*"; fail=$((fail+1)); }
-expect_rc() { # rc description command...
-  local want=$1 what=$2; shift 2
-  "$@" >"$T/out" 2>"$T/err"; local rc=$?
-  if [ $rc -eq "$want" ]; then ok; else bad "$what: rc=$rc want $want; stderr: $(head -c 300 "$T/err")"; fi
-}
+. "$(dirname "$0")/lib.sh" "$@"
 # nothing named NAME, NAME.tmp-*, NAME.old-* in $T
 left() { ls -a "$T" | grep -E "^$1(\.tmp-|\.old-|$)"; }
 LONG="--dynamics lumped --firmware none --set scenario.duration_s=3000 --set scenario.failure=none"
@@ -203,5 +192,4 @@ expect_rc 0 "no deployment" "$CS" run --dynamics lumped --firmware none --set sc
 grep -q "peak opening force not deployed" "$T/out" && ok || bad "no-deployment text: $(cat "$T/out")"
 grep -qi nan "$T/out" && bad "no-deployment prints nan" || ok
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+finish

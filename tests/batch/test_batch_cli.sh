@@ -3,18 +3,8 @@
 # by `chutesim run` from its samples.csv row, bad specs exit 2 with file:line / the argument,
 # --until-ci stops at the first interval narrower than W, --require, --json, SIGINT keeps the
 # finished samples (exit 130), sweep rows.
-set -u
-CS=${1:-build/chutesim}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0; fail=0
-ok() { pass=$((pass+1)); }
-bad() { echo "FAIL: $*"; fail=$((fail+1)); }
-expect_rc() { # rc description command...
-  local want=$1 what=$2; shift 2
-  "$@" >"$T/out" 2>"$T/err"; local rc=$?
-  if [ $rc -eq "$want" ]; then ok; else bad "$what: rc=$rc want $want; stderr: $(head -c 400 "$T/err")"; fi
-}
+CS_ERR_CHARS=400
+. "$(dirname "$0")/../lib.sh" "$@"
 
 # ---- determinism: --jobs 1 and --jobs 2 give the same samples.csv ----
 expect_rc 0 "mc jobs 1" "$CS" montecarlo --samples 10 --jobs 1 --out "$T/j1"
@@ -185,5 +175,4 @@ expect_rc 2 "grid out of range" "$CS" sweep --grid wind.speed_mps=0:100:10
 grep -q "allowed" "$T/err" && ok || bad "grid message names the allowed range"
 expect_rc 2 "no grid" "$CS" sweep
 
-echo "test_batch_cli: $pass passed, $fail failed"
-[ $fail -eq 0 ]
+finish test_batch_cli
