@@ -100,6 +100,26 @@ static int stretches(const cs_model *m, double ve, double aft, double cds)
     return r.stretches;
 }
 
+/* The smallest value of one ejection setting (which: 0 the ejection speed, 2 the pack drag
+ * area; q = {speed, aft angle, drag area} the others) at which the lines stretch, searched in
+ * [lo, hi]: NAN if they do not at hi; else 40 halvings of the interval, keeping the end where
+ * they stretch. Stretching is a yes/no outcome (the pack reaches the line length or falls
+ * back), not a continuous function with a root, hence a bisection on the predicate. */
+static double stretch_threshold(const cs_model *m, const double q[3], int which, double lo,
+                                double hi)
+{
+    double x[3] = {q[0], q[1], q[2]};
+    x[which] = hi;
+    if (!stretches(m, x[0], x[1], x[2])) return NAN;
+    for (int i = 0; i < 40; i++) {
+        double mid = 0.5 * (lo + hi);
+        x[which] = mid;
+        if (stretches(m, x[0], x[1], x[2])) hi = mid;
+        else lo = mid;
+    }
+    return hi;
+}
+
 int cs_pack_check(const cs_model *m, char *buf, size_t n)
 {
     const double V = m->design_deploy_speed_mps, rho = m->design_density_kgpm3;
@@ -118,28 +138,13 @@ int cs_pack_check(const cs_model *m, char *buf, size_t n)
     }
     /* what would: the slowest ejection along the same direction, the best direction at the
      * same speed, the smallest pilot chute */
-    double v_need = NAN, lo = ve, hi = 60;
-    if (stretches(m, hi, aft, cds)) {
-        for (int i = 0; i < 40; i++) {
-            double mid = 0.5 * (lo + hi);
-            if (stretches(m, mid, aft, cds)) hi = mid;
-            else lo = mid;
-        }
-        v_need = hi;
-    }
+    const double q[3] = {ve, aft, cds};
+    double v_need = stretch_threshold(m, q, 0, ve, 60);
     double best_a = NAN;
     for (double a = -30; a <= 90.01; a += 5)
         if (stretches(m, ve, a, cds) && (isnan(best_a) || fabs(a - aft) < fabs(best_a - aft)))
             best_a = a;
-    double c_need = NAN, cl = cds, ch = 2.0;
-    if (stretches(m, ve, aft, ch)) {
-        for (int i = 0; i < 40; i++) {
-            double mid = 0.5 * (cl + ch);
-            if (stretches(m, ve, aft, mid)) ch = mid;
-            else cl = mid;
-        }
-        c_need = ch - m->multibody_pack_cda_m2;
-    }
+    double c_need = stretch_threshold(m, q, 2, cds, 2.0) - m->multibody_pack_cda_m2;
     char sv[48], sa[48], sc[56];
     if (isnan(v_need)) snprintf(sv, sizeof sv, "no speed up to 60 m/s");
     else snprintf(sv, sizeof sv, "eject at >= %.1f m/s", v_need);
