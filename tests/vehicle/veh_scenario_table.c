@@ -50,7 +50,7 @@ static void test_slybird_matrix(void **st)
     }
     assert_true(n_motor >= 3 && n_loc >= 3 && n_gps >= 1 && n_outside >= 1 && n_deploy >= 10);
     assert_true(n_in >= 15);
-    assert_true(t.wind_limit_mps == 2 && t.wind_mps == 2 && t.turb_limit == 0);
+    assert_true(t.wind_limit_mps == 2.5 && t.wind_mps == 2 && t.turb_limit == 0);
     /* the climb row fails on reaching waypoint 1 */
     int found = 0;
     for (size_t i = 0; i < t.n; i++)
