@@ -81,6 +81,7 @@ typedef struct {
     int act;        /* in the active set */
     double n[3], g[3], pa[3];
     double rhs, cfm, lam;
+    double diag, next; /* (J M^-1 J^T) without the hubs: own entry, with the next segment */
 } mb_elem;
 
 typedef struct { /* per body, for the exact line solver */
@@ -115,6 +116,7 @@ typedef struct {
     double I_uav[3];
     double v_prev[3];
     double line_tension[MB_MAX_LINES];
+    double skirt_cs[MB_MAX_LINES][2]; /* cos, sin of each line's skirt angle */
     double line_tension_prev[MB_MAX_LINES]; /* at the previous sim step (solver effort) */
     int it_full, it_quiet;                  /* QuickStep iterations, full and quiet effort */
     int quiet;                              /* 1: reduced solver effort (tensions steady) */
@@ -132,8 +134,8 @@ typedef struct {
     int pinned;        /* canopy fixed to the world (cs_mb_pin_canopy) */
     int integrate;     /* this substep: the solver's point bodies are integrated here */
     mb_bd *bd;         /* exact line solver: bodies (nodes, confluence, canopy, payload) */
-    int nb, n_iface;   /* body count, interface rows (riser + first and last segments) */
-    double *wsA, *wsr, *wsl, *wstri; /* its workspace */
+    int nb;            /* body count */
+    double *wstri;     /* its workspace: per line the interior's elimination */
     long solver_passes; /* active-set passes, for the profile */
     dGeomID g_box[2], g_pack; /* airframe boxes (on the payload), the pack (on the canopy) */
     int pack_armed;           /* 1 once the pack has cleared the airframe */
@@ -175,9 +177,8 @@ static double skirt_radius(const mb *M, double f)
 static void skirt_rel(const mb *M, int i, double out[3])
 {
     double f = M->s.inflation, r = skirt_radius(M, f);
-    double ph = 2 * M_PI * i / M->n_lines;
-    out[0] = r * cos(ph);
-    out[1] = r * sin(ph);
+    out[0] = r * M->skirt_cs[i][0];
+    out[1] = r * M->skirt_cs[i][1];
     out[2] = -M->zc_full * sqrt(f > 0 ? f : 0);
 }
 
@@ -500,6 +501,11 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
     M->aero = aero;
     M->n_lines = m->parachute_line_count;
     M->S = m->multibody_segments;
+    for (int i = 0; i < M->n_lines; i++) {
+        double ph = 2 * M_PI * i / M->n_lines;
+        M->skirt_cs[i][0] = cos(ph);
+        M->skirt_cs[i][1] = sin(ph);
+    }
     M->new_break = -1;
     M->m_uav = m->uav_mass_kg;
     M->m_canopy = m->parachute_mass_kg;
@@ -580,9 +586,6 @@ static void mb_destroy(void *d)
     free(M->el);
     free(M->held);
     free(M->bd);
-    free(M->wsA);
-    free(M->wsr);
-    free(M->wsl);
     free(M->wstri);
     free(M);
 }
@@ -805,13 +808,9 @@ static int solver_setup(mb *M)
 {
     int nn = M->n_lines * (M->S - 1), N = M->n_lines, S = M->S;
     M->nb = nn + 3;
-    M->n_iface = 1 + 2 * N;
     M->bd = calloc((size_t)M->nb, sizeof *M->bd);
-    M->wsA = calloc((size_t)M->n_iface * 2 * MB_HUB, sizeof *M->wsA);
-    M->wsr = calloc((size_t)M->n_iface, sizeof *M->wsr);
-    M->wsl = calloc((size_t)M->n_iface, sizeof *M->wsl);
     M->wstri = calloc((size_t)N * (S > 2 ? S - 2 : 1) * 5, sizeof *M->wstri);
-    if (!M->bd || !M->wsA || !M->wsr || !M->wsl || !M->wstri) return -1;
+    if (!M->bd || !M->wstri) return -1;
     for (int k = 0; k < nn; k++) M->bd[k].b = M->nodes[k];
     M->bd[nn].b = M->conf;
     M->bd[nn + 1].b = M->canopy;
@@ -915,19 +914,16 @@ static double row_coupling(const mb *M, const mb_elem *p, const mb_elem *q)
     return s;
 }
 
-/* Matrix entry (hubs left out) with the active set: a row out of it is the identity. */
-static double A_entry(const mb *M, const mb_elem *p, const mb_elem *q)
+/* Matrix entries (hubs left out) with the active set, from the couplings cached when the
+ * rows were built (mb_line_solve): a row out of the set is the identity. */
+static double A_diag(const mb_elem *p)
 {
-    if (!p->act || !q->act) return p == q ? 1 : 0;
-    return row_coupling(M, p, q) + (p == q ? p->cfm : 0);
+    return p->act ? p->diag + p->cfm : 1;
 }
 
-static mb_elem *iface(mb *M, int k)
+static double A_next(const mb_elem *p) /* p with p + 1, the next segment of its line */
 {
-    int N = M->n_lines, S = M->S;
-    if (k == 0) return &M->el[0];
-    if (k <= N) return &M->el[1 + (k - 1) * S];
-    return &M->el[1 + (k - 1 - N) * S + S - 1];
+    return p->act && p[1].act ? p->next : 0;
 }
 
 /* Lower Cholesky factor of a symmetric positive semi-definite n x n matrix (n <= 9); a
@@ -948,61 +944,52 @@ static void chol_small(double *A, int n)
     }
 }
 
-
 /* Solve the active rows (file section comment) into e->lam. After each line's interior is
  * eliminated, the 1 + 2 N interface rows read D + U U^T: D block diagonal (the riser; per
  * line its first and last rows), U U^T the two hubs, rank 9 (U = J_hub (M_hub^-1)^(1/2)),
  * solved with the Woodbury identity: lambda = z - Z (I + U^T Z)^-1 U^T z, z = D^-1 r,
- * Z = D^-1 U. Everything is linear in the number of rows. */
+ * Z = D^-1 U. U's rows have a fixed pattern (fix_topology): the riser's and each line's
+ * first row touch the confluence only (columns 0-2), each line's last row the canopy only
+ * (3-8), so U^T D^-1 U is summed line by line from the 2 x 2 blocks (upper triangle, then
+ * mirrored) and Z is never formed. Everything is linear in the number of rows. */
 static void solver_linear(mb *M)
 {
-    int N = M->n_lines, S = M->S, nI = M->n_iface, m = S - 2, hc = M->nb - 3, hk = M->nb - 2;
-    double *U = M->wsA, *Z = U + (size_t)nI * MB_HUB, *r = M->wsr, *x = M->wsl;
+    int N = M->n_lines, S = M->S, m = S - 2, hc = M->nb - 3, hk = M->nb - 2;
     /* hub factors: sqrt of the inverse masses, Cholesky factor of the canopy's inverse inertia */
     double sc = sqrt(M->bd[hc].invm), sk = sqrt(M->bd[hk].invm), L[9];
     memcpy(L, M->bd[hk].invI, sizeof L);
     chol_small(L, 3);
+    double cf[MB_MAX_LINES][3], ck[MB_MAX_LINES][6], rf[MB_MAX_LINES], rl[MB_MAX_LINES];
     double Dff[MB_MAX_LINES], Dll[MB_MAX_LINES], Dfl[MB_MAX_LINES];
-    for (int k = 0; k < nI; k++) {
-        mb_elem *p = iface(M, k);
-        double *u = U + (size_t)k * MB_HUB;
-        memset(u, 0, MB_HUB * sizeof *u);
-        r[k] = p->act ? p->rhs : 0;
-        if (!p->act) continue;
-        for (int i = 0; i < 3; i++) {
-            if (p->ia == hc) u[i] += sc * p->n[i];
-            if (p->ib == hc) u[i] -= sc * p->n[i];
-            if (p->ia == hk) u[3 + i] += sk * p->n[i];
-            if (p->ib == hk) u[3 + i] -= sk * p->n[i];
-        }
-        if (p->ib == hk) /* (L^T g) */
-            for (int i = 0; i < 3; i++)
-                u[6 + i] = L[i] * p->g[0] + L[3 + i] * p->g[1] + L[6 + i] * p->g[2];
-    }
     for (int i = 0; i < N; i++) {
-        mb_elem *f = iface(M, 1 + i), *l = iface(M, 1 + N + i);
-        Dff[i] = A_entry(M, f, f);
-        Dll[i] = A_entry(M, l, l);
-        Dfl[i] = A_entry(M, f, l);
+        mb_elem *e = &M->el[1 + i * S], *f = &e[0], *l = &e[S - 1];
+        rf[i] = f->act ? f->rhs : 0;
+        rl[i] = l->act ? l->rhs : 0;
+        for (int c = 0; c < 3; c++) cf[i][c] = f->act ? -sc * f->n[c] : 0;
+        for (int c = 0; c < 3; c++) ck[i][c] = l->act ? -sk * l->n[c] : 0;
+        for (int c = 0; c < 3; c++) /* (L^T g) */
+            ck[i][3 + c] = l->act ? L[c] * l->g[0] + L[3 + c] * l->g[1] + L[6 + c] * l->g[2] : 0;
+        Dff[i] = A_diag(f);
+        Dll[i] = A_diag(l);
+        Dfl[i] = S == 2 ? A_next(f) : 0; /* longer lines: first and last share no body */
     }
     /* eliminate each line's interior (tridiagonal, Thomas) against its first and last row */
     for (int i = 0; i < N && m > 0; i++) {
         mb_elem *e = &M->el[1 + i * S];
-        double *cp = M->wstri + (size_t)i * m * 5, *u = cp + m, *w = u + m, *y = w + m,
-               *off = y + m;
-        double a = A_entry(M, &e[0], &e[1]), b = A_entry(M, &e[S - 1], &e[S - 2]);
-        for (int j = 0; j < m; j++) off[j] = j + 1 < m ? A_entry(M, &e[1 + j], &e[2 + j]) : 0;
+        double *cp = M->wstri + (size_t)i * m * 5, *u = cp + m, *w = u + m, *y = w + m;
+        double a = A_next(&e[0]), b = A_next(&e[S - 2]);
         /* forward sweep for the three right-hand sides a e_0, b e_(m-1), rhs */
-        double pu = 0, pw = 0, py = 0, pc = 0;
+        double pu = 0, pw = 0, py = 0, pc = 0, lo = 0;
         for (int j = 0; j < m; j++) {
             mb_elem *q = &e[1 + j];
-            double lo = j > 0 ? off[j - 1] : 0, den = A_entry(M, q, q) - lo * pc;
+            double den = A_diag(q) - lo * pc, off = j + 1 < m ? A_next(q) : 0;
             double ru = j == 0 ? a : 0, rw = j == m - 1 ? b : 0, ry = q->act ? q->rhs : 0;
-            cp[j] = off[j] / den;
+            cp[j] = off / den;
             u[j] = pu = (ru - lo * pu) / den;
             w[j] = pw = (rw - lo * pw) / den;
             y[j] = py = (ry - lo * py) / den;
             pc = cp[j];
+            lo = off;
         }
         for (int j = m - 2; j >= 0; j--) {
             u[j] -= cp[j] * u[j + 1];
@@ -1012,40 +999,42 @@ static void solver_linear(mb *M)
         Dff[i] -= a * u[0];
         Dll[i] -= b * w[m - 1];
         Dfl[i] -= b * u[m - 1];
-        r[1 + i] -= a * y[0];
-        r[1 + N + i] -= b * y[m - 1];
+        rf[i] -= a * y[0];
+        rl[i] -= b * y[m - 1];
     }
-    /* z = D^-1 r, Z = D^-1 U: the riser's 1 x 1 block, each line's 2 x 2 block */
-    {
-        double d = A_entry(M, &M->el[0], &M->el[0]);
-        x[0] = r[0] / d;
-        for (int c = 0; c < MB_HUB; c++) Z[c] = U[c] / d;
-    }
-    for (int i = 0; i < N; i++) {
-        int f = 1 + i, l = 1 + N + i;
-        double det = Dff[i] * Dll[i] - Dfl[i] * Dfl[i], id = 1 / det;
-        double i00 = Dll[i] * id, i11 = Dff[i] * id, i01 = -Dfl[i] * id;
-        x[f] = i00 * r[f] + i01 * r[l];
-        x[l] = i01 * r[f] + i11 * r[l];
-        for (int c = 0; c < MB_HUB; c++) {
-            double uf = U[(size_t)f * MB_HUB + c], ul = U[(size_t)l * MB_HUB + c];
-            Z[(size_t)f * MB_HUB + c] = i00 * uf + i01 * ul;
-            Z[(size_t)l * MB_HUB + c] = i01 * uf + i11 * ul;
-        }
-    }
-    /* K = I + U^T Z (9 x 9, symmetric positive definite), t = K^-1 U^T z */
+    /* K = I + U^T D^-1 U (9 x 9, symmetric positive definite), t = U^T D^-1 r */
     double K[MB_HUB * MB_HUB], t[MB_HUB];
     memset(K, 0, sizeof K);
     memset(t, 0, sizeof t);
-    for (int k = 0; k < nI; k++) {
-        const double *u = U + (size_t)k * MB_HUB, *zr = Z + (size_t)k * MB_HUB;
-        for (int a = 0; a < MB_HUB; a++) {
-            if (u[a] == 0) continue;
-            t[a] += u[a] * x[k];
-            for (int b = 0; b < MB_HUB; b++) K[a * MB_HUB + b] += u[a] * zr[b];
+    mb_elem *er = &M->el[0];
+    double dr = A_diag(er), cr[3], zr = (er->act ? er->rhs : 0) / dr;
+    for (int c = 0; c < 3; c++) cr[c] = er->act ? sc * er->n[c] : 0;
+    for (int a = 0; a < 3; a++) {
+        t[a] += cr[a] * zr;
+        for (int b = a; b < 3; b++) K[a * MB_HUB + b] += cr[a] * cr[b] / dr;
+    }
+    double i00[MB_MAX_LINES], i01[MB_MAX_LINES], i11[MB_MAX_LINES], zf[MB_MAX_LINES], zl[MB_MAX_LINES];
+    for (int i = 0; i < N; i++) {
+        double det = Dff[i] * Dll[i] - Dfl[i] * Dfl[i], id = 1 / det;
+        double a0 = Dll[i] * id, a1 = Dff[i] * id, ax = -Dfl[i] * id;
+        i00[i] = a0, i11[i] = a1, i01[i] = ax;
+        zf[i] = a0 * rf[i] + ax * rl[i];
+        zl[i] = ax * rf[i] + a1 * rl[i];
+        const double *p = cf[i], *q = ck[i];
+        for (int a = 0; a < 3; a++) {
+            t[a] += p[a] * zf[i];
+            for (int b = a; b < 3; b++) K[a * MB_HUB + b] += a0 * p[a] * p[b];
+            for (int b = 0; b < 6; b++) K[a * MB_HUB + 3 + b] += ax * p[a] * q[b];
+        }
+        for (int a = 0; a < 6; a++) {
+            t[3 + a] += q[a] * zl[i];
+            for (int b = a; b < 6; b++) K[(3 + a) * MB_HUB + 3 + b] += a1 * q[a] * q[b];
         }
     }
-    for (int a = 0; a < MB_HUB; a++) K[a * MB_HUB + a] += 1;
+    for (int a = 0; a < MB_HUB; a++) {
+        K[a * MB_HUB + a] += 1;
+        for (int b = 0; b < a; b++) K[a * MB_HUB + b] = K[b * MB_HUB + a];
+    }
     chol_small(K, MB_HUB);
     for (int a = 0; a < MB_HUB; a++) {
         double v = t[a];
@@ -1057,17 +1046,18 @@ static void solver_linear(mb *M)
         for (int q = a + 1; q < MB_HUB; q++) v -= K[q * MB_HUB + a] * t[q];
         t[a] = v / K[a * MB_HUB + a];
     }
-    for (int k = 0; k < nI; k++) {
-        const double *zr = Z + (size_t)k * MB_HUB;
-        double v = x[k];
-        for (int c = 0; c < MB_HUB; c++) v -= zr[c] * t[c];
-        x[k] = v;
-        iface(M, k)->lam = v;
-    }
-    for (int i = 0; i < N && m > 0; i++) {
+    /* lambda = z - D^-1 U t */
+    er->lam = zr - (cr[0] * t[0] + cr[1] * t[1] + cr[2] * t[2]) / dr;
+    for (int i = 0; i < N; i++) {
         mb_elem *e = &M->el[1 + i * S];
+        const double *p = cf[i], *q = ck[i];
+        double sf = p[0] * t[0] + p[1] * t[1] + p[2] * t[2], sl = 0;
+        for (int c = 0; c < 6; c++) sl += q[c] * t[3 + c];
+        double lf = zf[i] - i00[i] * sf - i01[i] * sl, ll = zl[i] - i01[i] * sf - i11[i] * sl;
+        e[0].lam = lf;
+        e[S - 1].lam = ll;
+        if (m <= 0) continue;
         double *u = M->wstri + (size_t)i * m * 5 + m, *w = u + m, *y = w + m;
-        double lf = x[1 + i], ll = x[1 + N + i];
         for (int j = 0; j < m; j++) e[1 + j].lam = y[j] - u[j] * lf - w[j] * ll;
     }
 }
@@ -1099,27 +1089,40 @@ static void mb_line_solve(mb *M, double dt)
     if (!M->bd && solver_setup(M) != 0) return;
     solver_bodies(M);
     int any = 0;
+    /* the rigid ends: the skirt points on the canopy (one radius and height per substep) and
+     * the payload attachment, positions only */
+    const dReal *Rk = dBodyGetRotation(M->canopy), *xk = dBodyGetPosition(M->canopy);
+    const dReal *Rp = dBodyGetRotation(M->payload), *xp = dBodyGetPosition(M->payload);
+    double sr = skirt_radius(M, M->s.inflation);
+    double sz = -M->zc_full * sqrt(M->s.inflation > 0 ? M->s.inflation : 0);
     for (int k = 0; k < M->n_el; k++) {
         mb_elem *e = &M->el[k];
         e->loaded = e->act = 0;
         e->lam = e->tension_N = 0;
-        memset(&e->fb, 0, sizeof e->fb);
         if (e->line >= 0 && M->broken[e->line] == 2) continue;
         if (elem_held(M, e)) continue;
         const mb_bd *A = &M->bd[e->ia], *B = &M->bd[e->ib];
-        double dvec[3], len, pb[3], vb[3];
+        double dvec[3], len, pb[3];
+        const dReal *xb = NULL;
         memcpy(e->pa, A->x, sizeof e->pa); /* body 1 is a point body (fix_topology) */
-        if (B->rigid)
-            end_point(M, e, 1, pb, vb);
-        else
+        if (B->rigid) {
+            const dReal *R = e->b_skirt ? Rk : Rp;
+            xb = e->b_skirt ? xk : xp;
+            double rel[3] = {0, 0, M->r_attach};
+            if (e->b_skirt)
+                rel[0] = sr * M->skirt_cs[e->line][0], rel[1] = sr * M->skirt_cs[e->line][1],
+                rel[2] = sz;
+            for (int i = 0; i < 3; i++)
+                pb[i] = R[4 * i] * rel[0] + R[4 * i + 1] * rel[1] + R[4 * i + 2] * rel[2] + xb[i];
+        } else {
             memcpy(pb, B->x, sizeof pb);
+        }
         for (int i = 0; i < 3; i++) dvec[i] = pb[i] - e->pa[i];
         len = sqrt(dot3(dvec, dvec));
         e->stretch_m = len - e->l0;
         if (e->stretch_m <= 0 || len < 1e-9) continue; /* slack: carries nothing */
         for (int i = 0; i < 3; i++) e->n[i] = dvec[i] / len;
         if (B->rigid) {
-            const dReal *xb = dBodyGetPosition(e->b);
             double c2[3] = {e->pa[0] - xb[0], e->pa[1] - xb[1], e->pa[2] - xb[2]};
             cross3(e->n, c2, e->g);
         } else {
@@ -1134,6 +1137,15 @@ static void mb_line_solve(mb *M, double dt)
         any = 1;
     }
     if (!any) return;
+    /* the couplings of the rows (hubs left out): each row's own, and with the next segment
+     * of its line (the only other row that shares a point body with it) */
+    for (int k = 0; k < M->n_el; k++) {
+        mb_elem *e = &M->el[k];
+        if (!e->loaded) continue;
+        e->diag = row_coupling(M, e, e);
+        int last = e->line < 0 || (k - 1) % M->S == M->S - 1;
+        e->next = !last && e[1].loaded ? row_coupling(M, e, e + 1) : 0;
+    }
     M->integrate = 1;
     /* active set: out with lambda < 0, back in with a violated constraint */
     for (int pass = 0; pass < 20; pass++) {
