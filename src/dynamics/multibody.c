@@ -599,28 +599,41 @@ static double air_at(const mb *M, const double p[3], const double v[3], double v
     return M->env->density(M->env, p[2]);
 }
 
-/* Line drag on node bodies: cross-flow drag of the half segments on each side. */
+/* Line drag on node bodies: cross-flow drag of the half segments on each side, the force
+ * law of cs_line_drag (forcelaw.c) written out here with the tangent's squared length used
+ * once (no square root of it): F = -1/2 rho |v_n| v_n C_D d l_s, v_n the air-relative
+ * velocity less its part along the tangent t (node before to node after). */
 static void line_drag(mb *M, double Fsum[3])
 {
     const cs_model *m = M->m;
     int N = M->n_lines, S = M->S;
     double ls = m->parachute_line_length_m / S, d = m->multibody_line_diameter_m;
-    for (int i = 0; i < N; i++)
+    double kc = -0.5 * m->multibody_line_cd * d * ls;
+    const dReal *pc = dBodyGetPosition(M->conf), *pk = dBodyGetPosition(M->canopy);
+    for (int i = 0; i < N; i++) {
+        dBodyID *nd = M->nodes + i * (S - 1);
+        const unsigned char *held = M->held + i * (S - 1);
+        const dReal *pa = pc, *p = dBodyGetPosition(nd[0]);
         for (int j = 1; j < S; j++) {
-            dBodyID b = M->nodes[i * (S - 1) + j - 1];
-            if (M->held[i * (S - 1) + j - 1]) continue;
-            const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b);
-            const dReal *pa = j > 1 ? dBodyGetPosition(M->nodes[i * (S - 1) + j - 2])
-                                    : dBodyGetPosition(M->conf);
-            const dReal *pb =
-                j < S - 1 ? dBodyGetPosition(M->nodes[i * (S - 1) + j]) : dBodyGetPosition(M->canopy);
-            double t[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
-            double pp[3] = {p[0], p[1], p[2]}, vv[3] = {v[0], v[1], v[2]}, va[3], F[3];
-            double rho = air_at(M, pp, vv, va);
-            cs_line_drag(rho, m->multibody_line_cd, d, ls, va, t, F);
-            dBodyAddForce(b, F[0], F[1], F[2]);
-            for (int q = 0; q < 3; q++) Fsum[q] += F[q];
+            const dReal *pb = j < S - 1 ? dBodyGetPosition(nd[j]) : pk;
+            if (!held[j - 1]) {
+                const dReal *v = dBodyGetLinearVel(nd[j - 1]);
+                double t[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+                double pp[3] = {p[0], p[1], p[2]}, vv[3] = {v[0], v[1], v[2]}, vn[3], F[3];
+                double rho = air_at(M, pp, vv, vn), tt = dot3(t, t);
+                if (tt > 1e-18) {
+                    double c = dot3(vn, t) / tt;
+                    for (int q = 0; q < 3; q++) vn[q] -= c * t[q];
+                }
+                double k = kc * rho * sqrt(dot3(vn, vn));
+                for (int q = 0; q < 3; q++) F[q] = k * vn[q];
+                dBodyAddForce(nd[j - 1], F[0], F[1], F[2]);
+                for (int q = 0; q < 3; q++) Fsum[q] += F[q];
+            }
+            pa = p;
+            p = pb;
         }
+    }
 }
 
 /* Forces on the payload: gravity (with the pack before ejection), airframe forces before
