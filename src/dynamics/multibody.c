@@ -132,6 +132,7 @@ typedef struct {
     int w_cp_ok;
     int canopy_only; /* test hook: the canopy alone on a pivot (cs_mb_test_canopy_pendulum) */
     int pinned;        /* canopy fixed to the world (cs_mb_pin_canopy) */
+    int ode_rigid;     /* test hook: canopy and payload stepped by dWorldQuickStep (not rigid_step) */
     int integrate;     /* this substep: the solver's point bodies are integrated here */
     mb_bd *bd;         /* exact line solver: bodies (nodes, confluence, canopy, payload) */
     int nb;            /* body count */
@@ -1244,19 +1245,116 @@ static void mb_tensions(mb *M, double dt)
     }
 }
 
-/* ODE's step with the solver's own point bodies left out, then their update (solver_bodies). */
+/* 3 x 3 products on ODE's row-padded matrices (dMatrix3, 4 columns): A B and A B^T. */
+static void m33_mul(const double *A, const double *B, double *C, int bt)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double a = 0;
+            for (int q = 0; q < 3; q++) a += A[4 * i + q] * (bt ? B[4 * j + q] : B[4 * q + j]);
+            C[4 * i + j] = a;
+        }
+}
+
+static void m33_vec(const double *A, const double v[3], double o[3])
+{
+    for (int i = 0; i < 3; i++) o[i] = A[4 * i] * v[0] + A[4 * i + 1] * v[1] + A[4 * i + 2] * v[2];
+}
+
+/* One dWorldQuickStep of a rigid body without joints, gravity, damping, speed caps or
+ * auto-disable, as ODE 0.16 takes it (quickstep.cpp stages 0 and 6, util.cpp dxStepBody)
+ * without its island search, memory arenas and threading (under canopy the canopy and the
+ * payload are the only bodies ODE steps, and the call cost more than the two updates):
+ * the gyroscopic torque implicitly (Lacoursiere 2006, ODE's dxBodyGyroscopic form)
+ *     T += (I (I - h [L]x)^-1 - 1) L / h,  L = I w,  I = R I_b R^T,
+ * then v += h F / m, w += I^-1 h T, x += h v, q += h (1/2) (0, w) q, q normalised and R from
+ * q (dBodySetQuaternion). The same operations as ODE's up to the order of some sums
+ * (tests/multibody test_mb_effort compares a run against ODE's step). */
+static void rigid_step(dBodyID b, double h)
+{
+    dMass dm;
+    dBodyGetMass(b, &dm);
+    const dReal *R = dBodyGetRotation(b), *f = dBodyGetForce(b), *tq = dBodyGetTorque(b);
+    const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b), *w = dBodyGetAngularVel(b);
+    const dReal *q = dBodyGetQuaternion(b);
+    double Ib[12] = {0}, Ibi[9], Ibi4[12] = {0}, tmp[12], I[12], Iinv[12], T[3] = {tq[0], tq[1], tq[2]};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) Ib[4 * i + j] = dm.I[4 * i + j];
+    {
+        double A[9];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) A[3 * i + j] = Ib[4 * i + j];
+        inv3(A, Ibi);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) Ibi4[4 * i + j] = Ibi[3 * i + j];
+    }
+    m33_mul(Ibi4, R, tmp, 1); /* I_b^-1 R^T */
+    m33_mul(R, tmp, Iinv, 0);
+    if (dBodyGetGyroscopicMode(b)) {
+        m33_mul(Ib, R, tmp, 1);
+        m33_mul(R, tmp, I, 0);
+        double ww[3] = {w[0], w[1], w[2]}, L[3];
+        m33_vec(I, ww, L);
+        /* It = I - h [L]x */
+        double It[12] = {0};
+        It[1] = L[2], It[2] = -L[1], It[4] = -L[2], It[6] = L[0], It[8] = L[1], It[9] = -L[0];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) It[4 * i + j] = It[4 * i + j] * h + I[4 * i + j];
+        for (int i = 0; i < 3; i++) L[i] *= 1 / h;
+        double A[9], X[9];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) A[3 * i + j] = It[4 * i + j];
+        double det = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
+                     A[2] * (A[3] * A[7] - A[4] * A[6]);
+        if (det != 0) {
+            inv3(A, X);
+            double X4[12] = {0}, G[12], t0[3];
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++) X4[4 * i + j] = X[3 * i + j];
+            m33_mul(I, X4, G, 0);
+            G[0] -= 1, G[5] -= 1, G[10] -= 1;
+            m33_vec(G, L, t0);
+            for (int i = 0; i < 3; i++) T[i] += t0[i];
+        }
+    }
+    double him = h * (dm.mass > 0 ? 1 / dm.mass : 0), vn[3], wn[3], hT[3], dw[3];
+    for (int i = 0; i < 3; i++) vn[i] = v[i] + him * f[i], hT[i] = T[i] * h;
+    m33_vec(Iinv, hT, dw);
+    for (int i = 0; i < 3; i++) wn[i] = w[i] + dw[i];
+    double dq[4] = {0.5 * (-wn[0] * q[1] - wn[1] * q[2] - wn[2] * q[3]),
+                    0.5 * (wn[0] * q[0] + wn[1] * q[3] - wn[2] * q[2]),
+                    0.5 * (-wn[0] * q[3] + wn[1] * q[0] + wn[2] * q[1]),
+                    0.5 * (wn[0] * q[2] - wn[1] * q[1] + wn[2] * q[0])};
+    dQuaternion qn = {q[0] + h * dq[0], q[1] + h * dq[1], q[2] + h * dq[2], q[3] + h * dq[3]};
+    dBodySetPosition(b, p[0] + h * vn[0], p[1] + h * vn[1], p[2] + h * vn[2]);
+    dBodySetLinearVel(b, vn[0], vn[1], vn[2]);
+    dBodySetAngularVel(b, wn[0], wn[1], wn[2]);
+    dBodySetQuaternion(b, qn); /* normalises q and sets R, as dxStepBody does */
+    dBodySetForce(b, 0, 0, 0);
+    dBodySetTorque(b, 0, 0, 0);
+}
+
+/* ODE's step with the solver's own point bodies left out, then their update (solver_bodies).
+ * Under canopy, when neither rigid body has a joint, their QuickStep is rigid_step's. */
 static void mb_integrate(mb *M, double dt, int direct)
 {
-    for (int k = 0; k < M->nb; k++)
-        if (M->bd[k].own) dBodyDisable(M->bd[k].b);
-    if (direct)
-        dWorldStep(M->w, dt);
-    else
-        dWorldQuickStep(M->w, dt);
+    int own_rigid = !direct && !M->ode_rigid &&
+                    dBodyGetNumJoints(M->canopy) == 0 && dBodyGetNumJoints(M->payload) == 0;
+    if (own_rigid) {
+        for (int k = 0; k < M->nb; k++)
+            if (M->bd[k].rigid && dBodyIsEnabled(M->bd[k].b)) rigid_step(M->bd[k].b, dt);
+    } else {
+        for (int k = 0; k < M->nb; k++)
+            if (M->bd[k].own) dBodyDisable(M->bd[k].b);
+        if (direct)
+            dWorldStep(M->w, dt);
+        else
+            dWorldQuickStep(M->w, dt);
+    }
     for (int k = 0; k < M->nb; k++) {
         mb_bd *B = &M->bd[k];
         if (!B->own) continue;
-        dBodyEnable(B->b);
+        if (!own_rigid) dBodyEnable(B->b);
         double v[3];
         for (int i = 0; i < 3; i++) v[i] = B->v[i] + dt * (B->af[i] + B->dv[i]);
         dBodySetLinearVel(B->b, v[0], v[1], v[2]);
@@ -1546,6 +1644,11 @@ void cs_mb_pack_pos(const void *d, double p[3])
     const mb *M = d;
     const dReal *q = M->deployed_bodies ? dBodyGetPosition(M->canopy) : dBodyGetPosition(M->payload);
     for (int i = 0; i < 3; i++) p[i] = q[i];
+}
+
+void cs_mb_ode_rigid_step(void *d, int on)
+{
+    ((mb *)d)->ode_rigid = on;
 }
 
 void cs_mb_pin_canopy(void *d)

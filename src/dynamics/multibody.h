@@ -40,6 +40,9 @@ double cs_mb_segment_tension(const void *d, int line, int seg);
 void cs_mb_effort_steps(const void *d, long *full, long *quiet);
 /* Validation: fix the canopy body to the world (a pendulum pivot). */
 void cs_mb_pin_canopy(void *d);
+/* Test hook: on = 1 steps the canopy and the payload with dWorldQuickStep instead of the
+ * model's own update of a jointless rigid body (the same step, without ODE's overhead). */
+void cs_mb_ode_rigid_step(void *d, int on);
 /* Test hook: the canopy body alone (payload, confluence and line nodes disabled, no line
  * elements); pivot 1: on a ball joint at the point H [m] up its axis from its centre. */
 void cs_mb_test_canopy_alone(void *d, int pivot, double H);
