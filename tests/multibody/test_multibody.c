@@ -10,7 +10,10 @@
  *    settled with critical damping first, then a 0.3 m/s swing) conserves its mechanical
  *    energy (kinetic + potential + elastic) within 0.5 % of the swing energy over 5 s at a
  *    0.2 ms step, and within 10 % at the default 1 ms step (1.1 % measured with the exact
- *    line solver; 7.2 % with 40 QuickStep iterations, whose residual acts as damping).
+ *    line solver; 7.2 % with 40 QuickStep iterations, whose residual acts as damping);
+ *  - the model's own update of the jointless canopy and payload bodies (rigid_step) follows
+ *    dWorldQuickStep's: a swinging, turning descent of 3 s at 16 x 4 stays within 1e-9 m and
+ *    1e-9 (quaternion, rad/s) of the same run stepped by ODE (1e-13 measured).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -213,10 +216,62 @@ static void test_pendulum_energy(void **st)
     if (r1 > 0.10) fail_msg("1 ms: energy changed by %.3f %% of the swing energy", 100 * r1);
 }
 
+/* 3 s of a kicked descent (both bodies swing and turn); ode: the bodies stepped by ODE. */
+static void kicked(int ode, cs_dyn_sample *out, double canopy_pos[3], double *turn)
+{
+    cs_model m;
+    load(&m);
+    m.multibody_segments = 4;
+    cs_sim_env env = {&m, 0, {0, 0, 0}, env_density, env_wind};
+    cs_dyn_init in;
+    mb_canopy_init(&in, 500, -4.0, CS_F_ALL);
+    in.omega[2] = 0.5;
+    char err[512];
+    void *d = cs_dyn_multibody.create(&m, &env, &in, err, sizeof err);
+    assert_non_null(d);
+    cs_mb_ode_rigid_step(d, ode);
+    cs_dyn_input di;
+    mb_full_input(&di);
+    double h = m.sim_step_s, kp[3] = {0.8, 0.3, 0}, kc[3] = {-0.5, 0.6, 0};
+    *turn = 0;
+    for (int k = 0; k < (int)(3 / h); k++) {
+        if (k == 200) cs_mb_kick_payload(d, kp), cs_mb_kick_canopy(d, kc);
+        di.t_s = k * h;
+        cs_dyn_multibody.step(d, &di, h);
+        cs_dyn_multibody.read(d, out);
+        double w = sqrt(out->omega_body[0] * out->omega_body[0] + out->omega_body[1] * out->omega_body[1] +
+                        out->omega_body[2] * out->omega_body[2]);
+        if (w > *turn) *turn = w;
+    }
+    memcpy(canopy_pos, out->canopy_pos, 3 * sizeof(double));
+    cs_dyn_multibody.destroy(d);
+}
+
+static void test_rigid_step(void **st)
+{
+    (void)st;
+    cs_dyn_sample a, b;
+    double ca[3], cb[3], ta, tb, dx = 0, dq = 0, dw = 0, dc = 0;
+    kicked(0, &a, ca, &ta);
+    kicked(1, &b, cb, &tb);
+    for (int i = 0; i < 3; i++) {
+        dx = fmax(dx, fabs(a.pos[i] - b.pos[i]));
+        dw = fmax(dw, fabs(a.omega_body[i] - b.omega_body[i]));
+        dc = fmax(dc, fabs(ca[i] - cb[i]));
+    }
+    for (int i = 0; i < 4; i++) dq = fmax(dq, fabs(a.quat[i] - b.quat[i]));
+    printf("own rigid step vs dWorldQuickStep after 3 s (payload turning up to %.2f rad/s): "
+           "payload position %.2g m, quaternion %.2g, rate %.2g rad/s, canopy %.2g m "
+           "(tolerance 1e-9)\n", ta, dx, dq, dw, dc);
+    assert_true(ta > 0.3 && a.quat[0] < 0.999);
+    if (dx > 1e-9 || dq > 1e-9 || dw > 1e-9 || dc > 1e-9) fail_msg("the rigid step differs from ODE's");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_steady_descent),
                                        cmocka_unit_test(test_slack_lines),
-                                       cmocka_unit_test(test_pendulum_energy)};
+                                       cmocka_unit_test(test_pendulum_energy),
+                                       cmocka_unit_test(test_rigid_step)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
