@@ -82,6 +82,8 @@ typedef struct {
     double n[3], g[3], pa[3];
     double rhs, cfm, lam;
     double diag, next; /* (J M^-1 J^T) without the hubs: own entry, with the next segment */
+    int ha, hb;        /* ends a, b: 1 if not a hub (they enter diag) */
+    int nx_n, nx_body[2], nx_sign[2]; /* point bodies shared with the next segment (-1: general) */
 } mb_elem;
 
 typedef struct { /* per body, for the exact line solver */
@@ -133,6 +135,8 @@ typedef struct {
     int canopy_only; /* test hook: the canopy alone on a pivot (cs_mb_test_canopy_pendulum) */
     int pinned;        /* canopy fixed to the world (cs_mb_pin_canopy) */
     int ode_rigid;     /* test hook: canopy and payload stepped by dWorldQuickStep (not rigid_step) */
+    dMass cm;          /* the canopy's mass (set_canopy_mass), given to ODE by canopy_mass_sync */
+    int cm_ok, cm_dirty;
     int integrate;     /* this substep: the solver's point bodies are integrated here */
     mb_bd *bd;         /* exact line solver: bodies (nodes, confluence, canopy, payload) */
     int nb;            /* body count */
@@ -239,9 +243,33 @@ static void set_canopy_mass(mb *M, double f)
     double It = mt * M->It_unit * s + M->m_canopy * M->R0 * M->R0 / 12 * (1 - s);
     double Ia = mt * M->Ia_unit * s + mt * rb * rb / 2;
     if (!M->stretched) It = Ia = mt * rb * rb * 0.4; /* the packed bag: a 5 cm ball */
+    /* dMassSetParameters(&dm, mt, 0, 0, 0, It, It, Ia, 0, 0, 0) without its check */
     dMass dm;
-    dMassSetParameters(&dm, mt, 0, 0, 0, It, It, Ia, 0, 0, 0);
-    dBodySetMass(M->canopy, &dm);
+    memset(&dm, 0, sizeof dm);
+    dm.mass = mt;
+    dm.I[0] = dm.I[5] = It;
+    dm.I[10] = Ia;
+    if (M->cm_ok && !memcmp(&dm, &M->cm, sizeof dm)) return;
+    M->cm = dm;
+    M->cm_ok = M->cm_dirty = 1;
+}
+
+/* The canopy's mass reaches ODE (dBodySetMass, which checks it and inverts the inertia: more
+ * than the rest of the canopy's forces) only before ODE steps it; the model reads its own
+ * copy (body_mass). */
+static void canopy_mass_sync(mb *M)
+{
+    if (!M->cm_dirty) return;
+    dBodySetMass(M->canopy, &M->cm);
+    M->cm_dirty = 0;
+}
+
+static void body_mass(const mb *M, dBodyID b, dMass *dm)
+{
+    if (b == M->canopy && M->cm_ok)
+        *dm = M->cm;
+    else
+        dBodyGetMass(b, dm);
 }
 
 static void set_point_mass(dBodyID b, double mass)
@@ -835,6 +863,27 @@ static int solver_setup(mb *M)
         M->el[k].ia = (int)(body_of(M, M->el[k].a) - M->bd);
         M->el[k].ib = (int)(body_of(M, M->el[k].b) - M->bd);
     }
+    /* the coupling pattern of the rows (row_coupling's cases, fixed by fix_topology) */
+    int hc = M->nb - 3, hk = M->nb - 2;
+    for (int k = 0; k < M->n_el; k++) {
+        mb_elem *e = &M->el[k];
+        e->ha = e->ia != hc && e->ia != hk;
+        e->hb = e->ib != hc && e->ib != hk;
+        e->nx_n = 0;
+        if (e->line < 0 || (k - 1) % S == S - 1) continue; /* the riser, a line's last segment */
+        const mb_elem *q = e + 1;
+        int pb[2] = {e->ia, e->ib}, qb[2] = {q->ia, q->ib};
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++) {
+                if (pb[i] != qb[j] || pb[i] == hc || pb[i] == hk || e->nx_n < 0) continue;
+                if (M->bd[pb[i]].rigid) {
+                    e->nx_n = -1;
+                    continue;
+                }
+                e->nx_body[e->nx_n] = pb[i];
+                e->nx_sign[e->nx_n++] = i == j ? 1 : -1;
+            }
+    }
     return 0;
 }
 
@@ -870,7 +919,7 @@ static void solver_bodies(mb *M)
         dMass dm;
         int fixed = !dBodyIsEnabled(B->b) || (M->pinned && B->b == M->canopy);
         if (B->rigid || B->invm == 0 || fixed) {
-            dBodyGetMass(B->b, &dm);
+            body_mass(M, B->b, &dm);
             B->invm = fixed || dm.mass <= 0 ? 0 : 1 / dm.mass;
         }
         B->own = !B->rigid && !fixed && dBodyGetNumJoints(B->b) == 0;
@@ -1156,9 +1205,26 @@ static void mb_line_solve(mb *M, double dt)
     for (int k = 0; k < M->n_el; k++) {
         mb_elem *e = &M->el[k];
         if (!e->loaded) continue;
-        e->diag = row_coupling(M, e, e);
-        int last = e->line < 0 || (k - 1) % M->S == M->S - 1;
-        e->next = !last && e[1].loaded ? row_coupling(M, e, e + 1) : 0;
+        double nn = dot3(e->n, e->n), d = 0;
+        if (e->ha) d += M->bd[e->ia].invm * nn;
+        if (e->hb) {
+            const mb_bd *B = &M->bd[e->ib];
+            d += B->invm * nn;
+            if (B->rigid) {
+                double Ig[3];
+                mul3(B->invI, e->g, Ig);
+                d += dot3(e->g, Ig);
+            }
+        }
+        e->diag = d;
+        e->next = 0;
+        if (!e->nx_n || !e[1].loaded) continue;
+        if (e->nx_n < 0) {
+            e->next = row_coupling(M, e, e + 1);
+            continue;
+        }
+        double nq = dot3(e->n, e[1].n);
+        for (int i = 0; i < e->nx_n; i++) e->next += e->nx_sign[i] * M->bd[e->nx_body[i]].invm * nq;
     }
     M->integrate = 1;
     /* active set: out with lambda < 0, back in with a violated constraint */
@@ -1184,11 +1250,20 @@ static void mb_line_solve(mb *M, double dt)
         }
         if (!changed) break;
     }
+    /* forces of the final lambdas; the accelerations of the solver's own bodies (mb_integrate) */
+    for (int k = 0; k < M->nb; k++)
+        for (int i = 0; i < 3; i++) M->bd[k].dv[i] = M->bd[k].dw[i] = 0;
     for (int k = 0; k < M->n_el; k++) {
         mb_elem *e = &M->el[k];
         if (!e->loaded) continue;
         double l = e->act && e->lam > 0 ? e->lam : 0;
         e->lam = l;
+        mb_bd *A = &M->bd[e->ia], *B = &M->bd[e->ib];
+        if (l != 0)
+            for (int i = 0; i < 3; i++) {
+                if (A->own) A->dv[i] += A->invm * e->n[i] * l;
+                if (B->own) B->dv[i] -= B->invm * e->n[i] * l;
+            }
         for (int i = 0; i < 3; i++) {
             e->fb.f1[i] = e->n[i] * l;
             e->fb.f2[i] = -e->n[i] * l;
@@ -1203,7 +1278,6 @@ static void mb_line_solve(mb *M, double dt)
         else
             dBodyAddForce(e->b, e->fb.f2[0], e->fb.f2[1], e->fb.f2[2]);
     }
-    solver_accel(M); /* of the final lambdas, for mb_integrate */
 }
 
 /* Element tensions from the joint feedback: per line the most loaded segment, the riser's
@@ -1270,10 +1344,10 @@ static void m33_vec(const double *A, const double v[3], double o[3])
  * then v += h F / m, w += I^-1 h T, x += h v, q += h (1/2) (0, w) q, q normalised and R from
  * q (dBodySetQuaternion). The same operations as ODE's up to the order of some sums
  * (tests/multibody test_mb_effort compares a run against ODE's step). */
-static void rigid_step(dBodyID b, double h)
+static void rigid_step(const mb *M, dBodyID b, double h)
 {
     dMass dm;
-    dBodyGetMass(b, &dm);
+    body_mass(M, b, &dm);
     const dReal *R = dBodyGetRotation(b), *f = dBodyGetForce(b), *tq = dBodyGetTorque(b);
     const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b), *w = dBodyGetAngularVel(b);
     const dReal *q = dBodyGetQuaternion(b);
@@ -1342,10 +1416,11 @@ static void mb_integrate(mb *M, double dt, int direct)
                     dBodyGetNumJoints(M->canopy) == 0 && dBodyGetNumJoints(M->payload) == 0;
     if (own_rigid) {
         for (int k = 0; k < M->nb; k++)
-            if (M->bd[k].rigid && dBodyIsEnabled(M->bd[k].b)) rigid_step(M->bd[k].b, dt);
+            if (M->bd[k].rigid && dBodyIsEnabled(M->bd[k].b)) rigid_step(M, M->bd[k].b, dt);
     } else {
         for (int k = 0; k < M->nb; k++)
             if (M->bd[k].own) dBodyDisable(M->bd[k].b);
+        canopy_mass_sync(M);
         if (direct)
             dWorldStep(M->w, dt);
         else
@@ -1408,12 +1483,15 @@ static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
         pack_contact(M);
     }
     /* exact: no line joints left for ODE; a pinned canopy's fixed joint is solved directly */
-    if (M->integrate)
+    if (M->integrate) {
         mb_integrate(M, dt, M->pinned);
-    else if (M->m->multibody_solver == CS_SOLVER_STEP || (exact && M->pinned))
-        dWorldStep(M->w, dt);
-    else
-        dWorldQuickStep(M->w, dt);
+    } else {
+        canopy_mass_sync(M);
+        if (M->m->multibody_solver == CS_SOLVER_STEP || (exact && M->pinned))
+            dWorldStep(M->w, dt);
+        else
+            dWorldQuickStep(M->w, dt);
+    }
     mb_tensions(M, dt);
 }
 
@@ -1529,7 +1607,7 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
         double ms = k == 1 ? M->m_canopy : masses[k];
         E += 0.5 * masses[k] * dot3(vv, vv) + ms * m->env_gravity_mps2 * pb[2];
         dMass dm;
-        dBodyGetMass(list[k], &dm);
+        body_mass(M, list[k], &dm);
         const dReal *wb = dBodyGetAngularVel(list[k]);
         const dReal *Rb = dBodyGetRotation(list[k]);
         double wl[3], ww[3] = {wb[0], wb[1], wb[2]}, Iw[3], Iwg[3];
