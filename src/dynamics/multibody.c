@@ -1045,12 +1045,12 @@ static void solver_linear(mb *M)
         double pu = 0, pw = 0, py = 0, pc = 0, lo = 0;
         for (int j = 0; j < m; j++) {
             mb_elem *q = &e[1 + j];
-            double den = A_diag(q) - lo * pc, off = j + 1 < m ? A_next(q) : 0;
+            double id = 1 / (A_diag(q) - lo * pc), off = j + 1 < m ? A_next(q) : 0;
             double ru = j == 0 ? a : 0, rw = j == m - 1 ? b : 0, ry = q->act ? q->rhs : 0;
-            cp[j] = off / den;
-            u[j] = pu = (ru - lo * pu) / den;
-            w[j] = pw = (rw - lo * pw) / den;
-            y[j] = py = (ry - lo * py) / den;
+            cp[j] = off * id;
+            u[j] = pu = (ru - lo * pu) * id;
+            w[j] = pw = (rw - lo * pw) * id;
+            y[j] = py = (ry - lo * py) * id;
             pc = cp[j];
             lo = off;
         }
