@@ -84,6 +84,7 @@ typedef struct {
     double diag, next; /* (J M^-1 J^T) without the hubs: own entry, with the next segment */
     int ha, hb;        /* ends a, b: 1 if not a hub (they enter diag) */
     int nx_n, nx_body[2], nx_sign[2]; /* point bodies shared with the next segment (-1: general) */
+    double soft_dt, erp_h2, cfm_h;    /* at substep soft_dt: ERP / h^2, CFM / h (0: to compute) */
 } mb_elem;
 
 typedef struct { /* per body, for the exact line solver */
@@ -1191,11 +1192,16 @@ static void mb_line_solve(mb *M, double dt)
         } else {
             e->g[0] = e->g[1] = e->g[2] = 0;
         }
-        double hk = dt * e->k, erp = hk / (hk + e->c), cfm = 1.0 / (hk + e->c);
+        if (e->soft_dt != dt) { /* the soft parameters of the substep (file comment) */
+            double hk = dt * e->k, erp = hk / (hk + e->c), cfm = 1.0 / (hk + e->c);
+            e->soft_dt = dt;
+            e->erp_h2 = erp / (dt * dt);
+            e->cfm_h = cfm / dt;
+        }
         double Jv = dot3(e->n, A->v) - dot3(e->n, B->v) + (B->rigid ? dot3(e->g, B->w) : 0);
         double Ja = dot3(e->n, A->af) - dot3(e->n, B->af) + (B->rigid ? dot3(e->g, B->at) : 0);
-        e->rhs = erp * e->stretch_m / (dt * dt) - Jv / dt - Ja;
-        e->cfm = cfm / dt;
+        e->rhs = e->erp_h2 * e->stretch_m - Jv / dt - Ja;
+        e->cfm = e->cfm_h;
         e->loaded = e->act = 1;
         any = 1;
     }
@@ -1285,6 +1291,7 @@ static void mb_line_solve(mb *M, double dt)
 static void mb_tensions(mb *M, double dt)
 {
     const cs_model *m = M->m;
+    int exact = m->multibody_solver == CS_SOLVER_EXACT;
     M->new_break = -1;
     memset(M->line_tension, 0, sizeof M->line_tension);
     memset(M->F_lines_payload, 0, sizeof M->F_lines_payload);
@@ -1294,7 +1301,8 @@ static void mb_tensions(mb *M, double dt)
         mb_elem *e = &M->el[k];
         if (!e->loaded) continue;
         const dReal *f = e->fb.f1;
-        double t = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        /* the exact solver's force is n lambda, |n| = 1 */
+        double t = exact ? e->lam : sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
         e->tension_N = t;
         if (e->line < 0) {
             riser = t;
@@ -1759,6 +1767,7 @@ void cs_mb_set_damping(void *d, double zeta)
         mb_elem *e = &M->el[k];
         double m_end = e->line < 0 ? M->m_uav : M->m_uav / M->n_lines;
         elem_kc(M, e, e->k * e->l0, m_end, zeta);
+        e->soft_dt = 0;
     }
 }
 
