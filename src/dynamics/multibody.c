@@ -92,6 +92,7 @@ typedef struct { /* per body, for the exact line solver */
     double x[3], v[3], w[3]; /* position (point bodies), velocities */
     int own;                 /* point body integrated here (no ODE joint on it) */
     double af[3], at[3];  /* accelerations of the external force and torque */
+    int cur;              /* x, v are the body's (mb_integrate wrote them to ODE last) */
     double dv[3], dw[3];  /* accelerations of the constraint forces */
     int rigid;
     dBodyID b;
@@ -106,6 +107,8 @@ typedef struct {
     dJointGroupID jg;
     dBodyID payload, canopy, conf;
     dBodyID *nodes; /* n_lines * (S - 1), line-major, index 0 next to the confluence */
+    double (*fn)[3]; /* per node: the substep's external force (gravity, line drag), kept here;
+                      * ODE gets it (node_forces_to_ode) only when ODE steps the nodes */
     mb_elem *el;
     int n_el, n_lines, S;
     int ejected, stretched, deployed_bodies;
@@ -316,6 +319,7 @@ static void build_system(mb *M, const double p_attach[3], const double v0[3], co
     set_point_mass(M->conf, M->m_conf);
     M->nodes = calloc((size_t)N * (S - 1), sizeof *M->nodes);
     M->held = calloc((size_t)N * (S - 1), 1);
+    M->fn = calloc((size_t)N * (S - 1), sizeof *M->fn);
     M->el = calloc((size_t)N * S + 1, sizeof *M->el);
     M->n_el = 0;
     double Ltot = L + lr;
@@ -615,6 +619,7 @@ static void mb_destroy(void *d)
     free(M->nodes);
     free(M->el);
     free(M->held);
+    free(M->fn);
     free(M->bd);
     free(M->wstri);
     free(M);
@@ -657,7 +662,7 @@ static void line_drag(mb *M, double Fsum[3])
                 }
                 double k = kc * rho * sqrt(dot3(vn, vn));
                 for (int q = 0; q < 3; q++) F[q] = k * vn[q];
-                dBodyAddForce(nd[j - 1], F[0], F[1], F[2]);
+                for (int q = 0; q < 3; q++) M->fn[i * (S - 1) + j - 1][q] += F[q];
                 for (int q = 0; q < 3; q++) Fsum[q] += F[q];
             }
             pa = p;
@@ -775,7 +780,7 @@ static void mb_forces(mb *M, const cs_dyn_input *in, double dt)
     if (!M->conf_held) dBodyAddForce(M->conf, 0, 0, -M->m_conf * g);
     int nn = M->n_lines * (M->S - 1);
     for (int i = 0; i < nn; i++)
-        if (!M->held[i]) dBodyAddForce(M->nodes[i], 0, 0, -M->m_node * g);
+        M->fn[i][0] = M->fn[i][1] = 0, M->fn[i][2] = M->held[i] ? 0 : -M->m_node * g;
     dBodyAddForce(M->canopy, 0, 0, -(M->m_canopy + held_mass(M)) * g);
     s->F_gravity[2] -= (M->m_conf + nn * M->m_node + M->m_canopy) * g;
     double Fl[3] = {0, 0, 0};
@@ -915,6 +920,7 @@ static void mul3(const double A[9], const double v[3], double o[3])
  * per-body island each substep; the canopy and the payload stay ODE's. */
 static void solver_bodies(mb *M)
 {
+    int nn = M->n_lines * (M->S - 1);
     for (int k = 0; k < M->nb; k++) {
         mb_bd *B = &M->bd[k];
         dMass dm;
@@ -924,12 +930,15 @@ static void solver_bodies(mb *M)
             B->invm = fixed || dm.mass <= 0 ? 0 : 1 / dm.mass;
         }
         B->own = !B->rigid && !fixed && dBodyGetNumJoints(B->b) == 0;
-        const dReal *v = dBodyGetLinearVel(B->b), *f = dBodyGetForce(B->b);
-        const dReal *x = dBodyGetPosition(B->b);
+        if (!B->own) B->cur = 0;
+        const dReal *f = dBodyGetForce(B->b);
+        if (!B->cur) {
+            const dReal *v = dBodyGetLinearVel(B->b), *x = dBodyGetPosition(B->b);
+            for (int i = 0; i < 3; i++) B->x[i] = x[i], B->v[i] = v[i];
+        }
+        const double *fk = k < nn ? M->fn[k] : NULL; /* a line node's force is kept here */
         for (int i = 0; i < 3; i++) {
-            B->x[i] = x[i];
-            B->v[i] = v[i];
-            B->af[i] = B->invm * f[i];
+            B->af[i] = B->invm * (fk ? f[i] + fk[i] : f[i]);
             B->dv[i] = B->dw[i] = 0;
         }
         if (!B->rigid) continue;
@@ -1438,10 +1447,14 @@ static void mb_integrate(mb *M, double dt, int direct)
         mb_bd *B = &M->bd[k];
         if (!B->own) continue;
         if (!own_rigid) dBodyEnable(B->b);
-        double v[3];
+        double v[3], x[3];
         for (int i = 0; i < 3; i++) v[i] = B->v[i] + dt * (B->af[i] + B->dv[i]);
+        for (int i = 0; i < 3; i++) x[i] = B->x[i] + dt * v[i];
         dBodySetLinearVel(B->b, v[0], v[1], v[2]);
-        dBodySetPosition(B->b, B->x[0] + dt * v[0], B->x[1] + dt * v[1], B->x[2] + dt * v[2]);
+        dBodySetPosition(B->b, x[0], x[1], x[2]);
+        memcpy(B->x, x, sizeof x);
+        memcpy(B->v, v, sizeof v);
+        B->cur = 1;
         dBodySetForce(B->b, 0, 0, 0);
     }
 }
@@ -1474,6 +1487,19 @@ static void pack_contact(mb *M)
     if (!any) M->pack_armed = 1;
 }
 
+/* The line nodes' forces (fn) to ODE, before ODE steps them; the solver's copies of their
+ * states are ODE's no longer. */
+static void node_forces_to_ode(mb *M)
+{
+    if (!M->deployed_bodies) return;
+    int nn = M->n_lines * (M->S - 1);
+    for (int k = 0; k < nn; k++)
+        if (M->fn[k][0] != 0 || M->fn[k][1] != 0 || M->fn[k][2] != 0)
+            dBodyAddForce(M->nodes[k], M->fn[k][0], M->fn[k][1], M->fn[k][2]);
+    if (M->bd)
+        for (int k = 0; k < M->nb; k++) M->bd[k].cur = 0;
+}
+
 /* One integration substep: forces by source, tension-only elements, ODE step, tensions. */
 static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
 {
@@ -1495,6 +1521,7 @@ static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
         mb_integrate(M, dt, M->pinned);
     } else {
         canopy_mass_sync(M);
+        node_forces_to_ode(M);
         if (M->m->multibody_solver == CS_SOLVER_STEP || (exact && M->pinned))
             dWorldStep(M->w, dt);
         else
