@@ -16,8 +16,10 @@
  *
  * Solver (multibody.solver): exact (default) solves these rows directly each substep with
  * ODE's own formulation (the "exact line solver" section: the line system is a tree of
- * chains between two hubs, solved in time linear in the rows) and lets ODE integrate the
- * canopy and the payload, the point bodies being integrated with ODE's update here; quick
+ * chains between two hubs, solved in time linear in the rows); the point bodies are
+ * integrated with ODE's update here, and so are the canopy and the payload while they have
+ * no joint (rigid_step: dWorldQuickStep's update of a jointless body without its island,
+ * arena and threading overhead; ODE steps them during payout and when pinned); quick
  * and step hand the same rows to ODE as contact joints created every substep (dWorldQuickStep,
  * multibody.iterations Gauss-Seidel sweeps, or dWorldStep).
  *
@@ -844,7 +846,8 @@ static void mb_elements(mb *M, double dt)
  * 1 + 2 N rows that meet at the confluence and at the canopy. Rows with lambda < 0 leave
  * the active set (the element goes slack within the step) and the system is solved again;
  * a left row whose constraint would then be violated comes back (a few passes at most).
- * The forces J^T lambda are applied as external forces and ODE integrates the bodies. */
+ * The forces J^T lambda are applied as external forces and the bodies are integrated
+ * (mb_integrate). */
 
 static mb_bd *body_of(mb *M, dBodyID b)
 {
@@ -917,7 +920,7 @@ static void mul3(const double A[9], const double v[3], double o[3])
 /* Body state for the solve: inverse mass and inertia, velocities, external accelerations.
  * Point bodies (nodes, confluence) without an ODE joint are integrated here (mb_integrate)
  * with ODE's own update, v' = v + h (f/m + constraint), x' = x + h v', which spares ODE a
- * per-body island each substep; the canopy and the payload stay ODE's. */
+ * per-body island each substep; the canopy and the payload are rigid_step's or ODE's. */
 static void solver_bodies(mb *M)
 {
     int nn = M->n_lines * (M->S - 1);
