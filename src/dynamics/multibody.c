@@ -1169,7 +1169,7 @@ static void mb_line_solve(mb *M, double dt)
      * the payload attachment, positions only */
     const dReal *Rk = dBodyGetRotation(M->canopy), *xk = dBodyGetPosition(M->canopy);
     const dReal *Rp = dBodyGetRotation(M->payload), *xp = dBodyGetPosition(M->payload);
-    double sr = skirt_radius(M, M->s.inflation);
+    double sr = skirt_radius(M, M->s.inflation), idt = 1 / dt;
     double sz = -M->zc_full * sqrt(M->s.inflation > 0 ? M->s.inflation : 0);
     for (int k = 0; k < M->n_el; k++) {
         mb_elem *e = &M->el[k];
@@ -1197,7 +1197,8 @@ static void mb_line_solve(mb *M, double dt)
         len = sqrt(dot3(dvec, dvec));
         e->stretch_m = len - e->l0;
         if (e->stretch_m <= 0 || len < 1e-9) continue; /* slack: carries nothing */
-        for (int i = 0; i < 3; i++) e->n[i] = dvec[i] / len;
+        double il = 1 / len;
+        for (int i = 0; i < 3; i++) e->n[i] = dvec[i] * il;
         if (B->rigid) {
             double c2[3] = {e->pa[0] - xb[0], e->pa[1] - xb[1], e->pa[2] - xb[2]};
             cross3(e->n, c2, e->g);
@@ -1212,7 +1213,7 @@ static void mb_line_solve(mb *M, double dt)
         }
         double Jv = dot3(e->n, A->v) - dot3(e->n, B->v) + (B->rigid ? dot3(e->g, B->w) : 0);
         double Ja = dot3(e->n, A->af) - dot3(e->n, B->af) + (B->rigid ? dot3(e->g, B->at) : 0);
-        e->rhs = e->erp_h2 * e->stretch_m - Jv / dt - Ja;
+        e->rhs = e->erp_h2 * e->stretch_m - Jv * idt - Ja;
         e->cfm = e->cfm_h;
         e->loaded = e->act = 1;
         any = 1;
