@@ -649,12 +649,14 @@ static void line_drag(mb *M, double Fsum[3])
     const dReal *pc = dBodyGetPosition(M->conf), *pk = dBodyGetPosition(M->canopy);
     for (int i = 0; i < N; i++) {
         dBodyID *nd = M->nodes + i * (S - 1);
+        /* the solver's own copies of the node states where they are current (the same values) */
+        const mb_bd *bd = M->bd ? M->bd + i * (S - 1) : NULL;
         const unsigned char *held = M->held + i * (S - 1);
-        const dReal *pa = pc, *p = dBodyGetPosition(nd[0]);
+        const dReal *pa = pc, *p = bd && bd[0].cur ? bd[0].x : dBodyGetPosition(nd[0]);
         for (int j = 1; j < S; j++) {
-            const dReal *pb = j < S - 1 ? dBodyGetPosition(nd[j]) : pk;
+            const dReal *pb = j < S - 1 ? (bd && bd[j].cur ? bd[j].x : dBodyGetPosition(nd[j])) : pk;
             if (!held[j - 1]) {
-                const dReal *v = dBodyGetLinearVel(nd[j - 1]);
+                const dReal *v = bd && bd[j - 1].cur ? bd[j - 1].v : dBodyGetLinearVel(nd[j - 1]);
                 double t[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
                 double pp[3] = {p[0], p[1], p[2]}, vv[3] = {v[0], v[1], v[2]}, vn[3], F[3];
                 double rho = air_at(M, pp, vv, vn), tt = dot3(t, t);
