@@ -1663,7 +1663,9 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
     if (M->deployed_bodies) {
         int nn = M->n_lines * (M->S - 1);
         for (int k = 0; k < nn; k++) {
-            const dReal *vb = dBodyGetLinearVel(M->nodes[k]), *pb = dBodyGetPosition(M->nodes[k]);
+            const mb_bd *B = M->bd && M->bd[k].cur ? &M->bd[k] : NULL; /* current copies */
+            const dReal *vb = B ? B->v : dBodyGetLinearVel(M->nodes[k]);
+            const dReal *pb = B ? B->x : dBodyGetPosition(M->nodes[k]);
             E += 0.5 * M->m_node * (vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]) +
                  M->m_node * m->env_gravity_mps2 * pb[2];
         }
