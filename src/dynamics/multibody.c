@@ -936,7 +936,9 @@ static void solver_bodies(mb *M)
         }
         B->own = !B->rigid && !fixed && dBodyGetNumJoints(B->b) == 0;
         if (!B->own) B->cur = 0;
-        const dReal *f = dBodyGetForce(B->b);
+        /* a node the solver integrated last has no ODE force (its forces are in fn) */
+        static const dReal zero[3] = {0, 0, 0};
+        const dReal *f = B->cur && k < nn ? zero : dBodyGetForce(B->b);
         if (!B->cur) {
             const dReal *v = dBodyGetLinearVel(B->b), *x = dBodyGetPosition(B->b);
             for (int i = 0; i < 3; i++) B->x[i] = x[i], B->v[i] = v[i];
