@@ -1282,11 +1282,15 @@ static void mb_line_solve(mb *M, double dt)
         double l = e->act && e->lam > 0 ? e->lam : 0;
         e->lam = l;
         mb_bd *A = &M->bd[e->ia], *B = &M->bd[e->ib];
-        if (l != 0)
-            for (int i = 0; i < 3; i++) {
-                if (A->own) A->dv[i] += A->invm * e->n[i] * l;
-                if (B->own) B->dv[i] -= B->invm * e->n[i] * l;
-            }
+        const double n[3] = {e->n[0], e->n[1], e->n[2]};
+        if (l != 0 && A->own) {
+            double im = A->invm;
+            for (int i = 0; i < 3; i++) A->dv[i] += im * n[i] * l;
+        }
+        if (l != 0 && B->own) {
+            double im = B->invm;
+            for (int i = 0; i < 3; i++) B->dv[i] -= im * n[i] * l;
+        }
         for (int i = 0; i < 3; i++) {
             e->fb.f1[i] = e->n[i] * l;
             e->fb.f2[i] = -e->n[i] * l;
