@@ -16,8 +16,10 @@
  *
  * Solver (multibody.solver): exact (default) solves these rows directly each substep with
  * ODE's own formulation (the "exact line solver" section: the line system is a tree of
- * chains between two hubs, solved in time linear in the rows) and lets ODE integrate the
- * canopy and the payload, the point bodies being integrated with ODE's update here; quick
+ * chains between two hubs, solved in time linear in the rows); the point bodies are
+ * integrated with ODE's update here, and so are the canopy and the payload while they have
+ * no joint (rigid_step: dWorldQuickStep's update of a jointless body without its island,
+ * arena and threading overhead; ODE steps them during payout and when pinned); quick
  * and step hand the same rows to ODE as contact joints created every substep (dWorldQuickStep,
  * multibody.iterations Gauss-Seidel sweeps, or dWorldStep).
  *
@@ -81,6 +83,10 @@ typedef struct {
     int act;        /* in the active set */
     double n[3], g[3], pa[3];
     double rhs, cfm, lam;
+    double diag, next; /* (J M^-1 J^T) without the hubs: own entry, with the next segment */
+    int ha, hb;        /* ends a, b: 1 if not a hub (they enter diag) */
+    int nx_n, nx_body[2], nx_sign[2]; /* point bodies shared with the next segment (-1: general) */
+    double soft_dt, erp_h2, cfm_h;    /* at substep soft_dt: ERP / h^2, CFM / h (0: to compute) */
 } mb_elem;
 
 typedef struct { /* per body, for the exact line solver */
@@ -88,6 +94,7 @@ typedef struct { /* per body, for the exact line solver */
     double x[3], v[3], w[3]; /* position (point bodies), velocities */
     int own;                 /* point body integrated here (no ODE joint on it) */
     double af[3], at[3];  /* accelerations of the external force and torque */
+    int cur;              /* x, v are the body's (mb_integrate wrote them to ODE last) */
     double dv[3], dw[3];  /* accelerations of the constraint forces */
     int rigid;
     dBodyID b;
@@ -102,6 +109,8 @@ typedef struct {
     dJointGroupID jg;
     dBodyID payload, canopy, conf;
     dBodyID *nodes; /* n_lines * (S - 1), line-major, index 0 next to the confluence */
+    double (*fn)[3]; /* per node: the substep's external force (gravity, line drag), kept here;
+                      * ODE gets it (node_forces_to_ode) only when ODE steps the nodes */
     mb_elem *el;
     int n_el, n_lines, S;
     int ejected, stretched, deployed_bodies;
@@ -115,6 +124,7 @@ typedef struct {
     double I_uav[3];
     double v_prev[3];
     double line_tension[MB_MAX_LINES];
+    double skirt_cs[MB_MAX_LINES][2]; /* cos, sin of each line's skirt angle */
     double line_tension_prev[MB_MAX_LINES]; /* at the previous sim step (solver effort) */
     int it_full, it_quiet;                  /* QuickStep iterations, full and quiet effort */
     int quiet;                              /* 1: reduced solver effort (tensions steady) */
@@ -130,10 +140,13 @@ typedef struct {
     int w_cp_ok;
     int canopy_only; /* test hook: the canopy alone on a pivot (cs_mb_test_canopy_pendulum) */
     int pinned;        /* canopy fixed to the world (cs_mb_pin_canopy) */
+    int ode_rigid;     /* test hook: canopy and payload stepped by dWorldQuickStep (not rigid_step) */
+    dMass cm;          /* the canopy's mass (set_canopy_mass), given to ODE by canopy_mass_sync */
+    int cm_ok, cm_dirty;
     int integrate;     /* this substep: the solver's point bodies are integrated here */
     mb_bd *bd;         /* exact line solver: bodies (nodes, confluence, canopy, payload) */
-    int nb, n_iface;   /* body count, interface rows (riser + first and last segments) */
-    double *wsA, *wsr, *wsl, *wstri; /* its workspace */
+    int nb;            /* body count */
+    double *wstri;     /* its workspace: per line the interior's elimination */
     long solver_passes; /* active-set passes, for the profile */
     dGeomID g_box[2], g_pack; /* airframe boxes (on the payload), the pack (on the canopy) */
     int pack_armed;           /* 1 once the pack has cleared the airframe */
@@ -175,9 +188,8 @@ static double skirt_radius(const mb *M, double f)
 static void skirt_rel(const mb *M, int i, double out[3])
 {
     double f = M->s.inflation, r = skirt_radius(M, f);
-    double ph = 2 * M_PI * i / M->n_lines;
-    out[0] = r * cos(ph);
-    out[1] = r * sin(ph);
+    out[0] = r * M->skirt_cs[i][0];
+    out[1] = r * M->skirt_cs[i][1];
     out[2] = -M->zc_full * sqrt(f > 0 ? f : 0);
 }
 
@@ -237,9 +249,33 @@ static void set_canopy_mass(mb *M, double f)
     double It = mt * M->It_unit * s + M->m_canopy * M->R0 * M->R0 / 12 * (1 - s);
     double Ia = mt * M->Ia_unit * s + mt * rb * rb / 2;
     if (!M->stretched) It = Ia = mt * rb * rb * 0.4; /* the packed bag: a 5 cm ball */
+    /* dMassSetParameters(&dm, mt, 0, 0, 0, It, It, Ia, 0, 0, 0) without its check */
     dMass dm;
-    dMassSetParameters(&dm, mt, 0, 0, 0, It, It, Ia, 0, 0, 0);
-    dBodySetMass(M->canopy, &dm);
+    memset(&dm, 0, sizeof dm);
+    dm.mass = mt;
+    dm.I[0] = dm.I[5] = It;
+    dm.I[10] = Ia;
+    if (M->cm_ok && !memcmp(&dm, &M->cm, sizeof dm)) return;
+    M->cm = dm;
+    M->cm_ok = M->cm_dirty = 1;
+}
+
+/* The canopy's mass reaches ODE (dBodySetMass, which checks it and inverts the inertia: more
+ * than the rest of the canopy's forces) only before ODE steps it; the model reads its own
+ * copy (body_mass). */
+static void canopy_mass_sync(mb *M)
+{
+    if (!M->cm_dirty) return;
+    dBodySetMass(M->canopy, &M->cm);
+    M->cm_dirty = 0;
+}
+
+static void body_mass(const mb *M, dBodyID b, dMass *dm)
+{
+    if (b == M->canopy && M->cm_ok)
+        *dm = M->cm;
+    else
+        dBodyGetMass(b, dm);
 }
 
 static void set_point_mass(dBodyID b, double mass)
@@ -285,6 +321,7 @@ static void build_system(mb *M, const double p_attach[3], const double v0[3], co
     set_point_mass(M->conf, M->m_conf);
     M->nodes = calloc((size_t)N * (S - 1), sizeof *M->nodes);
     M->held = calloc((size_t)N * (S - 1), 1);
+    M->fn = calloc((size_t)N * (S - 1), sizeof *M->fn);
     M->el = calloc((size_t)N * S + 1, sizeof *M->el);
     M->n_el = 0;
     double Ltot = L + lr;
@@ -500,6 +537,11 @@ static void *mb_create(const cs_model *m, const cs_sim_env *env, const cs_dyn_in
     M->aero = aero;
     M->n_lines = m->parachute_line_count;
     M->S = m->multibody_segments;
+    for (int i = 0; i < M->n_lines; i++) {
+        double ph = 2 * M_PI * i / M->n_lines;
+        M->skirt_cs[i][0] = cos(ph);
+        M->skirt_cs[i][1] = sin(ph);
+    }
     M->new_break = -1;
     M->m_uav = m->uav_mass_kg;
     M->m_canopy = m->parachute_mass_kg;
@@ -579,10 +621,8 @@ static void mb_destroy(void *d)
     free(M->nodes);
     free(M->el);
     free(M->held);
+    free(M->fn);
     free(M->bd);
-    free(M->wsA);
-    free(M->wsr);
-    free(M->wsl);
     free(M->wstri);
     free(M);
 }
@@ -596,28 +636,43 @@ static double air_at(const mb *M, const double p[3], const double v[3], double v
     return M->env->density(M->env, p[2]);
 }
 
-/* Line drag on node bodies: cross-flow drag of the half segments on each side. */
+/* Line drag on node bodies: cross-flow drag of the half segments on each side, the force
+ * law of cs_line_drag (forcelaw.c) written out here with the tangent's squared length used
+ * once (no square root of it): F = -1/2 rho |v_n| v_n C_D d l_s, v_n the air-relative
+ * velocity less its part along the tangent t (node before to node after). */
 static void line_drag(mb *M, double Fsum[3])
 {
     const cs_model *m = M->m;
     int N = M->n_lines, S = M->S;
     double ls = m->parachute_line_length_m / S, d = m->multibody_line_diameter_m;
-    for (int i = 0; i < N; i++)
+    double kc = -0.5 * m->multibody_line_cd * d * ls;
+    const dReal *pc = dBodyGetPosition(M->conf), *pk = dBodyGetPosition(M->canopy);
+    for (int i = 0; i < N; i++) {
+        dBodyID *nd = M->nodes + i * (S - 1);
+        /* the solver's own copies of the node states where they are current (the same values) */
+        const mb_bd *bd = M->bd ? M->bd + i * (S - 1) : NULL;
+        const unsigned char *held = M->held + i * (S - 1);
+        const dReal *pa = pc, *p = bd && bd[0].cur ? bd[0].x : dBodyGetPosition(nd[0]);
         for (int j = 1; j < S; j++) {
-            dBodyID b = M->nodes[i * (S - 1) + j - 1];
-            if (M->held[i * (S - 1) + j - 1]) continue;
-            const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b);
-            const dReal *pa = j > 1 ? dBodyGetPosition(M->nodes[i * (S - 1) + j - 2])
-                                    : dBodyGetPosition(M->conf);
-            const dReal *pb =
-                j < S - 1 ? dBodyGetPosition(M->nodes[i * (S - 1) + j]) : dBodyGetPosition(M->canopy);
-            double t[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
-            double pp[3] = {p[0], p[1], p[2]}, vv[3] = {v[0], v[1], v[2]}, va[3], F[3];
-            double rho = air_at(M, pp, vv, va);
-            cs_line_drag(rho, m->multibody_line_cd, d, ls, va, t, F);
-            dBodyAddForce(b, F[0], F[1], F[2]);
-            for (int q = 0; q < 3; q++) Fsum[q] += F[q];
+            const dReal *pb = j < S - 1 ? (bd && bd[j].cur ? bd[j].x : dBodyGetPosition(nd[j])) : pk;
+            if (!held[j - 1]) {
+                const dReal *v = bd && bd[j - 1].cur ? bd[j - 1].v : dBodyGetLinearVel(nd[j - 1]);
+                double t[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+                double pp[3] = {p[0], p[1], p[2]}, vv[3] = {v[0], v[1], v[2]}, vn[3], F[3];
+                double rho = air_at(M, pp, vv, vn), tt = dot3(t, t);
+                if (tt > 1e-18) {
+                    double c = dot3(vn, t) / tt;
+                    for (int q = 0; q < 3; q++) vn[q] -= c * t[q];
+                }
+                double k = kc * rho * sqrt(dot3(vn, vn));
+                for (int q = 0; q < 3; q++) F[q] = k * vn[q];
+                for (int q = 0; q < 3; q++) M->fn[i * (S - 1) + j - 1][q] += F[q];
+                for (int q = 0; q < 3; q++) Fsum[q] += F[q];
+            }
+            pa = p;
+            p = pb;
         }
+    }
 }
 
 /* Forces on the payload: gravity (with the pack before ejection), airframe forces before
@@ -729,7 +784,7 @@ static void mb_forces(mb *M, const cs_dyn_input *in, double dt)
     if (!M->conf_held) dBodyAddForce(M->conf, 0, 0, -M->m_conf * g);
     int nn = M->n_lines * (M->S - 1);
     for (int i = 0; i < nn; i++)
-        if (!M->held[i]) dBodyAddForce(M->nodes[i], 0, 0, -M->m_node * g);
+        M->fn[i][0] = M->fn[i][1] = 0, M->fn[i][2] = M->held[i] ? 0 : -M->m_node * g;
     dBodyAddForce(M->canopy, 0, 0, -(M->m_canopy + held_mass(M)) * g);
     s->F_gravity[2] -= (M->m_conf + nn * M->m_node + M->m_canopy) * g;
     double Fl[3] = {0, 0, 0};
@@ -793,7 +848,8 @@ static void mb_elements(mb *M, double dt)
  * 1 + 2 N rows that meet at the confluence and at the canopy. Rows with lambda < 0 leave
  * the active set (the element goes slack within the step) and the system is solved again;
  * a left row whose constraint would then be violated comes back (a few passes at most).
- * The forces J^T lambda are applied as external forces and ODE integrates the bodies. */
+ * The forces J^T lambda are applied as external forces and the bodies are integrated
+ * (mb_integrate). */
 
 static mb_bd *body_of(mb *M, dBodyID b)
 {
@@ -805,13 +861,9 @@ static int solver_setup(mb *M)
 {
     int nn = M->n_lines * (M->S - 1), N = M->n_lines, S = M->S;
     M->nb = nn + 3;
-    M->n_iface = 1 + 2 * N;
     M->bd = calloc((size_t)M->nb, sizeof *M->bd);
-    M->wsA = calloc((size_t)M->n_iface * 2 * MB_HUB, sizeof *M->wsA);
-    M->wsr = calloc((size_t)M->n_iface, sizeof *M->wsr);
-    M->wsl = calloc((size_t)M->n_iface, sizeof *M->wsl);
     M->wstri = calloc((size_t)N * (S > 2 ? S - 2 : 1) * 5, sizeof *M->wstri);
-    if (!M->bd || !M->wsA || !M->wsr || !M->wsl || !M->wstri) return -1;
+    if (!M->bd || !M->wstri) return -1;
     for (int k = 0; k < nn; k++) M->bd[k].b = M->nodes[k];
     M->bd[nn].b = M->conf;
     M->bd[nn + 1].b = M->canopy;
@@ -821,6 +873,27 @@ static int solver_setup(mb *M)
     for (int k = 0; k < M->n_el; k++) {
         M->el[k].ia = (int)(body_of(M, M->el[k].a) - M->bd);
         M->el[k].ib = (int)(body_of(M, M->el[k].b) - M->bd);
+    }
+    /* the coupling pattern of the rows (row_coupling's cases, fixed by fix_topology) */
+    int hc = M->nb - 3, hk = M->nb - 2;
+    for (int k = 0; k < M->n_el; k++) {
+        mb_elem *e = &M->el[k];
+        e->ha = e->ia != hc && e->ia != hk;
+        e->hb = e->ib != hc && e->ib != hk;
+        e->nx_n = 0;
+        if (e->line < 0 || (k - 1) % S == S - 1) continue; /* the riser, a line's last segment */
+        const mb_elem *q = e + 1;
+        int pb[2] = {e->ia, e->ib}, qb[2] = {q->ia, q->ib};
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++) {
+                if (pb[i] != qb[j] || pb[i] == hc || pb[i] == hk || e->nx_n < 0) continue;
+                if (M->bd[pb[i]].rigid) {
+                    e->nx_n = -1;
+                    continue;
+                }
+                e->nx_body[e->nx_n] = pb[i];
+                e->nx_sign[e->nx_n++] = i == j ? 1 : -1;
+            }
     }
     return 0;
 }
@@ -849,24 +922,30 @@ static void mul3(const double A[9], const double v[3], double o[3])
 /* Body state for the solve: inverse mass and inertia, velocities, external accelerations.
  * Point bodies (nodes, confluence) without an ODE joint are integrated here (mb_integrate)
  * with ODE's own update, v' = v + h (f/m + constraint), x' = x + h v', which spares ODE a
- * per-body island each substep; the canopy and the payload stay ODE's. */
+ * per-body island each substep; the canopy and the payload are rigid_step's or ODE's. */
 static void solver_bodies(mb *M)
 {
+    int nn = M->n_lines * (M->S - 1);
     for (int k = 0; k < M->nb; k++) {
         mb_bd *B = &M->bd[k];
         dMass dm;
         int fixed = !dBodyIsEnabled(B->b) || (M->pinned && B->b == M->canopy);
         if (B->rigid || B->invm == 0 || fixed) {
-            dBodyGetMass(B->b, &dm);
+            body_mass(M, B->b, &dm);
             B->invm = fixed || dm.mass <= 0 ? 0 : 1 / dm.mass;
         }
         B->own = !B->rigid && !fixed && dBodyGetNumJoints(B->b) == 0;
-        const dReal *v = dBodyGetLinearVel(B->b), *f = dBodyGetForce(B->b);
-        const dReal *x = dBodyGetPosition(B->b);
+        if (!B->own) B->cur = 0;
+        /* a node the solver integrated last has no ODE force (its forces are in fn) */
+        static const dReal zero[3] = {0, 0, 0};
+        const dReal *f = B->cur && k < nn ? zero : dBodyGetForce(B->b);
+        if (!B->cur) {
+            const dReal *v = dBodyGetLinearVel(B->b), *x = dBodyGetPosition(B->b);
+            for (int i = 0; i < 3; i++) B->x[i] = x[i], B->v[i] = v[i];
+        }
+        const double *fk = k < nn ? M->fn[k] : NULL; /* a line node's force is kept here */
         for (int i = 0; i < 3; i++) {
-            B->x[i] = x[i];
-            B->v[i] = v[i];
-            B->af[i] = B->invm * f[i];
+            B->af[i] = B->invm * (fk ? f[i] + fk[i] : f[i]);
             B->dv[i] = B->dw[i] = 0;
         }
         if (!B->rigid) continue;
@@ -915,19 +994,16 @@ static double row_coupling(const mb *M, const mb_elem *p, const mb_elem *q)
     return s;
 }
 
-/* Matrix entry (hubs left out) with the active set: a row out of it is the identity. */
-static double A_entry(const mb *M, const mb_elem *p, const mb_elem *q)
+/* Matrix entries (hubs left out) with the active set, from the couplings cached when the
+ * rows were built (mb_line_solve): a row out of the set is the identity. */
+static double A_diag(const mb_elem *p)
 {
-    if (!p->act || !q->act) return p == q ? 1 : 0;
-    return row_coupling(M, p, q) + (p == q ? p->cfm : 0);
+    return p->act ? p->diag + p->cfm : 1;
 }
 
-static mb_elem *iface(mb *M, int k)
+static double A_next(const mb_elem *p) /* p with p + 1, the next segment of its line */
 {
-    int N = M->n_lines, S = M->S;
-    if (k == 0) return &M->el[0];
-    if (k <= N) return &M->el[1 + (k - 1) * S];
-    return &M->el[1 + (k - 1 - N) * S + S - 1];
+    return p->act && p[1].act ? p->next : 0;
 }
 
 /* Lower Cholesky factor of a symmetric positive semi-definite n x n matrix (n <= 9); a
@@ -948,61 +1024,52 @@ static void chol_small(double *A, int n)
     }
 }
 
-
 /* Solve the active rows (file section comment) into e->lam. After each line's interior is
  * eliminated, the 1 + 2 N interface rows read D + U U^T: D block diagonal (the riser; per
  * line its first and last rows), U U^T the two hubs, rank 9 (U = J_hub (M_hub^-1)^(1/2)),
  * solved with the Woodbury identity: lambda = z - Z (I + U^T Z)^-1 U^T z, z = D^-1 r,
- * Z = D^-1 U. Everything is linear in the number of rows. */
+ * Z = D^-1 U. U's rows have a fixed pattern (fix_topology): the riser's and each line's
+ * first row touch the confluence only (columns 0-2), each line's last row the canopy only
+ * (3-8), so U^T D^-1 U is summed line by line from the 2 x 2 blocks (upper triangle, then
+ * mirrored) and Z is never formed. Everything is linear in the number of rows. */
 static void solver_linear(mb *M)
 {
-    int N = M->n_lines, S = M->S, nI = M->n_iface, m = S - 2, hc = M->nb - 3, hk = M->nb - 2;
-    double *U = M->wsA, *Z = U + (size_t)nI * MB_HUB, *r = M->wsr, *x = M->wsl;
+    int N = M->n_lines, S = M->S, m = S - 2, hc = M->nb - 3, hk = M->nb - 2;
     /* hub factors: sqrt of the inverse masses, Cholesky factor of the canopy's inverse inertia */
     double sc = sqrt(M->bd[hc].invm), sk = sqrt(M->bd[hk].invm), L[9];
     memcpy(L, M->bd[hk].invI, sizeof L);
     chol_small(L, 3);
+    double cf[MB_MAX_LINES][3], ck[MB_MAX_LINES][6], rf[MB_MAX_LINES], rl[MB_MAX_LINES];
     double Dff[MB_MAX_LINES], Dll[MB_MAX_LINES], Dfl[MB_MAX_LINES];
-    for (int k = 0; k < nI; k++) {
-        mb_elem *p = iface(M, k);
-        double *u = U + (size_t)k * MB_HUB;
-        memset(u, 0, MB_HUB * sizeof *u);
-        r[k] = p->act ? p->rhs : 0;
-        if (!p->act) continue;
-        for (int i = 0; i < 3; i++) {
-            if (p->ia == hc) u[i] += sc * p->n[i];
-            if (p->ib == hc) u[i] -= sc * p->n[i];
-            if (p->ia == hk) u[3 + i] += sk * p->n[i];
-            if (p->ib == hk) u[3 + i] -= sk * p->n[i];
-        }
-        if (p->ib == hk) /* (L^T g) */
-            for (int i = 0; i < 3; i++)
-                u[6 + i] = L[i] * p->g[0] + L[3 + i] * p->g[1] + L[6 + i] * p->g[2];
-    }
     for (int i = 0; i < N; i++) {
-        mb_elem *f = iface(M, 1 + i), *l = iface(M, 1 + N + i);
-        Dff[i] = A_entry(M, f, f);
-        Dll[i] = A_entry(M, l, l);
-        Dfl[i] = A_entry(M, f, l);
+        mb_elem *e = &M->el[1 + i * S], *f = &e[0], *l = &e[S - 1];
+        rf[i] = f->act ? f->rhs : 0;
+        rl[i] = l->act ? l->rhs : 0;
+        for (int c = 0; c < 3; c++) cf[i][c] = f->act ? -sc * f->n[c] : 0;
+        for (int c = 0; c < 3; c++) ck[i][c] = l->act ? -sk * l->n[c] : 0;
+        for (int c = 0; c < 3; c++) /* (L^T g) */
+            ck[i][3 + c] = l->act ? L[c] * l->g[0] + L[3 + c] * l->g[1] + L[6 + c] * l->g[2] : 0;
+        Dff[i] = A_diag(f);
+        Dll[i] = A_diag(l);
+        Dfl[i] = S == 2 ? A_next(f) : 0; /* longer lines: first and last share no body */
     }
     /* eliminate each line's interior (tridiagonal, Thomas) against its first and last row */
     for (int i = 0; i < N && m > 0; i++) {
         mb_elem *e = &M->el[1 + i * S];
-        double *cp = M->wstri + (size_t)i * m * 5, *u = cp + m, *w = u + m, *y = w + m,
-               *off = y + m;
-        double a = A_entry(M, &e[0], &e[1]), b = A_entry(M, &e[S - 1], &e[S - 2]);
-        for (int j = 0; j < m; j++) off[j] = j + 1 < m ? A_entry(M, &e[1 + j], &e[2 + j]) : 0;
+        double *cp = M->wstri + (size_t)i * m * 5, *u = cp + m, *w = u + m, *y = w + m;
+        double a = A_next(&e[0]), b = A_next(&e[S - 2]);
         /* forward sweep for the three right-hand sides a e_0, b e_(m-1), rhs */
-        double pu = 0, pw = 0, py = 0, pc = 0;
+        double pu = 0, pw = 0, py = 0, pc = 0, lo = 0;
         for (int j = 0; j < m; j++) {
             mb_elem *q = &e[1 + j];
-            double lo = j > 0 ? off[j - 1] : 0, den = A_entry(M, q, q) - lo * pc;
+            double id = 1 / (A_diag(q) - lo * pc), off = j + 1 < m ? A_next(q) : 0;
             double ru = j == 0 ? a : 0, rw = j == m - 1 ? b : 0, ry = q->act ? q->rhs : 0;
-            cp[j] = off[j] / den;
-            u[j] = pu = (ru - lo * pu) / den;
-            w[j] = pw = (rw - lo * pw) / den;
-            y[j] = py = (ry - lo * py) / den;
+            cp[j] = off * id;
+            u[j] = pu = (ru - lo * pu) * id;
+            w[j] = pw = (rw - lo * pw) * id;
+            y[j] = py = (ry - lo * py) * id;
             pc = cp[j];
+            lo = off;
         }
         for (int j = m - 2; j >= 0; j--) {
             u[j] -= cp[j] * u[j + 1];
@@ -1012,40 +1079,42 @@ static void solver_linear(mb *M)
         Dff[i] -= a * u[0];
         Dll[i] -= b * w[m - 1];
         Dfl[i] -= b * u[m - 1];
-        r[1 + i] -= a * y[0];
-        r[1 + N + i] -= b * y[m - 1];
+        rf[i] -= a * y[0];
+        rl[i] -= b * y[m - 1];
     }
-    /* z = D^-1 r, Z = D^-1 U: the riser's 1 x 1 block, each line's 2 x 2 block */
-    {
-        double d = A_entry(M, &M->el[0], &M->el[0]);
-        x[0] = r[0] / d;
-        for (int c = 0; c < MB_HUB; c++) Z[c] = U[c] / d;
-    }
-    for (int i = 0; i < N; i++) {
-        int f = 1 + i, l = 1 + N + i;
-        double det = Dff[i] * Dll[i] - Dfl[i] * Dfl[i], id = 1 / det;
-        double i00 = Dll[i] * id, i11 = Dff[i] * id, i01 = -Dfl[i] * id;
-        x[f] = i00 * r[f] + i01 * r[l];
-        x[l] = i01 * r[f] + i11 * r[l];
-        for (int c = 0; c < MB_HUB; c++) {
-            double uf = U[(size_t)f * MB_HUB + c], ul = U[(size_t)l * MB_HUB + c];
-            Z[(size_t)f * MB_HUB + c] = i00 * uf + i01 * ul;
-            Z[(size_t)l * MB_HUB + c] = i01 * uf + i11 * ul;
-        }
-    }
-    /* K = I + U^T Z (9 x 9, symmetric positive definite), t = K^-1 U^T z */
+    /* K = I + U^T D^-1 U (9 x 9, symmetric positive definite), t = U^T D^-1 r */
     double K[MB_HUB * MB_HUB], t[MB_HUB];
     memset(K, 0, sizeof K);
     memset(t, 0, sizeof t);
-    for (int k = 0; k < nI; k++) {
-        const double *u = U + (size_t)k * MB_HUB, *zr = Z + (size_t)k * MB_HUB;
-        for (int a = 0; a < MB_HUB; a++) {
-            if (u[a] == 0) continue;
-            t[a] += u[a] * x[k];
-            for (int b = 0; b < MB_HUB; b++) K[a * MB_HUB + b] += u[a] * zr[b];
+    mb_elem *er = &M->el[0];
+    double dr = A_diag(er), cr[3], zr = (er->act ? er->rhs : 0) / dr;
+    for (int c = 0; c < 3; c++) cr[c] = er->act ? sc * er->n[c] : 0;
+    for (int a = 0; a < 3; a++) {
+        t[a] += cr[a] * zr;
+        for (int b = a; b < 3; b++) K[a * MB_HUB + b] += cr[a] * cr[b] / dr;
+    }
+    double i00[MB_MAX_LINES], i01[MB_MAX_LINES], i11[MB_MAX_LINES], zf[MB_MAX_LINES], zl[MB_MAX_LINES];
+    for (int i = 0; i < N; i++) {
+        double det = Dff[i] * Dll[i] - Dfl[i] * Dfl[i], id = 1 / det;
+        double a0 = Dll[i] * id, a1 = Dff[i] * id, ax = -Dfl[i] * id;
+        i00[i] = a0, i11[i] = a1, i01[i] = ax;
+        zf[i] = a0 * rf[i] + ax * rl[i];
+        zl[i] = ax * rf[i] + a1 * rl[i];
+        const double *p = cf[i], *q = ck[i];
+        for (int a = 0; a < 3; a++) {
+            t[a] += p[a] * zf[i];
+            for (int b = a; b < 3; b++) K[a * MB_HUB + b] += a0 * p[a] * p[b];
+            for (int b = 0; b < 6; b++) K[a * MB_HUB + 3 + b] += ax * p[a] * q[b];
+        }
+        for (int a = 0; a < 6; a++) {
+            t[3 + a] += q[a] * zl[i];
+            for (int b = a; b < 6; b++) K[(3 + a) * MB_HUB + 3 + b] += a1 * q[a] * q[b];
         }
     }
-    for (int a = 0; a < MB_HUB; a++) K[a * MB_HUB + a] += 1;
+    for (int a = 0; a < MB_HUB; a++) {
+        K[a * MB_HUB + a] += 1;
+        for (int b = 0; b < a; b++) K[a * MB_HUB + b] = K[b * MB_HUB + a];
+    }
     chol_small(K, MB_HUB);
     for (int a = 0; a < MB_HUB; a++) {
         double v = t[a];
@@ -1057,17 +1126,18 @@ static void solver_linear(mb *M)
         for (int q = a + 1; q < MB_HUB; q++) v -= K[q * MB_HUB + a] * t[q];
         t[a] = v / K[a * MB_HUB + a];
     }
-    for (int k = 0; k < nI; k++) {
-        const double *zr = Z + (size_t)k * MB_HUB;
-        double v = x[k];
-        for (int c = 0; c < MB_HUB; c++) v -= zr[c] * t[c];
-        x[k] = v;
-        iface(M, k)->lam = v;
-    }
-    for (int i = 0; i < N && m > 0; i++) {
+    /* lambda = z - D^-1 U t */
+    er->lam = zr - (cr[0] * t[0] + cr[1] * t[1] + cr[2] * t[2]) / dr;
+    for (int i = 0; i < N; i++) {
         mb_elem *e = &M->el[1 + i * S];
+        const double *p = cf[i], *q = ck[i];
+        double sf = p[0] * t[0] + p[1] * t[1] + p[2] * t[2], sl = 0;
+        for (int c = 0; c < 6; c++) sl += q[c] * t[3 + c];
+        double lf = zf[i] - i00[i] * sf - i01[i] * sl, ll = zl[i] - i01[i] * sf - i11[i] * sl;
+        e[0].lam = lf;
+        e[S - 1].lam = ll;
+        if (m <= 0) continue;
         double *u = M->wstri + (size_t)i * m * 5 + m, *w = u + m, *y = w + m;
-        double lf = x[1 + i], ll = x[1 + N + i];
         for (int j = 0; j < m; j++) e[1 + j].lam = y[j] - u[j] * lf - w[j] * ll;
     }
 }
@@ -1099,41 +1169,86 @@ static void mb_line_solve(mb *M, double dt)
     if (!M->bd && solver_setup(M) != 0) return;
     solver_bodies(M);
     int any = 0;
+    /* the rigid ends: the skirt points on the canopy (one radius and height per substep) and
+     * the payload attachment, positions only */
+    const dReal *Rk = dBodyGetRotation(M->canopy), *xk = dBodyGetPosition(M->canopy);
+    const dReal *Rp = dBodyGetRotation(M->payload), *xp = dBodyGetPosition(M->payload);
+    double sr = skirt_radius(M, M->s.inflation), idt = 1 / dt;
+    double sz = -M->zc_full * sqrt(M->s.inflation > 0 ? M->s.inflation : 0);
     for (int k = 0; k < M->n_el; k++) {
         mb_elem *e = &M->el[k];
         e->loaded = e->act = 0;
         e->lam = e->tension_N = 0;
-        memset(&e->fb, 0, sizeof e->fb);
         if (e->line >= 0 && M->broken[e->line] == 2) continue;
         if (elem_held(M, e)) continue;
         const mb_bd *A = &M->bd[e->ia], *B = &M->bd[e->ib];
-        double dvec[3], len, pb[3], vb[3];
+        double dvec[3], len, pb[3];
+        const dReal *xb = NULL;
         memcpy(e->pa, A->x, sizeof e->pa); /* body 1 is a point body (fix_topology) */
-        if (B->rigid)
-            end_point(M, e, 1, pb, vb);
-        else
+        if (B->rigid) {
+            const dReal *R = e->b_skirt ? Rk : Rp;
+            xb = e->b_skirt ? xk : xp;
+            double rel[3] = {0, 0, M->r_attach};
+            if (e->b_skirt)
+                rel[0] = sr * M->skirt_cs[e->line][0], rel[1] = sr * M->skirt_cs[e->line][1],
+                rel[2] = sz;
+            for (int i = 0; i < 3; i++)
+                pb[i] = R[4 * i] * rel[0] + R[4 * i + 1] * rel[1] + R[4 * i + 2] * rel[2] + xb[i];
+        } else {
             memcpy(pb, B->x, sizeof pb);
+        }
         for (int i = 0; i < 3; i++) dvec[i] = pb[i] - e->pa[i];
         len = sqrt(dot3(dvec, dvec));
         e->stretch_m = len - e->l0;
         if (e->stretch_m <= 0 || len < 1e-9) continue; /* slack: carries nothing */
-        for (int i = 0; i < 3; i++) e->n[i] = dvec[i] / len;
+        double il = 1 / len;
+        for (int i = 0; i < 3; i++) e->n[i] = dvec[i] * il;
         if (B->rigid) {
-            const dReal *xb = dBodyGetPosition(e->b);
             double c2[3] = {e->pa[0] - xb[0], e->pa[1] - xb[1], e->pa[2] - xb[2]};
             cross3(e->n, c2, e->g);
         } else {
             e->g[0] = e->g[1] = e->g[2] = 0;
         }
-        double hk = dt * e->k, erp = hk / (hk + e->c), cfm = 1.0 / (hk + e->c);
+        if (e->soft_dt != dt) { /* the soft parameters of the substep (file comment) */
+            double hk = dt * e->k, erp = hk / (hk + e->c), cfm = 1.0 / (hk + e->c);
+            e->soft_dt = dt;
+            e->erp_h2 = erp / (dt * dt);
+            e->cfm_h = cfm / dt;
+        }
         double Jv = dot3(e->n, A->v) - dot3(e->n, B->v) + (B->rigid ? dot3(e->g, B->w) : 0);
         double Ja = dot3(e->n, A->af) - dot3(e->n, B->af) + (B->rigid ? dot3(e->g, B->at) : 0);
-        e->rhs = erp * e->stretch_m / (dt * dt) - Jv / dt - Ja;
-        e->cfm = cfm / dt;
+        e->rhs = e->erp_h2 * e->stretch_m - Jv * idt - Ja;
+        e->cfm = e->cfm_h;
         e->loaded = e->act = 1;
         any = 1;
     }
     if (!any) return;
+    /* the couplings of the rows (hubs left out): each row's own, and with the next segment
+     * of its line (the only other row that shares a point body with it) */
+    for (int k = 0; k < M->n_el; k++) {
+        mb_elem *e = &M->el[k];
+        if (!e->loaded) continue;
+        double nn = dot3(e->n, e->n), d = 0;
+        if (e->ha) d += M->bd[e->ia].invm * nn;
+        if (e->hb) {
+            const mb_bd *B = &M->bd[e->ib];
+            d += B->invm * nn;
+            if (B->rigid) {
+                double Ig[3];
+                mul3(B->invI, e->g, Ig);
+                d += dot3(e->g, Ig);
+            }
+        }
+        e->diag = d;
+        e->next = 0;
+        if (!e->nx_n || !e[1].loaded) continue;
+        if (e->nx_n < 0) {
+            e->next = row_coupling(M, e, e + 1);
+            continue;
+        }
+        double nq = dot3(e->n, e[1].n);
+        for (int i = 0; i < e->nx_n; i++) e->next += e->nx_sign[i] * M->bd[e->nx_body[i]].invm * nq;
+    }
     M->integrate = 1;
     /* active set: out with lambda < 0, back in with a violated constraint */
     for (int pass = 0; pass < 20; pass++) {
@@ -1158,11 +1273,24 @@ static void mb_line_solve(mb *M, double dt)
         }
         if (!changed) break;
     }
+    /* forces of the final lambdas; the accelerations of the solver's own bodies (mb_integrate) */
+    for (int k = 0; k < M->nb; k++)
+        for (int i = 0; i < 3; i++) M->bd[k].dv[i] = M->bd[k].dw[i] = 0;
     for (int k = 0; k < M->n_el; k++) {
         mb_elem *e = &M->el[k];
         if (!e->loaded) continue;
         double l = e->act && e->lam > 0 ? e->lam : 0;
         e->lam = l;
+        mb_bd *A = &M->bd[e->ia], *B = &M->bd[e->ib];
+        const double n[3] = {e->n[0], e->n[1], e->n[2]};
+        if (l != 0 && A->own) {
+            double im = A->invm;
+            for (int i = 0; i < 3; i++) A->dv[i] += im * n[i] * l;
+        }
+        if (l != 0 && B->own) {
+            double im = B->invm;
+            for (int i = 0; i < 3; i++) B->dv[i] -= im * n[i] * l;
+        }
         for (int i = 0; i < 3; i++) {
             e->fb.f1[i] = e->n[i] * l;
             e->fb.f2[i] = -e->n[i] * l;
@@ -1177,7 +1305,6 @@ static void mb_line_solve(mb *M, double dt)
         else
             dBodyAddForce(e->b, e->fb.f2[0], e->fb.f2[1], e->fb.f2[2]);
     }
-    solver_accel(M); /* of the final lambdas, for mb_integrate */
 }
 
 /* Element tensions from the joint feedback: per line the most loaded segment, the riser's
@@ -1185,6 +1312,7 @@ static void mb_line_solve(mb *M, double dt)
 static void mb_tensions(mb *M, double dt)
 {
     const cs_model *m = M->m;
+    int exact = m->multibody_solver == CS_SOLVER_EXACT;
     M->new_break = -1;
     memset(M->line_tension, 0, sizeof M->line_tension);
     memset(M->F_lines_payload, 0, sizeof M->F_lines_payload);
@@ -1194,7 +1322,8 @@ static void mb_tensions(mb *M, double dt)
         mb_elem *e = &M->el[k];
         if (!e->loaded) continue;
         const dReal *f = e->fb.f1;
-        double t = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        /* the exact solver's force is n lambda, |n| = 1 */
+        double t = exact ? e->lam : sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
         e->tension_N = t;
         if (e->line < 0) {
             riser = t;
@@ -1219,23 +1348,125 @@ static void mb_tensions(mb *M, double dt)
     }
 }
 
-/* ODE's step with the solver's own point bodies left out, then their update (solver_bodies). */
+/* 3 x 3 products on ODE's row-padded matrices (dMatrix3, 4 columns): A B and A B^T. */
+static void m33_mul(const double *A, const double *B, double *C, int bt)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double a = 0;
+            for (int q = 0; q < 3; q++) a += A[4 * i + q] * (bt ? B[4 * j + q] : B[4 * q + j]);
+            C[4 * i + j] = a;
+        }
+}
+
+static void m33_vec(const double *A, const double v[3], double o[3])
+{
+    for (int i = 0; i < 3; i++) o[i] = A[4 * i] * v[0] + A[4 * i + 1] * v[1] + A[4 * i + 2] * v[2];
+}
+
+/* One dWorldQuickStep of a rigid body without joints, gravity, damping, speed caps or
+ * auto-disable, as ODE 0.16 takes it (quickstep.cpp stages 0 and 6, util.cpp dxStepBody)
+ * without its island search, memory arenas and threading (under canopy the canopy and the
+ * payload are the only bodies ODE steps, and the call cost more than the two updates):
+ * the gyroscopic torque implicitly (Lacoursiere 2006, ODE's dxBodyGyroscopic form)
+ *     T += (I (I - h [L]x)^-1 - 1) L / h,  L = I w,  I = R I_b R^T,
+ * then v += h F / m, w += I^-1 h T, x += h v, q += h (1/2) (0, w) q, q normalised and R from
+ * q (dBodySetQuaternion). The same operations as ODE's up to the order of some sums
+ * (tests/multibody test_mb_effort compares a run against ODE's step). */
+static void rigid_step(const mb *M, dBodyID b, double h)
+{
+    dMass dm;
+    body_mass(M, b, &dm);
+    const dReal *R = dBodyGetRotation(b), *f = dBodyGetForce(b), *tq = dBodyGetTorque(b);
+    const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b), *w = dBodyGetAngularVel(b);
+    const dReal *q = dBodyGetQuaternion(b);
+    double Ib[12] = {0}, Ibi[9], Ibi4[12] = {0}, tmp[12], I[12], Iinv[12], T[3] = {tq[0], tq[1], tq[2]};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) Ib[4 * i + j] = dm.I[4 * i + j];
+    {
+        double A[9];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) A[3 * i + j] = Ib[4 * i + j];
+        inv3(A, Ibi);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) Ibi4[4 * i + j] = Ibi[3 * i + j];
+    }
+    m33_mul(Ibi4, R, tmp, 1); /* I_b^-1 R^T */
+    m33_mul(R, tmp, Iinv, 0);
+    if (dBodyGetGyroscopicMode(b)) {
+        m33_mul(Ib, R, tmp, 1);
+        m33_mul(R, tmp, I, 0);
+        double ww[3] = {w[0], w[1], w[2]}, L[3];
+        m33_vec(I, ww, L);
+        /* It = I - h [L]x */
+        double It[12] = {0};
+        It[1] = L[2], It[2] = -L[1], It[4] = -L[2], It[6] = L[0], It[8] = L[1], It[9] = -L[0];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) It[4 * i + j] = It[4 * i + j] * h + I[4 * i + j];
+        for (int i = 0; i < 3; i++) L[i] *= 1 / h;
+        double A[9], X[9];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) A[3 * i + j] = It[4 * i + j];
+        double det = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
+                     A[2] * (A[3] * A[7] - A[4] * A[6]);
+        if (det != 0) {
+            inv3(A, X);
+            double X4[12] = {0}, G[12], t0[3];
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++) X4[4 * i + j] = X[3 * i + j];
+            m33_mul(I, X4, G, 0);
+            G[0] -= 1, G[5] -= 1, G[10] -= 1;
+            m33_vec(G, L, t0);
+            for (int i = 0; i < 3; i++) T[i] += t0[i];
+        }
+    }
+    double him = h * (dm.mass > 0 ? 1 / dm.mass : 0), vn[3], wn[3], hT[3], dw[3];
+    for (int i = 0; i < 3; i++) vn[i] = v[i] + him * f[i], hT[i] = T[i] * h;
+    m33_vec(Iinv, hT, dw);
+    for (int i = 0; i < 3; i++) wn[i] = w[i] + dw[i];
+    double dq[4] = {0.5 * (-wn[0] * q[1] - wn[1] * q[2] - wn[2] * q[3]),
+                    0.5 * (wn[0] * q[0] + wn[1] * q[3] - wn[2] * q[2]),
+                    0.5 * (-wn[0] * q[3] + wn[1] * q[0] + wn[2] * q[1]),
+                    0.5 * (wn[0] * q[2] - wn[1] * q[1] + wn[2] * q[0])};
+    dQuaternion qn = {q[0] + h * dq[0], q[1] + h * dq[1], q[2] + h * dq[2], q[3] + h * dq[3]};
+    dBodySetPosition(b, p[0] + h * vn[0], p[1] + h * vn[1], p[2] + h * vn[2]);
+    dBodySetLinearVel(b, vn[0], vn[1], vn[2]);
+    dBodySetAngularVel(b, wn[0], wn[1], wn[2]);
+    dBodySetQuaternion(b, qn); /* normalises q and sets R, as dxStepBody does */
+    dBodySetForce(b, 0, 0, 0);
+    dBodySetTorque(b, 0, 0, 0);
+}
+
+/* ODE's step with the solver's own point bodies left out, then their update (solver_bodies).
+ * Under canopy, when neither rigid body has a joint, their QuickStep is rigid_step's. */
 static void mb_integrate(mb *M, double dt, int direct)
 {
-    for (int k = 0; k < M->nb; k++)
-        if (M->bd[k].own) dBodyDisable(M->bd[k].b);
-    if (direct)
-        dWorldStep(M->w, dt);
-    else
-        dWorldQuickStep(M->w, dt);
+    int own_rigid = !direct && !M->ode_rigid &&
+                    dBodyGetNumJoints(M->canopy) == 0 && dBodyGetNumJoints(M->payload) == 0;
+    if (own_rigid) {
+        for (int k = 0; k < M->nb; k++)
+            if (M->bd[k].rigid && dBodyIsEnabled(M->bd[k].b)) rigid_step(M, M->bd[k].b, dt);
+    } else {
+        for (int k = 0; k < M->nb; k++)
+            if (M->bd[k].own) dBodyDisable(M->bd[k].b);
+        canopy_mass_sync(M);
+        if (direct)
+            dWorldStep(M->w, dt);
+        else
+            dWorldQuickStep(M->w, dt);
+    }
     for (int k = 0; k < M->nb; k++) {
         mb_bd *B = &M->bd[k];
         if (!B->own) continue;
-        dBodyEnable(B->b);
-        double v[3];
+        if (!own_rigid) dBodyEnable(B->b);
+        double v[3], x[3];
         for (int i = 0; i < 3; i++) v[i] = B->v[i] + dt * (B->af[i] + B->dv[i]);
+        for (int i = 0; i < 3; i++) x[i] = B->x[i] + dt * v[i];
         dBodySetLinearVel(B->b, v[0], v[1], v[2]);
-        dBodySetPosition(B->b, B->x[0] + dt * v[0], B->x[1] + dt * v[1], B->x[2] + dt * v[2]);
+        dBodySetPosition(B->b, x[0], x[1], x[2]);
+        memcpy(B->x, x, sizeof x);
+        memcpy(B->v, v, sizeof v);
+        B->cur = 1;
         dBodySetForce(B->b, 0, 0, 0);
     }
 }
@@ -1268,6 +1499,19 @@ static void pack_contact(mb *M)
     if (!any) M->pack_armed = 1;
 }
 
+/* The line nodes' forces (fn) to ODE, before ODE steps them; the solver's copies of their
+ * states are ODE's no longer. */
+static void node_forces_to_ode(mb *M)
+{
+    if (!M->deployed_bodies) return;
+    int nn = M->n_lines * (M->S - 1);
+    for (int k = 0; k < nn; k++)
+        if (M->fn[k][0] != 0 || M->fn[k][1] != 0 || M->fn[k][2] != 0)
+            dBodyAddForce(M->nodes[k], M->fn[k][0], M->fn[k][1], M->fn[k][2]);
+    if (M->bd)
+        for (int k = 0; k < M->nb; k++) M->bd[k].cur = 0;
+}
+
 /* One integration substep: forces by source, tension-only elements, ODE step, tensions. */
 static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
 {
@@ -1285,12 +1529,16 @@ static void mb_substep(mb *M, const cs_dyn_input *in, double dt)
         pack_contact(M);
     }
     /* exact: no line joints left for ODE; a pinned canopy's fixed joint is solved directly */
-    if (M->integrate)
+    if (M->integrate) {
         mb_integrate(M, dt, M->pinned);
-    else if (M->m->multibody_solver == CS_SOLVER_STEP || (exact && M->pinned))
-        dWorldStep(M->w, dt);
-    else
-        dWorldQuickStep(M->w, dt);
+    } else {
+        canopy_mass_sync(M);
+        node_forces_to_ode(M);
+        if (M->m->multibody_solver == CS_SOLVER_STEP || (exact && M->pinned))
+            dWorldStep(M->w, dt);
+        else
+            dWorldQuickStep(M->w, dt);
+    }
     mb_tensions(M, dt);
 }
 
@@ -1406,7 +1654,7 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
         double ms = k == 1 ? M->m_canopy : masses[k];
         E += 0.5 * masses[k] * dot3(vv, vv) + ms * m->env_gravity_mps2 * pb[2];
         dMass dm;
-        dBodyGetMass(list[k], &dm);
+        body_mass(M, list[k], &dm);
         const dReal *wb = dBodyGetAngularVel(list[k]);
         const dReal *Rb = dBodyGetRotation(list[k]);
         double wl[3], ww[3] = {wb[0], wb[1], wb[2]}, Iw[3], Iwg[3];
@@ -1421,7 +1669,9 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
     if (M->deployed_bodies) {
         int nn = M->n_lines * (M->S - 1);
         for (int k = 0; k < nn; k++) {
-            const dReal *vb = dBodyGetLinearVel(M->nodes[k]), *pb = dBodyGetPosition(M->nodes[k]);
+            const mb_bd *B = M->bd && M->bd[k].cur ? &M->bd[k] : NULL; /* current copies */
+            const dReal *vb = B ? B->v : dBodyGetLinearVel(M->nodes[k]);
+            const dReal *pb = B ? B->x : dBodyGetPosition(M->nodes[k]);
             E += 0.5 * M->m_node * (vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]) +
                  M->m_node * m->env_gravity_mps2 * pb[2];
         }
@@ -1523,6 +1773,11 @@ void cs_mb_pack_pos(const void *d, double p[3])
     for (int i = 0; i < 3; i++) p[i] = q[i];
 }
 
+void cs_mb_ode_rigid_step(void *d, int on)
+{
+    ((mb *)d)->ode_rigid = on;
+}
+
 void cs_mb_pin_canopy(void *d)
 {
     mb *M = d;
@@ -1553,6 +1808,7 @@ void cs_mb_set_damping(void *d, double zeta)
         mb_elem *e = &M->el[k];
         double m_end = e->line < 0 ? M->m_uav : M->m_uav / M->n_lines;
         elem_kc(M, e, e->k * e->l0, m_end, zeta);
+        e->soft_dt = 0;
     }
 }
 
