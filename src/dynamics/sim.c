@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "atmosphere.h"
+#include "handling.h"
 #include "outdir.h"
 #include "pack.h"
 #include "inflation.h"
@@ -64,6 +65,8 @@ struct cs_sim {
     double servo_open_t; /* first time the servo commanded open (NaN) */
     cs_sim_results r;    /* event times, peaks, touchdown */
     double e_limit;
+    int ground;          /* flight_state ground: the handling model moves the vehicle */
+    cs_handling hand;
     /* log */
     cs_sim_row *rows;
     size_t n_rows, cap_rows;
@@ -238,6 +241,16 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
         s->in.inflation = 1;
         memcpy(s->r.deploy_pos, o->pos, sizeof s->r.deploy_pos);
         s->r.fi_alt = o->pos[2];
+    } else if (m->scenario_flight_state == CS_FS_GROUND) {
+        /* at rest on the ground, level, motor off (handling.h); the dynamics are not stepped */
+        s->ground = 1;
+        cs_handling_init(&s->hand, m);
+        pos[0] = pos[1] = vel[0] = vel[1] = vel[2] = 0;
+        pos[2] = s->hand.z;
+        memcpy(s->uav.home, pos, sizeof s->uav.home);
+        memcpy(di.pos, pos, sizeof di.pos);
+        di.quat[0] = 1;
+        s->phase = CS_PH_CRUISE;
     } else {
         memcpy(di.pos, pos, sizeof di.pos);
         memcpy(di.vel, vel, sizeof di.vel);
@@ -617,7 +630,7 @@ static void fill_truth(const cs_sim *s, cs_sim_truth *tr)
     memcpy(tr->vel, s->st.vel, sizeof tr->vel);
     memcpy(tr->home, s->uav.home, sizeof tr->home);
     memcpy(tr->spec_force_body, s->st.spec_force_body, sizeof tr->spec_force_body);
-    tr->battery_v = s->uav.bat.v_term;
+    tr->battery_v = s->ground && cs_handling_unplugged(&s->hand, s->t) ? 0 : s->uav.bat.v_term;
     tr->battery_soc = s->uav.bat.soc;
     tr->motor_current_A = s->uav.bat.current_A;
     tr->rc_deploy = s->uav.rc_deploy;
@@ -639,9 +652,20 @@ static void landed_sample(cs_sim *s)
     d->line_tension_N = 0;
     memset(d->spec_force, 0, sizeof d->spec_force);
     d->spec_force[2] = s->m->env_gravity_mps2;
+    if (s->m->scenario_ground_time_s > 0) {
+        /* the board goes on reading its accelerometer: 1 g up in the frozen attitude's body
+         * axes (R^T (0, 0, g), R of quat body -> ground) */
+        const double *q = d->quat;
+        double g = s->m->env_gravity_mps2;
+        d->spec_force_body[0] = g * 2 * (q[1] * q[3] - q[0] * q[2]);
+        d->spec_force_body[1] = g * 2 * (q[2] * q[3] + q[0] * q[1]);
+        d->spec_force_body[2] = g * (1 - 2 * (q[1] * q[1] + q[2] * q[2]));
+    }
 }
 
 /* ---- the step, stage by stage ---- */
+
+static int stage_board(cs_sim *s, double t, int *canopy);
 
 /* Logging at sim.log_hz and the landed state (frozen until touchdown + sim.settle_s).
  * Returns 0 to go on with the flight stages, or the step's result (0 running, 1 finished)
@@ -656,9 +680,18 @@ static int stage_log_landed(cs_sim *s, int *done)
     }
     if (s->phase != CS_PH_LANDED) return 0;
     *done = 1;
+    if (m->scenario_ground_time_s > 0) {
+        /* the board stays powered on the ground (scenario.ground_time_s): polled with the
+         * landed state; a release there opens the door, and nothing flies any more */
+        int canopy = !isnan(s->r.ev_t[CS_EV_LINE_STRETCH]);
+        if (stage_board(s, s->t, &canopy)) return -2;
+        s->phase = CS_PH_LANDED;
+    }
     s->step++;
     s->t = s->step * s->dt;
-    if (s->t >= s->r.td_t + m->sim_settle_s - 1e-9 || s->t >= s->t_end - 1e-9) {
+    double stay = m->sim_settle_s > m->scenario_ground_time_s ? m->sim_settle_s
+                                                              : m->scenario_ground_time_s;
+    if (s->t >= s->r.td_t + stay - 1e-9 || s->t >= s->t_end - 1e-9) {
         log_row(s, s->t, &s->st);
         s->finished = 1;
         return 1;
@@ -908,6 +941,38 @@ static void stage_results(cs_sim *s)
     }
 }
 
+/* flight_state ground: the board, then the handling model (handling.h) moves the vehicle.
+ * 0 running, 1 finished, -2 trigger error. */
+static int stage_ground(cs_sim *s, double t)
+{
+    const cs_model *m = s->m;
+    s->ticks = 1;
+    s->hdt = s->dt;
+    int canopy = !isnan(s->r.ev_t[CS_EV_LINE_STRETCH]);
+    if (stage_board(s, t, &canopy)) return -2;
+    if (m->scenario_failure != CS_FAIL_NONE && t >= m->scenario_failure_time_s - 1e-9)
+        add_event(s, CS_EV_FAILURE, t, "%s on the ground (motor off)",
+                  cs_enum_name(CS_P_scenario_failure, m->scenario_failure));
+    const cs_handling *h = &s->hand;
+    cs_handling_step(&s->hand, t, s->dt);
+    cs_dyn_sample *d = &s->st;
+    d->pos[0] = h->x, d->pos[1] = 0, d->pos[2] = h->z;
+    d->vel[0] = h->vx, d->vel[1] = 0, d->vel[2] = h->vz;
+    memset(d->omega_body, 0, sizeof d->omega_body);
+    d->quat[0] = 1, d->quat[1] = d->quat[2] = d->quat[3] = 0; /* level: body = ground axes */
+    memcpy(d->spec_force, h->f, sizeof d->spec_force);
+    memcpy(d->spec_force_body, h->f, sizeof d->spec_force_body);
+    s->step++;
+    s->t = s->step * s->dt;
+    if (s->o.keep_log) hold_update(s);
+    if (s->t >= s->t_end - 1e-9) {
+        log_row(s, s->t, &s->st);
+        s->finished = 1;
+        return 1;
+    }
+    return 0;
+}
+
 /* Touchdown within the step (interpolated from the step's start t, prev_pos, prev_vel). */
 static void stage_touchdown(cs_sim *s, double t, const double prev_pos[3], const double prev_vel[3])
 {
@@ -983,6 +1048,7 @@ int cs_sim_step(cs_sim *s)
     int done, rc = stage_log_landed(s, &done);
     if (done) return rc;
     double t = s->t;
+    if (s->ground) return stage_ground(s, t);
     s->in.t_s = t;
     s->ticks = step_ticks(s, t);
     s->hdt = s->ticks * s->dt;

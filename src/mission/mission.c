@@ -246,6 +246,12 @@ int cs_mission_run(const cs_model *m0, const cs_mission_opts *o, cs_mission_resu
     snprintf(s->firmware, sizeof s->firmware, "%s", o->firmware);
     s->seed = m.sim_seed;
     int rc;
+    if (!strcmp(o->dynamics, "2dof") && m.scenario_flight_state == CS_FS_GROUND) {
+        snprintf(r->message, sizeof r->message,
+                 "scenario.flight_state = ground needs the 6-DOF dynamics (--dynamics lumped "
+                 "or multibody)");
+        return r->rc = 2;
+    }
     if (!strcmp(o->dynamics, "2dof"))
         rc = cs_mission_run_2dof(&m, o, r);
     else

@@ -64,9 +64,13 @@ int cs_scen_run_row(const cs_model *base, const cs_scen_table *t, const cs_scen_
     res->status_ok = !strcmp(s->status, "ok");
     snprintf(res->status, sizeof res->status, "%s", s->status);
     res->deployed = s->deployed;
+    for (int i = 0; i < s->n_events; i++)
+        if (!strcmp(s->events[i].name, "motor_cut")) res->relay = 1;
     res->landed = s->landed;
     snprintf(res->trigger, sizeof res->trigger, "%s", s->deploy_trigger[0] ? s->deploy_trigger : "none");
     snprintf(res->fw_trigger, sizeof res->fw_trigger, "%s", mr.fw_trigger);
+    if (!res->deployed && res->relay && mr.fw_trigger[0]) /* a release that cut the motor only */
+        snprintf(res->trigger, sizeof res->trigger, "%s", mr.fw_trigger);
     res->fail_t_s = s->failure_time_s;
     res->fail_alt_m = timed && !isnan(res->fail_t_s) ? mr.probe_alt_m : NAN;
     res->servo_open_s = mr.fw_deploy_cmd_s;
@@ -101,7 +105,7 @@ int cs_scen_judge(const cs_scen_table *t, const cs_scen_row *r, const cs_scen_re
     if (!why) why = tmp, whysz = sizeof tmp;
     cs_scen_outcome o = {x->ran && x->status_ok, x->deployed, x->inflated, x->landed,
                          x->impact_energy_J, x->descent_mps, x->impact_limit_J,
-                         x->ran ? x->trigger : NULL};
+                         x->ran ? x->trigger : NULL, x->relay};
     int v = cs_scen_table_judge(t, r, &o, why, whysz);
     if (v == CS_SCEN_FAIL && x->ran && !x->status_ok)
         snprintf(why, whysz, "the run did not complete (status %s)", x->status);
@@ -129,6 +133,7 @@ static cJSON *row_json(const cs_scen_row *r, const cs_scen_result *x, int v, con
     cJSON_AddStringToObject(o, "wind", w);
     cJSON_AddBoolToObject(o, "expect_deploy", r->expect == CS_SCEN_EXPECT_DEPLOY);
     cJSON_AddBoolToObject(o, "deployed", x->deployed);
+    cJSON_AddBoolToObject(o, "relay", x->relay);
     cJSON_AddStringToObject(o, "trigger", x->ran ? x->trigger : "none");
     cs_json_add_real(o, "latency_s", x->latency_s);
     cs_json_add_real(o, "altitude_loss_m", x->altitude_loss_m);
@@ -313,8 +318,9 @@ const char *cs_scen_legend(void)
            "pass: a deploy row passes when the canopy was released, fully inflated before touchdown,\n"
            "  E <= the model's [safety] impact_energy_max_J and the vertical descent <= [matrix]\n"
            "  descent_max_mps; without a deployment it FAILs (missed). A no_deploy row FAILs on any\n"
-           "  deployment. OUTSIDE = below the envelope or the wind above [matrix] wind_limit_mps:\n"
-           "  reported and counted apart, never a pass.\n";
+           "  deployment, and on a relay cut without one (false release: the motor cut, trigger =\n"
+           "  the firmware's). OUTSIDE = below the envelope or the wind above [matrix]\n"
+           "  wind_limit_mps: reported and counted apart, never a pass.\n";
 }
 
 cJSON *cs_scen_report(const cs_scen_table *t, const int *sel, int nsel, const cs_scen_result *res,

@@ -25,6 +25,7 @@ void cs_scen_matrix_path(const char *model_path, char *out, size_t n);
 /* What one row's run showed (a plain struct: workers send it through a pipe). */
 typedef struct {
     int deployed, landed, ran, status_ok, inflated;
+    int relay; /* the relay cut the motor (motor_cut event) */
     char trigger[16], fw_trigger[16], faa[32], status[16];
     double latency_s, altitude_loss_m, landing_speed_mps, impact_energy_J, descent_mps;
     double impact_limit_J;      /* the row model's [safety] impact_energy_max_J */

@@ -122,7 +122,12 @@ static int parse_row(const char *path, int line, char *s, const cs_model *m, cs_
         return fail(err, n, "%s: column WIND = '%s' (allowed: calm, wind, turb, wind=V, turb=V)",
                     where, tok[4]);
     const cs_param_info *pa = cs_param_find("scenario", "altitude_m");
-    if (!num(tok[5], &r->altitude_m) || r->altitude_m < pa->lo || r->altitude_m > pa->hi)
+    int ground = r->flight_state == CS_FS_GROUND;
+    if (ground && (!num(tok[5], &r->altitude_m) || r->altitude_m != 0))
+        return fail(err, n, "%s: column ALTITUDE_M = '%s' (allowed: 0 for STATE ground: it "
+                    "starts on the ground)", where, tok[5]);
+    if (!ground &&
+        (!num(tok[5], &r->altitude_m) || r->altitude_m < pa->lo || r->altitude_m > pa->hi))
         return fail(err, n, "%s: column ALTITUDE_M = '%s' (allowed: %g..%g m)", where, tok[5],
                     pa->lo, pa->hi);
     double v;
@@ -142,10 +147,20 @@ static int parse_row(const char *path, int line, char *s, const cs_model *m, cs_
     r->expect = word_index(expects, tok[7]);
     if (r->expect < 0)
         return fail(err, n, "%s: column EXPECT = '%s' (allowed: %s)", where, tok[7], expects);
+    /* handling on the ground (jolt, drop, unplug: STATE ground only) and a landing call for
+     * no deployment */
+    int hand = r->failure == CS_FAIL_JOLT || r->failure == CS_FAIL_DROP ||
+               r->failure == CS_FAIL_UNPLUG;
+    if (ground != hand && !(ground && r->failure == CS_FAIL_NONE))
+        return fail(err, n, "%s: STATE %s with FAILURE %s (allowed: STATE ground takes none, "
+                    "jolt, drop, unplug; those need STATE ground)", where, tok[1], tok[2]);
+    if (r->expect == CS_SCEN_EXPECT_DEPLOY && (hand || r->failure == CS_FAIL_LAND))
+        return fail(err, n, "%s: EXPECT deploy for %s: handling on the ground and a landing "
+                    "call for no deployment (use no_deploy)", where, tok[2]);
     /* every failure but a GPS loss (policy gps_loss_policy, docs/FAILURES.md) calls for a
      * deployment: such a row cannot pass without one */
     if (r->expect == CS_SCEN_EXPECT_NO_DEPLOY && r->failure != CS_FAIL_NONE &&
-        r->failure != CS_FAIL_GPS_LOSS)
+        r->failure != CS_FAIL_GPS_LOSS && !hand && r->failure != CS_FAIL_LAND)
         return fail(err, n, "%s: EXPECT no_deploy for failure %s: that failure calls for a "
                     "deployment (use deploy, or outside below the envelope)", where, tok[2]);
     if (r->expect == CS_SCEN_EXPECT_DEPLOY && r->failure == CS_FAIL_NONE)
@@ -286,7 +301,7 @@ int cs_scen_table_row_model(const cs_scen_table *t, const cs_scen_row *r, const 
     out->scenario_flight_state = r->flight_state;
     out->scenario_failure = r->failure;
     out->uav_mass_kg = r->mass_kg;
-    out->scenario_altitude_m = r->altitude_m;
+    if (r->flight_state != CS_FS_GROUND) out->scenario_altitude_m = r->altitude_m;
     if (r->failure_waypoint > 0) {
         out->guidance_failure_waypoint = r->failure_waypoint;
     } else {
@@ -354,7 +369,12 @@ int cs_scen_table_judge(const cs_scen_table *t, const cs_scen_row *r, const cs_s
                      o->trigger ? o->trigger : "");
             return CS_SCEN_FAIL;
         }
-        snprintf(why, n, "no deployment, as required");
+        if (o->relay) {
+            snprintf(why, n, "false release: the relay cut the motor%s%s (the servo stayed "
+                     "closed)", o->trigger ? " by " : "", o->trigger ? o->trigger : "");
+            return CS_SCEN_FAIL;
+        }
+        snprintf(why, n, "no deployment and no motor cut, as required");
         return CS_SCEN_PASS;
     }
     if (!o->deployed) {

@@ -20,12 +20,14 @@
  *   run): a [matrix] impact_limit_J is an error, so the two cannot disagree.
  *   [rows]
  *   NAME STATE FAILURE MASS WIND ALTITUDE_M AT EXPECT [key=value ...]
- *     STATE    a scenario.flight_state word (cruise, turn, loiter, mission, ...)
- *     FAILURE  a scenario.failure word
+ *     STATE    a scenario.flight_state word (cruise, turn, loiter, mission, ground, ...)
+ *     FAILURE  a scenario.failure word; STATE ground takes none, jolt, drop, unplug (only
+ *              there), which with land (a landing) must be EXPECT no_deploy
  *     MASS     min | max | a mass in kg (uav.mass_kg of the run); min / max are the model's
  *              uav.mass_min_kg / uav.mass_max_kg (a model without them: error)
  *     WIND     calm | wind | turb | wind=V | turb=V (V m/s; wind / turb: [matrix] wind_mps;
  *              turb adds moderate Dryden turbulence)
+ *     ALTITUDE_M 0 for STATE ground
  *     AT       t=SECONDS (failure time) or wp=K (mission: on reaching waypoint K)
  *     EXPECT   deploy | no_deploy | outside (outside: below the recovery envelope; reported
  *              as outside whatever happens, never as a pass)
@@ -87,19 +89,21 @@ int cs_scen_table_row_model(const cs_scen_table *t, const cs_scen_row *r, const 
 /* What a run produced, as the runner measures it. */
 typedef struct {
     int ran_ok;               /* the run completed (status ok) */
-    int deployed;             /* the canopy was released */
+    int deployed;             /* the canopy was released (the servo opened the door) */
     int inflated;             /* full inflation happened before touchdown */
     int landed;               /* touched down within the run */
     double impact_J;          /* impact energy at touchdown, 1/2 m |v_ground|^2 */
     double descent_mps;       /* steady descent speed before touchdown */
     double impact_limit_J;    /* the row model's [safety] impact_energy_max_J */
     const char *trigger;      /* what deployed it ("none"; NULL: not named in the reason) */
+    int relay;                /* the relay cut the motor (with or without the servo) */
 } cs_scen_outcome;
 
 /* The pass rule, on the safety outcome only: a deploy row passes when the system deployed,
  * the canopy was fully inflated before touchdown and the impact was within the limits
  * (o->impact_limit_J, t->descent_max_mps); a deploy row without a deployment fails
- * ("missed"); a no_deploy row fails on any deployment ("false deployment"); a run that did
+ * ("missed"); a no_deploy row fails on any deployment ("false deployment") and on a relay
+ * cut without one ("false release"); a run that did
  * not complete fails; an outside row, or a deploy row whose wind is above t->wind_limit_mps
  * or whose turbulence is above t->turb_limit, is CS_SCEN_OUTSIDE whatever happened (never a
  * pass). Returns CS_SCEN_PASS / FAIL / OUTSIDE

@@ -246,6 +246,7 @@ static void inject_failure(const cs_model *m, cs_uav *u, double t, double dt, in
         switch (m->scenario_failure) {
         case CS_FAIL_BATTERY: u->bat.fault = 1; break;
         case CS_FAIL_MOTOR: u->motor_stopped = 1; break; /* thrust lost: the autopilot glides */
+        case CS_FAIL_LAND: u->motor_stopped = 1; break; /* planned: motor off, glide to land */
         case CS_FAIL_TUMBLE:
             u->motor_stopped = 1;
             u->mode = CS_UAV_TUMBLING;
@@ -304,6 +305,7 @@ static void guided_step(const cs_model *m, cs_uav *u, double dt, const double po
     /* policy: a powerless glide is flown home; at the minimum altitude the autopilot asks
      * the recovery board to deploy through its RC input (docs/FAILURES.md) */
     if (u->motor_stopped && !u->relay_cut && m->guidance_min_glide_alt_m > 0 &&
+        m->scenario_failure != CS_FAIL_LAND && /* a landing asks for no release */
         pos[2] < m->guidance_min_glide_alt_m && !u->glide_deploy) {
         u->glide_deploy = 1;
         u->rc_deploy = 1;
