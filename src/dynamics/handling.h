@@ -12,7 +12,7 @@
  * The attitude is held level (carried level; it lands on its belly): body axes = ground axes,
  * x east. Ground contact: the lowest point of the airframe's contact boxes (deploy.h; the
  * fuselage box bottom, uav.payload_side_m / 2 below the CG) on the plane z = 0, a penalty
- * spring-damper CS_GROUND_K with damping ratio CS_GROUND_ZETA (pushes only), and Coulomb
+ * spring-damper CS_GROUND_K, critically damped (CS_GROUND_ZETA; pushes only), and Coulomb
  * friction. No aerodynamics (at 6 m/s the drag of the 1.8 m drop is ~1 % of the weight). */
 #ifndef CS_HANDLING_H
 #define CS_HANDLING_H
@@ -23,8 +23,9 @@
 #define CS_JOLT_S 0.1         /* its duration [s] */
 #define CS_LIFT_S 2.0         /* drop: lift time [s] */
 #define CS_HOLD_S 1.0         /* drop: held at the top [s] */
-#define CS_GROUND_K 2.0e4     /* ground contact stiffness [N/m] (1.7 mm under 3.5 kg) */
-#define CS_GROUND_ZETA 0.6    /* its damping ratio (restitution exp(-zeta pi/sqrt(1-zeta^2)) = 0.095: a belly on grass) */
+#define CS_GROUND_K 5.0e3     /* ground contact stiffness [N/m] (6.9 mm under 3.5 kg; a 5.9 m/s
+                                 impact is stopped in ~6 cm at <= 2 omega v = 46 g: a foam belly on grass) */
+#define CS_GROUND_ZETA 1.0    /* its damping ratio: critical (no rebound: the drop does not bounce) */
 #define CS_GROUND_MU 0.5      /* Coulomb friction coefficient of the belly on the ground */
 
 enum { CS_HAND_REST = 0, CS_HAND_LIFT, CS_HAND_HOLD, CS_HAND_FREE };

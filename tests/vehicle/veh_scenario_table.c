@@ -48,6 +48,14 @@ static void test_slybird_matrix(void **st)
             r->wind_mps <= t.wind_limit_mps)
             n_in++;
     }
+    /* issue 15: the ground handling rows (jolt, drop, unplug) and the after-landing row */
+    int n_ground = 0, n_land = 0;
+    for (size_t i = 0; i < t.n; i++) {
+        n_ground += t.rows[i].flight_state == CS_FS_GROUND &&
+                    t.rows[i].expect == CS_SCEN_EXPECT_NO_DEPLOY;
+        n_land += t.rows[i].failure == CS_FAIL_LAND && !isnan(t.rows[i].operator_after_s);
+    }
+    assert_true(n_ground >= 4 && n_land >= 1);
     assert_true(n_motor >= 3 && n_loc >= 3 && n_gps >= 1 && n_outside >= 1 && n_deploy >= 10);
     assert_true(n_in >= 15);
     assert_true(t.wind_limit_mps == 2 && t.wind_mps == 2 && t.turb_limit == 0);
@@ -138,6 +146,15 @@ static void test_errors(void **st)
     expect_error("[rows]\nx loiter motor min calm 100 t=5 deploy pilot=1\n", "option pilot=1: unknown");
     expect_error("[rows]\nx mission motor min calm 100 wp=1 deploy operator_after_s=3\n",
                  "needs AT t=SECONDS");
+    /* the ground rows: altitude 0, the handling failures only there, never a deployment */
+    expect_error("[rows]\nx ground jolt min calm 5 t=5 no_deploy\n",
+                 "column ALTITUDE_M = '5' (allowed: 0 for STATE ground");
+    expect_error("[rows]\nx loiter drop min calm 100 t=5 no_deploy\n",
+                 "STATE loiter with FAILURE drop (allowed: STATE ground takes none, jolt, drop, unplug");
+    expect_error("[rows]\nx ground motor min calm 0 t=5 deploy\n", "STATE ground with FAILURE motor");
+    expect_error("[rows]\nx ground unplug min calm 0 t=5 deploy\n",
+                 "EXPECT deploy for unplug: handling on the ground and a landing call for no deployment");
+    expect_error("[rows]\nx loiter land min calm 20 t=5 deploy\n", "EXPECT deploy for land");
     expect_error("x loiter motor min calm 100 t=5 deploy\n", ":1: row outside [rows]");
     expect_error("[rows]\nx loiter motor min calm\n", ":2: 5 columns");
 }
@@ -177,9 +194,9 @@ static void test_pass_rule(void **st)
     memset(&r, 0, sizeof r);
     char why[256];
     /* ran_ok, deployed, inflated, landed, impact_J, descent_mps, impact_limit_J, trigger */
-    cs_scen_outcome good = {1, 1, 1, 1, 30, 4.0, 33.9, "sink"}, missed = {1, 0, 0, 1, 389, 14, 33.9, NULL},
-                    hard = {1, 1, 1, 1, 38.8, 4.1, 33.9, "sink"}, late = {1, 1, 0, 1, 200, 10, 33.9, "sink"},
-                    soft = {1, 0, 0, 1, 2, 1, 33.9, NULL};
+    cs_scen_outcome good = {1, 1, 1, 1, 30, 4.0, 33.9, "sink", 0}, missed = {1, 0, 0, 1, 389, 14, 33.9, NULL, 0},
+                    hard = {1, 1, 1, 1, 38.8, 4.1, 33.9, "sink", 0}, late = {1, 1, 0, 1, 200, 10, 33.9, "sink", 0},
+                    soft = {1, 0, 0, 1, 2, 1, 33.9, NULL, 0};
     r.expect = CS_SCEN_EXPECT_DEPLOY;
     assert_int_equal(cs_scen_table_judge(&t, &r, &good, why, sizeof why), CS_SCEN_PASS);
     assert_int_equal(cs_scen_table_judge(&t, &r, &missed, why, sizeof why), CS_SCEN_FAIL);
@@ -201,10 +218,14 @@ static void test_pass_rule(void **st)
     r.wind_mps = 2;
     assert_int_equal(cs_scen_table_judge(&t, &r, &good, why, sizeof why), CS_SCEN_PASS);
     r.expect = CS_SCEN_EXPECT_NO_DEPLOY;
-    cs_scen_outcome quiet = {1, 0, 0, 0, NAN, NAN, 33.9, NULL};
+    cs_scen_outcome quiet = {1, 0, 0, 0, NAN, NAN, 33.9, NULL, 0};
     assert_int_equal(cs_scen_table_judge(&t, &r, &quiet, why, sizeof why), CS_SCEN_PASS);
     assert_int_equal(cs_scen_table_judge(&t, &r, &good, why, sizeof why), CS_SCEN_FAIL);
     assert_non_null(strstr(why, "false deployment"));
+    /* strict on the relay too: a motor cut without the servo is a false release */
+    cs_scen_outcome cut = {1, 0, 0, 0, NAN, NAN, 33.9, "operator", 1};
+    assert_int_equal(cs_scen_table_judge(&t, &r, &cut, why, sizeof why), CS_SCEN_FAIL);
+    assert_non_null(strstr(why, "false release: the relay cut the motor by operator"));
     r.expect = CS_SCEN_EXPECT_OUTSIDE; /* never a pass, even when it happened to land softly */
     assert_int_equal(cs_scen_table_judge(&t, &r, &good, why, sizeof why), CS_SCEN_OUTSIDE);
     assert_string_equal(cs_scen_verdict_name(CS_SCEN_OUTSIDE), "outside");
