@@ -16,7 +16,9 @@ if(REC_AVR_BUILT)
   # run the whole matrix with SIL and with PIL through the CLI and compare the decisions
   scen_test(scen_sil_pil PkgConfig::CJSON)
   scen_test(scen_cli PkgConfig::CJSON)
-  foreach(t scen_sil_pil scen_cli)
+  # issue 15: ground handling and after landing (tests/fixtures/ground.scenarios), SIL and PIL
+  scen_test(scen_ground PkgConfig::CJSON)
+  foreach(t scen_sil_pil scen_cli scen_ground)
     add_dependencies(${t} chutesim)
     if(TARGET recovery_avr)
       add_dependencies(${t} recovery_avr)

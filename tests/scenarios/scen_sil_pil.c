@@ -75,6 +75,8 @@ static void test_sil_pil_agree(void **state)
         assert_string_equal(name, scen_str(b, "name"));
         assert_int_equal(cJSON_IsTrue(cJSON_GetObjectItem(a, "deployed")),
                          cJSON_IsTrue(cJSON_GetObjectItem(b, "deployed")));
+        assert_int_equal(cJSON_IsTrue(cJSON_GetObjectItem(a, "relay")),
+                         cJSON_IsTrue(cJSON_GetObjectItem(b, "relay")));
         if (strcmp(scen_str(a, "trigger"), scen_str(b, "trigger")) != 0)
             fail_msg("%s: trigger sil %s, pil %s", name, scen_str(a, "trigger"), scen_str(b, "trigger"));
         double so = scen_num(a, "servo_open_time_s"), po = scen_num(b, "servo_open_time_s");
