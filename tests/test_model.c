@@ -374,7 +374,8 @@ static void test_enums(void **st)
     assert_string_equal(cs_enum_name(CS_P_multibody_solver, CS_SOLVER_STEP), "step");
     assert_string_equal(cs_enum_name(CS_P_scenario_failure, 99), "?");
     assert_string_equal(cs_enum_name(CS_P_uav_mass_kg, 0), "?");
-    assert_int_equal(CS_FAIL_COUNT_, 8); /* ... gps_loss, loss_of_control, tumble */
+    assert_int_equal(CS_FAIL_COUNT_, 12); /* ... gps_loss, loss_of_control, tumble, land, jolt, drop, unplug */
+    assert_string_equal(cs_enum_name(CS_P_scenario_flight_state, CS_FS_GROUND), "ground");
     size_t n;
     const cs_param_info *p = cs_params(&n);
     assert_int_equal(n, CS_P_COUNT);

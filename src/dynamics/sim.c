@@ -188,6 +188,16 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
         snprintf(err, errsz, "--dynamics %s: not implemented yet (allowed: lumped)", o->dynamics);
         return NULL;
     }
+    /* handling on the ground (flight_state ground) and the failures only it can have */
+    int f = m->scenario_failure, fs_ground = m->scenario_flight_state == CS_FS_GROUND;
+    int f_hand = f == CS_FAIL_JOLT || f == CS_FAIL_DROP || f == CS_FAIL_UNPLUG;
+    if (fs_ground != f_hand && !(fs_ground && f == CS_FAIL_NONE)) {
+        snprintf(err, errsz, "[scenario] failure = %s with flight_state = %s (allowed: "
+                 "flight_state ground takes the failures none, jolt, drop, unplug; those three "
+                 "need flight_state ground)", cs_enum_name(CS_P_scenario_failure, f),
+                 cs_enum_name(CS_P_scenario_flight_state, m->scenario_flight_state));
+        return NULL;
+    }
     cs_sim *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, errsz, "out of memory");

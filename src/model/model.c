@@ -543,18 +543,6 @@ static int validate(const origin_ctx *o, char *err, size_t errsz)
                      "one %s entry per alpha_deg breakpoint)",
                      k_params[tabs[k]].key, t->n, w1, a->n, w2, k_params[tabs[k]].key);
     }
-    /* handling on the ground (flight_state ground) and the failures only it can have */
-    int fs_ground = m->scenario_flight_state == CS_FS_GROUND;
-    int f = m->scenario_failure;
-    int f_hand = f == CS_FAIL_JOLT || f == CS_FAIL_DROP || f == CS_FAIL_UNPLUG;
-    if (fs_ground != f_hand && !(fs_ground && f == CS_FAIL_NONE)) {
-        const cs_param_id F = CS_P_scenario_failure, S = CS_P_scenario_flight_state;
-        cs_param_id who = origin_rank(o, F) >= origin_rank(o, S) ? F : S;
-        return blame(o, who, err, errsz,
-                     "failure %s with flight_state %s (allowed: flight_state ground takes the "
-                     "failures none, jolt, drop, unplug; those three need flight_state ground)",
-                     cs_enum_name(F, f), cs_enum_name(S, m->scenario_flight_state));
-    }
     /* line geometry (paper eq. 7.19): the lines run from the skirt (radius Rp) to the
      * payload's top corners (radius a/sqrt 2); sin(gamma) = (Rp - a/sqrt 2)/Ls must be
      * >= -1, else the corners lie farther out than the lines reach (NaN line angle). */

@@ -25,7 +25,29 @@ static void ground_model(cs_model *m, int failure, double t_fail)
     m->scenario_flight_state = CS_FS_GROUND;
     m->scenario_failure = failure;
     m->scenario_failure_time_s = t_fail;
-    assert_int_equal(cs_model_validate(m, err, sizeof err), 0);
+}
+
+/* the handling failures only on the ground, and the ground only with them (or none) */
+static void test_input_errors(void **st)
+{
+    (void)st;
+    cs_model m;
+    char err[512];
+    ground_model(&m, CS_FAIL_MOTOR, 1.0);
+    cs_sim_options o;
+    cs_sim_options_default(&o);
+    assert_null(cs_sim_create(&m, &o, err, sizeof err));
+    assert_non_null(strstr(err, "failure = motor with flight_state = ground (allowed: "
+                                "flight_state ground takes the failures none, jolt, drop, unplug"));
+    m.scenario_flight_state = CS_FS_LOITER;
+    m.scenario_failure = CS_FAIL_DROP;
+    assert_null(cs_sim_create(&m, &o, err, sizeof err));
+    assert_non_null(strstr(err, "failure = drop with flight_state = loiter"));
+    m.scenario_flight_state = CS_FS_GROUND;
+    m.scenario_failure = CS_FAIL_NONE;
+    cs_sim *s = cs_sim_create(&m, &o, err, sizeof err);
+    assert_non_null(s);
+    cs_sim_destroy(s);
 }
 
 static void test_drop(void **st)
@@ -249,7 +271,7 @@ static void test_ground_time(void **st)
 
 int main(void)
 {
-    const struct CMUnitTest t[] = {cmocka_unit_test(test_drop), cmocka_unit_test(test_jolt),
+    const struct CMUnitTest t[] = {cmocka_unit_test(test_input_errors), cmocka_unit_test(test_drop), cmocka_unit_test(test_jolt),
                                    cmocka_unit_test(test_unplug_and_rest),
                                    cmocka_unit_test(test_ground_time)};
     return cmocka_run_group_tests(t, NULL, NULL);
