@@ -25,7 +25,9 @@ static const char *k_usage =
     "  --set changes the base model; each row then sets its flight state, failure, mass,\n"
     "  wind, altitude and overrides. A row passes on the safety outcome: deployed when the\n"
     "  failure calls for it, fully inflated before touchdown, impact energy within the\n"
-    "  model's [safety] impact_energy_max_J; a missed failure fails; a row outside the\n"
+    "  model's [safety] impact_energy_max_J; a missed failure fails; a no_deploy row\n"
+    "  fails on a deployment or a relay cut (ground handling, after landing: STATE ground,\n"
+    "  FAILURE land, scenario.ground_time_s; docs/FAILURES.md); a row outside the\n"
     "  envelope (EXPECT outside, or wind above [matrix] wind_limit_mps) is reported as\n"
     "  OUTSIDE, never as a pass. Exit 1 if any row fails.\n";
 

@@ -1,8 +1,8 @@
 /* The vehicle on the ground, handled by people (scenario.flight_state = ground): the aircraft
- * at rest on its belly, motor off, the recovery board powered. Events (PHYSICS.md "Ground
- * handling"; docs/FAILURES.md):
+ * at rest on its belly, motor off, the recovery board powered. Events (docs/FAILURES.md
+ * "Ground handling and after landing"):
  *   jolt    a shove along the body x axis for CS_JOLT_S: the prescribed external force
- *           (sqrt(jolt_g^2 - 1) + mu) m g makes the specific force |f| = CS_JOLT_G g while
+ *           (sqrt(CS_JOLT_G^2 - 1) + mu) m g makes the specific force |f| = CS_JOLT_G g while
  *           the aircraft slides on the ground contact (Coulomb friction mu = CS_GROUND_MU);
  *           friction then stops it (|f| = sqrt(1 + mu^2) g).
  *   drop    lifted by hand (a half-cosine lift of CS_LIFT_S until the airframe's lowest
