@@ -677,7 +677,8 @@ static void landed_sample(cs_sim *s)
 
 static int stage_board(cs_sim *s, double t, int *canopy);
 
-/* Logging at sim.log_hz and the landed state (frozen until touchdown + sim.settle_s).
+/* Logging at sim.log_hz and the landed state (frozen until touchdown + the longer of
+ * sim.settle_s and scenario.ground_time_s; with the latter the board is polled on).
  * Returns 0 to go on with the flight stages, or the step's result (0 running, 1 finished)
  * with *done set. */
 static int stage_log_landed(cs_sim *s, int *done)

@@ -105,7 +105,7 @@ int cs_scen_judge(const cs_scen_table *t, const cs_scen_row *r, const cs_scen_re
     if (!why) why = tmp, whysz = sizeof tmp;
     cs_scen_outcome o = {x->ran && x->status_ok, x->deployed, x->inflated, x->landed,
                          x->impact_energy_J, x->descent_mps, x->impact_limit_J,
-                         x->ran ? x->trigger : NULL, x->relay};
+                         x->ran ? x->trigger : NULL, x->relay || isfinite(x->servo_open_s)};
     int v = cs_scen_table_judge(t, r, &o, why, whysz);
     if (v == CS_SCEN_FAIL && x->ran && !x->status_ok)
         snprintf(why, whysz, "the run did not complete (status %s)", x->status);
@@ -318,8 +318,8 @@ const char *cs_scen_legend(void)
            "pass: a deploy row passes when the canopy was released, fully inflated before touchdown,\n"
            "  E <= the model's [safety] impact_energy_max_J and the vertical descent <= [matrix]\n"
            "  descent_max_mps; without a deployment it FAILs (missed). A no_deploy row FAILs on any\n"
-           "  deployment, and on a relay cut without one (false release: the motor cut, trigger =\n"
-           "  the firmware's). OUTSIDE = below the envelope or the wind above [matrix]\n"
+           "  deployment, and on a relay cut or servo-open command without one (false release;\n"
+           "  trigger = the firmware's). OUTSIDE = below the envelope or the wind above [matrix]\n"
            "  wind_limit_mps: reported and counted apart, never a pass.\n";
 }
 

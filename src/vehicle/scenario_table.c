@@ -370,8 +370,9 @@ int cs_scen_table_judge(const cs_scen_table *t, const cs_scen_row *r, const cs_s
             return CS_SCEN_FAIL;
         }
         if (o->relay) {
-            snprintf(why, n, "false release: the relay cut the motor%s%s (the servo stayed "
-                     "closed)", o->trigger ? " by " : "", o->trigger ? o->trigger : "");
+            snprintf(why, n, "false release: the relay cut the motor or the servo was commanded "
+                     "open%s%s (no door open within the run)", o->trigger ? " by " : "",
+                     o->trigger ? o->trigger : "");
             return CS_SCEN_FAIL;
         }
         snprintf(why, n, "no deployment and no motor cut, as required");

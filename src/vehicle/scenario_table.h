@@ -96,14 +96,14 @@ typedef struct {
     double descent_mps;       /* steady descent speed before touchdown */
     double impact_limit_J;    /* the row model's [safety] impact_energy_max_J */
     const char *trigger;      /* what deployed it ("none"; NULL: not named in the reason) */
-    int relay;                /* the relay cut the motor (with or without the servo) */
+    int relay;                /* the relay cut the motor or the servo was commanded open */
 } cs_scen_outcome;
 
 /* The pass rule, on the safety outcome only: a deploy row passes when the system deployed,
  * the canopy was fully inflated before touchdown and the impact was within the limits
  * (o->impact_limit_J, t->descent_max_mps); a deploy row without a deployment fails
  * ("missed"); a no_deploy row fails on any deployment ("false deployment") and on a relay
- * cut without one ("false release"); a run that did
+ * cut or a servo-open command without one ("false release"); a run that did
  * not complete fails; an outside row, or a deploy row whose wind is above t->wind_limit_mps
  * or whose turbulence is above t->turb_limit, is CS_SCEN_OUTSIDE whatever happened (never a
  * pass). Returns CS_SCEN_PASS / FAIL / OUTSIDE

@@ -225,7 +225,7 @@ static void test_pass_rule(void **st)
     /* strict on the relay too: a motor cut without the servo is a false release */
     cs_scen_outcome cut = {1, 0, 0, 0, NAN, NAN, 33.9, "operator", 1};
     assert_int_equal(cs_scen_table_judge(&t, &r, &cut, why, sizeof why), CS_SCEN_FAIL);
-    assert_non_null(strstr(why, "false release: the relay cut the motor by operator"));
+    assert_non_null(strstr(why, "false release: the relay cut the motor or the servo was commanded open by operator"));
     r.expect = CS_SCEN_EXPECT_OUTSIDE; /* never a pass, even when it happened to land softly */
     assert_int_equal(cs_scen_table_judge(&t, &r, &good, why, sizeof why), CS_SCEN_OUTSIDE);
     assert_string_equal(cs_scen_verdict_name(CS_SCEN_OUTSIDE), "outside");
