@@ -18,6 +18,9 @@ if(REC_AVR_BUILT)
   scen_test(scen_cli PkgConfig::CJSON)
   # issue 15: ground handling and after landing (tests/fixtures/ground.scenarios), SIL and PIL
   scen_test(scen_ground PkgConfig::CJSON)
+  # the whole matrix in PIL: 43 rows, ~1800 s of CPU under simavr (the after-landing row's
+  # 10 min on the ground ~130 s of it), 2 rows at a time
+  set_tests_properties(scen_sil_pil PROPERTIES TIMEOUT 1500)
   foreach(t scen_sil_pil scen_cli scen_ground)
     add_dependencies(${t} chutesim)
     if(TARGET recovery_avr)
