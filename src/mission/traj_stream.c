@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "fmtnum.h"
 #include "outdir.h"
 
 #define R2D (180.0 / M_PI)
@@ -34,6 +35,22 @@ void cs_traj_write_header(FILE *f)
 #undef CS_TRAJ
 }
 
+/* One column of a data row into p: a number in the schema's "%.Nf" (cs_fmt_fixed, the
+ * same bytes as fprintf), or the phase word ("%s"). The format is a literal of
+ * traj_schema.def, so the tests on it fold away. */
+static int put_num(char *p, const char *fmt, double v)
+{
+    if (fmt[0] == '%' && fmt[1] == '.' && fmt[2] >= '0' && fmt[2] <= '9' && fmt[3] == 'f' &&
+        fmt[4] == 0)
+        return cs_fmt_fixed(p, v, fmt[2] - '0');
+    return snprintf(p, CS_FMT_FIXED_MAX + 1, fmt, v);
+}
+
+static int put_str(char *p, const char *fmt, const char *v)
+{
+    return snprintf(p, CS_FMT_FIXED_MAX + 1, fmt, v);
+}
+
 void cs_traj_write_row(FILE *f, const cs_sim_row *row)
 {
     const cs_dyn_sample *d = &row->d;
@@ -42,15 +59,23 @@ void cs_traj_write_row(FILE *f, const cs_sim_row *row)
     double sp = sqrt(d->vel[0] * d->vel[0] + d->vel[1] * d->vel[1] + d->vel[2] * d->vel[2]);
     double sf = sqrt(d->spec_force[0] * d->spec_force[0] + d->spec_force[1] * d->spec_force[1] +
                      d->spec_force[2] * d->spec_force[2]);
-#define CS_TRAJ(id, sep, name, fmt, value, use) sep fmt
-    fprintf(f,
-#include "traj_schema.def"
-            "\n"
-#undef CS_TRAJ
-#define CS_TRAJ(id, sep, name, fmt, value, use) , value
+    /* every column has room for its longest text: the row is one fwrite */
+    enum {
+#define CS_TRAJ(id, sep, name, fmt, value, use) +1
+        NCOL = 0
 #include "traj_schema.def"
 #undef CS_TRAJ
-    );
+    };
+    char buf[NCOL * (CS_FMT_FIXED_MAX + 2) + 2];
+    size_t n = 0;
+#define CS_TRAJ(id, sep, name, fmt, value, use)                                                   \
+    if (sep[0]) buf[n++] = ',';                                                                   \
+    n += (size_t)_Generic((value), const char *: put_str, char *: put_str, default: put_num)(    \
+        buf + n, fmt, value);
+#include "traj_schema.def"
+#undef CS_TRAJ
+    buf[n++] = '\n';
+    fwrite(buf, 1, n, f);
 }
 
 int cs_traj_stream_open(cs_traj_stream *ts, const char *dir, int want_lines)
@@ -73,31 +98,6 @@ int cs_traj_stream_open(cs_traj_stream *ts, const char *dir, int want_lines)
     return ferror(ts->traj) ? -1 : 0;
 }
 
-#define FMT4_MAX 320 /* the longest "%.4f" of a double (1.8e308: 309 digits + ".0000", sign) */
-
-/* "%.4f" of v into p (room for FMT4_MAX + 1), the same bytes as printf (lines.csv: hundreds
- * of numbers a row, where printf's exact decimal conversion was a quarter of a multibody
- * run's time). A value whose scaled fraction lies within 1e-6 of a rounding tie, or too
- * large for that guard to be exact, goes through snprintf. Returns the length. */
-static int fmt4(char *p, double v)
-{
-    double a = fabs(v), r = a * 1e4, fl = floor(r), fr = r - fl;
-    if (!(a < 1e5) || fabs(fr - 0.5) < 1e-6) return snprintf(p, FMT4_MAX + 1, "%.4f", v);
-    long long k = (long long)fl + (fr > 0.5);
-    char tmp[24];
-    int n = 0, len = 0;
-    if (signbit(v)) p[len++] = '-';
-    for (int d = 0; d < 4; d++, k /= 10) tmp[n++] = (char)('0' + k % 10);
-    tmp[n++] = '.';
-    do {
-        tmp[n++] = (char)('0' + k % 10);
-        k /= 10;
-    } while (k);
-    while (n) p[len++] = tmp[--n];
-    p[len] = 0;
-    return len;
-}
-
 int cs_traj_stream_row(void *ctx, const cs_sim *s, const cs_sim_row *row, const double *nodes,
                        size_t stride)
 {
@@ -115,14 +115,14 @@ int cs_traj_stream_row(void *ctx, const cs_sim *s, const cs_sim_row *row, const 
             fputc('\n', ts->lines);
         }
         char buf[4096];
-        size_t n = (size_t)fmt4(buf, row->t_s);
+        size_t n = (size_t)cs_fmt_fixed(buf, row->t_s, 4);
         for (size_t k = 0; k < stride; k++) {
-            if (n > sizeof buf - FMT4_MAX - 3) {
+            if (n > sizeof buf - CS_FMT_FIXED_MAX - 3) {
                 fwrite(buf, 1, n, ts->lines);
                 n = 0;
             }
             buf[n++] = ',';
-            n += (size_t)fmt4(buf + n, nodes[k]);
+            n += (size_t)cs_fmt_fixed(buf + n, nodes[k], 4);
         }
         buf[n++] = '\n';
         fwrite(buf, 1, n, ts->lines);
