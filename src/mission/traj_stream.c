@@ -48,7 +48,11 @@ static int put_num(char *p, const char *fmt, double v)
 
 static int put_str(char *p, const char *fmt, const char *v)
 {
-    return snprintf(p, CS_FMT_FIXED_MAX + 1, fmt, v);
+    size_t n = strlen(v);
+    if (fmt[0] != '%' || fmt[1] != 's' || fmt[2] || n > CS_FMT_FIXED_MAX)
+        return snprintf(p, CS_FMT_FIXED_MAX + 1, fmt, v);
+    memcpy(p, v, n + 1);
+    return (int)n;
 }
 
 void cs_traj_write_row(FILE *f, const cs_sim_row *row)

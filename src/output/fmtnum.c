@@ -2,7 +2,9 @@
 #include "fmtnum.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 static const double k_pow10[10] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
 
@@ -17,19 +19,37 @@ int cs_fmt_fixed(char *p, double v, int prec)
     if (prec < 0 || prec > 9) return snprintf(p, CS_FMT_FIXED_MAX + 1, "%.*f", prec, v);
     double a = fabs(v), r = a * k_pow10[prec];
     if (!(r < 1e9)) return snprintf(p, CS_FMT_FIXED_MAX + 1, "%.*f", prec, v);
-    double fl = floor(r), fr = r - fl;
+    double fl = (double)(uint32_t)r, fr = r - fl; /* r >= 0: truncation is floor */
     if (fabs(fr - 0.5) < 1e-6) return snprintf(p, CS_FMT_FIXED_MAX + 1, "%.*f", prec, v);
-    unsigned long long k = (unsigned long long)fl + (fr > 0.5);
-    char tmp[24];
-    int n = 0, len = 0;
-    if (signbit(v)) p[len++] = '-';
-    for (int d = 0; d < prec; d++, k /= 10) tmp[n++] = (char)('0' + k % 10);
-    if (prec > 0) tmp[n++] = '.';
-    do {
-        tmp[n++] = (char)('0' + k % 10);
-        k /= 10;
-    } while (k);
-    while (n) p[len++] = tmp[--n];
-    p[len] = 0;
+    /* r < 1e9: the rounded scaled value fits 32 bits; two digits at a time from a table */
+    static const char d2[201] = "00010203040506070809101112131415161718192021222324252627282930"
+                                "31323334353637383940414243444546474849505152535455565758596061"
+                                "62636465666768697071727374757677787980818283848586878889909192"
+                                "93949596979899";
+    static const uint32_t k_ip10[10] = {1,      10,      100,      1000,      10000,
+                                        100000, 1000000, 10000000, 100000000, 1000000000};
+    uint32_t k = (uint32_t)fl + (fr > 0.5), ip = k / k_ip10[prec], fp = k - ip * k_ip10[prec];
+    int nd = 1; /* integer digits */
+    while (nd < 10 && ip >= k_ip10[nd]) nd++;
+    int len = (signbit(v) ? 1 : 0) + nd + (prec > 0) + prec;
+    char *q = p + len;
+    *q = 0;
+    for (int d = prec; d >= 2; d -= 2, fp /= 100) {
+        q -= 2;
+        memcpy(q, d2 + 2 * (fp % 100), 2);
+    }
+    if (prec & 1) *--q = (char)('0' + fp);
+    if (prec > 0) *--q = '.';
+    for (; ip >= 100; ip /= 100) {
+        q -= 2;
+        memcpy(q, d2 + 2 * (ip % 100), 2);
+    }
+    if (ip >= 10) {
+        q -= 2;
+        memcpy(q, d2 + 2 * ip, 2);
+    } else {
+        *--q = (char)('0' + ip);
+    }
+    if (q > p) p[0] = '-';
     return len;
 }
