@@ -1,13 +1,13 @@
 /* Sensor models of the recovery board. See sensors.h. */
 #include "sensors.h"
 
+#include "mtrand.h"
 #include "seed.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include <gsl/gsl_randist.h>
 
 #define EARTH_R_M 6371000.0
 #define DEG (M_PI / 180.0)
@@ -119,32 +119,25 @@ int cs_sensors_init(cs_sensors *s, const cs_sensor_params *p, char *err, size_t 
         return -1;
     }
     s->p = *p;
-    s->rng = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!s->rng) {
-        snprintf(err, errsz, "sensors: out of memory");
-        return -1;
-    }
-    gsl_rng_set(s->rng, p->seed);
+    cs_mt_seed(&s->rng, p->seed); /* GSL's mt19937 sequence (mtrand.h) */
     for (i = 0; i < 3; i++)
         s->acc_bias_mg[i] = p->acc_bias_mg[i] +
-                            (p->acc_bias_sigma_mg > 0 ? gsl_ran_gaussian(s->rng, p->acc_bias_sigma_mg) : 0);
-    s->err_e_m = p->gps_pos_sigma_m > 0 ? gsl_ran_gaussian(s->rng, p->gps_pos_sigma_m) : 0;
-    s->err_n_m = p->gps_pos_sigma_m > 0 ? gsl_ran_gaussian(s->rng, p->gps_pos_sigma_m) : 0;
-    s->err_u_m = p->gps_alt_sigma_m > 0 ? gsl_ran_gaussian(s->rng, p->gps_alt_sigma_m) : 0;
+                            (p->acc_bias_sigma_mg > 0 ? cs_mt_gaussian(&s->rng, p->acc_bias_sigma_mg) : 0);
+    s->err_e_m = p->gps_pos_sigma_m > 0 ? cs_mt_gaussian(&s->rng, p->gps_pos_sigma_m) : 0;
+    s->err_n_m = p->gps_pos_sigma_m > 0 ? cs_mt_gaussian(&s->rng, p->gps_pos_sigma_m) : 0;
+    s->err_u_m = p->gps_alt_sigma_m > 0 ? cs_mt_gaussian(&s->rng, p->gps_alt_sigma_m) : 0;
     cs_nmea_writer_init(&s->nmea, p->gps_baud);
     return 0;
 }
 
 void cs_sensors_free(cs_sensors *s)
 {
-    if (s->rng)
-        gsl_rng_free(s->rng);
-    s->rng = NULL;
+    (void)s; /* nothing allocated: the generator's state is in the struct */
 }
 
 static double gauss(cs_sensors *s, double sigma)
 {
-    return sigma > 0 ? gsl_ran_gaussian(s->rng, sigma) : 0.0;
+    return sigma > 0 ? cs_mt_gaussian(&s->rng, sigma) : 0.0;
 }
 
 /* First-order Gauss-Markov step of a correlated error with stationary 1-sigma `sigma`. */
@@ -170,7 +163,7 @@ static void gps_solution(cs_sensors *s, const cs_sensor_truth *tr, double t_fix)
     s->err_n_m = markov(s, s->err_n_m, p->gps_pos_sigma_m, dt);
     s->err_u_m = markov(s, s->err_u_m, p->gps_alt_sigma_m, dt);
     ok = tr->gps_available && !(t_fix < p->gps_first_fix_s - 1e-9) &&
-         !(p->gps_dropout_prob > 0 && gsl_rng_uniform(s->rng) < p->gps_dropout_prob);
+         !(p->gps_dropout_prob > 0 && cs_mt_uniform(&s->rng) < p->gps_dropout_prob);
     f.utc_s = p->gps_utc0_s + t_fix;
     f.day = 1;
     f.month = 6;

@@ -17,7 +17,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include <gsl/gsl_rng.h>
+#include "mtrand.h"
 
 #include "model.h"
 #include "nmea_writer.h"
@@ -93,7 +93,7 @@ typedef struct {
 
 typedef struct {
     cs_sensor_params p;
-    gsl_rng *rng;
+    cs_mt19937 rng; /* gsl_rng_mt19937's sequence, inline (mtrand.h) */
     double acc_bias_mg[3];  /* fixed + turn-on bias */
     double acc_filt_mv[3];  /* low-pass state (noise-free analog output) */
     int acc_init;
