@@ -76,6 +76,14 @@ struct cs_sim {
     int tail;          /* rows[n_rows] holds the last logged row, not on the keep stride */
     long long last_t4; /* time of the last logged row in 1e-4 s (trajectory.csv's %.4f) */
     double next_log;
+    /* the inputs of handover_state from the last step that would have set it (kind 1: the
+     * 6-DOF airframe's rates and surfaces; 2: the held attitude's change), resolved once at
+     * pack ejection, the only time the dynamics read it (their de/da from then on) */
+    struct {
+        int kind;
+        double w[3], de, da;                    /* kind 1 */
+        double q_prev[4], q[4], vel[3], wd[3], rho; /* kind 2 */
+    } ho;
     /* the largest loads since the last logged row (the row carries them: the log's peaks
      * are the step-rate peaks of the summary) */
     struct {
@@ -711,6 +719,8 @@ static void line_stretch(cs_sim *s, double t)
     s->phase = CS_PH_INFLATING;
 }
 
+static void handover_state(cs_sim *s);
+
 /* The actuators' effect: detection, motor cut, door open (servo held open for
  * parachute.door_time_s), pack ejection, line stretch. Returns the canopy flag. */
 static int apply_actuators(cs_sim *s, double t, int canopy)
@@ -736,6 +746,7 @@ static int apply_actuators(cs_sim *s, double t, int canopy)
                   m->parachute_eject_speed_mps, m->parachute_eject_aft_deg);
         memcpy(s->r.deploy_pos, s->st.pos, sizeof s->r.deploy_pos);
         s->phase = CS_PH_DEPLOYING;
+        handover_state(s);
         s->ops->on_event(s->dyn, CS_DYN_EV_DOOR_OPEN, &s->in);
         s->ops->on_event(s->dyn, CS_DYN_EV_PACK_EJECT, &s->in);
     }
@@ -776,18 +787,40 @@ static int stage_board(cs_sim *s, double t, int *canopy)
  * flies (the 6-DOF airframe's own, else from the change of the held attitude over the step)
  * and the surfaces (the airframe's, else the elevator that trims C_m at the current angle
  * of attack, ailerons neutral). */
-static void handover_state(cs_sim *s, const double q_prev[4], const double wd[3], double rho)
+static void handover_save(cs_sim *s, const double q_prev[4], const double wd[3], double rho)
+{
+    if (s->uav.loc) {
+        memcpy(s->ho.w, s->uav.af.w, sizeof s->ho.w);
+        s->ho.de = s->uav.af.de;
+        s->ho.da = s->uav.af.da;
+        s->ho.kind = 1;
+        return;
+    }
+    if (!s->in.kinematic) return; /* tumbling freely: the dynamics have the rates */
+    memcpy(s->ho.q_prev, q_prev, sizeof s->ho.q_prev);
+    memcpy(s->ho.q, s->in.quat, sizeof s->ho.q);
+    memcpy(s->ho.vel, s->st.vel, sizeof s->ho.vel);
+    memcpy(s->ho.wd, wd, sizeof s->ho.wd);
+    s->ho.rho = rho;
+    s->ho.kind = 2;
+}
+
+/* handover_state of the saved step into s->in (before the pack ejection event). */
+static void handover_state(cs_sim *s)
 {
     const cs_model *m = s->m;
     cs_dyn_input *in = &s->in;
-    if (s->uav.loc) {
-        memcpy(in->omega_body, s->uav.af.w, sizeof in->omega_body);
-        in->de = s->uav.af.de;
-        in->da = s->uav.af.da;
+    int kind = s->ho.kind;
+    s->ho.kind = 0;
+    if (kind == 1) {
+        memcpy(in->omega_body, s->ho.w, sizeof in->omega_body);
+        in->de = s->ho.de;
+        in->da = s->ho.da;
         return;
     }
-    if (!in->kinematic) return; /* tumbling freely: the dynamics have the rates */
-    const double *a = q_prev, *b = in->quat;
+    if (kind != 2) return;
+    const double *a = s->ho.q_prev, *b = s->ho.q, *wd = s->ho.wd;
+    double rho = s->ho.rho;
     /* dq = conj(a) b; omega_body = 2 vec(dq) / dt */
     double dq[4] = {a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3],
                     a[0] * b[1] - a[1] * b[0] - a[2] * b[3] + a[3] * b[2],
@@ -797,9 +830,9 @@ static void handover_state(cs_sim *s, const double q_prev[4], const double wd[3]
     for (int i = 0; i < 3; i++) in->omega_body[i] = na > 0.5 ? 2 * sg * dq[i + 1] / s->dt : 0;
     cs_airframe af;
     memset(&af, 0, sizeof af);
-    memcpy(af.q, in->quat, sizeof af.q);
+    memcpy(af.q, b, sizeof af.q);
     double F[3];
-    cs_airframe_force(m, &af, s->st.vel, wd, rho, 0, F);
+    cs_airframe_force(m, &af, s->ho.vel, wd, rho, 0, F);
     double de = -(m->airframe_cm0 + m->airframe_cm_alpha * sin(af.alpha)) / m->airframe_cm_de;
     in->de = de > 0.52 ? 0.52 : de < -0.52 ? -0.52 : de;
     in->da = 0;
@@ -832,7 +865,7 @@ static void stage_vehicle(cs_sim *s, double t, int canopy)
     double rho = env_density(&s->env.e, s->st.pos[2]);
     in->kinematic = cs_uav_update(m, &s->uav, t, dt, s->st.pos, s->st.vel, wd, rho, in->uav_force,
                                   in->quat);
-    handover_state(s, q_prev, wd, rho);
+    handover_save(s, q_prev, wd, rho);
     if (s->uav.failed && !was_failed) {
         add_event(s, CS_EV_FAILURE, t, "%s failure at %.1f m, %.1f m/s",
                   cs_enum_name(CS_P_scenario_failure, m->scenario_failure), s->st.pos[2],
