@@ -359,19 +359,20 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
     double k_ind = 1 / (4 * m->uav_cd0 * m->uav_glide_ratio * m->uav_glide_ratio);
     double gam = V > 1e-6 ? asin(fmax(-1, fmin(1, vh[2]))) : 0;
     double gc, T, phi, alpha = 0;
-    const double kg = 2.0;
+    const double kg = 2.0, cgam = cos(gam); /* once: the same value both uses below */
     if (!guided) {
         gc = gamma_cmd(m, pos[2]);
         double Vc = m->scenario_speed_mps;
         /* drag estimate at the current lift (weight support) */
-        double cl_est = q > 1e-6 ? mass * g * cos(gam) / (q * S) : 0;
+        double cl_est = q > 1e-6 ? mass * g * cgam / (q * S) : 0;
         if (cl_est > m->uav_cl_max) cl_est = m->uav_cl_max;
         double D = q * S * (m->uav_cd0 + k_ind * cl_est * cl_est);
         const double kv = 0.5;
         /* total-energy limit: with the thrust available, keep the speed by trading height */
         double sg = (u->thrust_avail_N - D - mass * kv * (Vc - V)) / (mass * g);
         sg = fmax(-1, fmin(1, sg));
-        if (gc > asin(sg)) gc = asin(sg);
+        double asg = asin(sg);
+        if (gc > asg) gc = asg;
         T = D + mass * g * sin(gc) + mass * kv * (Vc - V);
         if (T < 0) T = 0;
         if (T > u->thrust_avail_N) T = u->thrust_avail_N;
@@ -382,7 +383,7 @@ int cs_uav_update(const cs_model *m, cs_uav *u, double t, double dt, const doubl
     u->thrust_N = T;
     u->throttle = m->uav_max_thrust_N > 0 ? T / m->uav_max_thrust_N : 0;
     u->bank_rad = phi;
-    double L = mass * (g * cos(gam) + V * kg * (gc - gam)) / cos(phi);
+    double L = mass * (g * cgam + V * kg * (gc - gam)) / (phi == 0 ? 1.0 : cos(phi));
     double Lmax = m->uav_cl_max * q * S;
     if (L > Lmax) L = Lmax;
     if (L < -0.3 * Lmax) L = -0.3 * Lmax;
