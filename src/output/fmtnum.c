@@ -14,9 +14,8 @@ static const double k_pow10[10] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e
  * the same way as printf's exact conversion (round half to even only matters at a tie, and
  * ties go to snprintf); a fraction near 0 or 1 gives the same rounded integer whichever
  * side of the integer the product fell. */
-int cs_fmt_fixed(char *p, double v, int prec)
+static inline __attribute__((always_inline)) int fixed(char *p, double v, int prec)
 {
-    if (prec < 0 || prec > 9) return snprintf(p, CS_FMT_FIXED_MAX + 1, "%.*f", prec, v);
     double a = fabs(v), r = a * k_pow10[prec];
     if (!(r < 1e9)) return snprintf(p, CS_FMT_FIXED_MAX + 1, "%.*f", prec, v);
     double fl = (double)(uint32_t)r, fr = r - fl; /* r >= 0: truncation is floor */
@@ -52,4 +51,22 @@ int cs_fmt_fixed(char *p, double v, int prec)
     }
     if (q > p) p[0] = '-';
     return len;
+}
+
+/* one instance per precision: the digit loops unrolled, divisions by constants */
+int cs_fmt_fixed(char *p, double v, int prec)
+{
+    switch (prec) {
+    case 0: return fixed(p, v, 0);
+    case 1: return fixed(p, v, 1);
+    case 2: return fixed(p, v, 2);
+    case 3: return fixed(p, v, 3);
+    case 4: return fixed(p, v, 4);
+    case 5: return fixed(p, v, 5);
+    case 6: return fixed(p, v, 6);
+    case 7: return fixed(p, v, 7);
+    case 8: return fixed(p, v, 8);
+    case 9: return fixed(p, v, 9);
+    default: return snprintf(p, CS_FMT_FIXED_MAX + 1, "%.*f", prec, v);
+    }
 }
