@@ -26,17 +26,25 @@ typedef struct {
     int rank, size;
 } mpi_self;
 
+/* Results go back with MPI_Isend from two alternating buffers: a chunk of results is larger
+ * than the eager limit, so a blocking send would wait (rendezvous) until rank 0, busy with a
+ * sample of its own, posts the receive; the worker goes on with its next chunk instead and
+ * waits for a buffer's previous send only before refilling it. */
 static void worker(const cs_batch_job *j)
 {
-    static cs_batch_result res[CHUNK];
-    for (;;) {
+    static cs_batch_result res[2][CHUNK];
+    MPI_Request req[2] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL};
+    for (int b = 0;; b ^= 1) {
         int64_t w[2];
         MPI_Recv(w, 2, MPI_INT64_T, 0, TAG_WORK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        if (w[1] <= 0) return;
+        if (w[1] <= 0) break;
+        MPI_Wait(&req[b], MPI_STATUS_IGNORE);
         for (int64_t k = 0; k < w[1]; k++)
-            cs_batch_run_one(j, w[0] + k, &res[k]);
-        MPI_Send(res, (int)(w[1] * (int64_t)sizeof res[0]), MPI_BYTE, 0, TAG_RES, MPI_COMM_WORLD);
+            cs_batch_run_one(j, w[0] + k, &res[b][k]);
+        MPI_Isend(res[b], (int)(w[1] * (int64_t)sizeof res[b][0]), MPI_BYTE, 0, TAG_RES,
+                  MPI_COMM_WORLD, &req[b]);
     }
+    MPI_Waitall(2, req, MPI_STATUSES_IGNORE);
 }
 
 typedef struct {
