@@ -90,6 +90,8 @@ int cs_traj_stream_open(cs_traj_stream *ts, const char *dir, int want_lines)
     snprintf(ts->lines_path, sizeof ts->lines_path, "%s/lines.csv", dir);
     ts->traj = cs_file_open(ts->traj_path, ts->traj_tmp, sizeof ts->traj_tmp);
     if (!ts->traj) return -1;
+    /* a large stdio buffer: one write(2) per ~250 rows instead of one per row or two */
+    setvbuf(ts->traj, NULL, _IOFBF, 1 << 20);
     if (want_lines) {
         ts->lines = cs_file_open(ts->lines_path, ts->lines_tmp, sizeof ts->lines_tmp);
         if (!ts->lines) {
@@ -97,6 +99,7 @@ int cs_traj_stream_open(cs_traj_stream *ts, const char *dir, int want_lines)
             ts->traj = NULL;
             return -1;
         }
+        setvbuf(ts->lines, NULL, _IOFBF, 1 << 20);
     }
     cs_traj_write_header(ts->traj);
     return ferror(ts->traj) ? -1 : 0;
