@@ -79,6 +79,14 @@ struct cs_sim {
     int tail;          /* rows[n_rows] holds the last logged row, not on the keep stride */
     long long last_t4; /* time of the last logged row in 1e-4 s (trajectory.csv's %.4f) */
     double next_log;
+    /* the inputs of handover_state from the last step that would have set it (kind 1: the
+     * 6-DOF airframe's rates and surfaces; 2: the held attitude's change), resolved once at
+     * pack ejection, the only time the dynamics read it (their de/da from then on) */
+    struct {
+        int kind;
+        double w[3], de, da;                    /* kind 1 */
+        double q_prev[4], q[4], vel[3], wd[3], rho; /* kind 2 */
+    } ho;
     /* the largest loads since the last logged row (the row carries them: the log's peaks
      * are the step-rate peaks of the summary) */
     struct {
@@ -755,6 +763,8 @@ static void line_stretch(cs_sim *s, double t)
     s->phase = CS_PH_INFLATING;
 }
 
+static void handover_state(cs_sim *s);
+
 /* The actuators' effect: detection, motor cut, door open (servo held open for
  * parachute.door_time_s), pack ejection, line stretch. Returns the canopy flag. */
 static int apply_actuators(cs_sim *s, double t, int canopy)
@@ -780,6 +790,7 @@ static int apply_actuators(cs_sim *s, double t, int canopy)
                   m->parachute_eject_speed_mps, m->parachute_eject_aft_deg);
         memcpy(s->r.deploy_pos, s->st.pos, sizeof s->r.deploy_pos);
         s->phase = CS_PH_DEPLOYING;
+        handover_state(s);
         s->ops->on_event(s->dyn, CS_DYN_EV_DOOR_OPEN, &s->in);
         s->ops->on_event(s->dyn, CS_DYN_EV_PACK_EJECT, &s->in);
     }
@@ -820,18 +831,40 @@ static int stage_board(cs_sim *s, double t, int *canopy)
  * flies (the 6-DOF airframe's own, else from the change of the held attitude over the step)
  * and the surfaces (the airframe's, else the elevator that trims C_m at the current angle
  * of attack, ailerons neutral). */
-static void handover_state(cs_sim *s, const double q_prev[4], const double wd[3], double rho)
+static void handover_save(cs_sim *s, const double q_prev[4], const double wd[3], double rho)
+{
+    if (s->uav.loc) {
+        memcpy(s->ho.w, s->uav.af.w, sizeof s->ho.w);
+        s->ho.de = s->uav.af.de;
+        s->ho.da = s->uav.af.da;
+        s->ho.kind = 1;
+        return;
+    }
+    if (!s->in.kinematic) return; /* tumbling freely: the dynamics have the rates */
+    memcpy(s->ho.q_prev, q_prev, sizeof s->ho.q_prev);
+    memcpy(s->ho.q, s->in.quat, sizeof s->ho.q);
+    memcpy(s->ho.vel, s->st.vel, sizeof s->ho.vel);
+    memcpy(s->ho.wd, wd, sizeof s->ho.wd);
+    s->ho.rho = rho;
+    s->ho.kind = 2;
+}
+
+/* handover_state of the saved step into s->in (before the pack ejection event). */
+static void handover_state(cs_sim *s)
 {
     const cs_model *m = s->m;
     cs_dyn_input *in = &s->in;
-    if (s->uav.loc) {
-        memcpy(in->omega_body, s->uav.af.w, sizeof in->omega_body);
-        in->de = s->uav.af.de;
-        in->da = s->uav.af.da;
+    int kind = s->ho.kind;
+    s->ho.kind = 0;
+    if (kind == 1) {
+        memcpy(in->omega_body, s->ho.w, sizeof in->omega_body);
+        in->de = s->ho.de;
+        in->da = s->ho.da;
         return;
     }
-    if (!in->kinematic) return; /* tumbling freely: the dynamics have the rates */
-    const double *a = q_prev, *b = in->quat;
+    if (kind != 2) return;
+    const double *a = s->ho.q_prev, *b = s->ho.q, *wd = s->ho.wd;
+    double rho = s->ho.rho;
     /* dq = conj(a) b; omega_body = 2 vec(dq) / dt */
     double dq[4] = {a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3],
                     a[0] * b[1] - a[1] * b[0] - a[2] * b[3] + a[3] * b[2],
@@ -841,9 +874,9 @@ static void handover_state(cs_sim *s, const double q_prev[4], const double wd[3]
     for (int i = 0; i < 3; i++) in->omega_body[i] = na > 0.5 ? 2 * sg * dq[i + 1] / s->dt : 0;
     cs_airframe af;
     memset(&af, 0, sizeof af);
-    memcpy(af.q, in->quat, sizeof af.q);
+    memcpy(af.q, b, sizeof af.q);
     double F[3];
-    cs_airframe_force(m, &af, s->st.vel, wd, rho, 0, F);
+    cs_airframe_force(m, &af, s->ho.vel, wd, rho, 0, F);
     double de = -(m->airframe_cm0 + m->airframe_cm_alpha * sin(af.alpha)) / m->airframe_cm_de;
     in->de = de > 0.52 ? 0.52 : de < -0.52 ? -0.52 : de;
     in->da = 0;
@@ -876,7 +909,7 @@ static void stage_vehicle(cs_sim *s, double t, int canopy)
     double rho = env_density(&s->env.e, s->st.pos[2]);
     in->kinematic = cs_uav_update(m, &s->uav, t, dt, s->st.pos, s->st.vel, wd, rho, in->uav_force,
                                   in->quat);
-    handover_state(s, q_prev, wd, rho);
+    handover_save(s, q_prev, wd, rho);
     if (s->uav.failed && !was_failed) {
         add_event(s, CS_EV_FAILURE, t, "%s failure at %.1f m, %.1f m/s",
                   cs_enum_name(CS_P_scenario_failure, m->scenario_failure), s->st.pos[2],
@@ -904,8 +937,9 @@ static int stage_integrate(cs_sim *s)
     return s->status;
 }
 
-/* Full inflation and the peaks under canopy (after the step). */
-static void stage_results(cs_sim *s)
+/* Full inflation and the peaks under canopy (after the step; prev_vz: the vertical speed
+ * before it). */
+static void stage_results(cs_sim *s, double prev_vz)
 {
     const cs_model *m = s->m;
     const cs_dyn_sample *d = &s->st;
@@ -945,11 +979,14 @@ static void stage_results(cs_sim *s)
         r->vz_n = r->vz_i = 0; /* the steady descent starts at full inflation */
     }
     /* vertical speed over the last 0.5 s after full inflation, for the steady descent */
-    if (s->step % r->vz_every == 0) {
-        r->vz_hist[r->vz_i] = -d->vel[2];
-        r->vz_i = (r->vz_i + 1) % r->vz_len;
-        if (r->vz_n < r->vz_len) r->vz_n++;
-    }
+    /* every base instant a long step spans, the vertical speed interpolated along it */
+    for (long k = s->step - s->ticks + 1; k <= s->step; k++)
+        if (k % r->vz_every == 0) {
+            double f = (double)(k - (s->step - s->ticks)) / s->ticks;
+            r->vz_hist[r->vz_i] = -(s->ticks == 1 ? d->vel[2] : prev_vz + f * (d->vel[2] - prev_vz));
+            r->vz_i = (r->vz_i + 1) % r->vz_len;
+            if (r->vz_n < r->vz_len) r->vz_n++;
+        }
 }
 
 /* flight_state ground: the board, then the handling model (handling.h) moves the vehicle.
@@ -1019,11 +1056,39 @@ static void stage_touchdown(cs_sim *s, double t, const double prev_pos[3], const
  * PIL (SIL is held to PIL's decisions, tests/scenarios, and the AVR converts its ADC pins on
  * its own clock) and options.fixed_step. The convergence of this against fixed 1 ms steps is
  * tests/dynamics/dyn_cruise_step. */
+/* Base steps of a long step in the steady descent (descent_ticks). */
+#define CS_DESCENT_TICKS 10
+
+/* The steady descent of the lumped model with the timer trigger (no firmware in the loop,
+ * nothing left to decide): fully inflated (after the full_inflation event), in air without
+ * turbulence or a (1-cos) gust, the system and the airframe turning slower than 1 and
+ * 2 rad/s, takes steps of CS_DESCENT_TICKS sim.step_s on that grid of base steps; a logged
+ * row or the end inside the long step, or anything else, one base step. The convergence
+ * against fixed 1 ms steps is tests/dynamics/dyn_descent_step. */
+static int descent_ticks(const cs_sim *s, double t)
+{
+    const cs_model *m = s->m;
+    const int N = CS_DESCENT_TICKS;
+    if (s->phase != CS_PH_DESCENT || s->step % N || strcmp(s->ops->name, "lumped") ||
+        s->trig != &s->timer || m->wind_turbulence != CS_TURB_NONE)
+        return 1;
+    double tn = t + N * s->dt; /* the long step's end */
+    if (m->wind_gust_mps > 0 && tn >= m->wind_gust_start_s - 1e-9 &&
+        t <= m->wind_gust_start_s + m->wind_gust_duration_s + 1e-9)
+        return 1;
+    if (dot3(s->st.body_omega, s->st.body_omega) > 1.0 ||
+        dot3(s->st.omega_body, s->st.omega_body) > 4.0)
+        return 1;
+    if (tn >= s->t_end - 1e-9 || t + (N - 1) * s->dt >= s->next_log - 1e-9) return 1;
+    return N;
+}
+
 static int step_ticks(const cs_sim *s, double t)
 {
     const cs_model *m = s->m;
-    if (s->o.fixed_step || s->o.start_under_canopy || s->step % 2 ||
-        (s->phase != CS_PH_CRUISE && s->phase != CS_PH_FAILURE))
+    if (s->o.fixed_step || s->o.start_under_canopy) return 1;
+    if (s->phase == CS_PH_DESCENT) return descent_ticks(s, t);
+    if (s->step % 2 || (s->phase != CS_PH_CRUISE && s->phase != CS_PH_FAILURE))
         return 1;
     int fs = m->scenario_flight_state;
     if (fs == CS_FS_LOITER || fs == CS_FS_MISSION || strcmp(s->ops->name, "lumped")) return 1;
@@ -1071,7 +1136,7 @@ int cs_sim_step(cs_sim *s)
     memcpy(prev_pos, s->st.pos, sizeof prev_pos);
     memcpy(prev_vel, s->st.vel, sizeof prev_vel);
     if (stage_integrate(s)) return -1;
-    if (canopy) stage_results(s);
+    if (canopy) stage_results(s, prev_vel[2]);
     if (s->o.keep_log) hold_update(s);
     if (s->o.stop_at_touchdown && s->st.pos[2] <= 0 && prev_pos[2] > 0) {
         stage_touchdown(s, t, prev_pos, prev_vel);
