@@ -121,6 +121,7 @@ static void test_scenario_judge(void **st)
     cs_scen_result x;
     memset(&x, 0, sizeof x);
     x.ran = x.status_ok = x.landed = 1;
+    x.servo_open_s = NAN; /* as cs_scen_run_row leaves it: no servo-open command */
     snprintf(x.trigger, sizeof x.trigger, "none");
     x.impact_energy_J = 389;
     x.descent_mps = 14;
@@ -169,6 +170,13 @@ static void test_scenario_judge(void **st)
     assert_non_null(strstr(why, "false deployment by sink"));
     x.deployed = 0;
     assert_int_equal(cs_scen_judge(&t, &q, &x, why, sizeof why), CS_SCEN_PASS);
+    /* a servo-open command or a relay cut without a door opening is a false release too */
+    x.servo_open_s = 21.5;
+    assert_int_equal(cs_scen_judge(&t, &q, &x, why, sizeof why), CS_SCEN_FAIL);
+    x.servo_open_s = NAN;
+    x.relay = 1;
+    assert_int_equal(cs_scen_judge(&t, &q, &x, why, sizeof why), CS_SCEN_FAIL);
+    x.relay = 0;
     /* below the envelope: outside whatever happened */
     cs_scen_row lo = row(CS_SCEN_EXPECT_OUTSIDE, CS_SCEN_CALM, 0);
     assert_int_equal(cs_scen_judge(&t, &lo, &x, why, sizeof why), CS_SCEN_OUTSIDE);
