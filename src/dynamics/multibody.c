@@ -1961,3 +1961,9 @@ void cs_mb_effort_steps(const void *d, long *full, long *quiet)
     *full = M->steps_full;
     *quiet = M->steps_quiet;
 }
+
+int cs_mb_quiet(const void *d)
+{
+    const mb *M = d;
+    return M->quiet && !M->pinned && M->m->multibody_solver == CS_SOLVER_EXACT;
+}

@@ -12,6 +12,7 @@
 #include "outdir.h"
 #include "pack.h"
 #include "inflation.h"
+#include "multibody.h"
 #include "seed.h"
 #include "summary.h"
 #include "turbulence.h"
@@ -860,8 +861,9 @@ static int stage_integrate(cs_sim *s)
     return s->status;
 }
 
-/* Full inflation and the peaks under canopy (after the step). */
-static void stage_results(cs_sim *s)
+/* Full inflation and the peaks under canopy (after the step; prev_vz: the vertical speed
+ * before it). */
+static void stage_results(cs_sim *s, double prev_vz)
 {
     const cs_model *m = s->m;
     const cs_dyn_sample *d = &s->st;
@@ -901,11 +903,14 @@ static void stage_results(cs_sim *s)
         r->vz_n = r->vz_i = 0; /* the steady descent starts at full inflation */
     }
     /* vertical speed over the last 0.5 s after full inflation, for the steady descent */
-    if (s->step % r->vz_every == 0) {
-        r->vz_hist[r->vz_i] = -d->vel[2];
-        r->vz_i = (r->vz_i + 1) % r->vz_len;
-        if (r->vz_n < r->vz_len) r->vz_n++;
-    }
+    /* every base instant a long step spans, the vertical speed interpolated along it */
+    for (long k = s->step - s->ticks + 1; k <= s->step; k++)
+        if (k % r->vz_every == 0) {
+            double f = (double)(k - (s->step - s->ticks)) / s->ticks;
+            r->vz_hist[r->vz_i] = -(s->ticks == 1 ? d->vel[2] : prev_vz + f * (d->vel[2] - prev_vz));
+            r->vz_i = (r->vz_i + 1) % r->vz_len;
+            if (r->vz_n < r->vz_len) r->vz_n++;
+        }
 }
 
 /* Touchdown within the step (interpolated from the step's start t, prev_pos, prev_vel). */
@@ -943,11 +948,38 @@ static void stage_touchdown(cs_sim *s, double t, const double prev_pos[3], const
  * PIL (SIL is held to PIL's decisions, tests/scenarios, and the AVR converts its ADC pins on
  * its own clock) and options.fixed_step. The convergence of this against fixed 1 ms steps is
  * tests/dynamics/dyn_cruise_step. */
+/* The multibody model's steady descent with the exact solver and the timer trigger (no
+ * firmware in the loop), in air without turbulence or a (1-cos) gust, while its solver
+ * effort is quiet (cs_mb_quiet: the low-passed line-tension change and the payload's swing
+ * below multibody.quiet_rate and quiet_swing_mps for quiet_hold_s at full inflation; never
+ * in payout, snatch or inflation): steps of multibody.quiet_step_ticks sim.step_s (a divisor
+ * of 10, the avionics' battery stride) on that grid of base steps; a logged row or the end
+ * inside the long step, one base step. The line rows are implicit (ERP/CFM of the step), so
+ * the long step is stable; its convergence against fixed 1 ms steps is
+ * tests/multibody/test_mb_effort (descent_step). */
+static int mb_descent_ticks(const cs_sim *s, double t)
+{
+    const cs_model *m = s->m;
+    int N = m->multibody_quiet_step_ticks;
+    while (N > 1 && 10 % N) N--;
+    if (N < 2 || s->phase != CS_PH_DESCENT || s->step % N || s->trig != &s->timer ||
+        m->wind_turbulence != CS_TURB_NONE || !cs_mb_quiet(s->dyn))
+        return 1;
+    double tn = t + N * s->dt; /* the long step's end */
+    if (m->wind_gust_mps > 0 && tn >= m->wind_gust_start_s - 1e-9 &&
+        t <= m->wind_gust_start_s + m->wind_gust_duration_s + 1e-9)
+        return 1;
+    if (tn >= s->t_end - 1e-9 || t + (N - 1) * s->dt >= s->next_log - 1e-9) return 1;
+    return N;
+}
+
 static int step_ticks(const cs_sim *s, double t)
 {
     const cs_model *m = s->m;
-    if (s->o.fixed_step || s->o.start_under_canopy || s->step % 2 ||
-        (s->phase != CS_PH_CRUISE && s->phase != CS_PH_FAILURE))
+    if (s->o.fixed_step || s->o.start_under_canopy) return 1;
+    if (s->phase == CS_PH_DESCENT && !strcmp(s->ops->name, "multibody"))
+        return mb_descent_ticks(s, t);
+    if (s->step % 2 || (s->phase != CS_PH_CRUISE && s->phase != CS_PH_FAILURE))
         return 1;
     int fs = m->scenario_flight_state;
     if (fs == CS_FS_LOITER || fs == CS_FS_MISSION || strcmp(s->ops->name, "lumped")) return 1;
@@ -994,7 +1026,7 @@ int cs_sim_step(cs_sim *s)
     memcpy(prev_pos, s->st.pos, sizeof prev_pos);
     memcpy(prev_vel, s->st.vel, sizeof prev_vel);
     if (stage_integrate(s)) return -1;
-    if (canopy) stage_results(s);
+    if (canopy) stage_results(s, prev_vel[2]);
     if (s->o.keep_log) hold_update(s);
     if (s->o.stop_at_touchdown && s->st.pos[2] <= 0 && prev_pos[2] > 0) {
         stage_touchdown(s, t, prev_pos, prev_vel);
