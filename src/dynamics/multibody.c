@@ -130,6 +130,8 @@ typedef struct {
     int quiet;                              /* 1: reduced solver effort (tensions steady) */
     int settle;                             /* steps left without measuring (after a change) */
     double quiet_s;                         /* how long the tensions have been steady [s] */
+    int calm;      /* 1: the tensions alone steady (the long-step gate, cs_mb_steady) */
+    double calm_s; /* how long they have been [s] */
     double activity;                        /* low-passed largest tension change [N/step] */
     long steps_full, steps_quiet;           /* sim steps under canopy at each effort */
     double peak_line_tension[MB_MAX_LINES];
@@ -1568,6 +1570,17 @@ static void solver_effort(mb *M, const cs_dyn_input *in, double dt)
     M->activity += dt / (dt + 0.02) * (worst - M->activity);
     worst = M->activity;
     /* a swing barely changes the tensions: the payload's speed relative to the canopy */
+    /* the long steps' gate (cs_mb_steady): the same tension gate and hysteresis without the
+     * swing (a swing of a few seconds' period is resolved by 10 ms steps; the swing gate keeps
+     * the quiet effort's single substep off a swinging pendulum) */
+    if (M->calm) {
+        M->calm = worst < 4 * lim;
+        M->calm_s = 0;
+    } else {
+        int c = lim > 0 && in->inflation >= 1 && worst < lim;
+        M->calm_s = c ? M->calm_s + dt : 0;
+        M->calm = M->calm_s >= m->multibody_quiet_hold_s;
+    }
     const dReal *vp = dBodyGetLinearVel(M->payload), *vc = dBodyGetLinearVel(M->canopy);
     double dv[3] = {vp[0] - vc[0], vp[1] - vc[1], vp[2] - vc[2]}, sw = sqrt(dot3(dv, dv));
     double sw_lim = m->multibody_quiet_swing_mps;
@@ -1962,8 +1975,8 @@ void cs_mb_effort_steps(const void *d, long *full, long *quiet)
     *quiet = M->steps_quiet;
 }
 
-int cs_mb_quiet(const void *d)
+int cs_mb_steady(const void *d)
 {
     const mb *M = d;
-    return M->quiet && !M->pinned && M->m->multibody_solver == CS_SOLVER_EXACT;
+    return M->calm && !M->pinned && M->m->multibody_solver == CS_SOLVER_EXACT;
 }

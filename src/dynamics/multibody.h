@@ -38,9 +38,10 @@ double cs_mb_confluence_mass(const void *d);
 double cs_mb_segment_tension(const void *d, int line, int seg);
 /* Sim steps under canopy taken at full and at quiet solver effort (multibody.quiet_*). */
 void cs_mb_effort_steps(const void *d, long *full, long *quiet);
-/* 1 while the solver effort is quiet (the tensions and the swing steady, full inflation)
- * with the exact solver and a free canopy: the sim may take long steps (sim.c step_ticks). */
-int cs_mb_quiet(const void *d);
+/* 1 while the line tensions are steady at full inflation (the solver effort's tension gate:
+ * multibody.quiet_rate for quiet_hold_s, its hysteresis; not its swing gate) with the exact
+ * solver and a free canopy: the sim may take long steps (sim.c step_ticks). */
+int cs_mb_steady(const void *d);
 /* Validation: fix the canopy body to the world (a pendulum pivot). */
 void cs_mb_pin_canopy(void *d);
 /* Test hook: on = 1 steps the canopy and the payload with dWorldQuickStep instead of the

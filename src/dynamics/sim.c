@@ -949,12 +949,12 @@ static void stage_touchdown(cs_sim *s, double t, const double prev_pos[3], const
  * its own clock) and options.fixed_step. The convergence of this against fixed 1 ms steps is
  * tests/dynamics/dyn_cruise_step. */
 /* The multibody model's steady descent with the exact solver and the timer trigger (no
- * firmware in the loop), in air without turbulence or a (1-cos) gust, while its solver
- * effort is quiet (cs_mb_quiet: the low-passed line-tension change and the payload's swing
- * below multibody.quiet_rate and quiet_swing_mps for quiet_hold_s at full inflation; never
- * in payout, snatch or inflation): steps of multibody.quiet_step_ticks sim.step_s (a divisor
- * of 10, the avionics' battery stride) on that grid of base steps; a logged row or the end
- * inside the long step, one base step. The line rows are implicit (ERP/CFM of the step), so
+ * firmware in the loop), in air without turbulence or a (1-cos) gust, while its line
+ * tensions are steady (cs_mb_steady: the low-passed largest line-tension change below
+ * multibody.quiet_rate for quiet_hold_s at full inflation; never in payout, snatch or
+ * inflation; the solver effort, quiet or full, keeps its own gates): steps of
+ * multibody.quiet_step_ticks sim.step_s (a divisor of 10, the avionics' battery stride) on
+ * that grid of base steps; a logged row or the end inside the long step, one base step. The line rows are implicit (ERP/CFM of the step), so
  * the long step is stable; its convergence against fixed 1 ms steps is
  * tests/multibody/test_mb_effort (descent_step). */
 static int mb_descent_ticks(const cs_sim *s, double t)
@@ -963,7 +963,7 @@ static int mb_descent_ticks(const cs_sim *s, double t)
     int N = m->multibody_quiet_step_ticks;
     while (N > 1 && 10 % N) N--;
     if (N < 2 || s->phase != CS_PH_DESCENT || s->step % N || s->trig != &s->timer ||
-        m->wind_turbulence != CS_TURB_NONE || !cs_mb_quiet(s->dyn))
+        m->wind_turbulence != CS_TURB_NONE || !cs_mb_steady(s->dyn))
         return 1;
     double tn = t + N * s->dt; /* the long step's end */
     if (m->wind_gust_mps > 0 && tn >= m->wind_gust_start_s - 1e-9 &&

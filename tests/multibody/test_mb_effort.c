@@ -77,9 +77,9 @@ static void test_force_log(void **st)
     if (fabs(a / b - 1) > 0.05) fail_msg("F_added %g vs %g N", a, b);
 }
 
-/* Long steps in the quiet steady descent (multibody.quiet_step_ticks, sim.c
- * mb_descent_ticks): under canopy from a door opening at 1.5 s at 150 m in calm air, steps
- * of 10 sim.step_s while the solver effort is quiet against 1 ms steps throughout (the same
+/* Long steps in the steady descent (multibody.quiet_step_ticks, sim.c mb_descent_ticks):
+ * under canopy from a door opening at 1.5 s at 150 m in calm air, steps of 10 sim.step_s
+ * while the line tensions are steady (cs_mb_steady) against 1 ms steps throughout (the same
  * adaptive effort, quiet_step_ticks = 1), at 4 and 8 segments: steady descent within 0.5 %,
  * snatch peak within 2 %, landing point within 0.5 m, time to ground within 0.5 %; and the
  * long steps are taken (fewer than 40 % of the 1 ms run's steps). A long step whose
@@ -128,7 +128,7 @@ static void test_descent_step(void **st)
         double dp = b.snatch_force_N / a.snatch_force_N - 1;
         double dt = b.time_to_ground_s / a.time_to_ground_s - 1;
         double dl = hypot(lb[0] - la[0], lb[1] - la[1]);
-        printf("16 x %d, 10 ms quiet steps / 1 ms: steady descent %.6f / %.6f m/s (%+.4f %%, "
+        printf("16 x %d, 10 ms steady steps / 1 ms: steady descent %.6f / %.6f m/s (%+.4f %%, "
                "tolerance 0.5 %%), snatch %.2f / %.2f N (%+.3f %%, 2 %%), time to ground %.4f / "
                "%.4f s (%+.4f %%, 0.5 %%), landing point %.4f m apart (0.5 m), steps %ld / %ld\n",
                segs, b.steady_descent_mps, a.steady_descent_mps, 100 * dd,
