@@ -1975,8 +1975,18 @@ void cs_mb_effort_steps(const void *d, long *full, long *quiet)
     *quiet = M->steps_quiet;
 }
 
-int cs_mb_steady(const void *d)
+double cs_mb_steady_step(const void *d)
 {
     const mb *M = d;
-    return M->calm && !M->pinned && M->m->multibody_solver == CS_SOLVER_EXACT;
+    if (!M->calm || M->pinned || M->m->multibody_solver != CS_SOLVER_EXACT) return 0;
+    /* the line rows are implicit along each element (ERP/CFM of the step: stable at any h),
+     * but their directions are the step's start: a node's transverse (string) mode,
+     * omega = 2 sqrt(T / (m_node l0)) at the largest line tension T, is integrated
+     * explicitly, stable below omega h = 2; long steps keep omega h <= 1.8 (16 x 8: 10 ms at
+     * omega h ~ 1.5; 16 x 16: 5 ms, 10 ms is unstable, tests/multibody/test_mb_effort) */
+    double T = 0;
+    for (int i = 0; i < M->n_lines; i++)
+        if (M->line_tension[i] > T) T = M->line_tension[i];
+    if (T <= 0) return 0;
+    return 1.8 / (2 * sqrt(T / (M->m_node * M->el[1].l0)));
 }

@@ -38,10 +38,11 @@ double cs_mb_confluence_mass(const void *d);
 double cs_mb_segment_tension(const void *d, int line, int seg);
 /* Sim steps under canopy taken at full and at quiet solver effort (multibody.quiet_*). */
 void cs_mb_effort_steps(const void *d, long *full, long *quiet);
-/* 1 while the line tensions are steady at full inflation (the solver effort's tension gate:
+/* While the line tensions are steady at full inflation (the solver effort's tension gate:
  * multibody.quiet_rate for quiet_hold_s, its hysteresis; not its swing gate) with the exact
- * solver and a free canopy: the sim may take long steps (sim.c step_ticks). */
-int cs_mb_steady(const void *d);
+ * solver and a free canopy, the longest step the line system takes stably [s] (its nodes'
+ * transverse mode); else 0. The sim takes long steps up to it (sim.c step_ticks). */
+double cs_mb_steady_step(const void *d);
 /* Validation: fix the canopy body to the world (a pendulum pivot). */
 void cs_mb_pin_canopy(void *d);
 /* Test hook: on = 1 steps the canopy and the payload with dWorldQuickStep instead of the

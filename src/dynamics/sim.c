@@ -950,21 +950,22 @@ static void stage_touchdown(cs_sim *s, double t, const double prev_pos[3], const
  * tests/dynamics/dyn_cruise_step. */
 /* The multibody model's steady descent with the exact solver and the timer trigger (no
  * firmware in the loop), in air without turbulence or a (1-cos) gust, while its line
- * tensions are steady (cs_mb_steady: the low-passed largest line-tension change below
+ * tensions are steady (cs_mb_steady_step: the low-passed largest line-tension change below
  * multibody.quiet_rate for quiet_hold_s at full inflation; never in payout, snatch or
- * inflation; the solver effort, quiet or full, keeps its own gates): steps of
- * multibody.quiet_step_ticks sim.step_s (a divisor of 10, the avionics' battery stride) on
- * that grid of base steps; a logged row or the end inside the long step, one base step. The line rows are implicit (ERP/CFM of the step), so
- * the long step is stable; its convergence against fixed 1 ms steps is
+ * inflation; the solver effort, quiet or full, keeps its own gates): steps of up to
+ * multibody.quiet_step_ticks sim.step_s, a divisor of 10 (the avionics' battery stride) no
+ * longer than the line system's stable step, on that grid of base steps; a logged row or the
+ * end inside the long step, one base step. The convergence against fixed 1 ms steps is
  * tests/multibody/test_mb_effort (descent_step). */
 static int mb_descent_ticks(const cs_sim *s, double t)
 {
     const cs_model *m = s->m;
-    int N = m->multibody_quiet_step_ticks;
-    while (N > 1 && 10 % N) N--;
-    if (N < 2 || s->phase != CS_PH_DESCENT || s->step % N || s->trig != &s->timer ||
-        m->wind_turbulence != CS_TURB_NONE || !cs_mb_steady(s->dyn))
+    if (s->phase != CS_PH_DESCENT || s->trig != &s->timer || m->wind_turbulence != CS_TURB_NONE)
         return 1;
+    double h = cs_mb_steady_step(s->dyn);
+    int N = m->multibody_quiet_step_ticks;
+    while (N > 1 && (10 % N || N * s->dt > h)) N--;
+    if (N < 2 || s->step % N) return 1;
     double tn = t + N * s->dt; /* the long step's end */
     if (m->wind_gust_mps > 0 && tn >= m->wind_gust_start_s - 1e-9 &&
         t <= m->wind_gust_start_s + m->wind_gust_duration_s + 1e-9)
