@@ -13,6 +13,7 @@
 #include "outdir.h"
 #include "pack.h"
 #include "inflation.h"
+#include "multibody.h"
 #include "seed.h"
 #include "summary.h"
 #include "turbulence.h"
@@ -1083,11 +1084,38 @@ static int descent_ticks(const cs_sim *s, double t)
     return N;
 }
 
+/* The multibody model's steady descent with the exact solver and the timer trigger (no
+ * firmware in the loop), in air without turbulence or a (1-cos) gust, while its line
+ * tensions are steady (cs_mb_steady_step: the low-passed largest line-tension change below
+ * multibody.quiet_rate for quiet_hold_s at full inflation; never in payout, snatch or
+ * inflation; the solver effort, quiet or full, keeps its own gates): steps of up to
+ * multibody.quiet_step_ticks sim.step_s, a divisor of 10 (the avionics' battery stride) no
+ * longer than the line system's stable step, on that grid of base steps; a logged row or the
+ * end inside the long step, one base step. The convergence against fixed 1 ms steps is
+ * tests/multibody/test_mb_effort (descent_step). */
+static int mb_descent_ticks(const cs_sim *s, double t)
+{
+    const cs_model *m = s->m;
+    if (s->phase != CS_PH_DESCENT || s->trig != &s->timer || m->wind_turbulence != CS_TURB_NONE)
+        return 1;
+    double h = cs_mb_steady_step(s->dyn);
+    int N = m->multibody_quiet_step_ticks;
+    while (N > 1 && (10 % N || N * s->dt > h)) N--;
+    if (N < 2 || s->step % N) return 1;
+    double tn = t + N * s->dt; /* the long step's end */
+    if (m->wind_gust_mps > 0 && tn >= m->wind_gust_start_s - 1e-9 &&
+        t <= m->wind_gust_start_s + m->wind_gust_duration_s + 1e-9)
+        return 1;
+    if (tn >= s->t_end - 1e-9 || t + (N - 1) * s->dt >= s->next_log - 1e-9) return 1;
+    return N;
+}
+
 static int step_ticks(const cs_sim *s, double t)
 {
     const cs_model *m = s->m;
     if (s->o.fixed_step || s->o.start_under_canopy) return 1;
-    if (s->phase == CS_PH_DESCENT) return descent_ticks(s, t);
+    if (s->phase == CS_PH_DESCENT)
+        return strcmp(s->ops->name, "multibody") ? descent_ticks(s, t) : mb_descent_ticks(s, t);
     if (s->step % 2 || (s->phase != CS_PH_CRUISE && s->phase != CS_PH_FAILURE))
         return 1;
     int fs = m->scenario_flight_state;
