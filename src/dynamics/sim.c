@@ -1007,18 +1007,21 @@ static int descent_ticks(const cs_sim *s, double t)
     return N;
 }
 
+/* Base steps of a long cruise step with the firmware in the loop (SIL and PIL alike). */
+#define CS_FW_CRUISE_TICKS 5
+
 static int step_ticks(const cs_sim *s, double t)
 {
     const cs_model *m = s->m;
     if (s->o.fixed_step || s->o.start_under_canopy) return 1;
     if (s->phase == CS_PH_DESCENT) return descent_ticks(s, t);
-    if (s->step % 2 || (s->phase != CS_PH_CRUISE && s->phase != CS_PH_FAILURE))
+    /* the firmware (SIL or PIL, the same steps: the pins are set once a step from the
+     * same sensor values in both, held over it, and the firmware is run to its end) */
+    int fw = s->trig != &s->timer, N = fw ? CS_FW_CRUISE_TICKS : 2;
+    if (s->step % N || (s->phase != CS_PH_CRUISE && s->phase != CS_PH_FAILURE))
         return 1;
     int fs = m->scenario_flight_state;
     if (fs == CS_FS_LOITER || fs == CS_FS_MISSION || strcmp(s->ops->name, "lumped")) return 1;
-    /* no firmware in the loop: SIL must step as PIL does (the AVR converts its ADC pins on
-     * its own clock, and the two are held to the same decisions, tests/scenarios) */
-    if (s->trig != &s->timer) return 1;
     const cs_uav *u = &s->uav;
     /* the powered cruise, or the autopilot's glide after a motor or battery failure, until
      * the board decides; never a tumble or a departure (6-DOF airframe) */
@@ -1029,17 +1032,24 @@ static int step_ticks(const cs_sim *s, double t)
     if (s->act.detected || s->act.relay || !isnan(s->servo_open_t) ||
         fabs(s->act.servo_us - m->parachute_servo_closed_us) > 1e-9)
         return 1;
-    double t2 = t + 2 * s->dt; /* the long step's end; it skips the base instant t + dt */
+    double t2 = t + N * s->dt; /* the long step's end; it skips the base instants between */
     if (!u->failed && m->scenario_failure != CS_FAIL_NONE &&
         t2 >= m->scenario_failure_time_s - 1e-9)
         return 1;
-    if (s->trig == &s->timer && t2 >= s->timer_ctx.fire_s - 1e-9) return 1;
+    if (fw) {
+        /* with the firmware only the powered cruise before the failure (from the failure on
+         * base steps to the end: the firmware's triggers), and never across a board reset */
+        if (u->failed || u->gps_valid != 1) return 1;
+        if (m->scenario_fw_reset_s > 0 && t2 >= m->scenario_fw_reset_s - 1e-9) return 1;
+    } else if (t2 >= s->timer_ctx.fire_s - 1e-9) {
+        return 1;
+    }
     if (m->wind_gust_mps > 0 && t2 >= m->wind_gust_start_s - 1e-9 &&
         t <= m->wind_gust_start_s + m->wind_gust_duration_s + 1e-9)
         return 1;
-    /* a logged row on the skipped instant keeps its time: one base step to it */
-    if (t2 >= s->t_end - 1e-9 || t + s->dt >= s->next_log - 1e-9) return 1;
-    return 2;
+    /* a logged row on a skipped instant keeps its time: base steps to it */
+    if (t2 >= s->t_end - 1e-9 || t + (N - 1) * s->dt >= s->next_log - 1e-9) return 1;
+    return N;
 }
 
 int cs_sim_step(cs_sim *s)

@@ -3,14 +3,17 @@
  * fixed 1 ms steps (cs_sim_options.fixed_step), whole lumped missions of the default Slybird:
  * with the timer trigger, landing speed, impact energy, deploy altitude, drift and time to
  * ground within 0.5 %, the door-open time identical, and the long steps really taken (fewer
- * than 80 % of the fixed run's steps); with SIL firmware no long steps (the same run). */
+ * than 80 % of the fixed run's steps). With SIL firmware (5 sim.step_s in the powered cruise
+ * before the failure, the pins held over the step, the firmware run to its end; PIL takes the
+ * same steps): the trigger's decision and the door-open time within 20 ms (one firmware loop),
+ * landing speed within 0.5 %, landing point within 1 m, and fewer than 80 % of the steps. */
 #include "dyn_util.h"
 #include "fwlink_trigger.h"
 
 typedef struct {
     cs_summary sum;
     long steps;
-    double door_t;
+    double door_t, det_t, td[3];
 } outcome;
 
 static void count(void *ctx, const cs_sim *s)
@@ -38,7 +41,10 @@ static void run(const cs_model *m, const char *fw, int fixed, outcome *out)
     assert_int_equal(cs_sim_run(s), 0);
     cs_summary_init(&out->sum);
     cs_sim_fill_summary(s, &out->sum);
-    out->door_t = cs_sim_get_results(s)->ev_t[CS_EV_DOOR_OPEN];
+    const cs_sim_results *r = cs_sim_get_results(s);
+    out->door_t = r->ev_t[CS_EV_DOOR_OPEN];
+    out->det_t = r->ev_t[CS_EV_DETECTION];
+    memcpy(out->td, r->td_pos, sizeof out->td);
     cs_sim_destroy(s);
     if (fw) cs_fw_trigger_destroy(&trig);
 }
@@ -48,13 +54,23 @@ static void compare(const cs_model *m, const char *fw, double door_tol_s)
     outcome a, b;
     run(m, fw, 1, &a);
     run(m, fw, 0, &b);
-    if (fw) { /* firmware in the loop: fixed steps, the same run */
-        assert_int_equal(a.steps, b.steps);
-        assert_memory_equal(&a.sum.landing_speed_mps, &b.sum.landing_speed_mps, sizeof(double));
-        assert_memory_equal(&a.door_t, &b.door_t, sizeof(double));
+    const cs_summary *x = &a.sum, *y = &b.sum;
+    if (fw) {
+        double dx = a.td[0] - b.td[0], dy = a.td[1] - b.td[1];
+        printf("%s: steps %ld / %ld; landing %.6f / %.6f m/s, point moved %.3f m, decision "
+               "%.4f / %.4f s, door %.4f / %.4f s\n",
+               fw, a.steps, b.steps, x->landing_speed_mps, y->landing_speed_mps,
+               sqrt(dx * dx + dy * dy), a.det_t, b.det_t, a.door_t, b.door_t);
+        assert_true(x->landed && y->landed);
+        assert_int_equal(x->deployed, y->deployed);
+        assert_true(b.steps < 0.8 * a.steps);
+        assert_true(rel(x->landing_speed_mps, y->landing_speed_mps) < 0.005);
+        assert_true(sqrt(dx * dx + dy * dy) < 1.0);
+        if (!x->deployed) return;
+        assert_true(fabs(a.det_t - b.det_t) <= door_tol_s + 1e-9);
+        assert_true(fabs(a.door_t - b.door_t) <= door_tol_s + 1e-9);
         return;
     }
-    const cs_summary *x = &a.sum, *y = &b.sum;
     printf("%s: steps %ld / %ld; landing %.6f / %.6f m/s, energy %.5f / %.5f J, deploy alt "
            "%.5f / %.5f m, drift %.5f / %.5f m, door %.4f / %.4f s\n",
            fw ? fw : "timer", a.steps, b.steps, x->landing_speed_mps, y->landing_speed_mps,
