@@ -97,23 +97,35 @@ void cs_turb_step(cs_turbulence *t, double dt, double h, double V, double out[3]
         return;
     }
     if (V < 1) V = 1;
-    cs_dryden_scales s;
-    cs_dryden_scales_at(t->w20_mps, h, &s);
-    double L[3] = {s.Lu_m, s.Lv_m, s.Lw_m};
+    if (!(t->c_ok && h == t->c_h && V == t->c_V && dt == t->c_dt)) {
+        cs_dryden_scales_at(t->w20_mps, h, &t->c_s);
+        double L[3] = {t->c_s.Lu_m, t->c_s.Lv_m, t->c_s.Lw_m};
+        double a_k = 0, tau_k = -1;
+        for (int k = 0; k < 3; k++) {
+            double tau = L[k] / V;
+            /* Lu = Lv: one exp for both (the same value) */
+            double a = tau == tau_k ? a_k : exp(-dt / tau);
+            a_k = a;
+            tau_k = tau;
+            t->c_a[k] = a;
+            t->c_r[k] = sqrt(1 - a * a);
+            t->c_q[k] = dt / tau;
+        }
+        t->c_ok = 1;
+        t->c_h = h;
+        t->c_V = V;
+        t->c_dt = dt;
+    }
+    const cs_dryden_scales s = t->c_s;
     gsl_rng *r = (gsl_rng *)t->rng;
-    double a_k = 0, tau_k = -1;
     for (int k = 0; k < 3; k++) {
-        double tau = L[k] / V;
-        /* Lu = Lv: one exp for both (the same value) */
-        double a = tau == tau_k ? a_k : exp(-dt / tau);
-        a_k = a;
-        tau_k = tau;
+        double a = t->c_a[k];
         double z1 = t->z[k][0];
         /* exact update of the first lag (Ornstein-Uhlenbeck, unit variance) */
-        t->z[k][0] = a * z1 + sqrt(1 - a * a) * gsl_ran_gaussian_ziggurat(r, 1.0);
+        t->z[k][0] = a * z1 + t->c_r[k] * gsl_ran_gaussian_ziggurat(r, 1.0);
         /* second lag driven by the first: trapezoidal, exact for the stationary variance
          * to O((dt/tau)^2) */
-        double b = dt / tau;
+        double b = t->c_q[k];
         t->z[k][1] = (t->z[k][1] * (1 - 0.5 * b) + 0.5 * b * (z1 + t->z[k][0])) / (1 + 0.5 * b);
     }
     double uvw[3];

@@ -35,6 +35,11 @@ typedef struct {
     double z[3][2]; /* unit-variance states: [u,v,w][first lag, second lag] */
     double dir[2];  /* horizontal unit vector of the u axis (east, north) */
     double out[3];  /* current gust velocity (east, north, up) [m/s] */
+    /* the last step's scales and lag factors, reused while its altitude, air speed and step
+     * repeat (the base steps of a long step: the same values, not recomputed) */
+    int c_ok;
+    double c_h, c_V, c_dt, c_a[3], c_r[3], c_q[3];
+    cs_dryden_scales c_s;
 } cs_turbulence;
 
 /* Seeded with seed (gsl_rng_mt19937); intensity CS_TURB_NONE: no turbulence; w20_mps: the
