@@ -976,9 +976,12 @@ static void stage_touchdown(cs_sim *s, double t, const double prev_pos[3], const
  * the trigger) takes steps of 2 sim.step_s on the even grid of base steps (logged rows, the
  * failure and the timer instants are kept). One base step as soon as the failure, the timer
  * or the end would fall inside the long step, once anything is decided (relay, servo), or
- * the vehicle tumbles or departs; and always for the multibody model, guided flight, SIL and
- * PIL (SIL is held to PIL's decisions, tests/scenarios, and the AVR converts its ADC pins on
- * its own clock) and options.fixed_step. The convergence of this against fixed 1 ms steps is
+ * the vehicle tumbles or departs; and always for the multibody model, guided flight and
+ * options.fixed_step. With the firmware in the loop (SIL or PIL: the same steps in both, the
+ * pins set once a step from the same sensor values, held over it, the firmware run to its
+ * end; SIL is held to PIL's decisions, tests/scenarios) CS_FW_CRUISE_TICKS base steps on that
+ * grid, never across a board reset or with the GPS lost; a decision inside a long step is
+ * read at its end. The convergence of this against fixed 1 ms steps is
  * tests/dynamics/dyn_cruise_step. */
 /* Base steps of a long step in the steady descent (descent_ticks). */
 #define CS_DESCENT_TICKS 10
@@ -1037,9 +1040,10 @@ static int step_ticks(const cs_sim *s, double t)
         t2 >= m->scenario_failure_time_s - 1e-9)
         return 1;
     if (fw) {
-        /* with the firmware only the powered cruise before the failure (from the failure on
-         * base steps to the end: the firmware's triggers), and never across a board reset */
-        if (u->failed || u->gps_valid != 1) return 1;
+        /* with the firmware as without: the powered cruise and the glide after a battery or
+         * motor failure until the board's outputs move (a decision inside the long step is
+         * read at its end, in SIL and PIL alike); never across a board reset */
+        if (u->gps_valid != 1) return 1;
         if (m->scenario_fw_reset_s > 0 && t2 >= m->scenario_fw_reset_s - 1e-9) return 1;
     } else if (t2 >= s->timer_ctx.fire_s - 1e-9) {
         return 1;

@@ -4,8 +4,9 @@
  * with the timer trigger, landing speed, impact energy, deploy altitude, drift and time to
  * ground within 0.5 %, the door-open time identical, and the long steps really taken (fewer
  * than 80 % of the fixed run's steps). With SIL firmware (5 sim.step_s in the powered cruise
- * before the failure, the pins held over the step, the firmware run to its end; PIL takes the
- * same steps): the trigger's decision and the door-open time within 20 ms (one firmware loop),
+ * and the glide until the board's outputs move, the pins held over the step, the firmware run
+ * to its end; PIL takes the same steps): the trigger's decision and the door-open time within
+ * 20 ms (one firmware loop),
  * landing speed within 0.5 %, landing point within 1 m, and fewer than 80 % of the steps. */
 #include "dyn_util.h"
 #include "fwlink_trigger.h"
