@@ -372,6 +372,14 @@ static int classify(const char *dir)
             kind = CS_OUT_OWN;
     }
     if (mfd >= 0) close(mfd);
+    if (kind == CS_OUT_FOREIGN) {
+        /* no marker: unless DIR was moved aside (and emptied) by another chutesim committing
+         * the same --out while we looked, DIR still names the directory we opened */
+        struct stat now, was;
+        if (fstat(fd, &was) != 0 || lstat(dir, &now) != 0 || now.st_ino != was.st_ino ||
+            now.st_dev != was.st_dev)
+            kind = CS_OUT_NONE; /* the caller looks again */
+    }
     close(fd);
     return kind;
 }
