@@ -20,9 +20,9 @@ rtf() { # dynamics firmware [--set ...]
 }
 echo "chutesim bench: $(nproc) cores, $(uname -m), $N repeats, medians; Slybird mission (models/slybird.ini)"
 printf "%-44s %s\n" "2-DOF real-time factor" "$(rtf 2dof none)x"
-printf "%-44s %s\n" "lumped real-time factor (goal >= 2000x)" "$(rtf lumped none)x"
-printf "%-44s %s\n" "multibody 16 lines x 4 segments (goal >= 50x)" "$(rtf multibody none --set multibody.segments=4)x"
-printf "%-44s %s\n" "multibody 16 lines x 8 segments (default)" "$(rtf multibody none --set multibody.segments=8)x"
+printf "%-44s %s\n" "lumped real-time factor, whole mission" "$(rtf lumped none)x"
+printf "%-44s %s\n" "multibody 16 x 4, whole mission" "$(rtf multibody none --set multibody.segments=4)x"
+printf "%-44s %s\n" "multibody 16 x 8 (default), whole mission" "$(rtf multibody none --set multibody.segments=8)x"
 # Under canopy (issue 17): door open at 1.5 s at 150 m in calm air, about 37 s of descent
 # (96 % of the simulated time is under canopy, so the run's factor is the under-canopy one).
 UC="--set scenario.altitude_m=150 --set scenario.failure_time_s=1 --set scenario.deploy_time_s=1.5"
