@@ -1060,6 +1060,18 @@ static void stage_touchdown(cs_sim *s, double t, const double prev_pos[3], const
  * grid, never across a board reset or with the GPS lost; a decision inside a long step is
  * read at its end. The convergence of this against fixed 1 ms steps is
  * tests/dynamics/dyn_cruise_step. */
+/* A long step of N base steps from t may be taken only if no (1-cos) gust overlaps it and
+ * neither the end nor a logged row falls inside it (logged rows keep their times). */
+static int span_clear(const cs_sim *s, double t, int N)
+{
+    const cs_model *m = s->m;
+    double tn = t + N * s->dt; /* the long step's end */
+    if (m->wind_gust_mps > 0 && tn >= m->wind_gust_start_s - 1e-9 &&
+        t <= m->wind_gust_start_s + m->wind_gust_duration_s + 1e-9)
+        return 0;
+    return !(tn >= s->t_end - 1e-9 || t + (N - 1) * s->dt >= s->next_log - 1e-9);
+}
+
 /* Base steps of a long step in the steady descent (descent_ticks). */
 #define CS_DESCENT_TICKS 10
 
@@ -1076,14 +1088,10 @@ static int descent_ticks(const cs_sim *s, double t)
     if (s->phase != CS_PH_DESCENT || s->step % N || strcmp(s->ops->name, "lumped") ||
         s->trig != &s->timer || m->wind_turbulence != CS_TURB_NONE)
         return 1;
-    double tn = t + N * s->dt; /* the long step's end */
-    if (m->wind_gust_mps > 0 && tn >= m->wind_gust_start_s - 1e-9 &&
-        t <= m->wind_gust_start_s + m->wind_gust_duration_s + 1e-9)
-        return 1;
+    if (!span_clear(s, t, N)) return 1;
     if (dot3(s->st.body_omega, s->st.body_omega) > 1.0 ||
         dot3(s->st.omega_body, s->st.omega_body) > 4.0)
         return 1;
-    if (tn >= s->t_end - 1e-9 || t + (N - 1) * s->dt >= s->next_log - 1e-9) return 1;
     return N;
 }
 
@@ -1105,11 +1113,7 @@ static int mb_descent_ticks(const cs_sim *s, double t)
     int N = m->multibody_quiet_step_ticks;
     while (N > 1 && (10 % N || N * s->dt > h)) N--;
     if (N < 2 || s->step % N) return 1;
-    double tn = t + N * s->dt; /* the long step's end */
-    if (m->wind_gust_mps > 0 && tn >= m->wind_gust_start_s - 1e-9 &&
-        t <= m->wind_gust_start_s + m->wind_gust_duration_s + 1e-9)
-        return 1;
-    if (tn >= s->t_end - 1e-9 || t + (N - 1) * s->dt >= s->next_log - 1e-9) return 1;
+    if (!span_clear(s, t, N)) return 1;
     return N;
 }
 
@@ -1152,12 +1156,7 @@ static int step_ticks(const cs_sim *s, double t)
     } else if (t2 >= s->timer_ctx.fire_s - 1e-9) {
         return 1;
     }
-    if (m->wind_gust_mps > 0 && t2 >= m->wind_gust_start_s - 1e-9 &&
-        t <= m->wind_gust_start_s + m->wind_gust_duration_s + 1e-9)
-        return 1;
-    /* a logged row on a skipped instant keeps its time: base steps to it */
-    if (t2 >= s->t_end - 1e-9 || t + (N - 1) * s->dt >= s->next_log - 1e-9) return 1;
-    return N;
+    return span_clear(s, t, N) ? N : 1;
 }
 
 int cs_sim_step(cs_sim *s)
