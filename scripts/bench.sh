@@ -14,8 +14,9 @@ median() { sort -g | awk '{a[NR]=$1} END{if (NR==0) print "n/a"; else print (NR%
 rtf() { # dynamics firmware [--set ...]
   local dyn=$1 fw=$2; shift 2
   for i in $(seq "$N"); do
-    $CS run --dynamics "$dyn" --firmware "$fw" --out "$T/r" --force --json "$@" 2>/dev/null \
-      | python3 -c 'import json,sys; d=json.load(sys.stdin); print(round(d["real_time_factor"] or 0, 1))' || true
+    # the JSON is parsed after the run ends: a parser started alongside would compete for a core
+    rm -f "$T/j"; $CS run --dynamics "$dyn" --firmware "$fw" --out "$T/r" --force --json "$@" >"$T/j" 2>/dev/null || true
+    python3 -c 'import json,sys; d=json.load(sys.stdin); print(round(d["real_time_factor"] or 0, 1))' <"$T/j" || true
   done | median
 }
 echo "chutesim bench: $(nproc) cores, $(uname -m), $N repeats, medians; Slybird mission (models/slybird.ini)"
@@ -63,8 +64,9 @@ MC=${MC_SAMPLES:-200}
 mc_rpm() { # key  command...
   local key=$1; shift
   for i in $(seq "$N"); do
-    "$@" --samples "$MC" --out "$T/mc" --force --json 2>/dev/null \
-      | python3 -c 'import json,sys; d=json.load(sys.stdin); print(round(d["'"$key"'"] or 0))' || true
+    # parsed after the run: python3 starting alongside took a core from the workers (87 % -> 99 %)
+    rm -f "$T/j"; "$@" --samples "$MC" --out "$T/mc" --force --json >"$T/j" 2>/dev/null || true
+    python3 -c 'import json,sys; d=json.load(sys.stdin); print(round(d["'"$key"'"] or 0))' <"$T/j" || true
   done | median
 }
 if $CS montecarlo --samples 2 --jobs 1 --out "$T/mc" --force >/dev/null 2>&1; then
