@@ -6,7 +6,6 @@
 . "$(dirname "$0")/lib.sh" "$@"
 # nothing named NAME, NAME.tmp-*, NAME.old-* in $T
 left() { ls -a "$T" | grep -E "^$1(\.tmp-|\.old-|$)"; }
-LONG="--dynamics lumped --firmware none --set scenario.duration_s=3000 --set scenario.failure=none"
 
 # ---- SIGINT / SIGTERM: stop at the next step, remove the staging directory, 128 + signal
 stop_test() { # signal want-rc name command...
@@ -19,10 +18,17 @@ stop_test() { # signal want-rc name command...
     || bad "$name SIG$sig: rc=$rc want $want; $(head -c 300 "$T/err")"
   [ -z "$(left "$name")" ] && ok || bad "$name SIG$sig left $(left "$name")"
 }
-stop_test INT 130 sigint "$CS" run $LONG --out "$T/sigint"
-stop_test TERM 143 sigterm "$CS" run $LONG --out "$T/sigterm"
-stop_test TERM 143 cmpterm "$CS" compare --firmware none --set scenario.duration_s=3000 \
-  --set scenario.failure=none --out "$T/cmpterm"
+# a run that lasts (15 s here): the multibody model under canopy from 3000 m at full solver
+# effort. A 3000 s lumped run used to serve, until a faster machine finished it (0.3 s)
+# before the signal came.
+STOPRUN="--dynamics multibody --firmware none --set scenario.altitude_m=3000 --set scenario.failure_time_s=1
+  --set scenario.deploy_time_s=1.5 --set scenario.duration_s=3000 --set multibody.quiet_rate=0"
+# shellcheck disable=SC2086
+stop_test INT 130 sigint "$CS" run $STOPRUN --out "$T/sigint"
+# shellcheck disable=SC2086
+stop_test TERM 143 sigterm "$CS" run $STOPRUN --out "$T/sigterm"
+# shellcheck disable=SC2086
+stop_test TERM 143 cmpterm "$CS" compare ${STOPRUN#--dynamics multibody} --out "$T/cmpterm"
 # scenarios: the parent alone gets SIGTERM; no new worker, the workers are told, all removed
 stop_test TERM 143 scenterm env CHUTESIM_JOBS=2 "$CS" scenarios --firmware sil --out "$T/scenterm"
 # a stop during the render of a committed run: the run stays, frames.tmp-PID goes
