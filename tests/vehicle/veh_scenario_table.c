@@ -58,7 +58,7 @@ static void test_slybird_matrix(void **st)
     assert_true(n_ground >= 4 && n_land >= 1);
     assert_true(n_motor >= 3 && n_loc >= 3 && n_gps >= 1 && n_outside >= 1 && n_deploy >= 10);
     assert_true(n_in >= 15);
-    assert_true(t.wind_limit_mps == 2.5 && t.wind_mps == 2 && t.turb_limit == 0);
+    assert_true(t.wind_limit_mps == 2.5 && t.wind_mps == 2.5 && t.turb_limit == 0);
     /* the climb row fails on reaching waypoint 1 */
     int found = 0;
     for (size_t i = 0; i < t.n; i++)
@@ -67,7 +67,7 @@ static void test_slybird_matrix(void **st)
             assert_int_equal(cs_scen_table_row_model(&t, &t.rows[i], &m, &rm, err, sizeof err), 0);
             assert_int_equal(rm.guidance_failure_waypoint, 1);
             assert_int_equal(rm.wind_turbulence, CS_TURB_NONE);
-            assert_true(rm.wind_speed_mps == 2);
+            assert_true(rm.wind_speed_mps == 2.5);
             found = 1;
         }
     assert_true(found);
