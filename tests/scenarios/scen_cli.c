@@ -228,8 +228,6 @@ static void test_heavy_vehicle_masses(void **state)
 
 int main(void)
 {
-    snprintf(g_tmp, sizeof g_tmp, "/tmp/scen_cli.XXXXXX");
-    if (!mkdtemp(g_tmp)) return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_only_pil_three),
         cmocka_unit_test(test_table),
@@ -237,9 +235,5 @@ int main(void)
         cmocka_unit_test(test_fixture_matrix),
         cmocka_unit_test(test_heavy_vehicle_masses),
     };
-    int r = cmocka_run_group_tests(tests, NULL, NULL);
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
-    if (system(cmd)) r |= 0;
-    return r;
+    return SCEN_RUN_IN_TMP(g_tmp, "scen_cli", tests);
 }

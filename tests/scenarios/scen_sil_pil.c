@@ -94,12 +94,6 @@ static void test_sil_pil_agree(void **state)
 
 int main(void)
 {
-    snprintf(g_tmp, sizeof g_tmp, "/tmp/scen_sil_pil.XXXXXX");
-    if (!mkdtemp(g_tmp)) return 1;
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_sil_pil_agree)};
-    int r = cmocka_run_group_tests(tests, NULL, NULL);
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
-    if (system(cmd)) r |= 0;
-    return r;
+    return SCEN_RUN_IN_TMP(g_tmp, "scen_sil_pil", tests);
 }

@@ -67,4 +67,21 @@ static const char *scen_str(const cJSON *o, const char *k)
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
     return cJSON_IsString(v) ? v->valuestring : "";
 }
+#ifdef cmocka_unit_test
+/* main() of a scenarios test that writes in a temporary directory: tmp (a char array) gets
+ * /tmp/NAME.XXXXXX, the group runs, the directory is removed (cmocka.h comes first). */
+static int scen_run_in_tmp(char *tmp, size_t n, const char *name, const struct CMUnitTest *t,
+                           size_t count)
+{
+    snprintf(tmp, n, "/tmp/%s.XXXXXX", name);
+    if (!mkdtemp(tmp)) return 1;
+    int r = _cmocka_run_group_tests(name, t, count, NULL, NULL);
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
+    if (system(cmd)) r |= 0;
+    return r;
+}
+#define SCEN_RUN_IN_TMP(tmp, name, tests) \
+    scen_run_in_tmp(tmp, sizeof tmp, name, tests, sizeof tests / sizeof tests[0])
+#endif
 #endif
