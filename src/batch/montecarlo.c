@@ -30,6 +30,12 @@ static const char *k_usage =
     "  --json prints montecarlo.json on stdout. Ctrl-C keeps the finished samples (exit 130).\n";
 
 #define Z95 1.959963984540054
+/* The percentiles, the rank correlations and the plotted points come from the first
+ * CS_MC_STATS_CAP samples (8 bytes a column a sample, ~0.1 kB a sample with nine dispersed
+ * keys: ~110 MB at the cap); everything else (fractions, counts, FAA categories, ellipses,
+ * maxima, samples.csv, landing.kml) from every sample. Memory stays bounded in N.
+ * CHUTESIM_MC_STATS_CAP overrides it (tests). */
+#define CS_MC_STATS_CAP 1000000L
 #define MIN_SAMPLES_CI 20 /* --until-ci looks at the interval from this many samples on */
 
 typedef struct {
@@ -74,6 +80,8 @@ typedef struct {
     char csv_path[1300], csv_tmp[1400], kml_path[1300], kml_tmp[1400];
     long n, safe, deployed, landed, diverged, errors, faa[4];
     double mx, my, sxx, syy, sxy; /* Welford over landed samples */
+    double emax, smax;            /* impact energy, landing speed: maxima over every sample */
+    long cap;                     /* samples kept for the percentiles, ranks and plots */
     dvec lx, ly, energy, speed, dist, in[CS_BATCH_MAX_DISP];
     unsigned char *safe_l;        /* per landed sample */
     size_t safe_cap;
@@ -164,14 +172,16 @@ static int sink_mc(void *ctx, const cs_batch_result *r)
         a->syy += dy * (y - a->my);
         a->sxy += dx * (y - a->my);
         dist = hypot(x, y);
-        a->oom |= push(&a->lx, x) | push(&a->ly, y);
-        if (a->lx.n > a->safe_cap) {
-            size_t c = a->lx.cap;
-            unsigned char *p = realloc(a->safe_l, c);
-            if (p) a->safe_l = p, a->safe_cap = c;
-            else a->oom = 1;
+        if (a->n <= a->cap) {
+            a->oom |= push(&a->lx, x) | push(&a->ly, y);
+            if (a->lx.n > a->safe_cap) {
+                size_t c = a->lx.cap;
+                unsigned char *p = realloc(a->safe_l, c);
+                if (p) a->safe_l = p, a->safe_cap = c;
+                else a->oom = 1;
+            }
+            if (!a->oom) a->safe_l[a->lx.n - 1] = (unsigned char)o->safe;
         }
-        if (!a->oom) a->safe_l[a->lx.n - 1] = (unsigned char)o->safe;
         double lat, lon;
         to_geo(a->base, x, y, &lat, &lon);
         fprintf(a->kml,
@@ -179,9 +189,14 @@ static int sink_mc(void *ctx, const cs_batch_result *r)
                 "%.7f,%.7f,0</coordinates></Point></Placemark>\n",
                 (long long)r->index, o->safe ? "safe" : "unsafe", lon, lat);
     }
-    a->oom |= push(&a->energy, o->impact_energy_J) | push(&a->speed, o->landing_speed_mps) |
-              push(&a->dist, dist);
-    for (int k = 0; k < a->ds->n; k++) a->oom |= push(&a->in[k], r->in[k]);
+    if (isfinite(o->impact_energy_J) && !(o->impact_energy_J <= a->emax)) a->emax = o->impact_energy_J;
+    if (isfinite(o->landing_speed_mps) && !(o->landing_speed_mps <= a->smax))
+        a->smax = o->landing_speed_mps;
+    if (a->n <= a->cap) {
+        a->oom |= push(&a->energy, o->impact_energy_J) | push(&a->speed, o->landing_speed_mps) |
+                  push(&a->dist, dist);
+        for (int k = 0; k < a->ds->n; k++) a->oom |= push(&a->in[k], r->in[k]);
+    }
     if (a->oom) return 1;
 
     double lo, hi;
@@ -203,7 +218,8 @@ static int cmp_d(const void *x, const void *y)
     return a < b ? -1 : a > b;
 }
 
-static cJSON *pct_json(const dvec *d)
+/* p50, p95, p99 of the kept samples' finite values; max over every sample */
+static cJSON *pct_json(const dvec *d, double max_all)
 {
     double *s = malloc((d->n + 1) * sizeof *s);
     size_t m = 0;
@@ -214,7 +230,7 @@ static cJSON *pct_json(const dvec *d)
     cs_json_add_real(o, "p50", s ? cs_percentile_sorted(s, m, 50) : NAN);
     cs_json_add_real(o, "p95", s ? cs_percentile_sorted(s, m, 95) : NAN);
     cs_json_add_real(o, "p99", s ? cs_percentile_sorted(s, m, 99) : NAN);
-    cs_json_add_real(o, "max", s && m ? s[m - 1] : NAN);
+    cs_json_add_real(o, "max", max_all);
     free(s);
     return o;
 }
@@ -330,20 +346,22 @@ static cJSON *mc_doc(mc_acc *acc, const cs_model *base, const cs_mc_args *a,
         cJSON_AddNumberToObject(e, "angle_deg", st->eang[k]);
         cJSON_AddItemToArray(el, e);
     }
-    cJSON_AddItemToObject(doc, "impact_energy_J", pct_json(&acc->energy));
-    cJSON_AddItemToObject(doc, "landing_speed_mps", pct_json(&acc->speed));
+    cJSON_AddItemToObject(doc, "impact_energy_J", pct_json(&acc->energy, acc->emax));
+    cJSON_AddItemToObject(doc, "landing_speed_mps", pct_json(&acc->speed, acc->smax));
     cJSON *ff = cJSON_AddObjectToObject(doc, "faa_category_fraction");
     for (int q = 0; q < 4; q++)
         cs_json_add_real(ff, k_faa[q], acc->n ? (double)acc->faa[q] / acc->n : NAN);
     cJSON *sens = cJSON_AddObjectToObject(doc, "sensitivity");
     for (int k = 0; k < ds->n; k++) {
-        re[k] = cs_spearman(acc->in[k].v, acc->energy.v, acc->n);
-        rd[k] = cs_spearman(acc->in[k].v, acc->dist.v, acc->n);
+        re[k] = cs_spearman(acc->in[k].v, acc->energy.v, acc->energy.n);
+        rd[k] = cs_spearman(acc->in[k].v, acc->dist.v, acc->dist.n);
         keys[k] = ds->d[k].key;
         cJSON *s = cJSON_AddObjectToObject(sens, ds->d[k].key);
         cs_json_add_real(s, "impact_energy_J", re[k]);
         cs_json_add_real(s, "landing_distance_m", rd[k]);
     }
+    /* the samples behind the percentiles, the rank correlations and the plotted points */
+    cJSON_AddNumberToObject(doc, "statistics_samples", (double)acc->energy.n);
     cJSON *dj = cJSON_AddObjectToObject(doc, "dispersion");
     for (int k = 0; k < ds->n; k++) {
         char t[1024];
@@ -376,8 +394,11 @@ static int mc_plots(cs_outdir *o, mc_acc *acc, const cs_model *base, const cs_di
     int io = 0;
     cs_outdir_path(o, "plots", pd, sizeof pd);
     if (cs_mkdirs(pd)) io = -1;
-    snprintf(title, sizeof title, "%s: %ld samples, safe %.1f %% [%.1f, %.1f]", base->name,
-             acc->n, acc->n ? 100.0 * acc->safe / acc->n : 0.0, 100 * st->lo, 100 * st->hi);
+    int l = snprintf(title, sizeof title, "%s: %ld samples, safe %.1f %% [%.1f, %.1f]",
+                     base->name, acc->n, acc->n ? 100.0 * acc->safe / acc->n : 0.0,
+                     100 * st->lo, 100 * st->hi);
+    if ((long)acc->energy.n < acc->n && l > 0 && (size_t)l < sizeof title)
+        snprintf(title + l, sizeof title - (size_t)l, ", first %zu plotted", acc->energy.n);
     cs_mc_landing_plot lp = {acc->lx.v, acc->ly.v, acc->safe_l, acc->lx.n, acc->mx, acc->my,
                              {st->ea[0], st->ea[1], st->ea[2]}, {st->eb[0], st->eb[1], st->eb[2]},
                              {st->eang[0], st->eang[1], st->eang[2]}, st->geofence, title};
@@ -412,6 +433,9 @@ static void mc_print(const mc_acc *acc, const cs_model *base, const cs_mc_args *
     if (isfinite(st->ea[0]))
         printf("  landing 1-sigma ellipse %.1f x %.1f m at %.0f deg, centre (%.1f, "
                "%.1f) m\n", st->ea[0], st->eb[0], st->eang[0], acc->mx, acc->my);
+    if ((long)acc->energy.n < acc->n)
+        printf("  percentiles, rank correlations and plotted points from the first %zu samples\n",
+               acc->energy.n);
     double wall = st->wall;
     printf("  %.0f missions/min (%s %d)\noutputs in %s/\n",
            wall > 0 ? 60.0 * acc->n / wall : 0.0, ex->ranks > 1 ? "ranks" : "jobs",
@@ -451,6 +475,10 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     acc.ds = &ds;
     acc.total = a.samples;
     acc.until_ci = a.until_ci;
+    acc.emax = acc.smax = NAN;
+    acc.cap = CS_MC_STATS_CAP;
+    const char *capenv = getenv("CHUTESIM_MC_STATS_CAP");
+    if (capenv && atol(capenv) > 0) acc.cap = atol(capenv);
     cs_outdir_path(&o, "samples.csv", acc.csv_path, sizeof acc.csv_path);
     cs_outdir_path(&o, "landing.kml", acc.kml_path, sizeof acc.kml_path);
     acc.csv = cs_file_open(acc.csv_path, acc.csv_tmp, sizeof acc.csv_tmp);

@@ -55,6 +55,31 @@ EOF
 # the [dispersion] section of models/slybird.ini is in the samples, by full key
 head -1 "$T/j1/samples.csv" | grep -q '^index,seed,wind.speed_mps,wind.direction_deg,.*,landing_x_m,landing_y_m,landing_speed_mps,impact_energy_J,faa_category,.*verdict' && ok || bad "samples.csv header: $(head -1 "$T/j1/samples.csv")"
 
+# ---- bounded memory: percentiles, ranks and plotted points from the first CAP samples ----
+# (CHUTESIM_MC_STATS_CAP stands in for the 1,000,000 of a real run.) The capped 60-sample run
+# must give the 20-sample run's percentiles and rank correlations exactly, and the uncapped
+# 60-sample run's samples.csv, fractions, ellipses and maxima.
+CHUTESIM_MC_STATS_CAP=20 expect_rc 0 "mc capped" "$CS" montecarlo --samples 60 --out "$T/cap"
+grep -q "from the first 20 samples" "$T/out" && ok || bad "capped run does not say so: $(cat "$T/out")"
+expect_rc 0 "mc 60" "$CS" montecarlo --samples 60 --out "$T/all60"
+expect_rc 0 "mc 20" "$CS" montecarlo --samples 20 --out "$T/first20"
+cmp -s "$T/cap/samples.csv" "$T/all60/samples.csv" && ok || bad "capped samples.csv differs"
+cmp -s "$T/cap/landing.kml" "$T/all60/landing.kml" && ok || bad "capped landing.kml differs"
+python3 - "$T/cap/montecarlo.json" "$T/all60/montecarlo.json" "$T/first20/montecarlo.json" <<'EOF' && ok || bad "capped statistics"
+import json, sys
+c, a, f = (json.load(open(p)) for p in sys.argv[1:])
+assert c["statistics_samples"] == 20 and a["statistics_samples"] == 60, (c["statistics_samples"], a["statistics_samples"])
+for k in ("samples", "safe_fraction", "safe_ci95", "deploy_fraction", "landing_ellipses",
+          "faa_category_fraction"):
+    assert c[k] == a[k], k
+for q in ("impact_energy_J", "landing_speed_mps"):
+    for p in ("p50", "p95", "p99"):
+        assert c[q][p] == f[q][p], (q, p, c[q][p], f[q][p])
+    assert c[q]["max"] == a[q]["max"] >= f[q]["max"], q
+assert c["sensitivity"] == f["sensitivity"]
+assert c["sensitivity"] != a["sensitivity"]   # else the check above proves nothing
+EOF
+
 # ---- a sample is reproduced by chutesim run with its inputs and seed ----
 python3 - "$T/j1/samples.csv" > "$T/args" <<'EOF'
 import csv, sys
