@@ -187,22 +187,57 @@ void cs_mc_signals_restore(void)
     sigaction(SIGTERM, &g_old_term, NULL);
 }
 
+static void fmt_dur(double s, char *b, size_t n)
+{
+    if (!(s >= 0) || s > 1e8) snprintf(b, n, "?");
+    else if (s < 60) snprintf(b, n, "%.0fs", s);
+    else if (s < 3600) snprintf(b, n, "%dm%02ds", (int)(s / 60), (int)s % 60);
+    else snprintf(b, n, "%dh%02dm", (int)(s / 3600), (int)(s / 60) % 60);
+}
+
+/* Progress on stderr. On a terminal: a bar redrawn at most 10 times a second. Elsewhere (a
+ * batch log, Slurm's output file): nothing for the first 10 s, then a line at each 10 % and
+ * at least once a minute, and a last line if any was written. Both give the elapsed time and
+ * the estimated time left at the rate so far. */
 void cs_mc_progress(const char *what, long done, long total, const char *extra, int final)
 {
-    static int tty = -1;
-    static double last;
-    if (tty < 0) tty = isatty(2);
-    if (!tty) return;
+    static int tty = -1, lines;
+    static double last, start, last_line;
+    static long done0, last_decile, last_done = -1;
     double t = cs_mc_now();
-    if (!final && t - last < 0.1) return;
-    last = t;
+    if (tty < 0) {
+        tty = isatty(2);
+        start = last_line = t;
+        done0 = done;
+    }
+    char el[32], left[32];
+    fmt_dur(t - start, el, sizeof el);
+    fmt_dur(done > done0 ? (t - start) / (double)(done - done0) * (double)(total - done) : -1,
+            left, sizeof left);
     double f = total > 0 ? (double)done / total : 0;
     if (f > 1) f = 1;
+    if (!tty) {
+        long dec = (long)(f * 10);
+        if (final ? lines == 0 || done == last_done
+                  : (t - start < 10 || (dec == last_decile && t - last_line < 60)))
+            return;
+        last_decile = dec;
+        last_done = done;
+        last_line = t;
+        lines++;
+        fprintf(stderr, "%s: %ld/%ld (%.0f %%) %s%s%s elapsed, %s left\n", what, done, total,
+                100 * f, extra ? extra : "", extra && extra[0] ? ", " : "", el, final ? "0s" : left);
+        fflush(stderr);
+        return;
+    }
+    if (!final && t - last < 0.1) return;
+    last = t;
     int w = 30, k = (int)(f * w);
     char bar[40];
     for (int i = 0; i < w; i++) bar[i] = i < k ? '#' : '.';
     bar[w] = 0;
-    fprintf(stderr, "\r%s [%s] %ld/%ld %s", what, bar, done, total, extra ? extra : "");
+    fprintf(stderr, "\r%s [%s] %ld/%ld %s%s%s elapsed, %s left   ", what, bar, done, total,
+            extra ? extra : "", extra && extra[0] ? ", " : "", el, final ? "0s" : left);
     if (final) fputc('\n', stderr);
     fflush(stderr);
 }
