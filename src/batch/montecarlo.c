@@ -27,7 +27,9 @@ static const char *k_usage =
     "  --require P   exit 1 if the interval's lower bound is below P\n"
     "  Writes DIR (default renders/MODEL-montecarlo): samples.csv, montecarlo.json,\n"
     "  landing.kml, plots/landing.png, plots/impact_energy.png, plots/sensitivity.png.\n"
-    "  --json prints montecarlo.json on stdout. Ctrl-C keeps the finished samples (exit 130).\n";
+    "  --json prints montecarlo.json on stdout. Ctrl-C keeps the finished samples (exit 130).\n"
+    "  Percentiles, rank correlations and plotted points come from the first 1,000,000\n"
+    "  samples (memory stays bounded); fractions, ellipses and maxima from all of them.\n";
 
 #define Z95 1.959963984540054
 /* The percentiles, the rank correlations and the plotted points come from the first
