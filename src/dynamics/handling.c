@@ -23,6 +23,9 @@ void cs_handling_init(cs_handling *h, const cs_model *m)
     h->drop_t = f == CS_FAIL_DROP ? tf : m->scenario_drop_s > 0 ? m->scenario_drop_s : NAN;
     h->unplug_t = f == CS_FAIL_UNPLUG ? tf : m->scenario_unplug_s > 0 ? m->scenario_unplug_s : NAN;
     h->drop_h = m->scenario_drop_height_m;
+    h->jolt_g = m->scenario_jolt_g;
+    h->jolt_s = m->scenario_jolt_duration_s;
+    h->mu = m->scenario_ground_friction;
     /* at rest: the contact carries the weight */
     h->z = h->bottom_m - h->m_kg * h->g / h->k;
     h->N = h->m_kg * h->g;
@@ -81,10 +84,10 @@ void cs_handling_step(cs_handling *h, double t, double dt)
     double m = h->m_kg;
     double N = contact_N(h, h->z, h->vz);
     double Fx = 0;
-    if (!isnan(h->jolt_t) && t >= h->jolt_t - 1e-12 && t < h->jolt_t + CS_JOLT_S - 1e-12)
-        Fx = (sqrt(CS_JOLT_G * CS_JOLT_G - 1) + CS_GROUND_MU) * m * h->g;
+    if (!isnan(h->jolt_t) && t >= h->jolt_t - 1e-12 && t < h->jolt_t + h->jolt_s - 1e-12)
+        Fx = (sqrt(h->jolt_g * h->jolt_g - 1) + h->mu) * m * h->g;
     /* Coulomb friction: kinetic against the slide; static up to mu N (no slide starts below) */
-    double fr, fmax = CS_GROUND_MU * N;
+    double fr, fmax = h->mu * N;
     if (fabs(h->vx) > 1e-6)
         fr = h->vx > 0 ? -fmax : fmax;
     else

@@ -1,9 +1,10 @@
 /* The vehicle on the ground, handled by people (scenario.flight_state = ground): the aircraft
  * at rest on its belly, motor off, the recovery board powered. Events (docs/FAILURES.md
  * "Ground handling and after landing"):
- *   jolt    a shove along the body x axis for CS_JOLT_S: the prescribed external force
- *           (sqrt(CS_JOLT_G^2 - 1) + mu) m g makes the specific force |f| = CS_JOLT_G g while
- *           the aircraft slides on the ground contact (Coulomb friction mu = CS_GROUND_MU);
+ *   jolt    a shove along the body x axis for scenario.jolt_duration_s: the prescribed
+ *           external force (sqrt(J^2 - 1) + mu) m g makes the specific force |f| = J g
+ *           (J = scenario.jolt_g) while the aircraft slides on the ground contact (Coulomb
+ *           friction mu = scenario.ground_friction);
  *           friction then stops it (|f| = sqrt(1 + mu^2) g).
  *   drop    lifted by hand (a half-cosine lift of CS_LIFT_S until the airframe's lowest
  *           point is scenario.drop_height_m above the ground), held CS_HOLD_S, released:
@@ -19,14 +20,11 @@
 
 #include "model.h"
 
-#define CS_JOLT_G 2.0         /* specific force of the jolt [g] */
-#define CS_JOLT_S 0.1         /* its duration [s] */
 #define CS_LIFT_S 2.0         /* drop: lift time [s] */
 #define CS_HOLD_S 1.0         /* drop: held at the top [s] */
 #define CS_GROUND_K 5.0e3     /* ground contact stiffness [N/m] (6.9 mm under 3.5 kg; a 5.9 m/s
                                  impact is stopped in ~6 cm at <= 2 omega v = 46 g: a foam belly on grass) */
 #define CS_GROUND_ZETA 1.0    /* its damping ratio: critical (no rebound: the drop does not bounce) */
-#define CS_GROUND_MU 0.5      /* Coulomb friction coefficient of the belly on the ground */
 
 enum { CS_HAND_REST = 0, CS_HAND_LIFT, CS_HAND_HOLD, CS_HAND_FREE };
 
@@ -36,6 +34,8 @@ typedef struct {
     double k, c;            /* contact stiffness [N/m] and damping [N s/m] */
     double jolt_t, drop_t, unplug_t; /* event times (NaN: none) */
     double drop_h;          /* lowest point above ground when released [m] */
+    double jolt_g, jolt_s;  /* the jolt's specific force [g] and duration [s] */
+    double mu;              /* Coulomb friction coefficient */
     double x, vx, z, vz;    /* CG east position and speed, CG height and vertical speed */
     double f[3];            /* specific force (ground = body axes) [m/s^2] */
     double N;               /* ground contact normal force [N] */

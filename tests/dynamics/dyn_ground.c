@@ -157,35 +157,42 @@ static cs_sim *run_with(const cs_model *m, board_rec *b, cs_trigger *tg)
     return s;
 }
 
-static void test_jolt(void **st)
+/* A jolt of J g for T s on friction mu against the closed form: |f| = J g in the shove, the
+ * slide's sqrt(1 + mu^2) g after it, and the distance 1/2 a T^2 + v^2 / (2 mu g), a =
+ * sqrt(J^2 - 1) g, v = a T (2 % on the distance, 5 % / 3 % on the accelerometer). */
+static void jolt_case(double J, double T, double mu)
 {
-    (void)st;
     cs_model m;
     ground_model(&m, CS_FAIL_JOLT, 2.0);
-    m.scenario_duration_s = 4;
+    m.scenario_duration_s = 6;
+    m.scenario_jolt_g = J;
+    m.scenario_jolt_duration_s = T;
+    m.scenario_ground_friction = mu;
     board_rec *b = board_new(&m);
     cs_trigger tg;
     cs_sim *s = run_with(&m, b, &tg);
+    double g = m.env_gravity_mps2, a = sqrt(J * J - 1) * g, v = a * T;
+    double t_stop = v / (mu * g), slide = sqrt(1 + mu * mu);
     double t0 = 2.0, lo = INFINITY, hi = 0, pre_lo = INFINITY, pre_hi = 0, sl_lo = INFINITY,
-           sl_hi = 0, above0 = NAN, above1 = NAN;
+           sl_hi = 0, above0 = NAN, above1 = NAN, thr = 0.5 * (J + slide);
     for (int i = 0; i < b->n; i++) {
         double t = b->t[i], f = b->f_g[i];
-        if (t > t0 + 0.02 && t < t0 + CS_JOLT_S) lo = fmin(lo, f), hi = fmax(hi, f);
+        if (t > t0 + 0.02 && t < t0 + T) lo = fmin(lo, f), hi = fmax(hi, f);
         if (t > 1.0 && t < t0) pre_lo = fmin(pre_lo, f), pre_hi = fmax(pre_hi, f);
-        if (t > t0 + CS_JOLT_S + 0.03 && t < t0 + 0.3) sl_lo = fmin(sl_lo, f), sl_hi = fmax(sl_hi, f);
-        if (f > 1.5 && isnan(above0)) above0 = t;
-        if (f > 1.5) above1 = t;
+        if (t > t0 + T + 0.03 && t < t0 + T + 0.8 * t_stop)
+            sl_lo = fmin(sl_lo, f), sl_hi = fmax(sl_hi, f);
+        if (f > thr && isnan(above0)) above0 = t;
+        if (f > thr) above1 = t;
     }
-    double mu = CS_GROUND_MU, g = m.env_gravity_mps2, a = sqrt(3) * g, v = a * CS_JOLT_S;
-    double d_a = 0.5 * a * CS_JOLT_S * CS_JOLT_S + v * v / (2 * mu * g);
-    double d = cs_sim_state(s)->pos[0], slide = sqrt(1 + mu * mu);
-    printf("jolt: accelerometer %.4f..%.4f g in the shove, %.4f..%.4f g before, above 1.5 g "
-           "%.3f s; slide %.4f..%.4f g (analytic %.4f), stopped after %.4f m (analytic %.4f, "
-           "%.2f %%)\n", lo, hi, pre_lo, pre_hi, above1 - above0, sl_lo, sl_hi, slide, d, d_a,
-           100 * rel(d, d_a));
-    assert_true(lo > 2 * 0.95 && hi < 2 * 1.05);
+    double d_a = 0.5 * a * T * T + v * v / (2 * mu * g);
+    double d = cs_sim_state(s)->pos[0];
+    printf("jolt %.1f g %.2f s mu %.2f: accelerometer %.4f..%.4f g in the shove, %.4f..%.4f g "
+           "before, above %.2f g %.3f s; slide %.4f..%.4f g (analytic %.4f), stopped after "
+           "%.4f m (analytic %.4f, %.2f %%)\n", J, T, mu, lo, hi, pre_lo, pre_hi, thr,
+           above1 - above0, sl_lo, sl_hi, slide, d, d_a, 100 * rel(d, d_a));
+    assert_true(lo > J * 0.95 && hi < J * 1.05);
     assert_true(pre_lo > 0.98 && pre_hi < 1.02);
-    assert_true(fabs(above1 - above0 - CS_JOLT_S) < 0.01);
+    assert_true(fabs(above1 - above0 - T) < 0.01);
     assert_true(sl_lo > slide * 0.97 && sl_hi < slide * 1.03);
     assert_true(rel(d, d_a) < 0.02);
     assert_true(fabs(cs_sim_state(s)->vel[0]) < 1e-9); /* friction stopped it */
@@ -193,6 +200,15 @@ static void test_jolt(void **st)
     cs_sim_destroy(s);
     cs_sensors_free(&b->sens);
     free(b);
+}
+
+static void test_jolt(void **st)
+{
+    (void)st;
+    jolt_case(2.0, 0.1, 0.5); /* the defaults: the matrix's jolt rows */
+    jolt_case(2.8, 0.25, 0.3); /* scenario.jolt_g, jolt_duration_s, ground_friction (a
+                                  harder shove reads less: the 3 g accelerometer's x output
+                                  clips 50 mV from the rail, at 2.94 g; |f| 3.1 g at 3.5 g) */
 }
 
 static void test_unplug_and_rest(void **st)
