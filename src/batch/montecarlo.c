@@ -84,6 +84,9 @@ typedef struct {
     double mx, my, sxx, syy, sxy; /* Welford over landed samples */
     double emax, smax;            /* impact energy, landing speed: maxima over every sample */
     long cap;                     /* samples kept for the percentiles, ranks and plots */
+    long worst_i;                 /* the sample with the largest impact energy (-1: none) */
+    int worst_seed;
+    double worst_E, worst_in[CS_BATCH_MAX_DISP];
     dvec lx, ly, energy, speed, dist, in[CS_BATCH_MAX_DISP];
     unsigned char *safe_l;        /* per landed sample */
     size_t safe_cap;
@@ -191,7 +194,13 @@ static int sink_mc(void *ctx, const cs_batch_result *r)
                 "%.7f,%.7f,0</coordinates></Point></Placemark>\n",
                 (long long)r->index, o->safe ? "safe" : "unsafe", lon, lat);
     }
-    if (isfinite(o->impact_energy_J) && !(o->impact_energy_J <= a->emax)) a->emax = o->impact_energy_J;
+    if (isfinite(o->impact_energy_J) && !(o->impact_energy_J <= a->emax)) {
+        a->emax = o->impact_energy_J; /* the first of equals, in index order */
+        a->worst_i = (long)r->index;
+        a->worst_seed = r->sim_seed;
+        a->worst_E = o->impact_energy_J;
+        memcpy(a->worst_in, r->in, sizeof a->worst_in);
+    }
     if (isfinite(o->landing_speed_mps) && !(o->landing_speed_mps <= a->smax))
         a->smax = o->landing_speed_mps;
     if (a->n <= a->cap) {
@@ -316,6 +325,48 @@ static void mc_kml_finish(mc_acc *acc, const cs_model *base, const mc_stats *st)
     fprintf(acc->kml, "</Document>\n</kml>\n");
 }
 
+/* one shell word: as it is when it is plain, else in single quotes */
+static size_t shell_word(char *b, size_t n, const char *w)
+{
+    int plain = *w != 0;
+    for (const char *c = w; *c; c++)
+        if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./=:+-,", *c))
+            plain = 0;
+    if (plain) return (size_t)snprintf(b, n, " %s", w);
+    size_t l = (size_t)snprintf(b, n, " '");
+    for (const char *c = w; *c && l + 5 < n; c++)
+        l += *c == '\'' ? (size_t)snprintf(b + l, n - l, "'\\''") : (size_t)snprintf(b + l, n - l, "%c", *c);
+    return l + (size_t)snprintf(b + l, n > l ? n - l : 0, "'");
+}
+
+/* The `chutesim run` command that flies the worst sample again, with its files */
+static void worst_cmd(const mc_acc *acc, const cs_mc_args *a, const cs_disp_set *ds, char *b,
+                      size_t n)
+{
+    size_t l = (size_t)snprintf(b, n, "chutesim run");
+    char w[1200], v[64];
+#define ADD(word) l += (l < n) ? shell_word(b + l, n - l, word) : 0
+    ADD(a->model_path);
+    ADD("--dynamics");
+    ADD(a->dynamics);
+    ADD("--firmware");
+    ADD(a->firmware);
+    snprintf(w, sizeof w, "%d", acc->worst_seed);
+    ADD("--seed");
+    ADD(w);
+    for (int i = 0; i < a->nsets; i++) {
+        ADD("--set");
+        ADD(a->sets[i]);
+    }
+    for (int k = 0; k < ds->n; k++) {
+        cs_disp_format(&ds->d[k], acc->worst_in[k], v, sizeof v);
+        snprintf(w, sizeof w, "%s=%s", ds->d[k].key, v);
+        ADD("--set");
+        ADD(w);
+    }
+#undef ADD
+}
+
 /* montecarlo.json's document; re/rd/keys get each dispersed key's rank correlations */
 static cJSON *mc_doc(mc_acc *acc, const cs_model *base, const cs_mc_args *a,
                      const cs_disp_set *ds, const cs_batch_exec *ex, const mc_stats *st,
@@ -361,6 +412,15 @@ static cJSON *mc_doc(mc_acc *acc, const cs_model *base, const cs_mc_args *a,
         cJSON *s = cJSON_AddObjectToObject(sens, ds->d[k].key);
         cs_json_add_real(s, "impact_energy_J", re[k]);
         cs_json_add_real(s, "landing_distance_m", rd[k]);
+    }
+    if (acc->worst_i >= 0) {
+        char cmd[8192];
+        worst_cmd(acc, a, ds, cmd, sizeof cmd);
+        cJSON *w = cJSON_AddObjectToObject(doc, "worst_sample");
+        cJSON_AddNumberToObject(w, "index", (double)acc->worst_i);
+        cJSON_AddNumberToObject(w, "seed", acc->worst_seed);
+        cJSON_AddNumberToObject(w, "impact_energy_J", acc->worst_E);
+        cJSON_AddStringToObject(w, "rerun", cmd);
     }
     /* the samples behind the percentiles, the rank correlations and the plotted points */
     cJSON_AddNumberToObject(doc, "statistics_samples", (double)acc->energy.n);
@@ -435,6 +495,12 @@ static void mc_print(const mc_acc *acc, const cs_model *base, const cs_mc_args *
     if (isfinite(st->ea[0]))
         printf("  landing 1-sigma ellipse %.1f x %.1f m at %.0f deg, centre (%.1f, "
                "%.1f) m\n", st->ea[0], st->eb[0], st->eang[0], acc->mx, acc->my);
+    cJSON *ws = cJSON_GetObjectItem(doc, "worst_sample");
+    if (ws)
+        printf("  worst impact: sample %.0f, %.1f J; fly it again with its files:\n    %s\n",
+               cJSON_GetObjectItem(ws, "index")->valuedouble,
+               cJSON_GetObjectItem(ws, "impact_energy_J")->valuedouble,
+               cJSON_GetObjectItem(ws, "rerun")->valuestring);
     if ((long)acc->energy.n < acc->n)
         printf("  percentiles, rank correlations and plotted points from the first %zu samples\n",
                acc->energy.n);
@@ -478,6 +544,7 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     acc.total = a.samples;
     acc.until_ci = a.until_ci;
     acc.emax = acc.smax = NAN;
+    acc.worst_i = -1;
     acc.cap = CS_MC_STATS_CAP;
     const char *capenv = getenv("CHUTESIM_MC_STATS_CAP");
     if (capenv && atol(capenv) > 0) acc.cap = atol(capenv);
