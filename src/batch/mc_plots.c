@@ -270,7 +270,7 @@ int cs_mc_plot_sensitivity(const char *path, const char *const *keys, const doub
     plbox("bcnst", 0.5, 5, "bc", 0, 0);
     pllab("Spearman rank correlation with the outcome", "", "");
     plmtex("t", 4.2, 0.5, 0.5, title);
-    const char *t[2] = {"impact energy", "landing distance from home"};
+    const char *t[2] = {"impact energy", "distance from home"}; /* both fit over the bars */
     int col[2] = {C_BLUE, C_ORANGE}, st[2] = {0, 0}, sy[2] = {-1, -1};
     /* boxes as the legend's symbols would need patterns; use coloured text lines */
     PLINT opt[2] = {PL_LEGEND_COLOR_BOX, PL_LEGEND_COLOR_BOX}, tcol[2] = {C_BLACK, C_BLACK},
