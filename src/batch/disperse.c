@@ -68,10 +68,24 @@ void cs_disp_format(const cs_disp *d, double v, char *buf, size_t n)
         cs_enum_word(d->p, (int)v, buf, n);
         return;
     }
-    for (int prec = 6; prec <= 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, v);
-        if (strtod(buf, NULL) == v) return;
+    /* the shortest %.Pg, P in 6 .. 17, that reads back as v. Reading back holds for every P
+     * from the shortest one on (the nearest P+1-digit decimal is at least as near as the
+     * nearest P-digit one), so a search finds it. A random draw needs 16 or 17 digits: those
+     * are tried first, then a binary search below 16 (2 or 3 conversions for a draw, not 11
+     * or 12: the sink of montecarlo spent 90 % of its time here). */
+    int lo = 6, hi = 17;
+    for (int p = 16; p >= 15 && lo < hi; p--) {
+        snprintf(buf, n, "%.*g", p, v);
+        if (strtod(buf, NULL) == v) hi = p;
+        else lo = p + 1;
     }
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        snprintf(buf, n, "%.*g", mid, v);
+        if (strtod(buf, NULL) == v) hi = mid;
+        else lo = mid + 1;
+    }
+    snprintf(buf, n, "%.*g", lo, v);
 }
 
 int cs_disp_parse(cs_disp *d, const char *key, const char *spec, const cs_model *base,

@@ -6,6 +6,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -181,13 +183,51 @@ static void test_truncation_and_streams(void **st)
     }
 }
 
+/* cs_disp_format's binary search gives the linear search's text (the shortest %.Pg, P in
+ * 6 .. 17, that reads back) for random bit patterns of every magnitude, draws in 0 .. 60,
+ * short decimals, integers, subnormals, zeros, inf and NaN: 400,000 values. */
+static void linear_shortest(double v, char *buf, size_t n)
+{
+    for (int prec = 6; prec <= 17; prec++) {
+        snprintf(buf, n, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v) return;
+    }
+}
+
+static void test_format_shortest(void **st)
+{
+    (void)st;
+    cs_disp d;
+    memset(&d, 0, sizeof d); /* no parameter: a number */
+    uint64_t x = 88172645463325252ull;
+    int checked = 0;
+    for (int i = 0; i < 400000; i++) {
+        x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+        double v;
+        switch (i % 5) {
+        case 0: memcpy(&v, &x, sizeof v); break;                 /* any bit pattern */
+        case 1: v = 60.0 * (double)(x >> 11) / 9007199254740992.0; break; /* a uniform draw */
+        case 2: v = (double)(int64_t)(x % 2000001) / 1000.0 - 1000; break; /* short decimals */
+        case 3: v = (double)(int64_t)(x >> 20) - (double)(1ll << 43); break; /* integers */
+        default: v = ldexp((double)(x >> 12), -1074 + (int)(x % 2100)); break; /* down to subnormal */
+        }
+        if (i < 6) v = (double[]){0.0, -0.0, 1.0 / 0.0, -1.0 / 0.0, 0.0 / 0.0, 5e-324}[i];
+        char a[64], b[64];
+        cs_disp_format(&d, v, a, sizeof a);
+        linear_shortest(v, b, sizeof b);
+        if (strcmp(a, b)) fail_msg("%.17g: '%s', linear search '%s'", v, a, b);
+        checked++;
+    }
+    assert_int_equal(checked, 400000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_wilson_newcombe),   cmocka_unit_test(test_ellipse_constructed),
         cmocka_unit_test(test_spearman_by_hand),  cmocka_unit_test(test_percentile),
         cmocka_unit_test(test_seed),              cmocka_unit_test(test_bad_specs),
-        cmocka_unit_test(test_truncation_and_streams),
+        cmocka_unit_test(test_truncation_and_streams), cmocka_unit_test(test_format_shortest),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
