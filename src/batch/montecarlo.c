@@ -487,6 +487,9 @@ static void mc_print(const mc_acc *acc, const cs_model *base, const cs_mc_args *
            "diverged %ld\n",
            acc->n ? 100.0 * acc->safe / acc->n : 0.0, 100 * st->lo, 100 * st->hi,
            acc->n ? 100.0 * acc->deployed / acc->n : 0.0, acc->diverged);
+    if (ds->n == 0)
+        printf("  no dispersed keys: the samples differ only in their sim.seed (sensor noise,\n"
+               "  turbulence); give the model a [dispersion] section or --disperse KEY=SPEC\n");
     cJSON *ie = cJSON_GetObjectItem(doc, "impact_energy_J");
     cJSON *p50 = cJSON_GetObjectItem(ie, "p50"), *p95 = cJSON_GetObjectItem(ie, "p95");
     if (cJSON_IsNumber(p50))
