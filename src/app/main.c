@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "batch.h"
 #include "cli.h"
 #include "model.h"
 
@@ -55,6 +56,7 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *cmd = argv[1];
+    cs_batch_set_program(argv[0]);
     if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
         usage(stdout);
         return 0;

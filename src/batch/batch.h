@@ -156,4 +156,7 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex);
 int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex);
 /* The fork-pool executor. */
 const cs_batch_exec *cs_batch_exec_pool(void);
+/* argv[0] of chutesim or chutesim-mpi: the commands printed for re-running a sample name
+ * the chutesim beside it ("build/chutesim-mpi" -> "build/chutesim"; no directory: chutesim). */
+void cs_batch_set_program(const char *argv0);
 #endif

@@ -339,13 +339,24 @@ static size_t shell_word(char *b, size_t n, const char *w)
     return l + (size_t)snprintf(b + l, n > l ? n - l : 0, "'");
 }
 
+static char g_program[1024] = "chutesim";
+
+void cs_batch_set_program(const char *argv0)
+{
+    const char *slash = argv0 ? strrchr(argv0, '/') : NULL;
+    if (slash && (size_t)(slash - argv0) + 10 < sizeof g_program)
+        snprintf(g_program, sizeof g_program, "%.*s/chutesim", (int)(slash - argv0), argv0);
+}
+
 /* The `chutesim run` command that flies the worst sample again, with its files */
 static void worst_cmd(const mc_acc *acc, const cs_mc_args *a, const cs_disp_set *ds, char *b,
                       size_t n)
 {
-    size_t l = (size_t)snprintf(b, n, "chutesim run");
+    size_t l = shell_word(b, n, g_program) - 1;
+    memmove(b, b + 1, l + 1); /* no leading blank */
     char w[1200], v[64];
 #define ADD(word) l += (l < n) ? shell_word(b + l, n - l, word) : 0
+    ADD("run");
     ADD(a->model_path);
     ADD("--dynamics");
     ADD(a->dynamics);

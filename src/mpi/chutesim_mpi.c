@@ -186,6 +186,7 @@ int main(int argc, char **argv)
     MPI_Comm_rank(MPI_COMM_WORLD, &s.rank);
     MPI_Comm_size(MPI_COMM_WORLD, &s.size);
     cs_batch_exec ex = {mpi_run, &s, s.rank == 0, s.size, "chutesim-mpi", mpi_sync};
+    cs_batch_set_program(argv[0]);
     int rc = 2;
     if (argc >= 2 && !strcmp(argv[1], "montecarlo"))
         rc = cs_montecarlo_main(argc - 2, argv + 2, &ex);

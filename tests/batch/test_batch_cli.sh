@@ -100,20 +100,21 @@ got=$(python3 -c 'import json,sys; print("%.4f" % json.load(open(sys.argv[1]))["
 # (with the run's own --set and a quoted word) flies it again to the same joule ----
 expect_rc 0 "mc worst" "$CS" montecarlo --samples 12 --set 'wind.gust_duration_s=2' --out "$T/worst"
 grep -q "worst impact: sample" "$T/out" && ok || bad "no worst sample in the summary"
-python3 - "$T/worst/montecarlo.json" "$T/worst/samples.csv" > "$T/wargs" <<'EOF' && ok || bad "worst_sample"
+python3 - "$T/worst/montecarlo.json" "$T/worst/samples.csv" "$CS" > "$T/wargs" <<'EOF' && ok || bad "worst_sample"
 import csv, json, sys
 w = json.load(open(sys.argv[1]))["worst_sample"]
 rows = [r for r in csv.DictReader(open(sys.argv[2])) if r["impact_energy_J"]]
 best = max(rows, key=lambda r: float(r["impact_energy_J"]))
 assert w["index"] == int(best["index"]) and w["seed"] == int(best["seed"]), (w, best["index"])
 assert abs(w["impact_energy_J"] - float(best["impact_energy_J"])) < 1e-3
-assert w["rerun"].startswith("chutesim run models/slybird.ini --dynamics lumped --firmware sil --seed ")
+# the chutesim that ran, named as it was called ($CS: an absolute path without quoting)
+assert w["rerun"].startswith(sys.argv[3] + " run models/slybird.ini --dynamics lumped --firmware sil --seed "), w["rerun"]
 assert "--set wind.gust_duration_s=2 --set wind.speed_mps=" in w["rerun"]
-print(w["rerun"][len("chutesim "):])
+print(w["rerun"])
 print("%.6f" % w["impact_energy_J"])
 EOF
 wcmd=$(head -1 "$T/wargs"); want=$(tail -1 "$T/wargs")
-eval "\"\$CS\" $wcmd --out \"\$T/wrun\" --json" > "$T/wout" 2>"$T/werr"
+eval "$wcmd --out \"\$T/wrun\" --json" > "$T/wout" 2>"$T/werr"
 got=$(python3 -c 'import json,sys; print("%.6f" % json.load(open(sys.argv[1]))["impact_energy_J"])' "$T/wout")
 [ "$got" = "$want" ] && ok || bad "worst sample rerun: $got J, montecarlo.json $want J; $(head -c 300 "$T/werr")"
 
