@@ -63,6 +63,11 @@ int cs_mc_plot_sensitivity(const char *path, const char *const *keys, const doub
 int cs_sweep_plot(const char *path, const char *xkey, const char *ykey, const double *x,
                   const double *y, const unsigned char *safe, const double *v, size_t n,
                   const char *title);
+/* the safe fraction and its 95 % Wilson interval against the number of samples (n[i]
+ * samples; p, lo, hi as fractions), the x axis logarithmic; until_ci: the --until-ci width
+ * (NaN: none) */
+int cs_mc_plot_convergence(const char *path, const double *n, const double *p, const double *lo,
+                           const double *hi, int k, double until_ci, const char *title);
 /* geofence radius of the recovery firmware's defaults (m) */
 double cs_mc_geofence_m(void);
 #endif

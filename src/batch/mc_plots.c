@@ -284,6 +284,55 @@ int cs_mc_plot_sensitivity(const char *path, const char *const *keys, const doub
     return finish(tmp, path);
 }
 
+int cs_mc_plot_convergence(const char *path, const double *n, const double *p, const double *lo,
+                           const double *hi, int k, double until_ci, const char *title)
+{
+    char tmp[1400];
+    if (start(path, tmp, sizeof tmp, "1000x620")) return -1;
+    double x1 = k > 0 && n[k - 1] > 1 ? log10(n[k - 1]) : 1;
+    plcol0(C_BLACK);
+    plenv(0, x1, 0, 100, 0, 10); /* x logarithmic */
+    char xl[160];
+    if (isnan(until_ci))
+        snprintf(xl, sizeof xl, "samples");
+    else
+        snprintf(xl, sizeof xl, "samples (--until-ci %g: stop once the interval is narrower)",
+                 until_ci);
+    pllab(xl, "safe fraction [%]", title);
+    PLFLT *bx = malloc((size_t)(2 * k + 1) * sizeof *bx), *by = malloc((size_t)(2 * k + 1) * sizeof *by);
+    PLFLT *lx = malloc((size_t)(k + 1) * sizeof *lx), *ly = malloc((size_t)(k + 1) * sizeof *ly);
+    if (bx && by && lx && ly && k > 0) {
+        for (int i = 0; i < k; i++) {
+            bx[i] = lx[i] = log10(n[i]);
+            by[i] = 100 * lo[i];
+            bx[2 * k - 1 - i] = lx[i];
+            by[2 * k - 1 - i] = 100 * hi[i];
+            ly[i] = 100 * p[i];
+        }
+        plcol0(C_LIGHT);
+        plfill(2 * k, bx, by);
+        PLFLT fx[2] = {0, x1}, fy[2] = {100 * p[k - 1], 100 * p[k - 1]};
+        plcol0(C_GREY);
+        pllsty(2);
+        plline(2, fx, fy);
+        pllsty(1);
+        plcol0(C_BLUE);
+        plwidth(2);
+        plline(k, lx, ly);
+        plwidth(1);
+        plcol0(C_BLACK);
+        plbox("bcstl", 0, 0, "bcst", 0, 0); /* the frame and ticks again over the band */
+        char fin[96];
+        snprintf(fin, sizeof fin, "after %.0f samples: %.1f %% [%.1f, %.1f]", n[k - 1],
+                 100 * p[k - 1], 100 * lo[k - 1], 100 * hi[k - 1]);
+        const char *t[3] = {"safe fraction", "95 % Wilson interval", fin};
+        int col[3] = {C_BLUE, C_LIGHT, C_GREY}, sty[3] = {1, 1, 2}, sym[3] = {-1, -1, -1};
+        legend(3, t, col, sty, sym, PL_POSITION_RIGHT | PL_POSITION_BOTTOM);
+    }
+    free(bx), free(by), free(lx), free(ly);
+    return finish(tmp, path);
+}
+
 static int cmp_d(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;

@@ -26,7 +26,8 @@ static const char *k_usage =
     "  --until-ci W  stop once the 95 % Wilson interval of the safe fraction is narrower than W\n"
     "  --require P   exit 1 if the interval's lower bound is below P\n"
     "  Writes DIR (default renders/MODEL-montecarlo): samples.csv, montecarlo.json,\n"
-    "  landing.kml, plots/landing.png, plots/impact_energy.png, plots/sensitivity.png.\n"
+    "  landing.kml, plots/landing.png, plots/impact_energy.png, plots/sensitivity.png,\n"
+    "  plots/convergence.png.\n"
     "  --json prints montecarlo.json on stdout. Ctrl-C keeps the finished samples (exit 130).\n"
     "  Percentiles, rank correlations and plotted points come from the first 1,000,000\n"
     "  samples (memory stays bounded); fractions, ellipses and maxima from all of them.\n";
@@ -38,6 +39,7 @@ static const char *k_usage =
  * maxima, samples.csv, landing.kml) from every sample. Memory stays bounded in N.
  * CHUTESIM_MC_STATS_CAP overrides it (tests). */
 #define CS_MC_STATS_CAP 1000000L
+#define CS_MC_CONV_MAX 400
 #define MIN_SAMPLES_CI 20 /* --until-ci looks at the interval from this many samples on */
 
 typedef struct {
@@ -87,6 +89,12 @@ typedef struct {
     long worst_i;                 /* the sample with the largest impact energy (-1: none) */
     int worst_seed;
     double worst_E, worst_in[CS_BATCH_MAX_DISP];
+    /* the convergence curve: the safe fraction and interval at n growing by 4 % each time
+     * (constant memory: 400 points reach 6.5 million samples), and the last n (the spare) */
+    double cv_n[CS_MC_CONV_MAX + 1], cv_p[CS_MC_CONV_MAX + 1], cv_lo[CS_MC_CONV_MAX + 1],
+        cv_hi[CS_MC_CONV_MAX + 1];
+    int ncv;
+    long cv_next;
     dvec lx, ly, energy, speed, dist, in[CS_BATCH_MAX_DISP];
     unsigned char *safe_l;        /* per landed sample */
     size_t safe_cap;
@@ -216,6 +224,13 @@ static int sink_mc(void *ctx, const cs_batch_result *r)
     snprintf(extra, sizeof extra, "safe %.1f %% [%.1f, %.1f]", 100.0 * a->safe / a->n,
              100 * lo, 100 * hi);
     cs_mc_progress("montecarlo", a->n, a->total, extra, 0);
+    if (a->n >= a->cv_next && a->ncv < CS_MC_CONV_MAX) {
+        int k = a->ncv++;
+        a->cv_n[k] = (double)a->n, a->cv_p[k] = (double)a->safe / a->n;
+        a->cv_lo[k] = lo, a->cv_hi[k] = hi;
+        long nx = (long)ceil(1.04 * a->n);
+        a->cv_next = nx > a->n ? nx : a->n + 1;
+    }
     if (!isnan(a->until_ci) && a->n >= MIN_SAMPLES_CI && hi - lo < a->until_ci) {
         a->stopped_ci = 1;
         return 1;
@@ -479,6 +494,15 @@ static int mc_plots(cs_outdir *o, mc_acc *acc, const cs_model *base, const cs_di
     io |= cs_mc_plot_landing(path, &lp);
     snprintf(path, sizeof path, "%s/impact_energy.png", pd);
     io |= cs_mc_plot_energy(path, acc->energy.v, acc->energy.n, title);
+    int k = acc->ncv;
+    if (acc->n > 0 && (k == 0 || acc->cv_n[k - 1] != (double)acc->n)) {
+        acc->cv_n[k] = (double)acc->n, acc->cv_p[k] = (double)acc->safe / acc->n;
+        acc->cv_lo[k] = st->lo, acc->cv_hi[k] = st->hi;
+        k++;
+    }
+    snprintf(path, sizeof path, "%s/convergence.png", pd);
+    io |= cs_mc_plot_convergence(path, acc->cv_n, acc->cv_p, acc->cv_lo, acc->cv_hi, k,
+                                 acc->until_ci, title);
     if (ds->n > 0) {
         snprintf(path, sizeof path, "%s/sensitivity.png", pd);
         io |= cs_mc_plot_sensitivity(path, keys, re, rd, ds->n, title);

@@ -11,7 +11,7 @@ expect_rc 0 "mc jobs 1" "$CS" montecarlo --samples 10 --jobs 1 --out "$T/j1"
 expect_rc 0 "mc jobs 2" "$CS" montecarlo --samples 10 --jobs 2 --out "$T/j2"
 cmp -s "$T/j1/samples.csv" "$T/j2/samples.csv" && ok || bad "jobs 1 and jobs 2 samples.csv differ"
 [ "$(wc -l < "$T/j1/samples.csv")" -eq 11 ] && ok || bad "samples.csv rows"
-for f in montecarlo.json landing.kml plots/landing.png plots/impact_energy.png plots/sensitivity.png; do
+for f in montecarlo.json landing.kml plots/landing.png plots/impact_energy.png plots/sensitivity.png plots/convergence.png; do
   [ -s "$T/j1/$f" ] && ok || bad "missing $f"
 done
 python3 - "$T/j1/montecarlo.json" <<'EOF' && ok || bad "montecarlo.json keys"
