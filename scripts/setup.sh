@@ -25,7 +25,7 @@ PKGS=(build-essential cmake pkg-config
       libode-dev libosmesa6-dev libpng-dev libgsl-dev libcjson-dev
       libplplot-dev plplot-driver-cairo libcmocka-dev libfreetype-dev fonts-dejavu-core
       gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev
-      clang libclang-rt-14-dev gcovr python3
+      clang libclang-rt-14-dev gcovr python3 jq
       ffmpeg
       libopenmpi-dev openmpi-bin
       arduino-core-avr arduino-mk arduino-builder)
