@@ -73,19 +73,19 @@ void cs_disp_format(const cs_disp *d, double v, char *buf, size_t n)
      * nearest P-digit one), so a search finds it. A random draw needs 16 or 17 digits: those
      * are tried first, then a binary search below 16 (2 or 3 conversions for a draw, not 11
      * or 12: the sink of montecarlo spent 90 % of its time here). */
-    int lo = 6, hi = 17;
+    int lo = 6, hi = 17, shown = 0; /* shown: the precision buf holds */
     for (int p = 16; p >= 15 && lo < hi; p--) {
-        snprintf(buf, n, "%.*g", p, v);
+        snprintf(buf, n, "%.*g", shown = p, v);
         if (strtod(buf, NULL) == v) hi = p;
         else lo = p + 1;
     }
     while (lo < hi) {
         int mid = (lo + hi) / 2;
-        snprintf(buf, n, "%.*g", mid, v);
+        snprintf(buf, n, "%.*g", shown = mid, v);
         if (strtod(buf, NULL) == v) hi = mid;
         else lo = mid + 1;
     }
-    snprintf(buf, n, "%.*g", lo, v);
+    if (shown != lo) snprintf(buf, n, "%.*g", lo, v);
 }
 
 int cs_disp_parse(cs_disp *d, const char *key, const char *spec, const cs_model *base,

@@ -210,17 +210,18 @@ void cs_mc_progress(const char *what, long done, long total, const char *extra, 
         start = last_line = t;
         done0 = done;
     }
+    double f = total > 0 ? (double)done / total : 0;
+    if (f > 1) f = 1;
+    long dec = (long)(f * 10);
+    if (!tty ? (final ? lines == 0 || done == last_done
+                      : (t - start < 10 || (dec == last_decile && t - last_line < 60)))
+             : (!final && t - last < 0.1))
+        return; /* called once a sample: the times are formatted only for a line written */
     char el[32], left[32];
     fmt_dur(t - start, el, sizeof el);
     fmt_dur(done > done0 ? (t - start) / (double)(done - done0) * (double)(total - done) : -1,
             left, sizeof left);
-    double f = total > 0 ? (double)done / total : 0;
-    if (f > 1) f = 1;
     if (!tty) {
-        long dec = (long)(f * 10);
-        if (final ? lines == 0 || done == last_done
-                  : (t - start < 10 || (dec == last_decile && t - last_line < 60)))
-            return;
         last_decile = dec;
         last_done = done;
         last_line = t;
@@ -230,7 +231,6 @@ void cs_mc_progress(const char *what, long done, long total, const char *extra, 
         fflush(stderr);
         return;
     }
-    if (!final && t - last < 0.1) return;
     last = t;
     int w = 30, k = (int)(f * w);
     char bar[40];

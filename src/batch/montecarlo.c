@@ -86,9 +86,9 @@ typedef struct {
     double mx, my, sxx, syy, sxy; /* Welford over landed samples */
     double emax, smax;            /* impact energy, landing speed: maxima over every sample */
     long cap;                     /* samples kept for the percentiles, ranks and plots */
-    long worst_i;                 /* the sample with the largest impact energy (-1: none) */
+    long worst_i;                 /* the sample whose impact energy is emax (-1: none) */
     int worst_seed;
-    double worst_E, worst_in[CS_BATCH_MAX_DISP];
+    double worst_in[CS_BATCH_MAX_DISP];
     /* the convergence curve: the safe fraction and interval at n growing by 4 % each time
      * (constant memory: 400 points reach 6.5 million samples), and the last n (the spare) */
     double cv_n[CS_MC_CONV_MAX + 1], cv_p[CS_MC_CONV_MAX + 1], cv_lo[CS_MC_CONV_MAX + 1],
@@ -206,7 +206,6 @@ static int sink_mc(void *ctx, const cs_batch_result *r)
         a->emax = o->impact_energy_J; /* the first of equals, in index order */
         a->worst_i = (long)r->index;
         a->worst_seed = r->sim_seed;
-        a->worst_E = o->impact_energy_J;
         memcpy(a->worst_in, r->in, sizeof a->worst_in);
     }
     if (isfinite(o->landing_speed_mps) && !(o->landing_speed_mps <= a->smax))
@@ -445,7 +444,7 @@ static cJSON *mc_doc(mc_acc *acc, const cs_model *base, const cs_mc_args *a,
         cJSON *w = cJSON_AddObjectToObject(doc, "worst_sample");
         cJSON_AddNumberToObject(w, "index", (double)acc->worst_i);
         cJSON_AddNumberToObject(w, "seed", acc->worst_seed);
-        cJSON_AddNumberToObject(w, "impact_energy_J", acc->worst_E);
+        cJSON_AddNumberToObject(w, "impact_energy_J", acc->emax);
         cJSON_AddStringToObject(w, "rerun", cmd);
     }
     /* the samples behind the percentiles, the rank correlations and the plotted points */
