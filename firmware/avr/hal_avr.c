@@ -101,6 +101,9 @@ void rec_hal_init(uint16_t servo_us, uint8_t relay)
     DDRB |= (1 << PB5) | (1 << PB1);
     /* D2 input with pull-up off (receiver drives it) */
     DDRD &= (uint8_t) ~(1 << PD2);
+    /* D4 arming input with the internal pull-up: open = high = disarmed */
+    DDRD &= (uint8_t) ~(1 << PD4);
+    PORTD |= (1 << PD4);
 
     /* Timer0: CTC, /64, OCR0A = 249 -> 1 kHz */
     TCCR0A = (1 << WGM01);
@@ -163,6 +166,11 @@ int16_t rec_hal_uart_getc(void)
     c = uart_buf[uart_tail];
     uart_tail = (uint8_t)((uart_tail + 1U) & (UART_RING - 1U));
     return c;
+}
+
+uint8_t rec_hal_arm_input(void)
+{
+    return (PIND & (1 << PD4)) ? 0U : 1U;
 }
 
 uint16_t rec_hal_rc_pulse_us(uint32_t now_ms)

@@ -90,6 +90,7 @@ int main(void)
         in.adc_rbat = params.rbat_enable ? rec_hal_adc_read(REC_HAL_ADC_RBAT) : 0U;
         in.adc_bg = rec_hal_adc_bandgap();
         in.rc_pulse_us = rec_hal_rc_pulse_us(in.now_ms);
+        in.arm_in = rec_hal_arm_input();
         rec_update(&params, &state, &in, &out);
         rec_hal_set_relay(out.relay);
         rec_hal_set_servo_us(out.servo_pulse_us);

@@ -238,6 +238,8 @@ typedef struct {
     uint16_t rc_pulse_us; /* last RC pulse width on D2, us; 0 = no pulse seen recently */
     uint16_t adc_bg;      /* count of the internal 1.1 V bandgap against AVcc; 0 = not measured */
     uint16_t adc_rbat;    /* A6 count: recovery battery through its divider (read when rbat_enable) */
+    uint8_t arm_in;       /* D4 arming input active (pin pulled low by the autopilot's armed
+                             output or the arming plug); 0 = open or high (disarmed) */
 } rec_inputs;
 
 /* Per-loop outputs, applied by the HAL. */

@@ -44,6 +44,10 @@ int16_t rec_hal_uart_getc(void);
 /* Last RC pulse width on D2, us; 0 if none within REC_HAL_RC_TIMEOUT_MS of now_ms. */
 uint16_t rec_hal_rc_pulse_us(uint32_t now_ms);
 
+/* D4 arming input (internal pull-up, active low): 1 when the autopilot's armed output or the
+ * arming plug pulls it to ground, 0 when open (disarmed; a broken wire reads disarmed). */
+uint8_t rec_hal_arm_input(void);
+
 /* D7 relay: 1 = energised (motors cut). */
 void rec_hal_set_relay(uint8_t on);
 

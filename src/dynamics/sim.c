@@ -641,6 +641,8 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
     return -1;
 }
 
+#define CS_AUTOPILOT_DISARM_S 2.0 /* touchdown to the autopilot's disarm, s */
+
 static void fill_truth(const cs_sim *s, cs_sim_truth *tr)
 {
     memset(tr, 0, sizeof *tr);
@@ -656,6 +658,11 @@ static void fill_truth(const cs_sim *s, cs_sim_truth *tr)
     tr->rc_pulse_us = s->uav.rc_deploy ? 2000 : 1000;
     tr->gps_valid = s->uav.gps_valid;
     tr->on_ground = s->phase == CS_PH_LANDED;
+    /* the autopilot's armed output (board D4): armed for the flight, never on the ground
+     * rows, disarmed CS_AUTOPILOT_DISARM_S after touchdown (ArduPilot's land detector and
+     * auto-disarm) */
+    tr->autopilot_armed = !s->ground && !(s->phase == CS_PH_LANDED && isfinite(s->r.td_t) &&
+                                          s->t >= s->r.td_t + CS_AUTOPILOT_DISARM_S);
 }
 
 /* the landed state: frozen at the touchdown point */

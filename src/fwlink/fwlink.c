@@ -81,6 +81,13 @@ void cs_fw_set_rc_pulse_us(cs_fw *fw, double us)
     fw->rc_us = us;
 }
 
+void cs_fw_set_arm_input(cs_fw *fw, int active)
+{
+    fw->arm_in = active ? 1 : 0;
+    if (fw->ops->set_arm)
+        fw->ops->set_arm(fw->be, fw->arm_in);
+}
+
 int cs_fw_advance_to(cs_fw *fw, double t_s)
 {
     int rc;

@@ -68,6 +68,11 @@ void cs_fw_uart_rx(cs_fw *fw, const uint8_t *bytes, size_t n);
 /* Operator's RC channel pulse width on D2, us (<= 0: no pulses; 50 Hz frames). */
 void cs_fw_set_rc_pulse_us(cs_fw *fw, double us);
 
+/* Arming input on D4 (pull-up, active low): active = 1 drives the pin to 0 V (the
+ * autopilot's armed output, or the arming plug, shorts it), 0 leaves it open (pulled high:
+ * disarmed). Held until changed; the firmware debounces it (rec_params.arm_in_ms). */
+void cs_fw_set_arm_input(cs_fw *fw, int active);
+
 /* Runs the firmware up to simulated time t_s (monotonic; earlier times are a no-op).
  * Returns 0 on success, -1 if the firmware crashed / stopped (PIL). */
 int cs_fw_advance_to(cs_fw *fw, double t_s);

@@ -36,6 +36,7 @@ typedef struct {
     int (*set_params)(void *be, const rec_params *p); /* before the first advance */
     void (*reset)(void *be, uint8_t mcusr, double t_s); /* reset at t_s (current time) */
     unsigned (*ev_total)(const void *be);         /* events ever logged (rec_state.ev_total) */
+    void (*set_arm)(void *be, int active);        /* D4 changed (NULL: sampled at advance) */
 } cs_fw_ops;
 
 #define CS_FW_ADC_CH 8   /* A0..A7 */
@@ -55,6 +56,7 @@ struct cs_fw {
     double reset_clock_s[CS_FW_MAX_RESETS]; /* simulated time of the firmware clock's 0 after it */
     unsigned reset_ev_total[CS_FW_MAX_RESETS]; /* ev_total before the reset */
     double rc_us;      /* operator pulse width, <= 0 none */
+    int arm_in;        /* D4 arming input active (pin at 0 V) */
     double servo_closed_us; /* the firmware's default closed pulse (before the first pulse) */
     cs_fw_byte *q;     /* UART RX queue (ring) */
     size_t q_head, q_len, q_cap;

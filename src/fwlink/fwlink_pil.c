@@ -24,13 +24,14 @@
 
 typedef struct cs_fw_pil cs_fw_pil;
 static void pil_destroy(void *be);
+static void pil_set_arm(void *be, int active);
 
 struct cs_fw_pil {
     cs_fw *fw;
     avr_t *avr;
     elf_firmware_t elf;
     uint32_t state_addr; /* data-space address of the firmware's rec_state */
-    avr_irq_t *adc_irq[CS_FW_ADC_CH], *uart_in, *rc_pin;
+    avr_irq_t *adc_irq[CS_FW_ADC_CH], *uart_in, *rc_pin, *arm_pin;
     int xoff;            /* UART input FIFO full */
     int uart_pending;    /* a byte timer is registered */
     int relay, led, servo_high;
@@ -351,13 +352,15 @@ static void *pil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz
     avr_irq_register_notify(avr_io_getirq(pil->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF),
                             on_xoff, pil);
     pil->rc_pin = avr_io_getirq(pil->avr, AVR_IOCTL_IOPORT_GETIRQ('D'), 2);
+    pil->arm_pin = avr_io_getirq(pil->avr, AVR_IOCTL_IOPORT_GETIRQ('D'), 4);
     avr_irq_register_notify(avr_io_getirq(pil->avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 5), on_led, pil);
     avr_irq_register_notify(avr_io_getirq(pil->avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 1), on_servo, pil);
-    if (!pil->uart_in || !pil->rc_pin || !pil->adc_irq[0]) {
+    if (!pil->uart_in || !pil->rc_pin || !pil->arm_pin || !pil->adc_irq[0]) {
         snprintf(err, errsz, "%s: simavr MCU '%s' lacks UART0 / port D / ADC", path, pil->elf.mmcu);
         pil_destroy(pil);
         return NULL;
     }
+    pil_set_arm(pil, pil->fw->arm_in); /* open until the simulator arms it */
     pil->servo_us = fw->servo_closed_us; /* until the first complete pulse */
     avr_cycle_timer_register(pil->avr, s_to_cycles(pil, RC_PHASE_S), rc_frame, pil);
     return pil;
@@ -416,6 +419,7 @@ static void pil_reset(void *be, uint8_t mcusr, double t_s)
     pil->xoff = 0;
     pil->uart_pending = 0;
     avr_raise_irq(pil->rc_pin, 0); /* a pulse in progress is not captured */
+    pil_set_arm(pil, pil->fw->arm_in);
     for (ch = 0; ch < CS_FW_ADC_CH; ch++)
         pil_set_adc(pil, ch, pil->fw->adc_mv[ch]);
     k = ceil((t_s - RC_PHASE_S) / RC_FRAME_S - 1e-9);
@@ -425,6 +429,14 @@ static void pil_reset(void *be, uint8_t mcusr, double t_s)
         avr_cycle_timer_register(avr, c > avr->cycle ? c - avr->cycle : 1, rc_frame, pil);
     }
     pil_uart_kick(pil);
+}
+
+/* D4 arming input: 0 V when active, the pull-up's 5 V when open (simavr models no pull-up:
+ * the open pin is driven high here). */
+static void pil_set_arm(void *be, int active)
+{
+    cs_fw_pil *pil = be;
+    avr_raise_irq(pil->arm_pin, active ? 0 : 1);
 }
 
 static unsigned pil_ev_total(const void *be)
@@ -459,4 +471,5 @@ static void pil_destroy(void *be)
 const cs_fw_ops cs_fw_pil_ops = {
     "pil", pil_create, pil_destroy, pil_set_adc, pil_uart_kick, pil_advance, pil_outputs,
     pil_first_cause, pil_events, pil_seconds, pil_set_params, pil_reset, pil_ev_total,
+    pil_set_arm,
 };

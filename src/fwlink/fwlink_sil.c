@@ -147,6 +147,7 @@ static int sil_advance(sil_be *fw, double t_s)
         for (ch = 0; ch < 4; ch++)
             in.adc[ch] = cs_fw_adc_counts(fw->fw->adc_mv[ch]);
         in.rc_pulse_us = sil_rc_us(fw, in.now_ms);
+        in.arm_in = (uint8_t)(fw->fw->arm_in != 0); /* D4 read as a digital input */
         /* A6 is converted only when the firmware monitors the recovery battery */
         in.adc_rbat = fw->p.rbat_enable ? cs_fw_adc_counts(fw->fw->adc_mv[6]) : 0;
         /* the HAL's bandgap reading: 1.1 V against the 5 V AVcc, as simavr's ADC gives it */

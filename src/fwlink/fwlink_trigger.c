@@ -43,6 +43,7 @@ static int fw_poll(void *vctx, const cs_sim_truth *tr, double t_s, cs_actuators 
     /* the sim's battery model gives the terminal voltage (with sag) directly */
     st.batt_terminal_v = tr->battery_v > 0 ? tr->battery_v : 1e-6;
     st.rc_pulse_us = tr->rc_pulse_us;
+    st.autopilot_armed = tr->autopilot_armed;
     st.gps_available = tr->gps_valid;
     cs_sensors_step(&c->sens, &st, &pins, nmea, sizeof nmea, &n);
     for (int ch = 0; ch < 4; ch++) cs_fw_set_adc_mv(c->fw, ch, pins.adc_mv[ch]);
@@ -54,6 +55,7 @@ static int fw_poll(void *vctx, const cs_sim_truth *tr, double t_s, cs_actuators 
     }
     cs_fw_set_adc_mv(c->fw, 6, pins.rbat_mv);
     cs_fw_set_rc_pulse_us(c->fw, pins.rc_pulse_us);
+    cs_fw_set_arm_input(c->fw, pins.arm_in);
     if (c->reset_s > 0 && !c->reset_done && t_s >= c->reset_s) {
         /* the reset happens at its own time, inside the step */
         if (cs_fw_advance_to(c->fw, c->reset_s) < 0) return -1;

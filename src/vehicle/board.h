@@ -20,6 +20,8 @@ typedef struct {
     int rc_pulse_us;             /* RC channel pulse width: 1000 idle, 2000 deploy [us] */
     int gps_valid;               /* 0 after a GPS loss */
     int on_ground;               /* 1 after touchdown */
+    int autopilot_armed;         /* the autopilot's armed output (recovery board D4): armed at
+                                    take-off, disarmed after landing */
 } cs_sim_truth;
 
 /* ---- what the recovery board drives ---- */

@@ -233,6 +233,7 @@ void cs_sensors_step(cs_sensors *s, const cs_sensor_truth *tr, cs_sensor_pins *p
     pins->batt_v = v;
     pins->adc_mv[0] = v * 1000.0 / p->batt_div_ratio;
     pins->rc_pulse_us = tr->rc_pulse_us;
+    pins->arm_in = tr->autopilot_armed != 0;
     /* the recovery board's own battery on A6 (constant: no load model) */
     pins->rbat_mv = p->rbat_v * 1000.0 / p->rbat_div_ratio;
 

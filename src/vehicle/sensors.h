@@ -40,6 +40,7 @@ typedef struct {
     double batt_terminal_v;  /* > 0: battery terminal voltage given directly (V), overrides
                                 batt_soc / motor_current_A; <= 0: computed from them */
     double rc_pulse_us;      /* operator RC channel pulse width, us (<= 0: no signal) */
+    int autopilot_armed;     /* the autopilot's armed output (D4 arming input) */
     int gps_available;       /* 0: the receiver has no fix at all (sky blocked, jammed) */
 } cs_sensor_truth;
 
@@ -84,6 +85,7 @@ typedef struct {
 typedef struct {
     double adc_mv[4];    /* A0 battery / ratio, A1..A3 accelerometer X, Y, Z; mV */
     double rc_pulse_us;  /* D2 pulse width, us (<= 0: none) */
+    int arm_in;          /* D4 arming input active (autopilot armed) */
     double rbat_mv;      /* A6 recovery battery / ratio, mV */
     double batt_v;       /* battery terminal voltage, V (diagnostic) */
     int gps_fix_valid;   /* the last fix written had quality >= 1 (diagnostic) */

@@ -4,7 +4,7 @@
  * compiles files inside the sketch folder); CMake warns at configure time and the test
  * fw_arduino_core_fresh fails when the copy is stale.
  * Pins: A0 battery/4, A1..A3 accelerometer X/Y/Z, D0 GPS (9600 baud NMEA), D2 RC channel,
- * D7 relay (active high), D9 servo, D13 LED. See firmware/README.md. */
+ * D4 arming input (pull-up, active low), D7 relay (active high), D9 servo, D13 LED. See firmware/README.md. */
 #include <EEPROM.h>
 #include <avr/wdt.h>
 
@@ -12,6 +12,7 @@
 #include "src/core/recovery.h"
 
 static const uint8_t PIN_RC = 2;     /* INT0 */
+static const uint8_t PIN_ARM = 4;    /* arming input, pull-up, active low */
 static const uint8_t PIN_RELAY = 7;  /* active high: cuts main motor power */
 static const uint8_t PIN_SERVO = 9;  /* OC1A: Timer1 50 Hz PWM, driven directly */
 static const uint8_t PIN_LED = 13;
@@ -150,6 +151,7 @@ void setup()
     pinMode(PIN_RELAY, OUTPUT);
     pinMode(PIN_LED, OUTPUT);
     pinMode(PIN_RC, INPUT);
+    pinMode(PIN_ARM, INPUT_PULLUP); /* open = disarmed */
     servo_us = out.servo_pulse_us;
     servo_begin(servo_us);
     Serial.begin(9600);
@@ -181,6 +183,7 @@ void loop()
     in.adc_rbat = params.rbat_enable ? analogRead(A6) : 0; /* recovery battery (optional) */
     in.adc_bg = bandgap_count();
     in.rc_pulse_us = rc_pulse_us(in.now_ms);
+    in.arm_in = digitalRead(PIN_ARM) == LOW ? 1 : 0;
     rec_update(&params, &state, &in, &out);
     digitalWrite(PIN_RELAY, out.relay ? HIGH : LOW);
     if (out.servo_pulse_us != servo_us) {
