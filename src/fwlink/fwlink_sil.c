@@ -238,5 +238,5 @@ static double sil_seconds(const void *be)
 
 const cs_fw_ops cs_fw_sil_ops = {
     "sil", sil_create, sil_destroy, NULL, NULL, sil_advance_be, sil_outputs, sil_first_cause,
-    sil_events, sil_seconds, sil_set_params, sil_reset, sil_ev_total,
+    sil_events, sil_seconds, sil_set_params, sil_reset, sil_ev_total, NULL,
 };
