@@ -374,7 +374,7 @@ static void test_enums(void **st)
     assert_string_equal(cs_enum_name(CS_P_multibody_solver, CS_SOLVER_STEP), "step");
     assert_string_equal(cs_enum_name(CS_P_scenario_failure, 99), "?");
     assert_string_equal(cs_enum_name(CS_P_uav_mass_kg, 0), "?");
-    assert_int_equal(CS_FAIL_COUNT_, 12); /* ... gps_loss, loss_of_control, tumble, land, jolt, drop, unplug */
+    assert_int_equal(CS_FAIL_COUNT_, 13); /* ... gps_loss, loss_of_control, tumble, land, jolt, drop, unplug, drive */
     assert_string_equal(cs_enum_name(CS_P_scenario_flight_state, CS_FS_GROUND), "ground");
     size_t n;
     const cs_param_info *p = cs_params(&n);
@@ -399,7 +399,8 @@ static void test_enums(void **st)
         assert_string_equal(words, p[i].words);
         assert_true(p[i].def >= 0 && p[i].def < p[i].nwords);
     }
-    assert_int_equal(nbool, 4);
+    assert_int_equal(nbool, 5);
+    assert_int_equal(cs_param_find("scenario", "ground_armed")->type, CS_PT_BOOL);
     assert_int_equal(cs_param_find("parachute", "added_mass")->type, CS_PT_BOOL);
     assert_int_equal(cs_param_find("sensors", "acc_calibrated")->type, CS_PT_BOOL);
     assert_int_equal(cs_param_find("sensors", "rec_battery_monitor")->type, CS_PT_BOOL);

@@ -24,7 +24,8 @@
 
 static const char *k_events[CS_EV_COUNT] = {"failure",   "detection",    "motor_cut",
                                             "door_open", "pack_ejection", "line_stretch",
-                                            "full_inflation", "touchdown", "line_overload"};
+                                            "full_inflation", "touchdown", "line_overload",
+                                            "autopilot_arm", "autopilot_disarm"};
 static const char *k_phases[] = {"cruise", "failure", "deploying", "inflating", "descent", "landed"};
 
 const char *cs_event_name(int ev) { return ev >= 0 && ev < CS_EV_COUNT ? k_events[ev] : "?"; }
@@ -67,7 +68,11 @@ struct cs_sim {
     cs_sim_results r;    /* event times, peaks, touchdown */
     double e_limit;
     int ground;          /* flight_state ground: the handling model moves the vehicle */
+    int landed_hand;     /* after a landing with scenario.ground_time_s: the handling model too */
     cs_handling hand;
+    int ap_armed;        /* the autopilot's armed output as last seen by the board */
+    double hold_until;   /* hand launch: held at rest until the throw at this time (0: none) */
+    cs_dyn_sample st_throw; /* the state the throw starts from */
     /* log */
     cs_sim_row *rows;
     size_t n_rows, cap_rows;
@@ -199,11 +204,12 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     }
     /* handling on the ground (flight_state ground) and the failures only it can have */
     int f = m->scenario_failure, fs_ground = m->scenario_flight_state == CS_FS_GROUND;
-    int f_hand = f == CS_FAIL_JOLT || f == CS_FAIL_DROP || f == CS_FAIL_UNPLUG;
+    int f_hand = f == CS_FAIL_JOLT || f == CS_FAIL_DROP || f == CS_FAIL_UNPLUG ||
+                 f == CS_FAIL_DRIVE;
     if (fs_ground != f_hand && !(fs_ground && f == CS_FAIL_NONE)) {
         snprintf(err, errsz, "[scenario] failure = %s with flight_state = %s (allowed: "
-                 "flight_state ground takes the failures none, jolt, drop, unplug; those three "
-                 "need flight_state ground)", cs_enum_name(CS_P_scenario_failure, f),
+                 "flight_state ground takes the failures none, jolt, drop, unplug, drive; those "
+                 "four need flight_state ground)", cs_enum_name(CS_P_scenario_failure, f),
                  cs_enum_name(CS_P_scenario_flight_state, m->scenario_flight_state));
         return NULL;
     }
@@ -314,6 +320,16 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     s->r.vz_len = (int)(0.5 / (s->dt * s->r.vz_every) + 0.5);
     if (s->r.vz_len > nh) s->r.vz_len = nh;
     if (s->r.vz_len < 1) s->r.vz_len = 1;
+    /* a hand launch after guidance.launch_delay_s: held at rest at the launch point (the
+     * board powered, the autopilot armed) until the throw */
+    int hand_launch = m->scenario_flight_state == CS_FS_HAND_LAUNCH ||
+                      ((m->scenario_flight_state == CS_FS_LOITER ||
+                        m->scenario_flight_state == CS_FS_MISSION) &&
+                       m->guidance_start == CS_GSTART_HAND_LAUNCH);
+    if (hand_launch && !o->start_under_canopy && m->guidance_launch_delay_s > 0) {
+        s->hold_until = m->guidance_launch_delay_s;
+        s->st_throw = s->st;
+    }
     return s;
 }
 
@@ -641,7 +657,37 @@ static int guard(cs_sim *s, const cs_dyn_sample *d)
     return -1;
 }
 
-#define CS_AUTOPILOT_DISARM_S 2.0 /* touchdown to the autopilot's disarm, s */
+/* 1 once a ground event at key_s is due (scenario.rc_switch_s, gps_off_s, ...): on a ground
+ * row key_s from power-on, after a landing from touchdown; key_s > 0, or >= 0 with zero_ok
+ * (gps_off_s: 0 = from power-on / touchdown; negative = never). */
+static int ground_event(const cs_sim *s, double key_s, int zero_ok)
+{
+    if (!(key_s > 0 || (zero_ok && key_s >= 0))) return 0;
+    double t0 = s->ground ? 0 : s->phase == CS_PH_LANDED && isfinite(s->r.td_t) ? s->r.td_t : NAN;
+    return isfinite(t0) && s->t >= t0 + key_s - 1e-9;
+}
+
+/* The autopilot's armed output (board D4): armed for the flight from t = 0 (in flight, or
+ * armed before the throw of a hand launch), disarmed guidance.disarm_delay_s after touchdown
+ * (ArduPilot's land detector and auto-disarm); on a ground row scenario.ground_armed. */
+static int autopilot_armed(const cs_sim *s)
+{
+    if (s->ground) return s->m->scenario_ground_armed != 0;
+    return !(s->phase == CS_PH_LANDED && isfinite(s->r.td_t) &&
+             s->t >= s->r.td_t + s->m->guidance_disarm_delay_s - 1e-9);
+}
+
+/* The autopilot_arm / autopilot_disarm events when its armed output changes. */
+static void autopilot_events(cs_sim *s, int armed)
+{
+    if (armed == s->ap_armed) return;
+    s->ap_armed = armed;
+    if (armed)
+        add_event(s, CS_EV_AUTOPILOT_ARM, s->t, "the autopilot's armed output (board D4) active");
+    else
+        add_event(s, CS_EV_AUTOPILOT_DISARM, s->t, "the autopilot disarmed (board D4 open)%s",
+                  s->phase == CS_PH_LANDED && isfinite(s->r.td_t) ? ", after the landing" : "");
+}
 
 static void fill_truth(const cs_sim *s, cs_sim_truth *tr)
 {
@@ -651,18 +697,16 @@ static void fill_truth(const cs_sim *s, cs_sim_truth *tr)
     memcpy(tr->vel, s->st.vel, sizeof tr->vel);
     memcpy(tr->home, s->uav.home, sizeof tr->home);
     memcpy(tr->spec_force_body, s->st.spec_force_body, sizeof tr->spec_force_body);
-    tr->battery_v = s->ground && cs_handling_unplugged(&s->hand, s->t) ? 0 : s->uav.bat.v_term;
+    const cs_model *m = s->m;
+    int handled = s->ground || s->landed_hand;
+    tr->battery_v = handled && cs_handling_unplugged(&s->hand, s->t) ? 0 : s->uav.bat.v_term;
     tr->battery_soc = s->uav.bat.soc;
     tr->motor_current_A = s->uav.bat.current_A;
-    tr->rc_deploy = s->uav.rc_deploy;
-    tr->rc_pulse_us = s->uav.rc_deploy ? 2000 : 1000;
-    tr->gps_valid = s->uav.gps_valid;
+    tr->rc_deploy = s->uav.rc_deploy || ground_event(s, m->scenario_rc_switch_s, 0);
+    tr->rc_pulse_us = tr->rc_deploy ? 2000 : 1000;
+    tr->gps_valid = s->uav.gps_valid && !ground_event(s, m->scenario_gps_off_s, 1);
     tr->on_ground = s->phase == CS_PH_LANDED;
-    /* the autopilot's armed output (board D4): armed for the flight, never on the ground
-     * rows, disarmed CS_AUTOPILOT_DISARM_S after touchdown (ArduPilot's land detector and
-     * auto-disarm) */
-    tr->autopilot_armed = !s->ground && !(s->phase == CS_PH_LANDED && isfinite(s->r.td_t) &&
-                                          s->t >= s->r.td_t + CS_AUTOPILOT_DISARM_S);
+    tr->autopilot_armed = autopilot_armed(s);
 }
 
 /* the landed state: frozen at the touchdown point */
@@ -679,14 +723,27 @@ static void landed_sample(cs_sim *s)
     memset(d->spec_force, 0, sizeof d->spec_force);
     d->spec_force[2] = s->m->env_gravity_mps2;
     if (s->m->scenario_ground_time_s > 0) {
-        /* the board goes on reading its accelerometer: 1 g up in the frozen attitude's body
-         * axes (R^T (0, 0, g), R of quat body -> ground) */
-        const double *q = d->quat;
-        double g = s->m->env_gravity_mps2;
-        d->spec_force_body[0] = g * 2 * (q[1] * q[3] - q[0] * q[2]);
-        d->spec_force_body[1] = g * 2 * (q[2] * q[3] + q[0] * q[1]);
-        d->spec_force_body[2] = g * (1 - 2 * (q[1] * q[1] + q[2] * q[2]));
+        /* the board goes on reading its accelerometer: at rest 1 g up in the touchdown
+         * attitude's body axes; the handling model (handling.h) unplugs, turns over, carries
+         * it, and the motor idles while the autopilot stays armed */
+        cs_handling_landed(&s->hand, s->m, s->r.td_t, s->r.td_pos, d->quat, s->uav.home,
+                           s->r.td_t + s->m->guidance_disarm_delay_s);
+        s->landed_hand = 1;
+        memcpy(d->spec_force_body, s->hand.fb, sizeof d->spec_force_body);
     }
+}
+
+/* The handled vehicle's state into the sample (ground rows, and after a landing). */
+static void hand_sample(cs_sim *s)
+{
+    const cs_handling *h = &s->hand;
+    cs_dyn_sample *d = &s->st;
+    d->pos[0] = h->x, d->pos[1] = h->y, d->pos[2] = h->z;
+    d->vel[0] = h->vx, d->vel[1] = h->vy, d->vel[2] = h->vz;
+    memset(d->omega_body, 0, sizeof d->omega_body);
+    memcpy(d->quat, h->q, sizeof d->quat);
+    memcpy(d->spec_force, h->f, sizeof d->spec_force);
+    memcpy(d->spec_force_body, h->fb, sizeof d->spec_force_body);
 }
 
 /* ---- the step, stage by stage ---- */
@@ -713,6 +770,10 @@ static int stage_log_landed(cs_sim *s, int *done)
         int canopy = !isnan(s->r.ev_t[CS_EV_LINE_STRETCH]);
         if (stage_board(s, s->t, &canopy)) return -2;
         s->phase = CS_PH_LANDED;
+        if (s->landed_hand) {
+            cs_handling_step(&s->hand, s->t, s->dt);
+            hand_sample(s);
+        }
     }
     s->step++;
     s->t = s->step * s->dt;
@@ -824,6 +885,7 @@ static int stage_board(cs_sim *s, double t, int *canopy)
     if (!poll && (s->o.start_under_canopy || *canopy)) return 0;
     cs_sim_truth tr;
     fill_truth(s, &tr);
+    autopilot_events(s, tr.autopilot_armed);
     if (poll && s->trig->poll(s->trig->ctx, &tr, t, &s->act) < 0) {
         snprintf(s->msg, sizeof s->msg, "trigger %s: firmware link error at t = %.3f s",
                  s->trig->name ? s->trig->name : "?", t);
@@ -1009,15 +1071,8 @@ static int stage_ground(cs_sim *s, double t)
     if (m->scenario_failure != CS_FAIL_NONE && t >= m->scenario_failure_time_s - 1e-9)
         add_event(s, CS_EV_FAILURE, t, "%s on the ground (motor off)",
                   cs_enum_name(CS_P_scenario_failure, m->scenario_failure));
-    const cs_handling *h = &s->hand;
     cs_handling_step(&s->hand, t, s->dt);
-    cs_dyn_sample *d = &s->st;
-    d->pos[0] = h->x, d->pos[1] = 0, d->pos[2] = h->z;
-    d->vel[0] = h->vx, d->vel[1] = 0, d->vel[2] = h->vz;
-    memset(d->omega_body, 0, sizeof d->omega_body);
-    d->quat[0] = 1, d->quat[1] = d->quat[2] = d->quat[3] = 0; /* level: body = ground axes */
-    memcpy(d->spec_force, h->f, sizeof d->spec_force);
-    memcpy(d->spec_force_body, h->f, sizeof d->spec_force_body);
+    hand_sample(s);
     s->step++;
     s->t = s->step * s->dt;
     if (s->o.keep_log) hold_update(s);
@@ -1166,6 +1221,37 @@ static int step_ticks(const cs_sim *s, double t)
     return span_clear(s, t, N) ? N : 1;
 }
 
+/* Before a delayed hand launch (guidance.launch_delay_s): the aircraft held at rest at the
+ * launch point, the board polled; at the throw the flight starts from the throw's state.
+ * 0 running, 1 finished, -2 trigger error. */
+static int stage_hold(cs_sim *s, double t)
+{
+    cs_dyn_sample *d = &s->st;
+    memset(d->vel, 0, sizeof d->vel);
+    memset(d->omega_body, 0, sizeof d->omega_body);
+    double g = s->m->env_gravity_mps2, f[3] = {0, 0, g};
+    memcpy(d->spec_force, f, sizeof d->spec_force);
+    const double *q = d->quat; /* 1 g up in the body axes of the attitude held for the throw */
+    d->spec_force_body[0] = g * 2 * (q[1] * q[3] - q[0] * q[2]);
+    d->spec_force_body[1] = g * 2 * (q[2] * q[3] + q[0] * q[1]);
+    d->spec_force_body[2] = g * (1 - 2 * (q[1] * q[1] + q[2] * q[2]));
+    int canopy = 0;
+    if (stage_board(s, t, &canopy)) return -2;
+    s->step++;
+    s->t = s->step * s->dt;
+    if (s->o.keep_log) hold_update(s);
+    if (s->t >= s->hold_until - 1e-9) {
+        s->st = s->st_throw; /* thrown */
+        s->hold_until = 0;
+    }
+    if (s->t >= s->t_end - 1e-9) {
+        log_row(s, s->t, &s->st);
+        s->finished = 1;
+        return 1;
+    }
+    return 0;
+}
+
 int cs_sim_step(cs_sim *s)
 {
     if (s->finished) return s->status ? s->status : 1;
@@ -1173,6 +1259,7 @@ int cs_sim_step(cs_sim *s)
     if (done) return rc;
     double t = s->t;
     if (s->ground) return stage_ground(s, t);
+    if (s->hold_until > 0) return stage_hold(s, t);
     s->in.t_s = t;
     s->ticks = step_ticks(s, t);
     s->hdt = s->ticks * s->dt;

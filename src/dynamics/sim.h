@@ -22,7 +22,9 @@ void cs_trigger_timer(const cs_model *m, cs_timer_trigger *ctx, cs_trigger *out)
 /* ---- events, in mission order ---- */
 enum { CS_EV_FAILURE = 0, CS_EV_DETECTION, CS_EV_MOTOR_CUT, CS_EV_DOOR_OPEN, CS_EV_PACK_EJECT,
        CS_EV_LINE_STRETCH, CS_EV_FULL_INFLATION, CS_EV_TOUCHDOWN,
-       CS_EV_LINE_OVERLOAD /* multibody: a line loaded past its breaking strength */, CS_EV_COUNT };
+       CS_EV_LINE_OVERLOAD /* multibody: a line loaded past its breaking strength */,
+       CS_EV_AUTOPILOT_ARM, CS_EV_AUTOPILOT_DISARM /* the autopilot's armed output (board D4) */,
+       CS_EV_COUNT };
 const char *cs_event_name(int ev); /* "failure", "detection", "motor_cut", ... */
 
 typedef struct {

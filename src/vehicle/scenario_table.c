@@ -150,10 +150,10 @@ static int parse_row(const char *path, int line, char *s, const cs_model *m, cs_
     /* handling on the ground (jolt, drop, unplug: STATE ground only) and a landing call for
      * no deployment */
     int hand = r->failure == CS_FAIL_JOLT || r->failure == CS_FAIL_DROP ||
-               r->failure == CS_FAIL_UNPLUG;
+               r->failure == CS_FAIL_UNPLUG || r->failure == CS_FAIL_DRIVE;
     if (ground != hand && !(ground && r->failure == CS_FAIL_NONE))
         return fail(err, n, "%s: STATE %s with FAILURE %s (allowed: STATE ground takes none, "
-                    "jolt, drop, unplug; those need STATE ground)", where, tok[1], tok[2]);
+                    "jolt, drop, unplug, drive; those need STATE ground)", where, tok[1], tok[2]);
     if (r->expect == CS_SCEN_EXPECT_DEPLOY && (hand || r->failure == CS_FAIL_LAND))
         return fail(err, n, "%s: EXPECT deploy for %s: handling on the ground and a landing "
                     "call for no deployment (use no_deploy)", where, tok[2]);

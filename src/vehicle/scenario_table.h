@@ -21,8 +21,8 @@
  *   [rows]
  *   NAME STATE FAILURE MASS WIND ALTITUDE_M AT EXPECT [key=value ...]
  *     STATE    a scenario.flight_state word (cruise, turn, loiter, mission, ground, ...)
- *     FAILURE  a scenario.failure word; STATE ground takes none, jolt, drop, unplug (only
- *              there), which with land (a landing) must be EXPECT no_deploy
+ *     FAILURE  a scenario.failure word; STATE ground takes none, jolt, drop, unplug, drive
+ *              (only there), which with land (a landing) must be EXPECT no_deploy
  *     MASS     min | max | a mass in kg (uav.mass_kg of the run); min / max are the model's
  *              uav.mass_min_kg / uav.mass_max_kg (a model without them: error)
  *     WIND     calm | wind | turb | wind=V | turb=V (V m/s; wind / turb: [matrix] wind_mps;
@@ -40,7 +40,7 @@
 
 #include "model.h"
 
-#define CS_SCEN_SET_MAX 8
+#define CS_SCEN_SET_MAX 16
 
 enum { CS_SCEN_MASS_MIN = 0, CS_SCEN_MASS_MAX, CS_SCEN_MASS_GIVEN };
 enum { CS_SCEN_CALM = 0, CS_SCEN_WIND, CS_SCEN_TURB };

@@ -25,6 +25,8 @@ void cs_sensor_params_from_model(const cs_model *m, cs_sensor_params *p)
     /* [sensors], uav.battery_cells, uav.battery_rint_ohm, sim.seed */
     p->acc_supply_mv = m->sensors_acc_supply_v * 1000.0;
     p->gps_first_fix_s = m->sensors_gps_first_fix_s;
+    p->gps_glitch_s = m->sensors_gps_glitch_s;
+    p->gps_glitch_m = m->sensors_gps_glitch_m;
     p->acc_fault = m->sensors_acc_fault;
     p->rbat_v = m->sensors_rec_battery_v;
     p->rbat_div_ratio = m->sensors_rec_battery_divider;
@@ -172,6 +174,10 @@ static void gps_solution(cs_sensors *s, const cs_sensor_truth *tr, double t_fix)
     if (ok) {
         cs_sensor_enu_to_geodetic(tr->lat_deg, tr->lon_deg, tr->alt_msl_m, s->err_e_m,
                                   s->err_n_m, s->err_u_m, &lat, &lon, &alt);
+        if (p->gps_glitch_s > 0 && !s->glitch_done && t_fix >= p->gps_glitch_s - 1e-9) {
+            alt += p->gps_glitch_m; /* one fix only */
+            s->glitch_done = 1;
+        }
         ve = tr->vel_enu_mps[0];
         vn = tr->vel_enu_mps[1];
         spd = sqrt(ve * ve + vn * vn) + gauss(s, p->gps_speed_sigma_mps);

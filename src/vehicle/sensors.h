@@ -4,7 +4,8 @@
  *    5 V / 6 g = 0.8333 V/g; bias, white noise (seeded GSL RNG), first-order bandwidth,
  *    saturation at the rails. Axis map: A1 = body X (forward), A2 = Y (left), A3 = Z (up).
  *  - D0: GPS at fix_hz with position / altitude noise, latency, random dropouts and total
- *    loss (truth.gps_available = 0: GGA quality 0, RMC status V), written as NMEA GGA + RMC
+ *    loss (truth.gps_available = 0: GGA quality 0, RMC status V), one altitude glitch on
+ *    request (gps_glitch_s), written as NMEA GGA + RMC
  *    bytes paced at 9600 baud (nmea_writer.h).
  *  - A0: main battery (LiPo, cells in series): open-circuit voltage from the state of charge
  *    (4.2 V/cell full, knee below ~3.5 V/cell), sag I * R_int, through the 4:1 divider.
@@ -65,6 +66,9 @@ typedef struct {
     double gps_speed_sigma_mps; /* ground-speed noise 1-sigma, m/s (0.1) */
     double gps_dropout_prob;   /* probability that one fix is lost (quality 0), 0..1 (0) */
     double gps_first_fix_s;    /* cold start: no fix (quality 0) before this time, s (0) */
+    double gps_glitch_s;       /* the first good fix at or after this time has its altitude off
+                                  by gps_glitch_m (a multipath jump), s (0: none) */
+    double gps_glitch_m;       /* that fix's altitude error, m (60) */
     int gps_sats;              /* satellites reported with a fix (9) */
     double gps_hdop;           /* HDOP reported with a fix (0.9) */
     double gps_baud;           /* serial rate, baud (9600) */
@@ -107,6 +111,7 @@ typedef struct {
     int n_pend;
     cs_nmea_writer nmea;
     int gps_fix_valid;
+    int glitch_done;        /* the altitude glitch was written */
 } cs_sensors;
 
 /* The sensor parameters of model m ([sensors], uav.battery_cells, uav.battery_rint_ohm, the

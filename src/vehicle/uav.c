@@ -60,7 +60,9 @@ void cs_uav_init(const cs_model *m, cs_uav *u, double pos[3], double vel[3])
         /* the guided launch is a run-up throw at 1.25 x the stall speed: the margin a gust of
          * near-ground turbulence (sigma_u ~3 m/s at 1.5 m in moderate) takes away */
         if (guided && V < 1.25 * vs) V = 1.25 * vs;
-        h = m->scenario_launch_altitude_m;
+        /* the ground the aircraft lands on is z = 0; a take-off point below it (a landing on
+         * a hill) throws from scenario.landing_above_home_m lower */
+        h = m->scenario_launch_altitude_m - m->scenario_landing_above_home_m;
         gam = 10 * D2R;
     }
     double psi = m->scenario_heading_deg * D2R;
