@@ -4,7 +4,8 @@
  *  first-order bandwidth (63.2 % +/- 1 % after one time constant), axis map A1/A2/A3 = X/Y/Z;
  *  battery: 3S full 12.6 V -> A0 3150 mV (+/- 1e-9), sag = I * R exactly, knee below 3.5 V;
  *  GPS: 5 Hz fixes as GGA + RMC accepted by the firmware parser, latency 0.1 s (+/- one byte
- *  time), noise statistics, dropouts and total loss as quality 0 / status V, determinism. */
+ *  time), noise statistics, dropouts and total loss as quality 0 / status V, one altitude
+ *  glitch (+60 m on exactly one fix), determinism. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -165,6 +166,8 @@ static void test_battery(void **state)
 typedef struct {
     int gga, rmc, gga_fix, gga_nofix, rmc_valid, bad;
     double first_byte_s, sum_alt, sum_alt2, sum_lat, sum_lat2;
+    int n_off;            /* fixes with the altitude more than 1 m off */
+    double off_alt_m, off_t_s; /* the last such: its altitude error and when it arrived */
     rec_nmea_sentence last;
 } gps_stats;
 
@@ -201,6 +204,11 @@ static void run_gps(cs_sensor_params *p, double dur, int avail_until_s, gps_stat
                     g->sum_alt2 += pow(out.alt_cm * 0.01 - 410.0, 2);
                     g->sum_lat += dn;
                     g->sum_lat2 += dn * dn;
+                    if (fabs(out.alt_cm * 0.01 - 410.0) > 1.0) {
+                        g->n_off++;
+                        g->off_alt_m = out.alt_cm * 0.01 - 410.0;
+                        g->off_t_s = tr.t_s;
+                    }
                 } else {
                     g->gga_nofix++;
                 }
@@ -279,6 +287,28 @@ static void test_gps_loss_and_dropouts(void **state)
     assert_int_equal(g.gga, 10);
 }
 
+/* sensors.gps_glitch_s / _m: the first fix at or after 3.5 s (the 4.0 s fix of a 1 Hz
+ * receiver, on the line at 4.1 s) reports +60 m; every other fix is exact (noise off). */
+static void test_gps_glitch(void **state)
+{
+    cs_sensor_params p;
+    gps_stats g;
+    uint32_t h;
+    (void)state;
+    quiet(&p);
+    p.gps_fix_hz = 1;
+    p.gps_glitch_s = 3.5;
+    p.gps_glitch_m = 60;
+    run_gps(&p, 10.0, -1, &g, &h);
+    assert_int_equal(g.gga_fix, 10);
+    assert_int_equal(g.n_off, 1);
+    assert_true(fabs(g.off_alt_m - 60.0) < 0.011);
+    assert_true(g.off_t_s > 4.1 && g.off_t_s < 4.2);
+    p.gps_glitch_s = 0; /* none */
+    run_gps(&p, 10.0, -1, &g, &h);
+    assert_int_equal(g.n_off, 0);
+}
+
 static void test_bad_params(void **state)
 {
     cs_sensor_params p;
@@ -313,6 +343,7 @@ int main(void)
         cmocka_unit_test(test_battery),
         cmocka_unit_test(test_gps_stream),
         cmocka_unit_test(test_gps_loss_and_dropouts),
+        cmocka_unit_test(test_gps_glitch),
         cmocka_unit_test(test_bad_params),
         cmocka_unit_test(test_enu),
     };
