@@ -124,7 +124,7 @@ static void finish(cs_handling *h, double t1)
     memcpy(h->q, base, sizeof h->q);
     if (!isnan(h->flip_t) && t1 > h->flip_t) {
         double u = (t1 - h->flip_t) / CS_FLIP_S;
-        double a = u >= 1 ? M_PI : 0.5 * M_PI * (1 - cos(M_PI * u)); /* turned by a about body x */
+        double a = u >= 1 ? M_PI : M_PI * u; /* turned by a about body x, at a constant rate */
         double qx[4] = {cos(0.5 * a), sin(0.5 * a), 0, 0};
         qmul(base, qx, h->q);
     }

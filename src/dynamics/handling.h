@@ -10,8 +10,8 @@
  *           point is scenario.drop_height_m above the ground), held CS_HOLD_S, released:
  *           free fall onto the ground contact.
  *   unplug  the main pack is unplugged: its voltage (the board's A0) is 0 from then on.
- *   flip    turned over by hand about the body x axis (half-cosine, CS_FLIP_S), in place:
- *           on its back the accelerometer's z reads -1 g.
+ *   flip    turned over by hand about the body x axis at a constant rate (180 deg in
+ *           CS_FLIP_S), in place: on its back the accelerometer's z reads -1 g.
  *   carry   carried away from home (horizontally, at the height it rests at) at
  *           scenario.carry_speed_mps (half-cosine start and stop of CS_CARRY_RAMP_S) for
  *           scenario.carry_distance_m, with the walker's step bounce (CS_WALK_G at CS_WALK_HZ,
@@ -39,7 +39,7 @@
 #define CS_GROUND_K 5.0e3     /* ground contact stiffness [N/m] (6.9 mm under 3.5 kg; a 5.9 m/s
                                  impact is stopped in ~6 cm at <= 2 omega v = 46 g: a foam belly on grass) */
 #define CS_GROUND_ZETA 1.0    /* its damping ratio: critical (no rebound: the drop does not bounce) */
-#define CS_FLIP_S 1.0         /* flip: time to turn it over [s] */
+#define CS_FLIP_S 0.7         /* flip: time to turn it over, at a constant rate (257 deg/s) [s] */
 #define CS_CARRY_RAMP_S 1.0   /* carry: start and stop [s] */
 #define CS_WALK_G 0.2         /* carry: the step bounce's vertical amplitude [g] */
 #define CS_WALK_HZ 2.0        /* carry: step frequency [Hz] */

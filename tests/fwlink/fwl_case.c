@@ -1,5 +1,6 @@
-/* The fixture of fwl_cases (fwl_case.h): synthetic truth, one run through the simulator's
- * firmware trigger, SIL and PIL side by side, and the checks of both outcomes. */
+/* The fixture of fwl_cases (fwl_case.h): synthetic truth (the autopilot's armed output as
+ * the simulator's autopilot drives it), one run through the simulator's firmware trigger,
+ * SIL and PIL side by side, and the checks of both outcomes. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,9 +14,75 @@
 
 #include "fwl_case.h"
 
+/* PF_CAR and PF_HILL (fwl_case.h). */
+static void ground_truth_at(const profile *pf, double t, cs_sim_truth *tr)
+{
+    tr->spec_force_body[2] = G;
+    if (pf->kind == PF_CAR) {
+        if (t >= 60) {
+            double u = t - 60, ta = 10, x, v;
+            v = u < ta ? 2 * u : 20;
+            x = u < ta ? u * u : 100 + 20 * (u - ta);
+            tr->pos[0] = x;
+            tr->pos[2] = 0.02 * x;
+            tr->vel[0] = v;
+            tr->vel[2] = 0.02 * v;
+            tr->spec_force_body[0] = u < ta ? 2 : 0;
+            tr->spec_force_body[2] += pf->vib_g * G * sin(2 * M_PI * pf->vib_hz * u);
+        }
+        return;
+    }
+    /* PF_HILL */
+    double td = PF_HILL_TD_S;
+    if (t < 30) return; /* at rest at home */
+    if (t < 90) {
+        double u = t - 30;
+        tr->pos[0] = 12 * u;
+        tr->vel[0] = 12;
+        tr->pos[2] = u < 10 ? 5 * u : 50;
+        tr->vel[2] = u < 10 ? 5 : 0;
+        return;
+    }
+    if (t < td) {
+        tr->pos[0] = 12 * 60;
+        tr->pos[2] = 50 - 5 * (t - 90);
+        tr->vel[2] = -5;
+        return;
+    }
+    tr->pos[0] = 12 * 60;
+    tr->pos[2] = 15;
+    tr->on_ground = 1;
+    if (pf->unplug_s > 0 && t >= td + pf->unplug_s) tr->battery_v = 0;
+    if (pf->flip_s > 0 && t >= td + pf->flip_s) {
+        double u = fmin(1, (t - td - pf->flip_s) / 0.7), a = M_PI * u; /* 257 deg/s */
+        tr->spec_force_body[1] = G * sin(a);
+        tr->spec_force_body[2] = G * cos(a);
+    }
+    if (pf->carry_s > 0 && t >= td + pf->carry_s) {
+        double u = fmin(t - td - pf->carry_s, 400 / 1.4);
+        tr->pos[0] += 1.4 * u;
+        tr->vel[0] = u < 400 / 1.4 ? 1.4 : 0;
+        tr->spec_force_body[2] += (u < 400 / 1.4 ? 0.2 * G * sin(2 * M_PI * 2 * u) : 0);
+    }
+    if (pf->vib_g > 0) tr->spec_force_body[2] += pf->vib_g * G * sin(2 * M_PI * pf->vib_hz * (t - td));
+}
+
 static void truth_at(const profile *pf, double t, cs_sim_truth *tr)
 {
     memset(tr, 0, sizeof *tr);
+    if (pf->kind != PF_FLIGHT) {
+        tr->t_s = t;
+        tr->battery_v = pf->batt_v0;
+        tr->rc_pulse_us = 1000;
+        tr->gps_valid = 1;
+        ground_truth_at(pf, t, tr);
+        if (pf->rc_on_s > 0 && t >= (pf->kind == PF_HILL ? PF_HILL_TD_S : 0) + pf->rc_on_s &&
+            t < (pf->kind == PF_HILL ? PF_HILL_TD_S : 0) + pf->rc_on_s + pf->rc_len_s)
+            tr->rc_pulse_us = 2000;
+        tr->autopilot_armed = pf->ap_armed && pf->kind == PF_HILL &&
+                              !(t >= PF_HILL_TD_S + pf->ap_disarm_s);
+        return;
+    }
     tr->t_s = t;
     tr->pos[0] = pf->speed_mps * t;
     tr->vel[0] = pf->speed_mps;
@@ -44,6 +111,10 @@ static void truth_at(const profile *pf, double t, cs_sim_truth *tr)
     }
     if (pf->rc_on_s > 0 && t >= pf->rc_on_s && t < pf->rc_on_s + pf->rc_len_s)
         tr->rc_pulse_us = 2000;
+    /* the autopilot: armed in flight from t = 0, disarmed ap_disarm_s after the landing */
+    tr->autopilot_armed = pf->ap_armed;
+    if (pf->land_s > 0 && t >= pf->land_s + (50.0 - 0.5) / 5.0 + pf->ap_disarm_s)
+        tr->autopilot_armed = 0;
 }
 
 void run(const cs_model *m, const char *kind, const profile *pf, double end_s, outcome *o)
@@ -121,6 +192,8 @@ profile base(void)
     p.batt_v0 = p.batt_v1 = 15.6; /* 4S at 3.9 V/cell */
     p.batt_step_s = 1e9;
     p.speed_mps = 12.0;
+    p.ap_armed = 1;
+    p.ap_disarm_s = 2.0;
     return p;
 }
 

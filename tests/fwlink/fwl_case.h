@@ -21,7 +21,21 @@ typedef struct {
     double batt_v0, batt_v1, batt_step_s; /* main pack terminal voltage before / after */
     double land_s;    /* descend from here at 5 m/s, on the ground below 0.5 m (<= 0: none) */
     double speed_mps; /* ground speed east */
+    int ap_armed;     /* the autopilot's armed output (D4): 1 in flight from t = 0, off
+                         ap_disarm_s after the landing; 0 never armed */
+    double ap_disarm_s;
+    int kind;         /* PF_FLIGHT (the above), PF_CAR, PF_HILL */
+    double unplug_s, flip_s, carry_s; /* PF_HILL, after touchdown (<= 0: none) */
+    double vib_g, vib_hz; /* vertical vibration on the accelerometer (PF_CAR: the road, from
+                             the drive; PF_HILL: the idling motor, from touchdown) */
 } profile;
+
+/* PF_CAR: at rest on the back seat (z = 0) for 60 s, then east at 2 m/s^2 up to 20 m/s on a
+ * 2 % grade. PF_HILL: at rest at home 30 s (armed), a climb at 12 m/s to 50 m, from 90 s a
+ * descent at 5 m/s onto ground 15 m above home (touchdown 97 s), then unplug_s, flip_s
+ * (turned over in 0.7 s), carry_s (1.4 m/s east for 400 m) and rc_on_s counted from touchdown. */
+enum { PF_FLIGHT = 0, PF_CAR, PF_HILL };
+#define PF_HILL_TD_S 97.0
 
 typedef struct {
     double relay_s, servo_s; /* first relay on / servo open (-1: never) */

@@ -205,6 +205,64 @@ static void test_recovery_battery_low(void **u)
     case_cause(&c, "rbat_low", 0);
 }
 
+/* Issue 23, fixed truth (the physics rows are in models/slybird.scenarios): a car ride on the
+ * back seat, never armed (the autopilot disarmed): parked 60 s with one +60 m GPS fix at
+ * 30 s, then 20 m/s up a 2 % grade for 140 s at 1 Hz GPS with a 0.1 g road tone: nothing. */
+static void test_ground_car(void **u)
+{
+    fwl_case c;
+    (void)u;
+    fwl_case_init(&c);
+    c.pf.kind = PF_CAR;
+    c.pf.ap_armed = 0;
+    c.pf.vib_g = 0.1;
+    c.pf.vib_hz = 4.3;
+    c.m.sensors_gps_fix_hz = 1;
+    c.m.sensors_gps_glitch_s = 30;
+    c.m.sensors_gps_glitch_m = 60;
+    case_both(&c, "car ride, 2 % grade, GPS glitch", 200.0, "none");
+    case_cause(&c, "arm_input", 0);
+}
+
+/* Powered at home 30 s, a flight, a landing 15 m above home at 97 s; the autopilot disarms
+ * 2 s later; then the pack unplugged (+20 s), turned over (+40 s), carried 400 m east at
+ * 1.4 m/s (+60 s), the RC switch for 10 s (+380 s): no relay, no servo; armed by the input,
+ * disarmed by it once landed. */
+static void test_ground_hill(void **u)
+{
+    fwl_case c;
+    (void)u;
+    fwl_case_init(&c);
+    c.pf.kind = PF_HILL;
+    c.pf.unplug_s = 20;
+    c.pf.flip_s = 40;
+    c.pf.carry_s = 60;
+    c.pf.rc_on_s = 380;
+    c.pf.rc_len_s = 10;
+    case_both(&c, "hill landing, unplug, turn over, carry, switch", PF_HILL_TD_S + 395, "none");
+    case_cause(&c, "arm_input", 1);
+    case_cause(&c, "disarm_input", 1);
+}
+
+/* The pilot forgot to disarm: the same landing, the autopilot armed to the end, the motor
+ * idling (0.25 g at 68 Hz at the airframe, 0.15 g through the accelerometer's 50 Hz
+ * bandwidth) for 100 s, then the RC switch for 5 s: the board stays armed but its own
+ * is_flying has cleared: nothing. */
+static void test_ground_idle_armed(void **u)
+{
+    fwl_case c;
+    (void)u;
+    fwl_case_init(&c);
+    c.pf.kind = PF_HILL;
+    c.pf.ap_disarm_s = 1e9;
+    c.pf.vib_g = 0.25;
+    c.pf.vib_hz = 68;
+    c.pf.rc_on_s = 100;
+    c.pf.rc_len_s = 5;
+    case_both(&c, "landed, autopilot armed, motor idling, switch", PF_HILL_TD_S + 110, "none");
+    case_cause(&c, "disarm_input", 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -212,6 +270,8 @@ int main(void)
         cmocka_unit_test(test_packs_2s_4s),          cmocka_unit_test(test_acc_33v),
         cmocka_unit_test(test_late_first_fix),       cmocka_unit_test(test_after_landing),
         cmocka_unit_test(test_recovery_battery_low), cmocka_unit_test(test_failed_accelerometer),
+        cmocka_unit_test(test_ground_car),           cmocka_unit_test(test_ground_hill),
+        cmocka_unit_test(test_ground_idle_armed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
