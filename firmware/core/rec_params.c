@@ -72,11 +72,39 @@ int16_t rec_params_validate(const rec_params *p)
     }
     if (p->servo_open_us == p->servo_closed_us) return REC_PV_SERVO_SAME;
     if (p->rc_min_us >= p->rc_max_us) return REC_PV_RC_RANGE;
-    if (!p->arm_speed_cms) return REC_PV_NO_ARMING;
+    if (p->arm_source && !p->arm_speed_cms) return REC_PV_NO_ARMING;
     if (p->op_thresh_us &&
         (p->op_thresh_us >= p->rc_max_us || p->op_thresh_us < p->rc_min_us + p->op_hyst_us))
         return REC_PV_OP_ABOVE_RC;
     if (p->geo_radius_m && p->geo_hyst_m > p->geo_radius_m) return REC_PV_FENCE_HYST;
+    /* free fall must clear in 1 g flight with 200 mg to spare, and enter well below it */
+    if (p->ff_thresh_mg && (p->ff_thresh_mg > 600U || p->ff_thresh_mg + p->ff_hyst_mg > 800U))
+        return REC_PV_FF_BAND;
+    {
+        /* A0 full scale: 1023 counts x AVcc / 1024 x the divider, mV */
+        uint32_t fs = 1023UL * p->adc_vref_mv / 1024UL * p->batt_div_milli / 1000UL;
+        if (p->batt_cells && ((uint32_t)p->batt_cells * 4350UL > fs ||
+                              (uint32_t)p->batt_cells * ((uint32_t)p->batt_cell_cut_mv + p->batt_hyst_mv) > fs))
+            return REC_PV_BATT_SCALE;
+        if (!p->batt_cells && p->batt_cell_cut_mv && fs < 4350UL) return REC_PV_BATT_SCALE;
+    }
+    /* the switch's off and on positions must be valid pulses, neither near the failsafe */
+    if (p->rc_min_us + 50U > REC_RC_OFF_US || p->rc_max_us < REC_RC_ON_US + 50U)
+        return REC_PV_RC_BAND;
+    if (p->rc_fs_us && ((p->rc_fs_us + 75U > REC_RC_OFF_US && p->rc_fs_us < REC_RC_OFF_US + 75U) ||
+                        (p->rc_fs_us + 75U > REC_RC_ON_US && p->rc_fs_us < REC_RC_ON_US + 75U)))
+        return REC_PV_RC_BAND;
+    /* the operator: off clears (1000 + hyst <= thresh), on commands (thresh + 50 <= 2000) */
+    if (p->op_thresh_us && (REC_RC_OFF_US + p->op_hyst_us > p->op_thresh_us ||
+                            p->op_thresh_us + 50U > REC_RC_ON_US))
+        return REC_PV_OP_BAND;
+    if (!p->ff_thresh_mg && !p->tumble_rate_dps && !p->sink_rate_cms && !p->batt_cell_cut_mv &&
+        !p->geo_radius_m && !p->geo_ceiling_m && p->gps_loss_policy != 1)
+        return REC_PV_NO_TRIGGER;
+    if ((uint16_t)(p->servo_open_us > p->servo_closed_us ? p->servo_open_us - p->servo_closed_us
+                                                         : p->servo_closed_us - p->servo_open_us) < 200U)
+        return REC_PV_SERVO_TRAVEL;
+    if (p->geo_radius_m && p->geo_radius_m < 100U) return REC_PV_FENCE_SMALL;
     return REC_PV_OK;
 }
 
@@ -108,6 +136,20 @@ const char *rec_params_error(int16_t code)
         return REC_STR("op_thresh_us must lie in [rc_min_us + op_hyst_us, rc_max_us)");
     case REC_PV_FENCE_HYST:
         return REC_STR("geo_hyst_m larger than geo_radius_m");
+    case REC_PV_FF_BAND:
+        return REC_STR("ff_thresh_mg must be <= 600 and ff_thresh_mg + ff_hyst_mg <= 800");
+    case REC_PV_BATT_SCALE:
+        return REC_STR("batt_cells x 4350 mV (or x cut + hyst) above the A0 full scale");
+    case REC_PV_RC_BAND:
+        return REC_STR("1000 and 2000 us must be valid RC pulses, rc_fs_us 75 us away from both");
+    case REC_PV_NO_TRIGGER:
+        return REC_STR("every automatic trigger is off");
+    case REC_PV_SERVO_TRAVEL:
+        return REC_STR("servo_open_us and servo_closed_us less than 200 us apart");
+    case REC_PV_FENCE_SMALL:
+        return REC_STR("geo_radius_m below 100 m (0 = off)");
+    case REC_PV_OP_BAND:
+        return REC_STR("op_thresh_us - op_hyst_us must be >= 1000 and op_thresh_us <= 1950");
     default:
         return REC_STR("");
     }

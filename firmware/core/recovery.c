@@ -59,7 +59,8 @@ static const char k_cause_names[] REC_ROM =
     "geofence\0ceiling\0operator\0gps_loss\0sequence\0home_set\0sink\0tumble\0landed\0"
     "selftest\0reset_power\0reset_external\0reset_brownout\0reset_watchdog\0restored\0"
     "batt_fault\0ee_defaults\0gps_lost\0gps_back\0home_late\0fence_off\0rc_failsafe\0"
-    "rbat_low\0rbat_ok\0?";
+    "rbat_low\0rbat_ok\0arm_input\0disarm_input\0disarm_cmd\0arm_refused\0"
+    "batt_disconnected\0mem_fault\0param_fault\0flying\0?";
 
 const char *rec_state_name(uint8_t state)
 {
@@ -123,9 +124,44 @@ static void zero(void *dst, size_t n)
         z[i] = 0;
 }
 
+/* cos^2 (Q12) of the tumble angle per REC_TUMBLE_LOOPS loops and whether it is obtuse:
+ * integer cosine table every 5 degrees, interpolated (no floating point on the AVR). */
+static const uint16_t k_cos_q12[19] REC_ROM = {4096, 4080, 4033, 3956, 3849, 3712, 3547, 3355,
+                                              3138, 2896, 2633, 2349, 2048, 1731, 1401, 1060,
+                                              711,  357,  0};
+
+static void tumble_angle(const rec_params *p, rec_state *st)
+{
+    uint32_t deg10 = (uint32_t)p->tumble_rate_dps * (REC_TUMBLE_LOOPS * REC_LOOP_MS) / 100U;
+    uint16_t deg = (uint16_t)(deg10 / 10U), c, a, b;
+    uint8_t obtuse = 0, k;
+    if (deg > 180U) deg = 180U;
+    if (deg > 90U) {
+        obtuse = 1;
+        deg = (uint16_t)(180U - deg);
+    }
+    k = (uint8_t)(deg / 5U);
+    a = rec_rom_u16(&k_cos_q12[k]);
+    b = rec_rom_u16(&k_cos_q12[k < 18U ? k + 1U : 18U]);
+    c = (uint16_t)(a - (uint16_t)(((uint32_t)(a - b) * (deg % 5U)) / 5U));
+    st->tumble_cos2_q12 = (uint16_t)(((uint32_t)c * c) >> 12);
+    st->tumble_obtuse = obtuse;
+}
+
 void rec_params_changed(const rec_params *p, rec_state *st)
 {
+    uint8_t bad = rec_params_validate(p) != REC_PV_OK;
     st->ff_persist_ms = rec_freefall_ms(p->ff_height_cm);
+    tumble_angle(p, st);
+    if (bad && !(st->faults & REC_FAULT_PARAM)) note(st, st->now_ms, REC_CAUSE_PARAM_FAULT);
+    st->faults = (uint8_t)(bad ? st->faults | REC_FAULT_PARAM : st->faults & ~REC_FAULT_PARAM);
+}
+
+void rec_mem_fault(rec_state *st, uint32_t now_ms, uint8_t what)
+{
+    uint8_t bit = what == REC_MEM_CANARY ? REC_FAULT_MEM : REC_FAULT_PARAM;
+    note(st, now_ms, what == REC_MEM_CANARY ? REC_CAUSE_MEM_FAULT : REC_CAUSE_PARAM_FAULT);
+    st->faults |= bit;
 }
 
 void rec_init(const rec_params *p, rec_state *st)
@@ -139,7 +175,10 @@ void rec_init(const rec_params *p, rec_state *st)
 
 void rec_note_ee(rec_state *st, uint32_t now_ms, uint8_t ee_result)
 {
-    if (ee_result == REC_EE_OK) return;
+    if (ee_result == REC_EE_OK) {
+        st->faults &= (uint8_t)~REC_FAULT_EE;
+        return;
+    }
     st->faults |= REC_FAULT_EE;
     note(st, now_ms, REC_CAUSE_EE_DEFAULTS);
 }
@@ -164,6 +203,7 @@ void rec_gps_feed_byte(rec_state *st, uint8_t c)
         st->gps.quality = st->sent.quality;
         st->gps.sats = st->sent.sats;
         st->gps.has_pos_alt = st->sent.has_pos && st->sent.has_alt;
+        st->gps.utc_ms = st->sent.utc_ms;
         st->gps.new_fix = 1;
     } else if (r == REC_NMEA_RMC && st->sent.rmc_valid && st->sent.has_speed) {
         st->gps.speed_cms = st->sent.speed_cms;
@@ -214,15 +254,20 @@ static void keep_detectors(const rec_state *st, rec_keep *k)
     k->sink_n = st->sink_n;
     k->sink_valid = st->sink_valid;
     k->sink_cms = st->sink_cms;
+    k->fix_utc_ms = st->fix_utc_ms;
     for (i = 0; i < st->sink_n; i++) {
+        uint32_t a;
         idx = (uint8_t)((st->sink_head + REC_SINK_SAMPLES - st->sink_n + i) % REC_SINK_SAMPLES);
-        k->sink_age_ms[i] = age16(st, st->sink_t[idx]);
+        /* sample times are on the fix clock: age = its age at the last fix + that fix's age */
+        a = (st->fix_t_ms - st->sink_t[idx]) + (st->now_ms - st->fix_ms);
+        k->sink_age_ms[i] = a > 0xFFFFUL ? 0xFFFFU : (uint16_t)a;
         k->sink_rel_cm[i] = clamp16(st->sink_alt[idx] - st->gps.alt_cm);
     }
     k->ff_active = st->p_ff.active;
     k->ff_age_ms = age16(st, st->p_ff.since_ms);
     k->sink_active = st->p_sink.active;
     k->sink_p_age_ms = age16(st, st->p_sink.since_ms);
+    k->sink_hits = st->sink_hits;
 }
 
 /* The inverse at a restore into ARMED at now_ms: a fix younger than the cap is fresh again. */
@@ -232,6 +277,8 @@ static void restore_detectors(rec_state *st, const rec_keep *k, uint32_t now_ms)
     if (k->fix_age_ms == 0xFFFFU) return;
     st->gps.ever_fix = 1;
     st->fix_ms = now_ms - k->fix_age_ms;
+    st->fix_t_ms = st->fix_ms; /* the fix clock restarts on the loop clock */
+    st->fix_utc_ms = k->fix_utc_ms;
     st->gps.alt_cm = k->fix_alt_cm;
     st->gps.speed_cms = k->fix_speed_cms;
     st->sink_n = k->sink_n <= REC_SINK_SAMPLES ? k->sink_n : REC_SINK_SAMPLES;
@@ -246,6 +293,7 @@ static void restore_detectors(rec_state *st, const rec_keep *k, uint32_t now_ms)
     st->p_ff.since_ms = now_ms - k->ff_age_ms;
     st->p_sink.active = k->sink_active;
     st->p_sink.since_ms = now_ms - k->sink_p_age_ms;
+    st->sink_hits = k->sink_hits;
 }
 
 void rec_keep_save(const rec_state *st, rec_keep *k)
@@ -268,6 +316,8 @@ void rec_keep_save(const rec_state *st, rec_keep *k)
     k->ev_count = st->ev_count;
     k->ev_total = st->ev_total;
     k->fix_age_ms = 0xFFFFU;
+    k->flying = st->flying;
+    k->fly_age_ms = age16(st, st->fly_since_ms);
     if (st->state == REC_ST_ARMED) keep_detectors(st, k);
     rec_keep_sign(k);
 }
@@ -279,7 +329,8 @@ uint8_t rec_keep_restore(const rec_params *p, rec_state *st, const rec_keep *k,
                                       REC_CAUSE_RESET_BROWNOUT, REC_CAUSE_RESET_WATCHDOG};
     uint8_t ok = k->magic == REC_KEEP_MAGIC && k->sum == keep_sum(k) &&
                  k->state <= REC_ST_DEPLOYED && k->ev_head < REC_EVENT_CAP &&
-                 k->ev_count <= REC_EVENT_CAP && !(reset_flags & REC_RST_POWER);
+                 k->ev_count <= REC_EVENT_CAP && !(reset_flags & REC_RST_POWER) &&
+                 (reset_flags & (REC_RST_EXT | REC_RST_BROWNOUT | REC_RST_WATCHDOG));
     uint8_t i, to;
     st->reset_flags = reset_flags;
     if (ok) {
@@ -303,18 +354,30 @@ uint8_t rec_keep_restore(const rec_params *p, rec_state *st, const rec_keep *k,
     st->home_lon_e7 = k->home_lon_e7;
     st->home_alt_cm = k->home_alt_cm;
     st->ground_alt_cm = k->ground_alt_cm;
-    st->moving = 1;
+    st->flying = k->flying ? 1U : 0U;
+    st->fly_since_ms = now_ms - k->fly_age_ms;
     st->last_fix_ms = now_ms;
     to = k->state == REC_ST_TRIGGERED ? REC_ST_MOTOR_CUT : k->state;
     go(st, now_ms, to, REC_CAUSE_RESTORED);
-    if (to == REC_ST_ARMED) { /* the launch hold-off is long over; detectors go on */
-        st->state_since_ms = now_ms - p->ff_holdoff_ms;
+    if (to == REC_ST_ARMED) { /* detectors go on; the arming input must be seen again */
         restore_detectors(st, k, now_ms);
     }
+    (void)p;
     return 1;
 }
 
 /* --- measurements --- */
+
+#define REC_ALT_RATE_AIR_CMS 6000L /* altitude outlier in flight: a jump implying > 60 m/s */
+#define REC_ALT_RATE_GND_CMS 1000L /* ... on the ground (not flying): > 10 m/s */
+#define REC_ALT_NOISE_CM 1500L     /* ... plus this allowance for GPS noise */
+#define REC_ALT_REJECT_MAX 3U      /* after this many outliers in a row the new level is taken */
+#define REC_SINK_HITS 3U           /* the sink condition on this many consecutive fixes */
+#define REC_CELLS_PERSIST_MS 1000U /* a changed cell count must hold this long while disarmed */
+#define REC_BATT_GONE_MV 2500U     /* main pack below this: none (disconnected) */
+#define REC_ADC_TOP 1020U          /* A0 count at or above this: beyond the divider's full scale */
+#define REC_FIX_DT_MAX_MS 10000UL  /* a GGA UTC step above this (or 0) is not trusted */
+#define REC_DAY_MS 86400000UL
 
 static uint32_t sq32(uint16_t v)
 {
@@ -328,45 +391,163 @@ static uint8_t acc_at_rest(const rec_state *st, uint16_t tol_mg)
            st->acc_sq_mg2 <= sq32((uint16_t)(1000U + tol_mg));
 }
 
-/* Stores an altitude sample (>= 500 ms apart) and updates the descent-rate estimate. */
-static void sink_sample(const rec_params *p, rec_state *st, uint32_t now)
+/* |a_lowpassed|^2, mg^2 (the 160 ms low-pass: vibration averages out). */
+static uint32_t lp_sq(const rec_state *st)
 {
-    uint8_t newest = (uint8_t)((st->sink_head + REC_SINK_SAMPLES - 1U) % REC_SINK_SAMPLES);
-    uint8_t i, idx;
-    if (st->sink_n == 0 || rec_elapsed(now, st->sink_t[newest], REC_SINK_SPACING_MS)) {
-        st->sink_t[st->sink_head] = now;
-        st->sink_alt[st->sink_head] = st->gps.alt_cm;
-        newest = st->sink_head;
-        st->sink_head = (uint8_t)((st->sink_head + 1U) % REC_SINK_SAMPLES);
-        if (st->sink_n < REC_SINK_SAMPLES) st->sink_n++;
+    uint32_t sq = 0;
+    uint8_t i;
+    for (i = 0; i < 3; i++) {
+        int32_t a = st->acc_lp_q2[i] / 4;
+        sq += (uint32_t)(a * a);
     }
-    /* the newest sample against the youngest one at least sink_window_ms older */
-    for (i = 1; i < st->sink_n; i++) {
-        uint32_t dt;
-        int32_t v;
+    return sq;
+}
+
+/* The fix clock: the receiver's own GGA UTC time differences (exact whatever the byte and
+ * loop timing); the loop clock's step since the last fix when the UTC step is implausible
+ * (0, > 10 s or more than 1 s away from the loop's: a missing or frozen time field).
+ * Measures the GGA period (down at once, up by 1/8). */
+static void fix_clock(rec_state *st, uint32_t now)
+{
+    uint32_t d = (st->gps.utc_ms + REC_DAY_MS - st->fix_utc_ms) % REC_DAY_MS;
+    uint32_t dl = now - st->fix_ms;
+    if (!st->gps.ever_fix) {
+        st->fix_t_ms = now;
+    } else {
+        if (d == 0 || d > REC_FIX_DT_MAX_MS || d + 1000UL < dl || dl + 1000UL < d) d = dl;
+        st->fix_t_ms += d;
+        if (d && d <= 0xFFFFUL) {
+            if (!st->fix_period_ms || d < st->fix_period_ms)
+                st->fix_period_ms = (uint16_t)d;
+            else
+                st->fix_period_ms = (uint16_t)(st->fix_period_ms + (d - st->fix_period_ms) / 8U);
+        }
+    }
+    st->fix_utc_ms = st->gps.utc_ms;
+}
+
+/* Altitude outlier rejection: a fix whose altitude jumped from the last accepted one faster
+ * than an aircraft climbs or sinks (60 m/s flying, 10 m/s otherwise, plus 15 m of noise) is
+ * dropped, its altitude replaced by the last accepted one; the third in a row is taken as a
+ * new level (the sink history restarts from it). Returns 1 if the fix is accepted. */
+static uint8_t alt_accept(rec_state *st, uint32_t dt_ms, int32_t prev_cm)
+{
+    int32_t dz = st->gps.alt_cm - prev_cm;
+    int32_t lim = (st->flying ? REC_ALT_RATE_AIR_CMS : REC_ALT_RATE_GND_CMS) *
+                      (int32_t)(dt_ms > REC_FIX_DT_MAX_MS ? REC_FIX_DT_MAX_MS : dt_ms) / 1000L +
+                  REC_ALT_NOISE_CM;
+    if (dz <= lim && dz >= -lim) {
+        st->alt_rej = 0;
+        return 1;
+    }
+    if (++st->alt_rej >= REC_ALT_REJECT_MAX) {
+        st->alt_rej = 0;
+        st->sink_n = 0;
+        st->sink_valid = 0;
+        st->sink_hits = 0;
+        return 1;
+    }
+    st->gps.alt_cm = prev_cm;
+    return 0;
+}
+
+/* Sink rate on every accepted fix (fix clock): the fix against the youngest stored sample at
+ * least sink_window_ms older, and the two halves of that baseline (split at the stored sample
+ * nearest its middle) each descending faster than half the threshold: a step of the GPS
+ * altitude lands in one half only. Samples are stored >= 500 ms apart; the count of
+ * consecutive fixes meeting the condition (sink_hits) gives the persistence over fixes. */
+static void sink_sample(const rec_params *p, rec_state *st)
+{
+    uint32_t t = st->fix_t_ms, best = 0xFFFFFFFFUL;
+    uint8_t newest = (uint8_t)((st->sink_head + REC_SINK_SAMPLES - 1U) % REC_SINK_SAMPLES);
+    uint8_t i, idx, mid = 0, have = 0;
+    int32_t v, v1, v2, thr = (int32_t)p->sink_rate_cms;
+    uint32_t dt = 0;
+    /* a history older than two baselines is no baseline (a long GPS gap) */
+    if (st->sink_n && rec_elapsed(t, st->sink_t[newest], 2UL * p->sink_window_ms)) {
+        st->sink_n = 0;
+        st->sink_valid = 0;
+        st->sink_hits = 0;
+    }
+    for (i = 0; i < st->sink_n; i++) {
         idx = (uint8_t)((newest + REC_SINK_SAMPLES - i) % REC_SINK_SAMPLES);
-        dt = st->sink_t[newest] - st->sink_t[idx];
-        if (dt < p->sink_window_ms) continue;
-        v = (st->sink_alt[idx] - st->sink_alt[newest]) * 1000L / (int32_t)dt;
+        dt = t - st->sink_t[idx];
+        if (dt >= p->sink_window_ms) {
+            have = 1;
+            break;
+        }
+    }
+    if (have) {
+        uint32_t half = dt / 2U;
+        uint8_t j, k;
+        for (j = 0; j < i; j++) { /* the stored sample nearest the middle (strictly inside) */
+            uint32_t a;
+            k = (uint8_t)((newest + REC_SINK_SAMPLES - j) % REC_SINK_SAMPLES);
+            a = t - st->sink_t[k];
+            a = a > half ? a - half : half - a;
+            if (a < best) {
+                best = a;
+                mid = k;
+            }
+        }
+        v = (st->sink_alt[idx] - st->gps.alt_cm) * 1000L / (int32_t)dt;
         if (v > 32767L) v = 32767L;
         if (v < -32767L) v = -32767L;
         st->sink_cms = (int16_t)v;
         st->sink_valid = 1;
-        return;
+        st->sink_halves = 0;
+        if (best != 0xFFFFFFFFUL) {
+            uint32_t d1 = st->sink_t[mid] - st->sink_t[idx], d2 = t - st->sink_t[mid];
+            if (d1 && d2) {
+                v1 = (st->sink_alt[idx] - st->sink_alt[mid]) * 1000L / (int32_t)d1;
+                v2 = (st->sink_alt[mid] - st->gps.alt_cm) * 1000L / (int32_t)d2;
+                st->sink_halves = 2L * v1 > thr && 2L * v2 > thr;
+            }
+        }
+        if (thr && v > thr && st->sink_halves) {
+            if (st->sink_hits < 255U) st->sink_hits++;
+        } else {
+            st->sink_hits = 0;
+        }
+    }
+    if (st->sink_n == 0 || rec_elapsed(t, st->sink_t[newest], REC_SINK_SPACING_MS)) {
+        st->sink_t[st->sink_head] = t;
+        st->sink_alt[st->sink_head] = st->gps.alt_cm;
+        st->sink_head = (uint8_t)((st->sink_head + 1U) % REC_SINK_SAMPLES);
+        if (st->sink_n < REC_SINK_SAMPLES) st->sink_n++;
     }
 }
 
-/* Tumble: the angle the measured specific-force vector turned over the last 100 ms
- * (REC_TUMBLE_LOOPS loops, evaluated every loop). Returns 1 once the rate has stayed above
- * tumble_rate_dps for tumble_persist_ms; a vector below tumble_min_mg (direction undefined,
- * free fall's job) never counts as tumbling. */
+/* 1 if the angle between a and b (mg) is at least the tumble angle per 100 ms: cos(angle) <=
+ * cos(theta), compared on squares in integers (vectors in mg / 8: no overflow in 64 bits). */
+static uint8_t turned(const rec_state *st, const int16_t a[3], const int16_t b[3])
+{
+    int32_t dot = 0, na = 0, nb = 0;
+    uint64_t lhs, rhs;
+    uint8_t i;
+    for (i = 0; i < 3; i++) {
+        int32_t x = a[i] / 8, y = b[i] / 8;
+        dot += x * y;
+        na += x * x;
+        nb += y * y;
+    }
+    if (!na || !nb) return 0;
+    lhs = (uint64_t)((int64_t)dot * dot) << 12;
+    rhs = (uint64_t)na * (uint64_t)nb * st->tumble_cos2_q12;
+    if (st->tumble_obtuse) return dot < 0 && lhs >= rhs;
+    return dot <= 0 || lhs <= rhs;
+}
+
+/* Tumble: the measured specific-force vector turned by the tumble angle over the last 100 ms
+ * (REC_TUMBLE_LOOPS loops, evaluated every loop). Returns 1 once that has held for
+ * tumble_persist_ms; a vector below tumble_min_mg (direction undefined, free fall's job)
+ * never counts as tumbling. */
 static uint8_t tumble_step(const rec_params *p, rec_state *st, uint32_t now)
 {
     uint8_t i = st->tumble_i, k, enter = 0;
     uint8_t bit = (uint8_t)(1U << i), ok = st->acc_sq_mg2 >= sq32(p->tumble_min_mg);
     if (st->tumble_n == REC_TUMBLE_LOOPS && ok && (st->tumble_ok & bit))
-        enter = (uint32_t)rec_angle_deg(st->tumble_v[i], st->acc_mg) * 1000UL >=
-                (uint32_t)p->tumble_rate_dps * (REC_TUMBLE_LOOPS * REC_LOOP_MS);
+        enter = turned(st, st->tumble_v[i], st->acc_mg);
     for (k = 0; k < 3; k++)
         st->tumble_v[i][k] = st->acc_mg[k];
     st->tumble_ok = (uint8_t)(ok ? st->tumble_ok | bit : st->tumble_ok & ~bit);
@@ -375,8 +556,6 @@ static uint8_t tumble_step(const rec_params *p, rec_state *st, uint32_t now)
     return persist_step(&st->p_tumble, enter, !enter, now, p->tumble_persist_ms);
 }
 
-/* RC pulse classification: lost or at the failsafe width is never a command, and a command
- * needs a valid 'off' pulse first (a receiver that boots into failsafe high never fires). */
 static uint8_t op_step(const rec_params *p, rec_state *st, uint32_t now)
 {
     uint16_t rc = st->rc_us;
@@ -398,6 +577,9 @@ static uint8_t op_step(const rec_params *p, rec_state *st, uint32_t now)
 
 /* --- state actions --- */
 
+
+/* --- state actions --- */
+
 static void fire(rec_state *st, uint32_t now, uint8_t cause)
 {
     go(st, now, REC_ST_TRIGGERED, cause);
@@ -406,7 +588,8 @@ static void fire(rec_state *st, uint32_t now, uint8_t cause)
     go(st, now, REC_ST_MOTOR_CUT, REC_CAUSE_SEQUENCE);
 }
 
-static void reset_flight_timers(rec_state *st)
+/* The trigger persistence (everything that must start afresh when flight resumes). */
+static void reset_trigger_timers(rec_state *st)
 {
     persist_reset(&st->p_batt);
     persist_reset(&st->p_ff);
@@ -415,9 +598,17 @@ static void reset_flight_timers(rec_state *st)
     persist_reset(&st->p_op);
     persist_reset(&st->p_sink);
     persist_reset(&st->p_tumble);
+    st->tumble_n = 0;
+}
+
+static void reset_flight_timers(rec_state *st)
+{
+    reset_trigger_timers(st);
     persist_reset(&st->p_land);
-    persist_reset(&st->p_arm_acc);
     persist_reset(&st->p_arm_gps);
+    persist_reset(&st->p_arm_in);
+    persist_reset(&st->p_disarm_in);
+    persist_reset(&st->p_fly_acc);
     st->launch = 0;
 }
 
@@ -425,14 +616,30 @@ static void arm(rec_state *st, uint32_t now, uint8_t cause)
 {
     go(st, now, REC_ST_ARMED, cause);
     st->last_fix_ms = now;
-    st->moving = 1;
     st->fence_off = 0;
+    st->refused = 0;
     reset_flight_timers(st);
 }
 
-/* Recovery battery on A6 (rbat_enable): filtered like the main pack; below rbat_low_mv for
- * REC_RBAT_PERSIST_MS sets REC_FAULT_RBAT (event rbat_low: no arming, a warning when armed);
- * REC_RBAT_HYST_MV above it clears the fault (event rbat_ok). */
+static void disarm(rec_state *st, uint32_t now, uint8_t cause)
+{
+    go(st, now, REC_ST_DISARMED, cause);
+    reset_flight_timers(st);
+    st->flying = 0;
+    st->settle_run = 0;
+    st->refused = 0;
+}
+
+uint8_t rec_disarm(const rec_params *p, rec_state *st, uint32_t now_ms)
+{
+    (void)p;
+    if (st->state == REC_ST_BOOT || st->state == REC_ST_DISARMED) return 0;
+    if (st->state != REC_ST_ARMED || st->flying) return 1;
+    disarm(st, now_ms, REC_CAUSE_DISARM_CMD);
+    st->arm_edge = 0; /* the arming input must be released before it arms again */
+    return 0;
+}
+
 static void rbat_step(const rec_params *p, rec_state *st, uint16_t adc, uint32_t now)
 {
     uint32_t mv = (((uint32_t)adc * st->vref_mv) >> 10) * p->rbat_div_milli / 1000UL;
@@ -460,9 +667,52 @@ static void rbat_step(const rec_params *p, rec_state *st, uint16_t adc, uint32_t
 
 /* BOOT: accelerometer self-test (at rest ~1 g, each axis in range, no rail) on every
  * sample; at the end the verdict and the cell count. */
+
+/* Cell count and pack fault from the filtered voltage and the raw A0 count: the fixed count
+ * must match 3.0-4.35 V a cell; detection (batt_cells 0) is ceil(V / 4.25 V); a count at the
+ * top of the ADC (beyond the divider's full scale: a 6S pack on the 4:1 divider) or below
+ * 2.5 V is a fault (no pack / cannot be measured). */
+static uint8_t cells_now(const rec_params *p, const rec_state *st, uint16_t raw)
+{
+    if (raw >= REC_ADC_TOP) return 0;
+    if (p->batt_cells)
+        return st->batt_mv >= 3000UL * p->batt_cells && st->batt_mv <= 4350UL * p->batt_cells
+                   ? p->batt_cells
+                   : 0;
+    return rec_cells_for_mv(st->batt_mv);
+}
+
+static void set_batt_fault(rec_state *st, uint32_t now, uint8_t bad)
+{
+    if (bad && !(st->faults & REC_FAULT_BATT)) note(st, now, REC_CAUSE_BATT_FAULT);
+    st->faults = (uint8_t)(bad ? st->faults | REC_FAULT_BATT : st->faults & ~REC_FAULT_BATT);
+}
+
+/* DISARMED: the pack re-detected (plugged in after boot, swapped): a changed count or fault
+ * state must hold REC_CELLS_PERSIST_MS. */
+static void cells_step(const rec_params *p, rec_state *st, uint16_t raw, uint32_t now)
+{
+    uint8_t n = cells_now(p, st, raw);
+    uint8_t want = p->batt_cells ? p->batt_cells : n;
+    if (want == st->cells && !n == !!(st->faults & REC_FAULT_BATT)) {
+        persist_reset(&st->p_cells);
+        return;
+    }
+    if (n != st->cells_try) {
+        st->cells_try = n;
+        persist_reset(&st->p_cells);
+    }
+    if (!persist_step(&st->p_cells, 1, 0, now, REC_CELLS_PERSIST_MS)) return;
+    persist_reset(&st->p_cells);
+    st->cells = want;
+    set_batt_fault(st, now, n == 0);
+}
+
+/* BOOT: accelerometer self-test (at rest ~1 g, each axis in range, no rail) on every
+ * sample; at the end the verdict and the cell count. */
 static void boot_step(const rec_params *p, rec_state *st, const rec_inputs *in, uint32_t now)
 {
-    uint8_t i, ok = acc_at_rest(st, p->acc_test_mg);
+    uint8_t i, ok = acc_at_rest(st, p->acc_test_mg), n;
     for (i = 0; i < 3; i++) {
         uint16_t c = in->adc[REC_ADC_ACC_X + i];
         int16_t a = st->acc_mg[i];
@@ -475,26 +725,17 @@ static void boot_step(const rec_params *p, rec_state *st, const rec_inputs *in, 
     /* failed only if no sample of the boot passed: a jolt, or a board powered in a turn,
      * passes on its quieter samples; a dead, railed or mis-calibrated sensor never does */
     if (!st->acc_ok) st->faults |= REC_FAULT_ACC;
-    if (p->batt_cells) {
-        uint32_t lo = 3000UL * p->batt_cells, hi = 4350UL * p->batt_cells;
-        st->cells = p->batt_cells;
-        if (st->batt_mv < lo || st->batt_mv > hi) {
-            st->faults |= REC_FAULT_BATT;
-            note(st, now, REC_CAUSE_BATT_FAULT);
-        }
-    } else {
-        st->cells = rec_cells_for_mv(st->batt_mv);
-        if (!st->cells) {
-            st->faults |= REC_FAULT_BATT;
-            note(st, now, REC_CAUSE_BATT_FAULT);
-        }
-    }
+    n = cells_now(p, st, in->adc[REC_ADC_BATT]);
+    st->cells = p->batt_cells ? p->batt_cells : n;
+    st->cells_try = n;
+    set_batt_fault(st, now, n == 0);
     go(st, now, REC_ST_DISARMED,
        (st->faults & REC_FAULT_ACC) ? REC_CAUSE_SELFTEST : REC_CAUSE_BOOT_DONE);
 }
 
 /* DISARMED: the ground reference (and home) settles on stationary good fixes; it tracks a
- * slow drift (IIR 1/8 per fix) and restarts on a jump of more than arm_alt_cm / 2. */
+ * slow drift (IIR 1/8 per fix) and restarts on a jump of more than arm_alt_cm / 2 (single
+ * glitches are already dropped by alt_accept). */
 static void ground_step(const rec_params *p, rec_state *st, uint32_t now)
 {
     int32_t d = st->gps.alt_cm - st->ground_alt_cm;
@@ -522,81 +763,115 @@ static void ground_step(const rec_params *p, rec_state *st, uint32_t now)
     }
 }
 
-/* Take-off while DISARMED: GPS speed (and climb over a settled ground reference) for
- * arm_gps_ms, or a launch push confirmed by GPS speed within arm_confirm_ms. */
-static void check_takeoff(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok,
-                          uint8_t fresh)
+/* Pre-arm checks (REC_FAULT_NO_ARM): 1 if arming may proceed, else arm_refused is logged
+ * once for the current attempt (the LED shows the fault code). */
+static uint8_t prearm_ok(rec_state *st, uint32_t now)
 {
-    uint8_t fast = fresh && p->arm_speed_cms && st->gps.speed_cms >= p->arm_speed_cms;
+    if (!(st->faults & REC_FAULT_NO_ARM)) return 1;
+    if (!st->refused) {
+        st->refused = 1;
+        note(st, now, REC_CAUSE_ARM_REFUSED);
+    }
+    return 0;
+}
+
+/* arm_source 0: the D4 input held active for arm_in_ms, released at least once since a
+ * console disarm, and the pre-arm checks. */
+static void check_arm_input(const rec_params *p, rec_state *st, uint32_t now, uint8_t in)
+{
+    if (!in) {
+        st->arm_edge = 1;
+        st->refused = 0;
+        persist_reset(&st->p_arm_in);
+        return;
+    }
+    if (!persist_step(&st->p_arm_in, 1, 0, now, p->arm_in_ms) || !st->arm_edge) return;
+    if (prearm_ok(st, now)) arm(st, now, REC_CAUSE_ARM_INPUT);
+}
+
+/* arm_source 1 (GPS take-off): on every good fix for arm_gps_ms, ground speed >=
+ * arm_speed_cms and a height >= arm_alt_cm over the settled ground reference, reached within
+ * arm_climb_ms of the last fix near the ground (below arm_alt_cm / 4). Never without a
+ * settled reference (a board powered in flight needs the arming input). */
+static void check_takeoff_gps(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok,
+                              uint8_t fresh)
+{
+    int32_t h;
     uint8_t hi;
-    if (p->arm_acc_mg) {
-        hi = st->acc_sq_mg2 > sq32(p->arm_acc_mg);
-        if (persist_step(&st->p_arm_acc, hi, !hi, now, p->arm_acc_ms) && !st->launch) {
-            st->launch = 1;
-            st->launch_ms = now;
+    if (!fix_ok) {
+        if (!fresh) persist_reset(&st->p_arm_gps);
+        return;
+    }
+    if (!st->ground_set) {
+        st->climb_low_ms = now;
+        return;
+    }
+    h = st->gps.alt_cm - st->ground_alt_cm;
+    if (h < (int32_t)(p->arm_alt_cm / 4U)) {
+        st->climb_low_ms = now;
+        st->launch = 0; /* launch: the climb was quick enough */
+    } else if (h >= (int32_t)p->arm_alt_cm && !st->launch &&
+               !rec_elapsed(now, st->climb_low_ms, (uint32_t)p->arm_climb_ms + 1U)) {
+        st->launch = 1;
+    }
+    hi = p->arm_speed_cms && st->gps.speed_cms >= p->arm_speed_cms && st->launch &&
+         h >= (int32_t)p->arm_alt_cm;
+    if (persist_step(&st->p_arm_gps, hi, !hi, now, p->arm_gps_ms) && prearm_ok(st, now))
+        arm(st, now, REC_CAUSE_TAKEOFF_CLIMB);
+}
+
+/* is_flying from the board's own sensors, latched. Set by a fresh fix with ground speed >=
+ * arm_speed_cms, a free fall of the low-passed acceleration, or, while ARMED (with the
+ * arming input active for arm_source 0), the low-passed acceleration off rest for
+ * arm_acc_ms. Cleared by a land_ms window with the low-passed acceleration at rest on every
+ * loop and, with a fresh fix, the ground speed below land_speed_cms on every loop and the
+ * altitude change over the window within land_speed_cms * land_ms (checked at the window's
+ * first good fix after its end; a failed check restarts it); without a fresh fix rest alone,
+ * and only with the arming input released (the autopilot has landed). No height above
+ * take-off is involved: a landing on a hill is a landing. */
+static void flying_step(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok,
+                        uint8_t fresh, uint8_t in)
+{
+    uint32_t lsq = lp_sq(st);
+    uint8_t rest = lsq >= sq32((uint16_t)(1000U - p->land_acc_mg)) &&
+                   lsq <= sq32((uint16_t)(1000U + p->land_acc_mg));
+    uint8_t live = st->state == REC_ST_ARMED && (p->arm_source || in);
+    uint8_t ev = (fresh && p->arm_speed_cms && st->gps.speed_cms >= p->arm_speed_cms) ||
+                 (p->ff_thresh_mg && lsq < sq32(p->ff_thresh_mg));
+    uint8_t on;
+    int32_t dz, lim = (int32_t)((uint32_t)p->land_speed_cms * p->land_ms / 1000U);
+    if (persist_step(&st->p_fly_acc, live && !rest, rest || !live, now, p->arm_acc_ms)) ev = 1;
+    if (ev) {
+        if (!st->flying) {
+            st->flying = 1;
+            st->fly_since_ms = now;
+            if (st->state == REC_ST_ARMED) note(st, now, REC_CAUSE_FLYING);
+        }
+        persist_reset(&st->p_land);
+        return;
+    }
+    if (!st->flying || !p->land_speed_cms) return;
+    on = rest && (fresh ? st->gps.speed_cms < p->land_speed_cms : !p->arm_source && !in);
+    if (!st->p_land.active) st->land_alt_ok = 0;
+    if (on && !st->land_alt_ok && fix_ok) { /* the window's first fix */
+        st->land_alt_cm = st->gps.alt_cm;
+        st->land_alt_ok = 1;
+    }
+    if (!persist_step(&st->p_land, on, !on, now, p->land_ms)) return;
+    if (fresh) {
+        if (!fix_ok) return; /* wait for the first good fix after the window */
+        dz = st->gps.alt_cm - st->land_alt_cm;
+        if (!st->land_alt_ok || dz > lim || dz < -lim) {
+            st->p_land.since_ms = now; /* failed: the window restarts from this fix */
+            st->land_alt_cm = st->gps.alt_cm;
+            st->land_alt_ok = 1;
+            return;
         }
     }
-    if (st->launch && rec_elapsed(now, st->launch_ms, p->arm_confirm_ms)) st->launch = 0;
-    /* self-test failed: never arms; recovery battery low: no arming until it recovers */
-    if (st->faults & (REC_FAULT_ACC | REC_FAULT_RBAT)) return;
-    if (st->launch && fix_ok && fast) {
-        arm(st, now, REC_CAUSE_TAKEOFF_ACCEL);
-        return;
-    }
-    if (fix_ok) {
-        uint8_t climb = !st->ground_set || !p->arm_alt_cm ||
-                        st->gps.alt_cm - st->ground_alt_cm >= (int32_t)p->arm_alt_cm;
-        hi = fast && climb;
-        if (persist_step(&st->p_arm_gps, hi, !hi, now, p->arm_gps_ms))
-            arm(st, now, st->ground_set && p->arm_alt_cm ? REC_CAUSE_TAKEOFF_CLIMB
-                                                          : REC_CAUSE_TAKEOFF_SPEED);
-    } else if (!fresh) {
-        persist_reset(&st->p_arm_gps);
-    }
-}
-
-/* 'Flying' (operator release allowed while disarmed). With a fresh fix from GPS alone:
- * ground speed >= arm_speed_cms / 2, or arm_alt_cm above the settled ground reference.
- * Without one from the accelerometer: set when not at rest for arm_acc_ms, cleared after
- * 6 x land_ms at rest. */
-static void moving_step(const rec_params *p, rec_state *st, uint32_t now, uint8_t fresh,
-                        uint8_t rest)
-{
-    if (fresh) {
-        st->moving = st->gps.speed_cms >= p->arm_speed_cms / 2U ||
-                     (st->ground_set &&
-                      st->gps.alt_cm - st->ground_alt_cm >= (int32_t)p->arm_alt_cm);
-        persist_reset(&st->p_move);
-        persist_reset(&st->p_rest);
-        return;
-    }
-    if (persist_step(&st->p_move, !rest, rest, now, p->arm_acc_ms)) st->moving = 1;
-    if (persist_step(&st->p_rest, rest, !rest, now, 6UL * p->land_ms)) st->moving = 0;
-}
-
-/* Landed (ARMED): at rest (| |a| - 1 g | <= land_acc_mg on every loop) with a fresh fix and
- * GPS ground speed < land_speed_cms for land_ms (the window); then, at the first good fix,
- * the altitude change over the whole window must be within land_speed_cms * land_ms (a
- * baseline of >= 10 s: 3 m of GPS altitude noise gives sqrt(2) * 3 m / 10 s = 0.42 m/s
- * against 1.5 m/s, where a 2 s baseline gives 2.1 m/s) and, with a settled ground
- * reference, the height above it below alt_min_m (where no automatic trigger could fire
- * anyway: a slow loiter or a hover into wind higher up never disarms). A failed check
- * restarts the window from that fix. */
-static uint8_t land_step(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok,
-                         uint8_t fresh, uint8_t rest)
-{
-    uint8_t on = rest && fresh && st->gps.speed_cms < p->land_speed_cms;
-    int32_t dz, lim = (int32_t)((uint32_t)p->land_speed_cms * p->land_ms / 1000U);
-    if (!st->p_land.active) st->land_alt_cm = st->gps.alt_cm; /* the window's start */
-    if (!persist_step(&st->p_land, on, !on, now, p->land_ms) || !fix_ok) return 0;
-    dz = st->gps.alt_cm - st->land_alt_cm;
-    if (dz <= lim && dz >= -lim &&
-        (!p->alt_min_m || !st->ground_set ||
-         st->gps.alt_cm - st->ground_alt_cm < (int32_t)p->alt_min_m * 100L))
-        return 1;
-    st->p_land.since_ms = now;
-    st->land_alt_cm = st->gps.alt_cm;
-    return 0;
+    st->flying = 0;
+    persist_reset(&st->p_land);
+    reset_trigger_timers(st);
+    if (st->state == REC_ST_ARMED) note(st, now, REC_CAUSE_LANDED);
 }
 
 /* The first detector that fires (in evaluation order) gives the cause. */
@@ -605,16 +880,17 @@ static void pick(uint8_t *cause, uint8_t hit, uint8_t c)
     if (hit && !*cause) *cause = c;
 }
 
-/* Triggers while ARMED, in priority order; returns the cause of the first that fires. */
+/* Triggers while ARMED and flying, in priority order; returns the cause of the first that
+ * fires (the operator's included), or none below alt_min_m with a fresh fix. */
 static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, uint8_t fix_ok,
                               uint8_t fresh, uint8_t op)
 {
     uint8_t cause = op ? REC_CAUSE_OPERATOR : REC_CAUSE_NONE;
-    uint8_t enter, leave;
+    uint8_t enter, leave, hold = !rec_elapsed(now, st->fly_since_ms, p->ff_holdoff_ms);
 
     /* free fall: |a| below the threshold for sqrt(2h/g), not during the launch hold-off */
     if (p->ff_thresh_mg) {
-        if (!rec_elapsed(now, st->state_since_ms, p->ff_holdoff_ms)) {
+        if (hold) {
             persist_reset(&st->p_ff);
         } else {
             enter = st->acc_sq_mg2 < sq32(p->ff_thresh_mg);
@@ -625,7 +901,7 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
 
     /* tumble: the specific-force vector turning in body axes (0.5-1 g of tumbling drag) */
     if (p->tumble_rate_dps) {
-        if (!rec_elapsed(now, st->state_since_ms, p->ff_holdoff_ms)) {
+        if (hold) {
             st->tumble_n = 0;
             persist_reset(&st->p_tumble);
         } else {
@@ -633,10 +909,14 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
         }
     }
 
-    /* critical sink rate from GPS altitude, with a time check */
+    /* critical sink rate from GPS altitude: over the baseline and both its halves, on
+     * REC_SINK_HITS consecutive fixes, for sink_persist_ms (a time check) */
     if (p->sink_rate_cms) {
-        enter = fresh && st->sink_valid && st->sink_cms > (int16_t)p->sink_rate_cms;
-        pick(&cause, persist_step(&st->p_sink, enter, !enter, now, p->sink_persist_ms), REC_CAUSE_SINK);
+        enter = fresh && st->sink_valid && st->sink_hits > 0;
+        pick(&cause,
+             persist_step(&st->p_sink, enter, !enter, now, p->sink_persist_ms) &&
+                 st->sink_hits >= REC_SINK_HITS,
+             REC_CAUSE_SINK);
     }
 
     /* battery: filtered voltage below cells x cut-off, cleared above cells x (cut + hyst) */
@@ -692,11 +972,12 @@ static uint8_t check_triggers(const rec_params *p, rec_state *st, uint32_t now, 
         }
     }
 
-    /* minimum release altitude over the settled ground reference (known altitude only);
-     * the operator is not held */
-    if (cause != REC_CAUSE_OPERATOR && p->alt_min_m && st->ground_set && fresh &&
-        st->gps.alt_cm - st->ground_alt_cm < (int32_t)p->alt_min_m * 100L)
-        cause = REC_CAUSE_NONE;
+    /* minimum release altitude over the settled ground reference (fresh fix only: without
+     * one the gate is open, so that a fall after a GPS loss is still caught), the operator
+     * included (ArduPilot refuses a manual release when landed or below CHUTE_ALT_MIN) */
+    st->low_alt_hold = p->alt_min_m && st->ground_set && fresh &&
+                       st->gps.alt_cm - st->ground_alt_cm < (int32_t)p->alt_min_m * 100L;
+    if (st->low_alt_hold) cause = REC_CAUSE_NONE;
     return cause;
 }
 
@@ -723,20 +1004,27 @@ static uint8_t led_pattern(uint8_t state, uint8_t faults, uint32_t t, uint32_t n
 void rec_outputs_now(const rec_params *p, const rec_state *st, rec_outputs *out)
 {
     out->relay = st->state >= REC_ST_TRIGGERED;
-    out->servo_pulse_us = st->state >= REC_ST_DEPLOY ? p->servo_open_us : p->servo_closed_us;
+    /* EEPROM defaults: no pulses before a release (a reversed servo's 'open' may be the
+     * defaults' 'closed'); the servo stays where it is */
+    out->servo_pulse_us = st->state >= REC_ST_DEPLOY ? p->servo_open_us
+                          : (st->faults & REC_FAULT_EE) && st->state < REC_ST_TRIGGERED
+                              ? 0U
+                              : p->servo_closed_us;
 }
 
 void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_outputs *out)
 {
     uint32_t now = in->now_ms;
-    uint8_t fix_ok = 0, fresh, rest, op, cause, i;
+    uint8_t fix_ok = 0, fresh, op, cause, i, arm_in = in->arm_in ? 1U : 0U;
     uint16_t raw_mv, zero3[3];
+    uint32_t stale;
 
     st->now_ms = now;
     if (!st->started) {
         st->started = 1;
         st->boot_ms = now;
         st->state_since_ms = now;
+        st->arm_edge = 1;
     }
 
     /* battery: AVcc from the bandgap, then a first-order IIR filter on mV (q8) */
@@ -753,7 +1041,8 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
     st->batt_mv = (uint16_t)((st->batt_filt_q8 + 128U) >> 8);
     if (p->rbat_enable) rbat_step(p, st, in->adc_rbat, now);
 
-    /* acceleration (mg) and |a|^2 (compared with squared thresholds: no square root) */
+    /* acceleration (mg), |a|^2 (compared with squared thresholds: no square root) and the
+     * 160 ms low-pass (IIR 1/8 per loop) that rest and flying use */
     zero3[0] = p->acc_zero_x;
     zero3[1] = p->acc_zero_y;
     zero3[2] = p->acc_zero_z;
@@ -765,12 +1054,32 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
         st->acc_sq_mg2 += (uint32_t)((int32_t)a * a);
         if (!st->acc_avg_q4[i]) st->acc_avg_q4[i] = (uint16_t)(c << 4);
         st->acc_avg_q4[i] = (uint16_t)(st->acc_avg_q4[i] + (c << 4) / 16U - st->acc_avg_q4[i] / 16U);
+        {
+            int16_t x = a > 8000 ? 32000 : a < -8000 ? -32000 : (int16_t)(a * 4);
+            if (st->state == REC_ST_BOOT && !rec_elapsed(now, st->boot_ms, REC_LOOP_MS))
+                st->acc_lp_q2[i] = x;
+            else
+                st->acc_lp_q2[i] =
+                    (int16_t)(st->acc_lp_q2[i] + ((int32_t)x - st->acc_lp_q2[i]) / 8);
+        }
     }
     st->rc_us = in->rc_pulse_us;
 
-    /* GPS: a good fix refreshes; stale after gps_stale_ms (sink history dropped) */
+    /* GPS: a good fix refreshes (fix clock from the GGA UTC time, altitude outliers
+     * dropped); stale after gps_stale_ms or 2.5 measured GGA periods, whichever is longer */
     if (st->gps.new_fix) {
         fix_ok = good_fix(p, &st->gps);
+        if (fix_ok) {
+            uint32_t t_prev = st->fix_t_ms;
+            uint8_t had = st->gps.ever_fix;
+            fix_clock(st, now);
+            if (had && st->alt_ok_set && !alt_accept(st, st->fix_t_ms - t_prev, st->alt_ok_cm))
+                fix_ok = 0;
+            if (fix_ok) {
+                st->alt_ok_cm = st->gps.alt_cm;
+                st->alt_ok_set = 1;
+            }
+        }
         if (fix_ok) {
             if (!st->gps.ever_fix) st->first_fix_ms = now;
             st->gps.ever_fix = 1;
@@ -783,16 +1092,14 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
             }
         }
     }
-    fresh = st->gps.ever_fix && !rec_elapsed(now, st->fix_ms, p->gps_stale_ms);
-    if (!fresh) {
-        st->sink_n = 0;
-        st->sink_valid = 0;
-    } else if (fix_ok) {
-        sink_sample(p, st, now);
-    }
-    rest = acc_at_rest(st, p->land_acc_mg);
+    stale = (uint32_t)st->fix_period_ms * 5U / 2U;
+    if (stale < p->gps_stale_ms) stale = p->gps_stale_ms;
+    fresh = st->gps.ever_fix && !rec_elapsed(now, st->fix_ms, stale);
+    if (fix_ok) sink_sample(p, st);
 
     op = st->state == REC_ST_DISARMED || st->state == REC_ST_ARMED ? op_step(p, st, now) : 0;
+    if (st->state == REC_ST_DISARMED || st->state == REC_ST_ARMED)
+        flying_step(p, st, now, fix_ok, fresh, arm_in);
 
     switch (st->state) {
     case REC_ST_BOOT:
@@ -800,25 +1107,30 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
         break;
     case REC_ST_DISARMED:
         if (fix_ok) ground_step(p, st, now);
-        moving_step(p, st, now, fresh, rest);
-        if (op && st->moving) {
-            fire(st, now, REC_CAUSE_OPERATOR); /* operator release, independent of arming */
-            break;
-        }
-        check_takeoff(p, st, now, fix_ok, fresh);
+        cells_step(p, st, in->adc[REC_ADC_BATT], now);
+        if (p->arm_source)
+            check_takeoff_gps(p, st, now, fix_ok, fresh);
+        else
+            check_arm_input(p, st, now, arm_in);
         break;
     case REC_ST_ARMED:
-        cause = check_triggers(p, st, now, fix_ok, fresh, op);
-        if (cause) {
-            fire(st, now, cause);
-        } else if (p->land_speed_cms && land_step(p, st, now, fix_ok, fresh, rest)) {
-            go(st, now, REC_ST_DISARMED, REC_CAUSE_LANDED);
-            reset_flight_timers(st);
-            persist_reset(&st->p_rest);
-            persist_reset(&st->p_move);
-            st->moving = 0;
-            st->settle_run = 0;
+        if (!st->flying) {
+            /* on the ground, armed: nothing fires; a pack near 0 V is disconnected */
+            reset_trigger_timers(st);
+            if (st->batt_mv < REC_BATT_GONE_MV && !(st->faults & REC_FAULT_BATT)) {
+                st->faults |= REC_FAULT_BATT;
+                note(st, now, REC_CAUSE_BATT_DISCONNECTED);
+            }
+            if (p->arm_source) {
+                disarm(st, now, REC_CAUSE_LANDED);
+            } else if (persist_step(&st->p_disarm_in, !arm_in, arm_in, now, p->arm_in_ms)) {
+                disarm(st, now, REC_CAUSE_DISARM_INPUT);
+            }
+            break;
         }
+        persist_reset(&st->p_disarm_in);
+        cause = check_triggers(p, st, now, fix_ok, fresh, op);
+        if (cause) fire(st, now, cause);
         break;
     case REC_ST_MOTOR_CUT:
         if (rec_elapsed(now, st->state_since_ms, p->cut_delay_ms))

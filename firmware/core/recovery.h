@@ -87,6 +87,14 @@ typedef enum {
     REC_CAUSE_RC_FAILSAFE,   /* not a transition: RC pulse lost or at the failsafe width */
     REC_CAUSE_RBAT_LOW,      /* not a transition: recovery battery below rbat_low_mv (no arming) */
     REC_CAUSE_RBAT_OK,       /* not a transition: recovery battery recovered */
+    REC_CAUSE_ARM_INPUT,     /* DISARMED -> ARMED: the D4 arming input (autopilot armed) */
+    REC_CAUSE_DISARM_INPUT,  /* ARMED -> DISARMED: D4 inactive and the board not flying */
+    REC_CAUSE_DISARM_CMD,    /* ARMED -> DISARMED: console 'disarm' while not flying */
+    REC_CAUSE_ARM_REFUSED,   /* not a transition: arming input active, a pre-arm check failed */
+    REC_CAUSE_BATT_DISCONNECTED, /* not a transition: main pack near 0 V while not flying */
+    REC_CAUSE_MEM_FAULT,     /* not a transition: stack canary overwritten */
+    REC_CAUSE_PARAM_FAULT,   /* not a transition: live parameters corrupt or an invalid set */
+    REC_CAUSE_FLYING,        /* not a transition: the board's own is_flying set */
     REC_CAUSE_COUNT
 } rec_cause;
 
@@ -103,6 +111,19 @@ typedef enum {
 #define REC_FAULT_GPS 0x08U   /* code 4: GPS lost (geofence suspended) */
 #define REC_FAULT_FENCE 0x10U /* code 5: no home: geofence and ceiling off */
 #define REC_FAULT_RBAT 0x20U  /* code 6: recovery battery low (refuses to arm; warns when armed) */
+#define REC_FAULT_PARAM 0x40U /* code 7: invalid parameter set or live-parameter CRC (refuses to arm) */
+#define REC_FAULT_MEM 0x80U   /* code 8: stack canary overwritten (refuses to arm) */
+/* Faults that refuse arming (pre-arm checks). */
+#define REC_FAULT_NO_ARM                                                                           \
+    (REC_FAULT_ACC | REC_FAULT_BATT | REC_FAULT_EE | REC_FAULT_RBAT | REC_FAULT_PARAM | REC_FAULT_MEM)
+
+/* The RC switch's two positions (pin map: PWM 1000-2000 us): off and on, us. */
+#define REC_RC_OFF_US 1000U
+#define REC_RC_ON_US 2000U
+
+/* rec_mem_fault kinds. */
+#define REC_MEM_CANARY 1U
+#define REC_MEM_PARAMS 2U
 
 /* Recovery battery (A6): persistence of the low condition and the hysteresis above it. */
 #define REC_RBAT_PERSIST_MS 1000U
@@ -134,6 +155,7 @@ typedef struct {
     uint8_t new_fix;        /* a GGA arrived since the last rec_update */
     uint8_t new_speed;      /* a valid RMC speed arrived since the last rec_update */
     uint8_t ever_fix;       /* at least one good fix since power-on */
+    uint32_t utc_ms;        /* last GGA UTC time of day, ms */
 } rec_gps;
 
 /* Tumble: the specific-force vector now against the one this many loops (100 ms) ago. */
@@ -165,6 +187,10 @@ typedef struct {
     int16_t sink_rel_cm[REC_SINK_SAMPLES];  /* sample altitude - fix_alt_cm, clamped */
     uint8_t ff_active, sink_active;         /* persistence of free fall and sink */
     uint16_t ff_age_ms, sink_p_age_ms;
+    uint8_t flying;                         /* the board's is_flying at the last update */
+    uint32_t fix_utc_ms;                    /* GGA UTC time of the last good fix (fix clock) */
+    uint8_t sink_hits;                      /* consecutive samples with the sink condition */
+    uint16_t fly_age_ms;                    /* since is_flying was set (launch hold-off) */
     uint16_t sum; /* Fletcher-16 of everything before it */
 } rec_keep;
 #define REC_KEEP_MAGIC 0x4B52U
@@ -180,12 +206,18 @@ typedef struct {
     uint8_t faults;          /* REC_FAULT_* bits */
     uint8_t cells;           /* main pack cell count (0: none / unknown) */
     uint8_t reset_flags;     /* REC_RST_* of the last reset */
-    uint8_t moving;          /* flying or handled: operator release allowed while disarmed */
+    uint8_t flying;          /* is_flying from the board's own sensors (latched; see flying_step) */
+    uint8_t arm_edge;        /* the arming input was seen inactive since the last disarm */
+    uint8_t refused;         /* arm_refused logged for the current activation of the input */
+    uint8_t sink_hits;       /* consecutive sink samples meeting the sink condition */
+    uint8_t alt_rej;         /* consecutive fixes rejected as altitude outliers */
+    uint8_t sink_halves;     /* the last sink estimate: both halves of the baseline descending */
+    uint8_t cells_try;       /* cell count seen while disarmed, waiting for persistence */
     uint8_t op_ready;        /* a valid 'off' RC pulse seen since the last loss / failsafe */
     uint8_t rc_bad;          /* RC pulse currently lost or at the failsafe width */
     uint8_t gps_lost;        /* gps_lost logged, waiting for a good fix */
     uint8_t fence_off;       /* no home: geofence off (logged) */
-    uint8_t launch;          /* launch push seen, confirmation window open */
+    uint8_t launch;          /* GPS take-off: the climb from near the ground was quick enough */
     uint8_t sink_valid;      /* sink_cms holds an estimate from fresh fixes */
     uint8_t tumble_n, tumble_i; /* tumble ring: samples stored, next write index */
     uint8_t tumble_ok;       /* tumble ring: bit k = slot k had |a| >= tumble_min_mg */
@@ -198,7 +230,6 @@ typedef struct {
     uint32_t last_fix_ms;    /* time of the last good fix, or of arming if later (GPS loss) */
     uint32_t fix_ms;         /* time of the last good fix (freshness) */
     uint32_t first_fix_ms;   /* time of the first good fix since power-on */
-    uint32_t launch_ms;      /* time of the launch push */
     uint32_t settle_ms;      /* start of the current stationary run (ground settle) */
     uint32_t batt_filt_q8;   /* filtered battery voltage, mV * 256 */
     uint16_t batt_mv;        /* filtered battery voltage, mV (for logging) */
@@ -215,8 +246,7 @@ typedef struct {
     int32_t gnd_lat_e7, gnd_lon_e7;                /* position of the ground reference */
     uint32_t sink_t[REC_SINK_SAMPLES];             /* altitude sample times, ms */
     int32_t sink_alt[REC_SINK_SAMPLES];            /* altitude samples, cm */
-    rec_persist p_batt, p_ff, p_geo, p_ceil, p_op, p_arm_acc, p_arm_gps, p_sink, p_tumble,
-        p_land, p_rest, p_move;
+    rec_persist p_batt, p_ff, p_geo, p_ceil, p_op, p_arm_gps, p_sink, p_tumble, p_land;
     rec_gps gps;                     /* assembled GPS data */
     rec_nmea nmea;                   /* NMEA byte parser */
     rec_nmea_sentence sent;          /* scratch sentence for the parser */
@@ -229,6 +259,20 @@ typedef struct {
     uint32_t now_ms;                 /* now_ms of the last rec_update (rec_keep_save ages) */
     rec_persist p_rbat;              /* recovery battery low */
     int32_t land_alt_cm;             /* altitude at the start of the landing window, cm */
+    uint8_t land_alt_ok;             /* land_alt_cm holds a fix of the current window */
+    uint8_t alt_ok_set;              /* alt_ok_cm valid */
+    int32_t alt_ok_cm;               /* altitude of the last accepted fix (outlier rejection) */
+    int16_t acc_lp_q2[3];            /* low-passed acceleration (IIR 1/8, tau 160 ms), mg x 4 */
+    uint32_t fly_since_ms;           /* time is_flying was last set (launch hold-off) */
+    uint32_t fix_utc_ms;             /* GGA UTC time of day of the last good fix, ms */
+    uint32_t fix_t_ms;               /* the fix clock (GGA UTC differences) of the last good fix */
+    uint16_t fix_period_ms;          /* measured GGA period (UTC), ms (0: not yet) */
+    uint16_t tumble_cos2_q12;        /* cos^2 of the tumble angle per 100 ms, Q12 */
+    uint8_t tumble_obtuse;           /* the tumble angle is above 90 degrees */
+    uint8_t low_alt_hold;            /* fresh fix below alt_min_m over the ground reference */
+    int32_t climb_low_alt_cm;        /* GPS arming: altitude of the last fix near the ground */
+    uint32_t climb_low_ms;           /* GPS arming: time of that fix */
+    rec_persist p_arm_in, p_disarm_in, p_fly_acc, p_cells;
 } rec_state;
 
 /* Per-loop inputs, sampled by the HAL (or the simulator in SIL). */
@@ -245,7 +289,8 @@ typedef struct {
 /* Per-loop outputs, applied by the HAL. */
 typedef struct {
     uint8_t relay;           /* D7: 1 = motors cut (active high) */
-    uint16_t servo_pulse_us; /* D9 servo pulse width, us (50 Hz frame) */
+    uint16_t servo_pulse_us; /* D9 servo pulse width, us (50 Hz frame); 0 = no pulses (EEPROM
+                                defaults: the servo is left where it is) */
     uint8_t led;             /* D13: 1 = on (pattern by state and fault) */
 } rec_outputs;
 
@@ -266,13 +311,21 @@ uint16_t rec_params_checksum(const rec_params *p);
 #define REC_PV_NO_ARMING (-4)     /* arm_speed_cms = 0: no take-off cue can arm */
 #define REC_PV_OP_ABOVE_RC (-5)   /* op_thresh_us not inside (rc_min_us + op_hyst_us, rc_max_us) */
 #define REC_PV_FENCE_HYST (-6)    /* geo_hyst_m > geo_radius_m (geofence on) */
+#define REC_PV_FF_BAND (-7)       /* free fall: thresh > 600 mg or thresh + hyst > 800 mg */
+#define REC_PV_BATT_SCALE (-8)    /* cells x 4350 mV or cells x (cut + hyst) above the ADC full scale */
+#define REC_PV_RC_BAND (-9)       /* the switch's 1000 / 2000 us positions not valid pulses, or
+                                     the failsafe width within 75 us of either */
+#define REC_PV_NO_TRIGGER (-10)   /* every automatic trigger off */
+#define REC_PV_SERVO_TRAVEL (-11) /* |servo_open_us - servo_closed_us| < 200 us */
+#define REC_PV_FENCE_SMALL (-12)  /* geofence radius 1..99 m (a loiter or a gust breaches it) */
+#define REC_PV_OP_BAND (-13)      /* op_thresh_us +- op_hyst_us not between the switch's positions */
 
 /* One-line reason for a rec_params_validate code (< 0), or "" for a range index. */
 const char *rec_params_error(int16_t code);
 
 /* Versioned EEPROM image: header (magic, layout version, size), rec_params, Fletcher-16. */
 #define REC_EE_MAGIC 0x5243U /* "RC" */
-#define REC_EE_VERSION 3U /* 3: recovery-battery parameters (rbat_*) */
+#define REC_EE_VERSION 4U /* 4: arming input (arm_source, arm_in_ms, arm_climb_ms) */
 typedef struct {
     uint16_t magic;
     uint8_t version;
@@ -311,12 +364,25 @@ const rec_param_info *rec_param_table(uint16_t i);
 /* Resets *st to BOOT. After a parameter change call rec_params_changed. */
 void rec_init(const rec_params *p, rec_state *st);
 
-/* Recomputes the values derived from *p (console 'set'). */
+/* Recomputes the values derived from *p (console 'set') and re-validates the set:
+ * REC_FAULT_PARAM while rec_params_validate fails (no arming). */
 void rec_params_changed(const rec_params *p, rec_state *st);
 
 /* Records an EEPROM load result (REC_EE_*): anything but OK logs ee_defaults and sets
- * REC_FAULT_EE. Call after rec_init. */
+ * REC_FAULT_EE (no arming; no servo pulses: the defaults' closed width may be a reversed
+ * servo's open one). REC_EE_OK (after a successful save) clears it. Call after rec_init. */
 void rec_note_ee(rec_state *st, uint32_t now_ms, uint8_t ee_result);
+
+/* Ground disarm (console 'disarm'): ARMED -> DISARMED when the board is not flying (and,
+ * with arm_source 0, the arming input must then be released before it re-arms). Returns 0
+ * when disarmed (or already disarmed), 1 when refused (flying, or a release in progress). */
+uint8_t rec_disarm(const rec_params *p, rec_state *st, uint32_t now_ms);
+
+/* Memory guard failure found by the AVR main (what: REC_MEM_CANARY or REC_MEM_PARAMS): logs
+ * mem_fault / param_fault and sets REC_FAULT_MEM / REC_FAULT_PARAM (no arming). A release in
+ * progress goes on; ARMED stays armed. For parameters the caller reloads them (EEPROM or
+ * defaults) and calls rec_params_changed, which clears REC_FAULT_PARAM for a valid set. */
+void rec_mem_fault(rec_state *st, uint32_t now_ms, uint8_t what);
 
 /* Sets the magic and checksum of *k (rec_keep_save does it; tests craft blocks with it). */
 void rec_keep_sign(rec_keep *k);

@@ -20,10 +20,12 @@ else()
   message(WARNING "tests/firmware: cmocka not found (libcmocka-dev), host firmware tests skipped")
 endif()
 
-# --- AVR image budget: flash <= 24 KiB, static RAM (data + bss) <= 1 KiB -------------
+# --- AVR image budget: flash <= 30 KiB (Optiboot takes 512 B of the 32 KiB), static RAM
+# (data + bss + noinit) <= 1.25 KiB (2 KiB SRAM: 768 B left for the stack, measured peak in
+# the PIL test well below) ------------------------------------------------------------
 if(REC_AVR_BUILT)
   add_test(NAME fw_avr_size
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_avr_size.sh ${AVR_SIZE} ${REC_AVR_ELF} 24576 1024)
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_avr_size.sh ${AVR_SIZE} ${REC_AVR_ELF} 30720 1280)
 else()
   add_test(NAME fw_avr_size COMMAND sh -c "echo 'fw_avr_size: AVR image not built (avr-gcc missing or CHUTESIM_AVR=OFF), skipped'; exit 77")
   set_tests_properties(fw_avr_size PROPERTIES SKIP_RETURN_CODE 77)

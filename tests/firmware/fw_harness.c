@@ -84,14 +84,19 @@ static void coord(char *buf, size_t n, double deg, int lon)
 
 void fw_sim_gps_now(fw_sim *s)
 {
-    char lat[32], lon[32], body[200], line[220];
+    char lat[32], lon[32], body[200], line[220], utc[16];
+    /* the receiver's UTC: 12:35:19 plus the loop clock (plus utc_skew_ms), hhmmss.ss */
+    uint32_t ms = (uint32_t)((45319000UL + s->in.now_ms + (uint32_t)s->utc_skew_ms) % 86400000UL);
+    snprintf(utc, sizeof utc, "%02u%02u%02u.%02u", (unsigned)(ms / 3600000UL),
+             (unsigned)(ms / 60000UL % 60U), (unsigned)(ms / 1000UL % 60U),
+             (unsigned)(ms % 1000U / 10U));
     coord(lat, sizeof lat, s->lat_deg, 0);
     coord(lon, sizeof lon, s->lon_deg, 1);
-    snprintf(body, sizeof body, "GPGGA,123519.00,%s,%s,%d,%02d,%.1f,%.1f,M,46.9,M,,", lat, lon,
+    snprintf(body, sizeof body, "GPGGA,%s,%s,%s,%d,%02d,%.1f,%.1f,M,46.9,M,,", utc, lat, lon,
              s->quality, s->sats, s->hdop, s->alt_m);
     fw_nmea_make(line, sizeof line, body);
     fw_feed_str(&s->st, line);
-    snprintf(body, sizeof body, "GPRMC,123519.00,%c,%s,%s,%.2f,084.4,230394,003.1,W",
+    snprintf(body, sizeof body, "GPRMC,%s,%c,%s,%s,%.2f,084.4,230394,003.1,W", utc,
              s->quality ? 'A' : 'V', lat, lon, s->speed_mps / 0.514444);
     fw_nmea_make(line, sizeof line, body);
     fw_feed_str(&s->st, line);
@@ -143,6 +148,9 @@ int fw_sim_run_until(fw_sim *s, uint8_t state, uint32_t max_ms)
 void fw_sim_arm_by_throw(fw_sim *s)
 {
     fw_sim_run_until(s, REC_ST_DISARMED, 5000);
+    /* the autopilot is armed before the throw (arm_source 0); GPS take-off for arm_source 1 */
+    s->in.arm_in = 1;
+    if (!s->p.arm_source) fw_sim_run_until(s, REC_ST_ARMED, 1000);
     s->acc_g[0] = 3.0;
     s->acc_g[2] = 0.3;
     fw_sim_run(s, 200);

@@ -23,6 +23,7 @@ typedef struct {
     uint32_t gps_next_ms;
     double lat_deg, lon_deg, alt_m, speed_mps;
     int sats, quality;
+    int32_t utc_skew_ms; /* added to the GGA/RMC UTC time (delivery jitter tests) */
     double hdop;
     uint32_t relay_ms; /* first time relay seen 1 (0 = never, valid when relay_seen) */
     uint32_t servo_ms; /* first time servo seen open */
@@ -51,8 +52,9 @@ void fw_sim_run(fw_sim *s, uint32_t ms);
 int fw_sim_run_until(fw_sim *s, uint8_t state, uint32_t max_ms);
 /* Feeds one GGA + RMC pair built from the GPS fields now. */
 void fw_sim_gps_now(fw_sim *s);
-/* Boot to DISARMED, then a hand-launch throw (3 g for 200 ms), then 1 g and the GPS on at
- * 8 m/s (fixes every gps_period_ms from now): the first fix confirms the push -> ARMED. */
+/* Boot to DISARMED, the arming input active (-> ARMED after arm_in_ms), then a hand-launch
+ * throw (3 g for 200 ms: flying), then 1 g and the GPS on at 8 m/s (fixes every
+ * gps_period_ms from now). */
 void fw_sim_arm_by_throw(fw_sim *s);
 /* GPS on at 8 m/s from now (confirms a launch push). */
 void fw_sim_gps_confirm(fw_sim *s);

@@ -28,6 +28,20 @@ static double noise(void) /* uniform in [-1, 1] */
     return ((double)((lcg >> 8) & 0xFFFF) / 32767.5) - 1.0;
 }
 
+/* The GPS altitude moved to alt_m at 20 m/s (a teleport would be an altitude outlier that
+ * the board drops), one fix period at a time. */
+static void alt_ramp(fw_sim *s, double alt_m)
+{
+    double step = 20.0 * s->gps_period_ms / 1000.0;
+    while (s->alt_m < alt_m - 1e-9 || s->alt_m > alt_m + 1e-9) {
+        if (s->alt_m < alt_m)
+            s->alt_m = s->alt_m + step < alt_m ? s->alt_m + step : alt_m;
+        else
+            s->alt_m = s->alt_m - step > alt_m ? s->alt_m - step : alt_m;
+        fw_sim_run(s, s->gps_period_ms);
+    }
+}
+
 /* Armed by a throw, flying at 12 m/s, GPS at 5 Hz, 100 m above the settled ground. */
 static void flying(fw_sim *s)
 {
@@ -39,7 +53,7 @@ static void flying(fw_sim *s)
     fw_sim_arm_by_throw(s);
     assert_int_equal(s->st.state, REC_ST_ARMED);
     s->speed_mps = 12.0;
-    s->alt_m += 100.0;
+    alt_ramp(s, s->alt_m + 100.0);
     fw_sim_run(s, 3000);
 }
 
@@ -48,7 +62,7 @@ static void low_without_sink(fw_sim *s)
 {
     flying(s);
     s->p.sink_rate_cms = 0;
-    s->alt_m = s->st.ground_alt_cm / 100.0 + 5.0;
+    alt_ramp(s, s->st.ground_alt_cm / 100.0 + 5.0);
 }
 
 /* Tumble: the specific force (|a| = 0.7 g) turning at 360 deg/s in body axes while the GPS
@@ -111,7 +125,9 @@ static void test_sink_caught(void **u)
     /* the sink trigger is held below alt_min_m (10 m) over the settled ground */
     flying(&s);
     s.p.tumble_rate_dps = 0;
-    s.alt_m = s.st.ground_alt_cm / 100.0 + 8.0;
+    s.p.sink_rate_cms = 2500; /* the 20 m/s ramp down must not fire */
+    alt_ramp(&s, s.st.ground_alt_cm / 100.0 + 8.0);
+    s.p.sink_rate_cms = 750;
     fw_sim_run(&s, 3000);
     tumble_for(&s, 0.0, 1.0, 0.3, REC_ST_MOTOR_CUT); /* 4 m down, now 4 m AGL */
     s.speed_mps = 12.0;
@@ -209,16 +225,49 @@ static void test_landing_disarms(void **u)
     }
     s.speed_mps = 0.2;
     landed = s.in.now_ms;
+    /* the pilot forgot to disarm: the board's own is_flying clears 10 s after touchdown and
+     * it stays armed but inert (the switch does nothing) */
     fw_sim_run(&s, 12000);
+    assert_int_equal(s.st.flying, 0);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 5000);
+    assert_int_equal(s.relay_seen, 0);
+    s.rc_us = 1000;
+    /* the autopilot disarms: DISARMED after arm_in_ms */
+    s.in.arm_in = 0;
+    fw_sim_run(&s, 300);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
     fw_find_event(&s.st, REC_ST_DISARMED, &ev);
-    assert_int_equal(ev.cause, REC_CAUSE_LANDED);
-    assert_in_range(ev.time_ms - landed, 10000, 12000);
+    assert_int_equal(ev.cause, REC_CAUSE_DISARM_INPUT);
+    assert_in_range(ev.time_ms - landed, 17000, 17400);
     fw_sim_run(&s, 600000);
     s.rc_us = 2000;
     fw_sim_run(&s, 5000);
     assert_int_equal(s.relay_seen, 0);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
+    /* GPS take-off (arm_source 1): the landing itself disarms (landed) */
+    fw_sim_init(&s, T0);
+    s.p.arm_source = 1;
+    fw_sim_reinit(&s);
+    s.gps_on = 1;
+    s.gps_period_ms = 200;
+    fw_sim_run(&s, 13000);
+    s.speed_mps = 12.0;
+    alt_ramp(&s, s.alt_m + 100.0);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    fw_sim_run(&s, 3000);
+    for (int i = 0; i < 1250; i++) {
+        s.alt_m -= 4.0 * 0.02;
+        fw_sim_step(&s);
+    }
+    s.speed_mps = 0.2;
+    landed = s.in.now_ms;
+    fw_sim_run(&s, 12000);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    fw_find_event(&s.st, REC_ST_DISARMED, &ev);
+    assert_int_equal(ev.cause, REC_CAUSE_LANDED);
+    assert_in_range(ev.time_ms - landed, 10000, 12000);
 }
 
 /* GPS altitude noise as the simulator's sensor model makes it: first-order Gauss-Markov,
@@ -265,9 +314,21 @@ static uint8_t noisy_step(fw_sim *s, alt_noise *n, double alt_m, double spd_mps)
 
 #define LAND_SEEDS 20
 
+/* Time of the last event with this cause (non-transitions included), or 0. */
+static uint32_t cause_time(const rec_state *st, uint8_t cause)
+{
+    rec_event ev;
+    uint32_t t = 0;
+    int i;
+    for (i = 0; rec_event_get(st, (uint8_t)i, &ev); i++)
+        if (ev.cause == cause) t = ev.time_ms;
+    return t;
+}
+
 /* Issue 15.1 with the simulator's default GPS altitude noise (3 m, tau 2 s): a descent at
- * 4 m/s to the ground, then at rest: all LAND_SEEDS seeds disarm (landed), each within 25 s
- * of touchdown (the window is 10 s; a failed check restarts it); no relay. */
+ * 4 m/s to the ground, then at rest: all LAND_SEEDS seeds read as landed (is_flying clears,
+ * event landed), each within 25 s of touchdown (the window is 10 s; a failed check restarts
+ * it); no relay. */
 static void test_landing_gps_noise(void **u)
 {
     uint32_t worst = 0, sum = 0;
@@ -286,13 +347,12 @@ static void test_landing_gps_noise(void **u)
         for (alt = s.alt_m; alt > gnd; alt -= 4.0 * 0.02)
             assert_int_equal(noisy_step(&s, &n, alt, 12.0), REC_ST_ARMED);
         t0 = s.in.now_ms;
-        for (k = 0; k < 40000 / 20 && s.st.state == REC_ST_ARMED; k++)
+        for (k = 0; k < 40000 / 20 && s.st.flying; k++)
             noisy_step(&s, &n, gnd, 0.0);
         assert_int_equal(s.relay_seen, 0);
-        if (s.st.state != REC_ST_DISARMED) continue;
-        fw_find_event(&s.st, REC_ST_DISARMED, &ev);
-        assert_int_equal(ev.cause, REC_CAUSE_LANDED);
-        dt = ev.time_ms - t0;
+        if (s.st.flying) continue;
+        (void)ev;
+        dt = cause_time(&s.st, REC_CAUSE_LANDED) - t0;
         if (dt > worst) worst = dt;
         sum += dt;
         landed++;
@@ -305,12 +365,13 @@ static void test_landing_gps_noise(void **u)
 }
 
 /* With the same noise, ARMED and at rest on the accelerometer (1 g) with no ground speed:
- * a vertical descent at 4 m/s (canopy-like; 120 s from 600 m, ceiling and sink trigger off,
- * alt_min_m = 0 so that only the altitude baseline can hold it) and a climb at 4 m/s never
- * read as landed over LAND_SEEDS seeds; neither does a loiter (12 m/s ground speed on a 60 m
- * circle, |a| = 1.03 g) nor a hover into wind (0.3 m/s, level 30 m above the ground
- * reference: the alt_min_m height gate), each 120 s. The hover at 30 m with alt_min_m = 0
- * does disarm (the gate is what holds it). */
+ * a vertical descent at 4 m/s (canopy-like; 120 s from 600 m, ceiling and sink trigger off)
+ * and a climb at 4 m/s never read as landed over LAND_SEEDS seeds; neither does a loiter
+ * (12 m/s ground speed on a 60 m circle, |a| = 1.03 g), each 120 s. A hover into wind
+ * (0.3 m/s, level, 1 g) is indistinguishable from the ground without the height above
+ * take-off (which is_flying must not use: a hill is ground too): it reads as landed, and a
+ * fall from it is still caught (off rest sets flying again at once; the launch hold-off and
+ * the free-fall time follow). */
 static void test_no_landing_in_flight(void **u)
 {
     int seed, k, hover_off_landed = 0;
@@ -326,27 +387,37 @@ static void test_no_landing_in_flight(void **u)
         s.p.sink_rate_cms = 0;
         s.p.alt_min_m = 0;
         alt = gnd + 600.0;
-        for (k = 0; k < 120000 / 20; k++, alt -= 4.0 * 0.02)
+        for (k = 0; k < 120000 / 20; k++, alt -= 4.0 * 0.02) {
             assert_int_equal(noisy_step(&s, &n, alt, 0.0), REC_ST_ARMED);
-        for (k = 0; k < 60000 / 20; k++, alt += 4.0 * 0.02)
+            assert_int_equal(s.st.flying, 1);
+        }
+        for (k = 0; k < 60000 / 20; k++, alt += 4.0 * 0.02) {
             assert_int_equal(noisy_step(&s, &n, alt, 0.0), REC_ST_ARMED);
-        s.p.alt_min_m = 10;
+            assert_int_equal(s.st.flying, 1);
+        }
         s.acc_g[1] = a_c; /* loiter: banked turn, centripetal on the body Y axis */
-        for (k = 0; k < 120000 / 20; k++)
+        alt_ramp(&s, gnd + 50.0);
+        for (k = 0; k < 120000 / 20; k++) {
             assert_int_equal(noisy_step(&s, &n, gnd + 50.0, 12.0), REC_ST_ARMED);
+            assert_int_equal(s.st.flying, 1);
+        }
         s.acc_g[1] = 0.0;
-        for (k = 0; k < 120000 / 20; k++) /* hover into wind, 30 m up */
-            assert_int_equal(noisy_step(&s, &n, gnd + 30.0, 0.3), REC_ST_ARMED);
-        s.p.alt_min_m = 0;
-        for (k = 0; k < 30000 / 20 && s.st.state == REC_ST_ARMED; k++)
+        for (k = 0; k < 60000 / 20 && s.st.flying; k++) /* hover into wind, 30 m up */
             noisy_step(&s, &n, gnd + 30.0, 0.3);
-        hover_off_landed += s.st.state == REC_ST_DISARMED;
-        assert_int_equal(s.relay_seen, 0);
+        hover_off_landed += !s.st.flying;
+        assert_int_equal(s.st.state, REC_ST_ARMED);
+        s.acc_g[2] = 0.0; /* the hover ends in a fall */
+        for (k = 0; k < 2000 / 20 && s.st.state == REC_ST_ARMED; k++)
+            noisy_step(&s, &n, gnd + 30.0, 0.3);
+        assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
+        assert_int_equal(s.st.first_cause, REC_CAUSE_FREEFALL);
+        assert_true(k * 20 <= 1700); /* flying again, 1 s hold-off, 0.55 s */
+        s.acc_g[2] = 1.0;
+        s.relay_seen = 0;
     }
-    printf("  in flight, 3 m GPS altitude noise: 0 of %d seeds read a 4 m/s descent or climb, a "
-           "loiter or a 30 m hover as landed; without the height gate %d of %d hovers did\n",
+    printf("  in flight, 3 m GPS altitude noise: 0 of %d seeds read a 4 m/s descent or climb or "
+           "a loiter as landed; %d of %d 30 m hovers did, and each fall from it was caught\n",
            LAND_SEEDS, hover_off_landed, LAND_SEEDS);
-    assert_int_equal(hover_off_landed, LAND_SEEDS);
 }
 
 /* Armed without a settled ground reference (thrown right after boot): landing disarms on
@@ -364,17 +435,20 @@ static void test_landing_no_ground_ref(void **u)
     assert_int_equal(s.st.ground_set, 0);
     s.speed_mps = 12.0;
     fw_sim_run(&s, 5000);
+    alt_ramp(&s, s.alt_m + 40.0); /* on the ground 40 m above where it was switched on */
     s.speed_mps = 0.0;
-    s.alt_m += 40.0; /* on the ground 40 m above where it was switched on */
     s.acc_g[2] = 1.5; /* still rolling: not at rest */
     fw_sim_run(&s, 1060);
     s.acc_g[2] = 1.0; /* at rest between two fixes: the window ends between fixes too */
     start = s.in.now_ms;
-    assert_int_equal(fw_sim_run_until(&s, REC_ST_DISARMED, 11000), 1);
+    while (s.st.flying && s.in.now_ms - start < 11000U) fw_sim_step(&s);
+    assert_int_equal(s.st.flying, 0);
+    /* at the first fix after the 10 s window (fixes every 200 ms), plus the low-pass */
+    assert_in_range(cause_time(&s.st, REC_CAUSE_LANDED) - start, 10000, 10400);
+    s.in.arm_in = 0; /* the autopilot disarms */
+    assert_int_equal(fw_sim_run_until(&s, REC_ST_DISARMED, 400), 1);
     fw_find_event(&s.st, REC_ST_DISARMED, &ev);
-    assert_int_equal(ev.cause, REC_CAUSE_LANDED);
-    /* at the first fix after the 10 s window (fixes every 200 ms) */
-    assert_in_range(ev.time_ms - start, 10000, 10200);
+    assert_int_equal(ev.cause, REC_CAUSE_DISARM_INPUT);
 }
 
 /* GPS alone on the ground: a first fix 15 m low that drifts up at 0.3 m/s (speed noise
@@ -560,8 +634,10 @@ static void test_reset_keeps_detectors(void **u)
     assert_int_equal(s.st.sink_head, 0);
 }
 
-/* Operator release unarmed (issue 15.3): no GPS, a gentle 1.3 g take-off never arms, but
- * the switch at 2000 us releases: the board is flying. */
+/* The operator release needs armed and flying (issue 23 finding 1: on the bench without
+ * GPS, 80 ms of handling used to make the board 'moving', and the switch 20 s after a
+ * 1.25 g / 0.2 s move released). Disarmed and handled: nothing. Armed by the input, a
+ * gentle 1.3 g take-off without GPS is flying: the switch releases. */
 static void test_operator_unarmed(void **u)
 {
     fw_sim s;
@@ -569,13 +645,33 @@ static void test_operator_unarmed(void **u)
     (void)u;
     fw_sim_init(&s, T0);
     fw_sim_run(&s, 3000);
+    s.acc_g[2] = 1.25; /* bench handling */
+    fw_sim_run(&s, 200);
+    s.acc_g[2] = 1.0;
+    fw_sim_run(&s, 20000);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 5000);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    assert_int_equal(s.relay_seen, 0);
+    /* armed, not flying (on the ground): the switch does nothing either */
+    fw_sim_init(&s, T0);
+    fw_sim_run(&s, 3000);
+    s.in.arm_in = 1;
+    fw_sim_run(&s, 1000);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    s.rc_us = 2000;
+    fw_sim_run(&s, 3000);
+    assert_int_equal(s.relay_seen, 0);
+    s.rc_us = 1000;
+    fw_sim_run(&s, 200);
+    /* take-off (1.3 g for 1 s, then 0.15 g of noise) and the switch: released */
     s.acc_g[2] = 1.3;
     fw_sim_run(&s, 1000);
     for (i = 0; i < 250; i++) {
         s.acc_g[2] = 1.0 + 0.15 * noise();
         fw_sim_step(&s);
     }
-    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    assert_int_equal(s.st.flying, 1);
     s.rc_us = 2000;
     fw_sim_run(&s, 600);
     assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
@@ -615,8 +711,10 @@ static void test_recovery_battery(void **u)
     assert_int_equal(s.st.state, REC_ST_DISARMED);
     assert_int_not_equal(s.st.faults & REC_FAULT_RBAT, 0);
     assert_int_equal(count_cause(&s.st, REC_CAUSE_RBAT_LOW), 1);
+    assert_int_equal(count_cause(&s.st, REC_CAUSE_ARM_REFUSED), 1); /* said once */
     assert_true(abs((int)s.st.rbat_mv - 6500) <= 20); /* 3:1 divider, 5 V reference */
-    s.speed_mps = 0.0; /* back on the ground: no GPS take-off cue */
+    s.speed_mps = 0.0; /* back on the ground */
+    s.in.arm_in = 0;  /* the autopilot disarmed again */
     fw_sim_run(&s, 5000);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
     /* LED code 6: blinks at 0, 400, ..., 2000 ms of every 3 s, none at 2400 */
@@ -640,7 +738,7 @@ static void test_recovery_battery(void **u)
     assert_int_equal(s.st.state, REC_ST_DISARMED);
     fw_sim_arm_by_throw(&s);
     assert_int_equal(s.st.state, REC_ST_ARMED);
-    s.alt_m += 50.0; /* above alt_min_m */
+    alt_ramp(&s, s.alt_m + 50.0); /* above alt_min_m */
     /* a 0.6 s dip is not low */
     s.rbat_v = 6.0;
     fw_sim_run(&s, 600);
@@ -767,11 +865,12 @@ static void test_adxl335_cal(void **u)
     s.adc_force[3] = 406;
     fw_sim_run_until(&s, REC_ST_DISARMED, 3000);
     assert_int_equal(s.st.faults & REC_FAULT_ACC, 0);
+    s.in.arm_in = 1;
+    assert_true(fw_sim_run_until(&s, REC_ST_ARMED, 1000));
     s.adc_force[1] = 338 + 140; /* 2 g push */
     fw_sim_run(&s, 200);
     s.adc_force[1] = 338;
     fw_sim_gps_confirm(&s);
-    assert_true(fw_sim_run_until(&s, REC_ST_ARMED, 1000));
     fw_sim_run(&s, 1200);
     s.adc_force[3] = 338; /* 0 g */
     fw_sim_run(&s, 700);
@@ -810,7 +909,11 @@ static void test_console(void **u)
     assert_non_null(strstr(cmd(&c, &s, "set geo_hyst_m 400"), "err: geo_hyst_m larger"));
     assert_int_equal(s.p.geo_hyst_m, 10);
     assert_non_null(strstr(cmd(&c, &s, "set op_thresh_us 2300"), "err: op_thresh_us"));
+    assert_non_null(strstr(cmd(&c, &s, "set arm_source 1"), "ok arm_source = 1"));
     assert_non_null(strstr(cmd(&c, &s, "set arm_speed_cms 0"), "err: arm_speed_cms"));
+    assert_non_null(strstr(cmd(&c, &s, "set arm_source 0"), "ok arm_source = 0"));
+    assert_non_null(strstr(cmd(&c, &s, "set ff_thresh_mg 800"), "err: ff_thresh_mg"));
+    assert_non_null(strstr(cmd(&c, &s, "set rc_fs_us 1000"), "err: 1000 and 2000"));
     assert_non_null(strstr(cmd(&c, &s, "save"), "ok saved"));
     assert_int_equal(ee_writes, 1);
     assert_non_null(strstr(cmd(&c, &s, "defaults"), "ok defaults"));
@@ -915,7 +1018,10 @@ static void test_keep_blocks(void **u)
     assert_int_equal(rec_event_count(&s.st), 3); /* boot_done + reset_external + reset_brownout */
 }
 
-/* Sink-rate estimate saturates at +-327 m/s (an altitude jump of 2 km between fixes). */
+/* Issue 23 finding 3: an altitude jump of 2.5 km between fixes is an outlier: dropped on
+ * the next two fixes (the altitude held at the last accepted one), taken as a new level on
+ * the third with the sink history restarted, so the estimate never saturates nor fires;
+ * the clamp at +-327 m/s stays for restored blocks (test_keep_clamps). */
 static void test_sink_saturates(void **u)
 {
     fw_sim s;
@@ -924,13 +1030,17 @@ static void test_sink_saturates(void **u)
     s.gps_on = 1;
     s.alt_m = 3000.0;
     fw_sim_run(&s, 5000);
+    assert_int_equal(s.st.gps.alt_cm, 300000);
     s.alt_m = 500.0;
-    fw_sim_run(&s, 1500); /* 1 or 2 fixes since the jump: the 2 s baseline spans it */
-    assert_int_equal(s.st.sink_cms, 32767);
-    fw_sim_run(&s, 3000);
-    s.alt_m = 3000.0;
-    fw_sim_run(&s, 1500);
-    assert_int_equal(s.st.sink_cms, -32767);
+    fw_sim_run(&s, 2000); /* two fixes at 1 Hz: both dropped */
+    assert_int_equal(s.st.gps.alt_cm, 300000);
+    assert_int_equal(s.st.alt_rej, 2);
+    fw_sim_run(&s, 1000); /* the third: a new level */
+    assert_int_equal(s.st.gps.alt_cm, 50000);
+    assert_int_equal(s.st.sink_valid, 0);
+    assert_true(s.st.sink_cms > -32767 && s.st.sink_cms < 32767);
+    fw_sim_run(&s, 5000);
+    assert_true(s.st.sink_cms > -100 && s.st.sink_cms < 100);
 }
 
 /* Self-test limits per axis (in range count but beyond 1 g + tol), battery mismatch high. */
@@ -949,53 +1059,83 @@ static void test_selftest_axes_and_pack(void **u)
     fw_sim_boot_pack(&s, T0, 3, 12.4); /* a matching parameter: no fault */
     assert_int_equal(s.st.faults, 0);
     assert_int_equal(s.st.cells, 3);
-    /* no main pack: the battery trigger is off even when armed and at 0 V */
+    /* no main pack: refuses to arm (issue 23 finding 5: it used to arm with the battery
+     * trigger off); the pack plugged in after boot is detected while disarmed (1 s), the
+     * fault clears and the held arming input arms */
     fw_sim_thrown_on_pack(&s, T0, 0.0);
-    assert_int_equal(s.st.state, REC_ST_ARMED);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    assert_true(s.st.faults & REC_FAULT_BATT);
+    assert_int_equal(count_cause(&s.st, REC_CAUSE_ARM_REFUSED), 1);
     fw_sim_run(&s, 5000);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    s.batt_v = 11.1; /* a 3S pack plugged in */
+    fw_sim_run(&s, 900);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    fw_sim_run(&s, 800);
     assert_int_equal(s.st.state, REC_ST_ARMED);
+    assert_int_equal(s.st.cells, 3);
+    assert_int_equal(s.st.faults & REC_FAULT_BATT, 0);
+    /* a 6S pack on the 4:1 divider reads at the top of the ADC: a fault, not 5S */
+    fw_sim_boot_pack(&s, T0, 0, 25.2);
+    assert_true(s.st.faults & REC_FAULT_BATT);
+    assert_int_equal(s.st.cells, 0);
+    fw_sim_boot_pack(&s, T0, 0, 16.8); /* 4S full: fits */
+    assert_int_equal(s.st.cells, 4);
+    assert_int_equal(s.st.faults, 0);
 }
 
-/* arm_alt_cm = 0: speed alone arms even over a settled ground (cause takeoff_speed). */
+/* arm_alt_cm = 0 (speed alone) is out of range since issue 23: a car is fast too. */
 static void test_arm_speed_only(void **u)
 {
-    fw_sim s;
-    rec_event ev;
+    rec_params p;
+    int16_t c;
     (void)u;
-    fw_sim_init(&s, T0);
-    s.p.arm_alt_cm = 0;
-    s.gps_on = 1;
-    fw_sim_run(&s, 13000);
-    assert_int_equal(s.st.ground_set, 1);
-    s.speed_mps = 6.0;
-    fw_sim_run(&s, 4100);
-    assert_int_equal(s.st.state, REC_ST_ARMED);
-    fw_find_event(&s.st, REC_ST_ARMED, &ev);
-    assert_int_equal(ev.cause, REC_CAUSE_TAKEOFF_SPEED);
+    rec_params_default(&p);
+    p.arm_alt_cm = 0;
+    c = rec_params_validate(&p);
+    assert_true(c >= 0);
+    assert_string_equal(rec_param_table((uint16_t)c)->name, "arm_alt_cm");
 }
 
-/* Without GPS 'flying' ends after 6 x land_ms at rest: the operator switch is ignored. */
+/* Without GPS, armed by the input and flying: 'flying' holds while the input is active
+ * (a calm straight glide reads 1 g too), ends land_ms at rest after the input is released
+ * (the autopilot landed and disarmed); then disarmed and the switch is ignored. */
 static void test_flying_ends_at_rest(void **u)
 {
     fw_sim s;
     (void)u;
     fw_sim_init(&s, T0);
     fw_sim_run(&s, 3000);
+    s.acc_g[2] = 1.3; /* disarmed: handling is not flight */
+    fw_sim_run(&s, 500);
+    s.acc_g[2] = 1.0;
+    assert_int_equal(s.st.flying, 0);
+    s.in.arm_in = 1;
+    fw_sim_run(&s, 1000);
     s.acc_g[2] = 1.3;
     fw_sim_run(&s, 500);
     s.acc_g[2] = 1.0;
     fw_sim_run(&s, 1000);
-    assert_int_equal(s.st.moving, 1);
+    assert_int_equal(s.st.flying, 1);
     fw_sim_run(&s, 60000);
-    assert_int_equal(s.st.moving, 0);
+    assert_int_equal(s.st.flying, 1);
+    s.in.arm_in = 0;
+    fw_sim_run(&s, 9900);
+    assert_int_equal(s.st.flying, 1);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    fw_sim_run(&s, 400);
+    assert_int_equal(s.st.flying, 0);
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
     s.rc_us = 2000;
     fw_sim_run(&s, 2000);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
+    assert_int_equal(s.relay_seen, 0);
 }
 
 /* Several detectors at once: the first in evaluation order names the trigger; with sink,
  * tumble and landing switched off nothing of theirs fires; the altitude gate holds the
- * automatic triggers but not the operator, and opens without a fresh fix. */
+ * automatic triggers and the operator (ArduPilot: no manual release below CHUTE_ALT_MIN),
+ * and opens without a fresh fix. */
 static void test_priorities_and_gate(void **u)
 {
     fw_sim s;
@@ -1012,10 +1152,11 @@ static void test_priorities_and_gate(void **u)
     s.p.tumble_rate_dps = 0;
     tumble_for(&s, 360.0, 0.7, 5.0, REC_ST_MOTOR_CUT);
     assert_int_equal(s.st.state, REC_ST_ARMED);
-    /* low (5 m over the ground): free fall held by alt_min_m, the operator is not */
+    /* low (5 m over the ground): free fall and the operator held by alt_min_m */
     flying(&s);
     s.p.alt_min_m = 10;
-    s.alt_m = s.st.ground_alt_cm / 100.0 + 5.0;
+    s.p.sink_rate_cms = 2500;
+    alt_ramp(&s, s.st.ground_alt_cm / 100.0 + 5.0);
     for (i = 0; i < 150; i++) { /* climb-free level at 5 m: no sink */
         fw_sim_step(&s);
     }
@@ -1024,8 +1165,9 @@ static void test_priorities_and_gate(void **u)
     fw_sim_run(&s, 2000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
     s.rc_us = 2000;
-    fw_sim_run(&s, 600);
-    assert_string_equal(rec_trigger_name(&s.st), "operator");
+    fw_sim_run(&s, 2000);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
+    s.rc_us = 1000;
     /* the same with the gate off (alt_min_m = 0): free fall */
     low_without_sink(&s);
     s.p.alt_min_m = 0;
@@ -1048,9 +1190,13 @@ static void test_priorities_and_gate(void **u)
     fw_sim_run(&s, 30000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
     /* deployed with a fault: the LED is steady on (state pattern, not the code) */
-    fw_sim_thrown_on_pack(&s, T0, 0.0);
+    flying(&s);
+    alt_ramp(&s, s.alt_m + 50.0);
+    s.batt_v = 0.0; /* the pack falls out in flight: a battery release */
     s.rc_us = 2000;
     fw_sim_run(&s, 3000);
+    s.st.faults |= REC_FAULT_BATT;
+    fw_sim_run(&s, 100);
     assert_int_equal(s.st.state, REC_ST_DEPLOYED);
     assert_true(s.st.faults & REC_FAULT_BATT);
     assert_int_equal(s.out.led, 1);

@@ -99,7 +99,9 @@ static void test_validate_ranges(void **u)
     /* combinations (issue 15): all arming cues off, operator above the RC maximum,
        geofence hysteresis larger than the radius */
     rec_params_default(&p);
-    p.arm_speed_cms = 0;
+    p.arm_speed_cms = 0; /* with the arming input: no GPS evidence of flight, allowed */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    p.arm_source = 1; /* GPS take-off needs a speed */
     assert_int_equal(rec_params_validate(&p), REC_PV_NO_ARMING);
     rec_params_default(&p);
     p.op_thresh_us = 2300;
@@ -119,6 +121,132 @@ static void test_validate_ranges(void **u)
     assert_true(strlen(rec_params_error(REC_PV_NO_ARMING)) > 10);
     assert_true(strlen(rec_params_error(REC_PV_OP_ABOVE_RC)) > 10);
     assert_string_equal(rec_params_error(3), "");
+}
+
+/* Issue 23 item 4: dangerous parameter sets refused as a set (the console and
+ * cs_fw_set_param use rec_params_validate; the core refuses to arm on an invalid set). */
+static void test_validate_sets(void **u)
+{
+    rec_params p;
+    rec_state st;
+    int16_t c;
+    (void)u;
+    /* free fall 800 + 300 mg: a 0.75 g sample in cruise entered and 1 g never left it */
+    rec_params_default(&p);
+    p.ff_thresh_mg = 800;
+    p.ff_hyst_mg = 300;
+    assert_int_equal(rec_params_validate(&p), REC_PV_FF_BAND);
+    p.ff_thresh_mg = 600;
+    p.ff_hyst_mg = 200; /* the boundary: 600 + 200 = 800 is allowed */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    p.ff_hyst_mg = 201;
+    assert_int_equal(rec_params_validate(&p), REC_PV_FF_BAND);
+    p.ff_thresh_mg = 601;
+    p.ff_hyst_mg = 0;
+    assert_int_equal(rec_params_validate(&p), REC_PV_FF_BAND);
+    p.ff_thresh_mg = 0; /* off: any hysteresis */
+    p.ff_hyst_mg = 500;
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    /* 6 cells on the 4:1 divider with a 5 V reference: full scale 19.98 V < 26.1 V */
+    rec_params_default(&p);
+    p.batt_cells = 6;
+    assert_int_equal(rec_params_validate(&p), REC_PV_BATT_SCALE);
+    p.batt_cells = 4; /* 4 x 4.35 = 17.4 V fits */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    p.batt_cells = 5; /* 21.75 V does not */
+    assert_int_equal(rec_params_validate(&p), REC_PV_BATT_SCALE);
+    p.batt_div_milli = 6000; /* a 6:1 divider: 29.97 V */
+    p.batt_cells = 6;
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    /* RC: the switch's off (1000) and on (2000) positions must be valid, no failsafe on them */
+    rec_params_default(&p);
+    p.rc_min_us = 1500; /* the off pulse 1000 us invalid: the operator could never release */
+    assert_int_equal(rec_params_validate(&p), REC_PV_RC_BAND);
+    p.op_thresh_us = 0;
+    assert_int_equal(rec_params_validate(&p), REC_PV_RC_BAND);
+    rec_params_default(&p);
+    p.rc_min_us = 950; /* the boundary */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    p.rc_min_us = 951;
+    assert_int_equal(rec_params_validate(&p), REC_PV_RC_BAND);
+    rec_params_default(&p);
+    p.rc_max_us = 2049;
+    assert_int_equal(rec_params_validate(&p), REC_PV_RC_BAND);
+    rec_params_default(&p);
+    p.rc_fs_us = 1000; /* the off position read as failsafe: the operator could never release */
+    assert_int_equal(rec_params_validate(&p), REC_PV_RC_BAND);
+    p.rc_fs_us = 1075; /* 75 us away: allowed */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    p.rc_fs_us = 1074;
+    assert_int_equal(rec_params_validate(&p), REC_PV_RC_BAND);
+    p.rc_fs_us = 1950;
+    assert_int_equal(rec_params_validate(&p), REC_PV_RC_BAND);
+    p.rc_fs_us = 900;
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    rec_params_default(&p);
+    p.op_thresh_us = 1960; /* the on position 2000 would be within 40 us */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OP_BAND);
+    p.op_thresh_us = 1950;
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    p.op_thresh_us = 1040;
+    p.op_hyst_us = 50; /* 1000 + 50 > 1040: the off position could not clear it */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OP_BAND);
+    /* every automatic trigger off */
+    rec_params_default(&p);
+    p.ff_thresh_mg = 0;
+    p.tumble_rate_dps = 0;
+    p.sink_rate_cms = 0;
+    p.batt_cell_cut_mv = 0;
+    p.geo_radius_m = 0;
+    p.geo_ceiling_m = 0;
+    assert_int_equal(rec_params_validate(&p), REC_PV_NO_TRIGGER);
+    p.gps_loss_policy = 1; /* GPS-loss deploy counts */
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    p.gps_loss_policy = 0;
+    p.geo_ceiling_m = 120;
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    /* servo travel: < 200 us is no travel; a reversed servo is fine */
+    rec_params_default(&p);
+    p.servo_open_us = 1199;
+    assert_int_equal(rec_params_validate(&p), REC_PV_SERVO_TRAVEL);
+    p.servo_open_us = 1200;
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    p.servo_closed_us = 2000;
+    p.servo_open_us = 1000;
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    /* geofence 30 m, alt_min 100 m, cut delay 10 s: refused */
+    rec_params_default(&p);
+    p.geo_radius_m = 30;
+    p.geo_hyst_m = 10;
+    assert_int_equal(rec_params_validate(&p), REC_PV_FENCE_SMALL);
+    p.geo_radius_m = 99;
+    assert_int_equal(rec_params_validate(&p), REC_PV_FENCE_SMALL);
+    p.geo_radius_m = 100;
+    assert_int_equal(rec_params_validate(&p), REC_PV_OK);
+    rec_params_default(&p);
+    p.alt_min_m = 100;
+    c = rec_params_validate(&p);
+    assert_true(c >= 0);
+    assert_string_equal(rec_param_table((uint16_t)c)->name, "alt_min_m");
+    rec_params_default(&p);
+    p.cut_delay_ms = 10000;
+    c = rec_params_validate(&p);
+    assert_true(c >= 0);
+    assert_string_equal(rec_param_table((uint16_t)c)->name, "cut_delay_ms");
+    for (c = REC_PV_FF_BAND; c >= REC_PV_OP_BAND; c--)
+        assert_true(strlen(rec_params_error(c)) > 10);
+    /* an invalid live set is a fault: no arming (rec_params_changed) */
+    rec_params_default(&p);
+    rec_init(&p, &st);
+    assert_false(st.faults & REC_FAULT_PARAM);
+    p.ff_thresh_mg = 800;
+    p.ff_hyst_mg = 300;
+    rec_params_changed(&p, &st);
+    assert_true(st.faults & REC_FAULT_PARAM);
+    p.ff_thresh_mg = 300;
+    p.ff_hyst_mg = 100;
+    rec_params_changed(&p, &st);
+    assert_false(st.faults & REC_FAULT_PARAM);
 }
 
 static void test_checksum(void **u)
@@ -259,7 +387,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_valid),  cmocka_unit_test(test_table_matches_struct),
-        cmocka_unit_test(test_validate_ranges), cmocka_unit_test(test_checksum),
+        cmocka_unit_test(test_validate_ranges), cmocka_unit_test(test_validate_sets),
+        cmocka_unit_test(test_checksum),
         cmocka_unit_test(test_names),           cmocka_unit_test(test_acc_conversion),
         cmocka_unit_test(test_event_log),       cmocka_unit_test(test_event_ring_wraps),
         cmocka_unit_test(test_led_patterns),

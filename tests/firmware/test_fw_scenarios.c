@@ -32,6 +32,7 @@ static double noise(void)
 static void hand_launch(fw_sim *s, double peak_g, double low_s, double fly_s)
 {
     double t = 0.0, end = 2.55 + low_s + 2.0 + fly_s;
+    s->in.arm_in = 1; /* the operator arms the autopilot before the throw */
     for (t = 0.0; t < end; t += REC_LOOP_MS / 1000.0) {
         double ax = 0.0, ay = 0.0, az = 1.0, tilt = 10.0 * 3.14159 / 180.0;
         if (t >= 2.55 && s->speed_mps < 10.0) { /* released: GPS shows flying speed */
@@ -83,7 +84,8 @@ static void test_hand_launch_arms_no_freefall(void **u)
         hand_launch(&s, peak, 0.25, 60.0);
         assert_int_equal(s.st.state, REC_ST_ARMED);
         fw_find_event(&s.st, REC_ST_ARMED, &ev);
-        assert_int_equal(ev.cause, REC_CAUSE_TAKEOFF_ACCEL);
+        assert_int_equal(ev.cause, REC_CAUSE_ARM_INPUT);
+        assert_int_equal(s.st.flying, 1);
         assert_int_equal(s.relay_seen, 0);
         assert_int_equal(s.servo_seen, 0);
     }
@@ -232,6 +234,14 @@ static void test_battery_depletion(void **u)
 }
 
 /* Vertical take-off without a launch push (multirotor): armed by GPS climb or speed. */
+static void gps_mode(fw_sim *s)
+{
+    fw_sim_init(s, T0);
+    s->p.arm_source = 1; /* GPS take-off (the documented option) */
+    fw_sim_reinit(s);
+    s->gps_on = 1;
+}
+
 static void test_gps_takeoff(void **u)
 {
     fw_sim s;
@@ -239,8 +249,7 @@ static void test_gps_takeoff(void **u)
     int i;
     (void)u;
     /* climb at 2 m/s hovering horizontally: never armed (GPS arming needs ground speed) */
-    fw_sim_init(&s, T0);
-    s.gps_on = 1;
+    gps_mode(&s);
     fw_sim_run(&s, 13000); /* ground reference settled (10 s of stationary fixes) */
     assert_int_equal(s.st.ground_set, 1);
     for (i = 0; i < 20; i++) {
@@ -249,8 +258,7 @@ static void test_gps_takeoff(void **u)
     }
     assert_int_equal(s.st.state, REC_ST_DISARMED);
     /* climb at 2 m/s at 6 m/s ground speed over the settled reference */
-    fw_sim_init(&s, T0);
-    s.gps_on = 1;
+    gps_mode(&s);
     fw_sim_run(&s, 13000);
     s.speed_mps = 6.0;
     for (i = 0; i < 20 && s.st.state == REC_ST_DISARMED; i++) {
@@ -262,23 +270,40 @@ static void test_gps_takeoff(void **u)
     assert_int_equal(ev.cause, REC_CAUSE_TAKEOFF_CLIMB);
     /* the climb cue: 10 m gain held for 3 s -> armed 3 s after reaching 10 m (+1 fix) */
     assert_in_range(i, 8, 10);
-    /* level flight at 6 m/s */
-    fw_sim_init(&s, T0);
-    s.gps_on = 1;
-    fw_sim_run(&s, 5000);
+    /* level flight at 6 m/s: speed alone never arms (a car) */
+    gps_mode(&s);
+    fw_sim_run(&s, 13000);
     s.speed_mps = 6.0;
-    fw_sim_run(&s, 2900);
+    fw_sim_run(&s, 60000);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
-    fw_sim_run(&s, 1200);
-    assert_int_equal(s.st.state, REC_ST_ARMED);
-    fw_find_event(&s.st, REC_ST_ARMED, &ev);
-    assert_int_equal(ev.cause, REC_CAUSE_TAKEOFF_SPEED);
+    /* issue 23: a car at 20 m/s up a 2 % grade (0.4 m/s climb, 1 Hz GPS) gains 10 m in 25 s,
+     * never within arm_climb_ms (10 s): never arms (the old core armed at +28 s) */
+    gps_mode(&s);
+    s.gps_period_ms = 1000;
+    fw_sim_run(&s, 13000);
+    assert_int_equal(s.st.ground_set, 1);
+    s.speed_mps = 20.0;
+    for (i = 0; i < 300; i++) {
+        s.alt_m += 0.4;
+        fw_sim_run(&s, 1000);
+    }
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
+    /* ... nor without a settled reference (powered 3 s before driving off) */
+    gps_mode(&s);
+    s.gps_period_ms = 1000;
+    fw_sim_run(&s, 3000);
+    s.speed_mps = 20.0;
+    for (i = 0; i < 120; i++) {
+        s.alt_m += 0.4;
+        fw_sim_run(&s, 1000);
+    }
+    assert_int_equal(s.st.state, REC_ST_DISARMED);
     /* speed gusts shorter than the persistence do not arm */
-    fw_sim_init(&s, T0);
-    s.gps_on = 1;
-    fw_sim_run(&s, 5000);
+    gps_mode(&s);
+    fw_sim_run(&s, 13000);
     for (i = 0; i < 20; i++) {
         s.speed_mps = i % 3 == 2 ? 0.0 : 5.0;
+        s.alt_m += 2.0;
         fw_sim_run(&s, 1000);
     }
     assert_int_equal(s.st.state, REC_ST_DISARMED);

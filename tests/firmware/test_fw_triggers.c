@@ -159,10 +159,11 @@ static void ff_sim(fw_sim *s, uint16_t height_cm)
     s->adc_force[2] = 512;
     s->adc_force[3] = 612; /* 1 g */
     fw_sim_run_until(s, REC_ST_DISARMED, 5000);
-    s->adc_force[3] = 812; /* 3 g launch */
+    s->in.arm_in = 1; /* the autopilot arms */
+    assert_true(fw_sim_run_until(s, REC_ST_ARMED, 500));
+    s->adc_force[3] = 812; /* 3 g launch: flying */
     fw_sim_run(s, 100);
     fw_sim_gps_confirm(s);
-    assert_true(fw_sim_run_until(s, REC_ST_ARMED, 500));
     s->adc_force[3] = 612;
     fw_sim_run(s, 1000); /* past the launch hold-off */
 }
@@ -262,16 +263,26 @@ static void test_freefall_holdoff(void **u)
     fw_sim_reinit(&s);
     s.adc_force[3] = 612;
     fw_sim_run_until(&s, REC_ST_DISARMED, 5000);
+    s.in.arm_in = 1;
+    fw_sim_run_until(&s, REC_ST_ARMED, 500);
+    fw_sim_run(&s, 5000); /* armed on the ground: no flight yet, nothing counts */
     s.adc_force[3] = 812;
     fw_sim_run(&s, 100);
     fw_sim_gps_confirm(&s);
-    fw_sim_run_until(&s, REC_ST_ARMED, 500);
-    fw_find_event(&s.st, REC_ST_ARMED, &ev);
-    armed_at = ev.time_ms;
-    s.adc_force[3] = 512; /* 0 g from arming on */
-    fw_sim_run(&s, 1540);
-    assert_int_equal(s.st.state, REC_ST_ARMED);
-    fw_sim_run(&s, 40);
+    /* the hold-off runs from take-off (is_flying), not from arming */
+    assert_int_equal(s.st.flying, 1);
+    armed_at = s.st.fly_since_ms;
+    for (ev.time_ms = 0, ev.cause = 0; ev.cause != REC_CAUSE_FLYING;) {
+        int i, n = rec_event_count(&s.st);
+        for (i = 0; i < n; i++) {
+            rec_event_get(&s.st, (uint8_t)i, &ev);
+            if (ev.cause == REC_CAUSE_FLYING) break;
+        }
+        assert_true(i < n);
+    }
+    assert_int_equal(ev.time_ms, armed_at);
+    s.adc_force[3] = 512; /* 0 g from the push on */
+    fw_sim_run_until(&s, REC_ST_MOTOR_CUT, 3000);
     assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
     /* counting starts at the end of the hold-off */
     assert_int_equal(trigger_time(&s), armed_at + 1000 + 560);
@@ -460,6 +471,17 @@ static void test_geofence_hysteresis(void **u)
     assert_int_equal(s.st.state, REC_ST_ARMED);
 }
 
+/* A climb at 20 m/s to alt_m (a teleport would be an altitude outlier, dropped by the
+ * board), then 1 s there. */
+static void climb_to(fw_sim *s, double alt_m)
+{
+    while (s->alt_m < alt_m - 1e-9) {
+        s->alt_m = s->alt_m + 4.0 < alt_m ? s->alt_m + 4.0 : alt_m;
+        fw_sim_run(s, 200);
+    }
+    fw_sim_run(s, 1000);
+}
+
 static void test_ceiling(void **u)
 {
     fw_sim s;
@@ -467,6 +489,7 @@ static void test_ceiling(void **u)
     (void)u;
     geo_sim(&s);
     alt0 = s.st.home_alt_cm / 100.0;
+    climb_to(&s, alt0 + 110.0);
     s.alt_m = alt0 + 120.0; /* at the ceiling */
     fw_sim_run(&s, 5000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
@@ -477,6 +500,7 @@ static void test_ceiling(void **u)
     assert_int_equal(s.st.first_cause, REC_CAUSE_CEILING);
     /* hysteresis: above, then 115 m (inside the 110..120 band) keeps counting */
     geo_sim(&s);
+    climb_to(&s, alt0 + 110.0);
     s.alt_m = alt0 + 125.0;
     fw_sim_run(&s, 1000);
     s.alt_m = alt0 + 115.0;
@@ -484,6 +508,7 @@ static void test_ceiling(void **u)
     assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
     /* 110 m clears it */
     geo_sim(&s);
+    climb_to(&s, alt0 + 110.0);
     s.alt_m = alt0 + 125.0;
     fw_sim_run(&s, 1000);
     s.alt_m = alt0 + 110.0;
@@ -493,47 +518,58 @@ static void test_ceiling(void **u)
     assert_int_equal(s.st.state, REC_ST_ARMED);
 }
 
-/* Bad fixes (few satellites, high HDOP, no fix, quality 6 = estimated) never confirm a
- * launch nor set home; a late first good fix arms but leaves the fence off (stated). */
+/* Bad fixes (few satellites, high HDOP, no fix, quality 6 = estimated) never set home (nor
+ * a ground reference: GPS take-off never arms on them); armed by the input, a late first
+ * good fix in flight leaves the fence off (stated). */
 static void test_bad_fix_ignored(void **u)
 {
     fw_sim s;
     rec_event ev;
+    int pass;
     (void)u;
-    fw_sim_init(&s, T0);
-    s.gps_on = 1;
-    s.speed_mps = 8.0;
-    s.sats = 4;
-    fw_sim_run_until(&s, REC_ST_DISARMED, 5000);
-    s.acc_g[0] = 3.0;
-    fw_sim_run(&s, 200);
-    s.acc_g[0] = 0.0;
-    fw_sim_run(&s, 3000);
-    assert_int_equal(s.st.state, REC_ST_DISARMED);
-    s.sats = 9;
-    s.hdop = 6.0;
-    fw_sim_run(&s, 3000);
-    s.hdop = 1.0;
-    s.quality = 0;
-    fw_sim_run(&s, 3000);
-    s.quality = 6;
-    fw_sim_run(&s, 5000);
-    assert_int_equal(s.st.home_set, 0);
-    assert_int_equal(s.st.state, REC_ST_DISARMED);
-    s.quality = 2; /* DGPS: good; 3 s of fixes at 1 Hz (any phase) */
-    fw_sim_run(&s, 4100);
-    assert_int_equal(s.st.state, REC_ST_ARMED);
-    fw_sim_run(&s, 1100);
-    assert_true(fw_find_event(&s.st, REC_ST_ARMED, &ev) >= 0);
-    assert_int_equal(ev.cause, REC_CAUSE_TAKEOFF_SPEED);
-    /* late first fix (15 s after power-on, in flight): no home, the fence is off and says
-     * so (event fence_off, fault bit = LED code 5) instead of centring anywhere */
-    assert_int_equal(s.st.home_set, 0);
-    assert_int_equal(s.st.fence_off, 1);
-    assert_true(s.st.faults & REC_FAULT_FENCE);
-    s.lat_deg += 0.01; /* 1.1 km away: no geofence without a home */
-    fw_sim_run(&s, 5000);
-    assert_int_equal(s.st.state, REC_ST_ARMED);
+    for (pass = 0; pass < 2; pass++) {
+        fw_sim_init(&s, T0);
+        s.p.arm_source = (uint8_t)pass; /* 1: GPS take-off */
+        fw_sim_reinit(&s);
+        s.gps_on = 1;
+        s.speed_mps = 8.0;
+        s.sats = 4;
+        fw_sim_run_until(&s, REC_ST_DISARMED, 5000);
+        s.in.arm_in = 1;
+        fw_sim_run(&s, 300);
+        s.acc_g[0] = 3.0;
+        fw_sim_run(&s, 200);
+        s.acc_g[0] = 0.0;
+        fw_sim_run(&s, 3000);
+        s.sats = 9;
+        s.hdop = 6.0;
+        fw_sim_run(&s, 3000);
+        s.hdop = 1.0;
+        s.quality = 0;
+        fw_sim_run(&s, 3000);
+        s.quality = 6;
+        fw_sim_run(&s, 5000);
+        assert_int_equal(s.st.home_set, 0);
+        assert_int_equal(s.st.ground_set, 0);
+        assert_int_equal(s.st.state, pass ? REC_ST_DISARMED : REC_ST_ARMED);
+        s.quality = 2; /* DGPS: good */
+        fw_sim_run(&s, 5200);
+        if (pass) { /* no settled ground reference: GPS take-off never arms */
+            assert_int_equal(s.st.state, REC_ST_DISARMED);
+            continue;
+        }
+        assert_int_equal(s.st.state, REC_ST_ARMED);
+        assert_true(fw_find_event(&s.st, REC_ST_ARMED, &ev) >= 0);
+        assert_int_equal(ev.cause, REC_CAUSE_ARM_INPUT);
+        /* late first fix (15 s after power-on, in flight): no home, the fence is off and
+         * says so (event fence_off, fault bit = LED code 5) instead of centring anywhere */
+        assert_int_equal(s.st.home_set, 0);
+        assert_int_equal(s.st.fence_off, 1);
+        assert_true(s.st.faults & REC_FAULT_FENCE);
+        s.lat_deg += 0.01; /* 1.1 km away: no geofence without a home */
+        fw_sim_run(&s, 5000);
+        assert_int_equal(s.st.state, REC_ST_ARMED);
+    }
 }
 
 /* --- GPS loss policy --- */
@@ -569,11 +605,13 @@ static void test_gps_loss(void **u)
     fw_sim_arm_by_throw(&s);
     s.gps_on = 0;
     fw_find_event(&s.st, REC_ST_ARMED, &ev);
-    fw_sim_run(&s, 9960);
+    last = s.st.last_fix_ms; /* arming, or the confirming fix if one came after it */
+    assert_true(last - ev.time_ms < 500U);
+    fw_sim_run(&s, 9960 - (s.in.now_ms - last));
     assert_int_equal(s.st.state, REC_ST_ARMED);
     fw_sim_run(&s, 100);
     assert_int_equal(s.st.state, REC_ST_MOTOR_CUT);
-    assert_int_equal(trigger_time(&s), ev.time_ms + 10000);
+    assert_int_equal(trigger_time(&s), last + 10000);
     assert_string_equal(rec_trigger_name(&s.st), "gps_loss");
     /* policy 1 with fixes, then the GPS goes silent: from the last good fix */
     fw_sim_init(&s, T0);
