@@ -8,6 +8,9 @@
  *   nothing (pass);
  * - the same switch 3 s after touchdown, the board still armed, fires: the row FAILs as a
  *   false deployment by operator (the rows can fail; exit 1);
+ * - issue 23, the arming input driven by the simulator's autopilot: a car drive (never armed,
+ *   1 Hz GPS, one +60 m fix while parked), the bench without GPS (a 1.25 g move, the switch
+ *   20 s later), thrown at power-on and unplugged 4 s after landing: no relay, no servo;
  * - SIL and PIL give the same results row by row. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -34,7 +37,7 @@ static cJSON *matrix(const char *fw)
     assert_int_equal(c.status, 1); /* the armed row fails */
     scen_free(&c);
     assert_non_null(d);
-    assert_int_equal((int)scen_num(d, "passed"), 5);
+    assert_int_equal((int)scen_num(d, "passed"), 8);
     assert_int_equal((int)scen_num(d, "failed"), 1);
     const cJSON *r;
     cJSON_ArrayForEach(r, cJSON_GetObjectItemCaseSensitive(d, "rows")) {
