@@ -1056,13 +1056,14 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
         st->acc_avg_q4[i] = (uint16_t)(st->acc_avg_q4[i] + (c << 4) / 16U - st->acc_avg_q4[i] / 16U);
         {
             int16_t x = a > 8000 ? 32000 : a < -8000 ? -32000 : (int16_t)(a * 4);
-            if (st->state == REC_ST_BOOT && !rec_elapsed(now, st->boot_ms, REC_LOOP_MS))
+            if (!st->lp_init)
                 st->acc_lp_q2[i] = x;
             else
                 st->acc_lp_q2[i] =
                     (int16_t)(st->acc_lp_q2[i] + ((int32_t)x - st->acc_lp_q2[i]) / 8);
         }
     }
+    st->lp_init = 1;
     st->rc_us = in->rc_pulse_us;
 
     /* GPS: a good fix refreshes (fix clock from the GGA UTC time, altitude outliers
@@ -1129,6 +1130,16 @@ void rec_update(const rec_params *p, rec_state *st, const rec_inputs *in, rec_ou
             break;
         }
         persist_reset(&st->p_disarm_in);
+        if (!p->arm_source && !arm_in &&
+            !(fresh && p->arm_speed_cms && st->gps.speed_cms >= p->arm_speed_cms) &&
+            !(p->ff_thresh_mg && lp_sq(st) < sq32(p->ff_thresh_mg))) {
+            /* the input released (the autopilot landed and disarmed, or a broken wire) while
+             * still 'flying' (the landing window runs): only current evidence of flight (a
+             * fresh fix at flying speed, a free fall) lets a trigger count. An unplugged pack,
+             * a turn-over or the switch right after touchdown do nothing. */
+            reset_trigger_timers(st);
+            break;
+        }
         cause = check_triggers(p, st, now, fix_ok, fresh, op);
         if (cause) fire(st, now, cause);
         break;

@@ -261,6 +261,7 @@ typedef struct {
     int32_t land_alt_cm;             /* altitude at the start of the landing window, cm */
     uint8_t land_alt_ok;             /* land_alt_cm holds a fix of the current window */
     uint8_t alt_ok_set;              /* alt_ok_cm valid */
+    uint8_t lp_init;                 /* acc_lp_q2 initialised (first sample after any start) */
     int32_t alt_ok_cm;               /* altitude of the last accepted fix (outlier rejection) */
     int16_t acc_lp_q2[3];            /* low-passed acceleration (IIR 1/8, tau 160 ms), mg x 4 */
     uint32_t fly_since_ms;           /* time is_flying was last set (launch hold-off) */
