@@ -9,7 +9,8 @@ set(REC_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params.c
   ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_geo.c
   ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_console.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_console.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_ee.c)
 set(REC_CORE_SOURCES ${REC_CORE_SOURCES} CACHE INTERNAL "firmware core sources")
 
 add_library(rec_core STATIC ${REC_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params_info.c)
@@ -57,6 +58,7 @@ else()
     DEPENDS ${REC_AVR_SOURCES}
       ${CMAKE_CURRENT_SOURCE_DIR}/core/recovery.h ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_nmea.h
       ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_console.h ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_rom.h
+      ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_ee.h
       ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params_x.h
       ${CMAKE_CURRENT_SOURCE_DIR}/core/rec_params.def ${CMAKE_CURRENT_SOURCE_DIR}/hal/rec_hal.h
     COMMENT "avr-gcc: firmware/recovery.elf (ATmega328P, 16 MHz)"
@@ -74,8 +76,8 @@ endif()
 # The IDE compiles only the sketch folder, so the core is copied there. Staleness is checked
 # in CMake (portable, no POSIX script): a warning at configure time, the test
 # fw_arduino_core_fresh, and the target arduino_sync_core that refreshes the copy.
-set(REC_ARDUINO_CORE_FILES recovery.h rec_nmea.h rec_rom.h rec_console.h rec_params_x.h
-  recovery.c rec_params.c rec_geo.c rec_nmea.c rec_console.c)
+set(REC_ARDUINO_CORE_FILES recovery.h rec_nmea.h rec_rom.h rec_console.h rec_params_x.h rec_ee.h
+  recovery.c rec_params.c rec_geo.c rec_nmea.c rec_console.c rec_ee.c)
 set(REC_ARDUINO_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/arduino/recovery/src/core)
 foreach(f ${REC_ARDUINO_CORE_FILES} rec_params.def)
   set(g ${f})

@@ -6,7 +6,7 @@ set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 dst="$here/recovery/src/core"
 mkdir -p "$dst"
-for f in recovery.h rec_nmea.h rec_rom.h rec_console.h rec_params_x.h recovery.c rec_params.c rec_geo.c rec_nmea.c rec_console.c; do
+for f in recovery.h rec_nmea.h rec_rom.h rec_console.h rec_params_x.h rec_ee.h recovery.c rec_params.c rec_geo.c rec_nmea.c rec_console.c rec_ee.c; do
   cp "$here/../core/$f" "$dst/$f"
 done
 # the Arduino builder copies only .c/.cpp/.h files of a sketch

@@ -4,15 +4,20 @@
 #include <avr/eeprom.h>
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/pgmspace.h>
 #include <avr/sleep.h>
 #include <avr/wdt.h>
 
 #define UART_RING 64  /* power of two; 9600 baud = 960 B/s, drained every loop */
+#define TX_RING 64    /* power of two; refilled by the console at every wake-up (1 kHz) */
+#define WDT_MARK 0x57A9U /* .noinit marker written by the watchdog interrupt */
 #define T1_TOP 39999U /* 16 MHz / 8 / 40000 = 50 Hz, 0.5 us per tick */
 
 static volatile uint32_t ms_ticks;
 static volatile uint8_t uart_buf[UART_RING];
 static volatile uint8_t uart_head, uart_tail;
+static volatile uint8_t tx_buf[TX_RING];
+static volatile uint8_t tx_head, tx_tail;
 static volatile uint32_t rc_rise_us;
 static volatile uint16_t rc_width_us;
 static volatile uint8_t rc_have_rise, rc_seen;
@@ -36,6 +41,21 @@ ISR(USART_RX_vect)
         uart_head = next;
     }
 }
+
+/* UART0 data register empty: next byte of the TX ring, the interrupt off when it is empty. */
+ISR(USART_UDRE_vect)
+{
+    uint8_t t = tx_tail;
+    if (t == tx_head) {
+        UCSR0B &= (uint8_t) ~(1 << UDRIE0);
+        return;
+    }
+    UDR0 = tx_buf[t];
+    tx_tail = (uint8_t)((t + 1U) & (TX_RING - 1U));
+}
+
+/* ADC conversion complete: only wakes the CPU from idle sleep (rec_hal_adc_read). */
+EMPTY_INTERRUPT(ADC_vect);
 
 /* Microseconds from the Timer0 millisecond clock (4 us resolution); call with interrupts
  * off. A pending compare flag with a small count means the tick ISR has not run yet. */
@@ -73,19 +93,65 @@ ISR(INT0_vect)
     EIMSK |= (1 << INT0);
 }
 
-/* MCUSR before it is cleared (the watchdog stays on after a watchdog reset otherwise). */
+/* Reset cause. A bootloader may clear MCUSR before it starts the application: Optiboot 6 and
+ * later hand the flags over in r2 (saved in .init0, before the C start-up touches the
+ * registers); Optiboot 4.4 (the Arduino / Debian image) passes nothing, so a watchdog
+ * timeout is also recorded by the watchdog interrupt itself in a .noinit marker. */
+static uint8_t boot_r2 __attribute__((section(".noinit")));
 static uint8_t mcusr_copy __attribute__((section(".noinit")));
+static uint16_t wdt_mark __attribute__((section(".noinit")));
+extern uint8_t __heap_start; /* first byte after .noinit: the stack canary, then the stack */
+
+void rec_boot_r2(void) __attribute__((naked, used, section(".init0")));
+void rec_boot_r2(void)
+{
+    __asm__ __volatile__("sts %0, r2" : "=m"(boot_r2));
+}
+
+/* .init3 (stack pointer set, RAM not yet initialised): MCUSR, the hand-over, the marker;
+ * the watchdog off (it stays on after a watchdog reset); the canary and the stack paint. */
 void rec_wdt_off_early(void) __attribute__((naked, used, section(".init3")));
 void rec_wdt_off_early(void)
 {
-    mcusr_copy = MCUSR;
+    uint8_t m = MCUSR, *p;
     MCUSR = 0;
     wdt_disable();
+    if (!m) {
+        uint8_t major = pgm_read_byte(0x7FFFU); /* Optiboot version word, major (0xFF: none) */
+        if (major >= 6U && major != 0xFFU) m = boot_r2;
+        if (wdt_mark == WDT_MARK) m |= (1 << WDRF);
+    }
+    wdt_mark = 0;
+    mcusr_copy = (uint8_t)(m & 0x0FU);
+    p = &__heap_start;
+    p[0] = 'R';
+    p[1] = 'E';
+    p[2] = 'C';
+    p[3] = '!';
+    for (p += REC_HAL_CANARY_LEN; p < (uint8_t *)SP - 1; p++) /* paint for the high-water mark */
+        *p = REC_HAL_STACK_PAINT;
 }
 
 uint8_t rec_hal_reset_flags(void)
 {
-    return mcusr_copy & 0x0FU;
+    return mcusr_copy;
+}
+
+uint8_t rec_hal_canary_ok(void)
+{
+    const uint8_t *p = &__heap_start;
+    return p[0] == 'R' && p[1] == 'E' && p[2] == 'C' && p[3] == '!';
+}
+
+/* Watchdog timeout (interrupt and reset mode): leave the marker, then reset within 16 ms. */
+ISR(WDT_vect, ISR_NAKED)
+{
+    __asm__ __volatile__("clr __zero_reg__");
+    wdt_mark = WDT_MARK;
+    WDTCSR = (1 << WDCE) | (1 << WDE);
+    WDTCSR = (1 << WDE); /* reset only, 16 ms */
+    for (;;) {
+    }
 }
 
 void rec_hal_init(uint16_t servo_us, uint8_t relay)
@@ -149,14 +215,28 @@ uint32_t rec_hal_millis(void)
     return t;
 }
 
+/* One conversion, the CPU idle until it completes (13 ADC clocks = 104 us; the ADC interrupt
+ * or the millisecond tick wakes it; sei + sleep cannot miss the interrupt). */
+static uint16_t adc_convert(void)
+{
+    ADCSRA |= (1 << ADSC) | (1 << ADIE);
+    set_sleep_mode(SLEEP_MODE_IDLE);
+    for (;;) {
+        cli();
+        if (!(ADCSRA & (1 << ADSC))) break;
+        sleep_enable();
+        sei();
+        sleep_cpu();
+        sleep_disable();
+    }
+    sei();
+    return ADC;
+}
+
 uint16_t rec_hal_adc_read(uint8_t ch)
 {
     ADMUX = (uint8_t)((1 << REFS0) | (ch & 0x07U));
-    ADCSRA |= (1 << ADSC);
-    while (ADCSRA & (1 << ADSC)) {
-        /* 13 ADC clocks = 104 us */
-    }
-    return ADC;
+    return adc_convert();
 }
 
 int16_t rec_hal_uart_getc(void)
@@ -242,33 +322,85 @@ void rec_hal_eeprom_read(void *dst, uint16_t addr, uint16_t n)
     eeprom_read_block(dst, (const void *)(uintptr_t)addr, n);
 }
 
-void rec_hal_eeprom_write(uint16_t addr, const void *src, uint16_t n)
+uint8_t rec_hal_ee_busy(void)
 {
-    eeprom_update_block(src, (void *)(uintptr_t)addr, n);
+    return (EECR & (1 << EEPE)) != 0;
+}
+
+void rec_hal_ee_put(uint16_t addr, uint8_t v)
+{
+    uint8_t s = SREG;
+    EEAR = addr;
+    EEDR = v;
+    cli(); /* EEMPE then EEPE within 4 cycles */
+    EECR = (1 << EEMPE);
+    EECR |= (1 << EEPE);
+    SREG = s;
+}
+
+uint8_t rec_hal_ee_get(uint16_t addr)
+{
+    return eeprom_read_byte((const uint8_t *)(uintptr_t)addr);
 }
 
 uint16_t rec_hal_adc_bandgap(void)
 {
     uint8_t i;
     ADMUX = (uint8_t)((1 << REFS0) | 0x0EU); /* AVcc reference, channel 14 = 1.1 V bandgap */
-    for (i = 0; i < 2; i++) { /* the first conversion after the switch settles the mux */
-        ADCSRA |= (1 << ADSC);
-        while (ADCSRA & (1 << ADSC)) {
-        }
-    }
+    for (i = 0; i < 2; i++) /* the first conversion after the switch settles the mux */
+        (void)adc_convert();
     return ADC;
 }
 
-void rec_hal_uart_putc(char c)
+uint8_t rec_hal_uart_putc(char c)
 {
-    while (!(UCSR0A & (1 << UDRE0)))
-        wdt_reset();
-    UDR0 = (uint8_t)c;
+    uint8_t h = tx_head, n = (uint8_t)((h + 1U) & (TX_RING - 1U));
+    if (n == tx_tail) return 0;
+    tx_buf[h] = (uint8_t)c;
+    tx_head = n;
+    {
+        uint8_t s = SREG;
+        cli(); /* read-modify-write of UCSR0B, which the ISR also changes */
+        UCSR0B |= (1 << UDRIE0);
+        SREG = s;
+    }
+    return 1;
+}
+
+uint8_t rec_hal_uart_tx_room(void)
+{
+    return (uint8_t)((tx_tail - tx_head - 1U) & (TX_RING - 1U));
+}
+
+uint32_t rec_hal_micros(void)
+{
+    uint32_t t;
+    uint8_t s = SREG;
+    cli();
+    t = micros_locked();
+    SREG = s;
+    return t;
+}
+
+uint16_t rec_hal_ticks(void)
+{
+    uint16_t t;
+    uint8_t s = SREG;
+    cli();
+    t = TCNT1;
+    SREG = s;
+    return t;
 }
 
 void rec_hal_watchdog_enable(void)
 {
-    wdt_enable(WDTO_250MS);
+    /* interrupt and reset mode, 250 ms: the interrupt leaves the marker (rec_hal_reset_flags) */
+    uint8_t s = SREG;
+    cli();
+    wdt_reset();
+    WDTCSR = (1 << WDCE) | (1 << WDE);
+    WDTCSR = (1 << WDIE) | (1 << WDE) | (1 << WDP2);
+    SREG = s;
 }
 
 void rec_hal_watchdog_kick(void)

@@ -40,60 +40,91 @@ int16_t rec_param_index(const char *name)
     return -1;
 }
 
-/* --- output --- */
+/* --- output: one line of an answer at a time into the TX ring --- */
+
+/* The line being produced: characters before `skip` were sent already; with `dry` the line
+ * is only measured (n = its length). */
+static struct {
+    const rec_console_io *io;
+    rec_console_query room;
+    uint8_t skip, n, full, dry;
+} g_out;
+
+static void out(char ch)
+{
+    if (g_out.dry) {
+        g_out.n++;
+    } else if (g_out.skip) {
+        g_out.skip--;
+    } else if (!g_out.full) {
+        if (g_out.room && !g_out.room(g_out.io->ctx)) {
+            g_out.full = 1;
+        } else {
+            g_out.io->tx(g_out.io->ctx, ch);
+            g_out.n++;
+        }
+    }
+}
 
 /* Prints a REC_ROM string. */
-static void put_rom(const rec_console_io *io, const char *r)
+static void put_rom(const char *r)
 {
     char c;
     while ((c = rec_rom_byte(r)) != 0) {
-        io->tx(io->ctx, c);
+        out(c);
         r++;
     }
 }
-#define put(io, s) put_rom(io, REC_STR(s))
+#define put(s) put_rom(REC_STR(s))
 
-static void put_num(const rec_console_io *io, int32_t v)
+/* Decimal, 16-bit divisions below 65536 (a 32-bit one costs ~40 us on the AVR). */
+static void put_num(int32_t v)
 {
-    char b[12];
+    char b[11];
     uint8_t n = 0;
     uint32_t u = v < 0 ? (uint32_t)(-(v + 1)) + 1U : (uint32_t)v;
-    if (v < 0) io->tx(io->ctx, '-');
-    do {
+    uint16_t w;
+    if (v < 0) out('-');
+    while (u > 0xFFFFU) {
         b[n++] = (char)('0' + u % 10U);
         u /= 10U;
-    } while (u);
+    }
+    w = (uint16_t)u;
+    do {
+        b[n++] = (char)('0' + w % 10U);
+        w /= 10U;
+    } while (w);
     while (n)
-        io->tx(io->ctx, b[--n]);
+        out(b[--n]);
 }
 
-static void put_hex8(const rec_console_io *io, uint8_t v)
+static void put_hex8(uint8_t v)
 {
     uint8_t k;
     for (k = 0; k < 2; k++) {
         uint8_t d = k ? (uint8_t)(v & 15U) : (uint8_t)(v >> 4);
-        io->tx(io->ctx, (char)(d < 10U ? d + 48U : d + 87U));
+        out((char)(d < 10U ? d + 48U : d + 87U));
     }
 }
 
-static void nl(const rec_console_io *io)
+static void nl(void)
 {
-    put(io, "\r\n");
+    put("\r\n");
 }
 
-static void show_param(const rec_console_io *io, const rec_params *p, uint8_t i)
+static void show_param(const rec_params *p, uint8_t i)
 {
-    put_rom(io, rec_rom_str(k_names, i));
-    put(io, " = ");
-    put_num(io, rec_param_get(p, i));
-    put(io, " ");
-    put_rom(io, rec_rom_str(k_units, i));
-    put(io, " [");
-    put_num(io, rec_param_lo(i));
-    put(io, "..");
-    put_num(io, rec_param_hi(i));
-    put(io, "]");
-    nl(io);
+    put_rom(rec_rom_str(k_names, i));
+    put(" = ");
+    put_num(rec_param_get(p, i));
+    put(" ");
+    put_rom(rec_rom_str(k_units, i));
+    put(" [");
+    put_num(rec_param_lo(i));
+    put("..");
+    put_num(rec_param_hi(i));
+    put("]");
+    nl();
 }
 
 /* --- parsing --- */
@@ -139,124 +170,139 @@ static uint8_t parse_int(const char *s, int32_t *v)
     return 1;
 }
 
-/* "err: " and a REC_ROM reason. */
-static void err_rom(const rec_console_io *io, const char *what)
+/* Answers (rec_console.job). */
+enum { J_NONE, J_MSG, J_ERR, J_MSGP, J_LIST, J_LOG, J_STATUS, J_SAVE };
+
+/* Starts an answer: head line msg (J_ERR: after "err: "; J_MSGP: followed by parameter pi
+ * on the same line), then pn parameter lines from pi. */
+static void answer(rec_console *c, uint8_t job, const char *msg, uint8_t pi, uint8_t pn)
 {
-    put(io, "err: ");
-    put_rom(io, what);
-    nl(io);
+    c->job = job;
+    c->k = 0;
+    c->sent = 0;
+    c->msg = msg;
+    c->pi = pi;
+    c->pn = pn;
 }
-#define err(io, s) err_rom(io, REC_STR(s))
+#define say(c, s) answer(c, J_MSG, REC_STR(s), 0, 0)
+#define err(c, s) answer(c, J_ERR, REC_STR(s), 0, 0)
 
 /* Reports a failed combination / range check and restores *saved. */
-static uint8_t check(const rec_console_io *io, rec_params *p, const rec_params *saved)
+static uint8_t check(rec_console *c, rec_params *p, const rec_params *saved)
 {
     int16_t v = rec_params_validate(p);
     if (v == REC_PV_OK) return 1;
     *p = *saved;
-    if (v >= 0) {
-        put(io, "err: out of range: ");
-        show_param(io, p, (uint8_t)v);
-    } else {
-        err_rom(io, rec_params_error(v));
-    }
+    if (v >= 0)
+        answer(c, J_MSGP, REC_STR("err: out of range: "), (uint8_t)v, 0);
+    else
+        answer(c, J_ERR, rec_params_error(v), 0, 0);
     return 0;
 }
 
-static void cmd_set(const rec_console_io *io, rec_params *p, rec_state *st, char *args)
+static uint8_t cmd_set(rec_console *c, rec_params *p, rec_state *st, char *args)
 {
     char *val = split(args);
     int16_t i = rec_param_index(args);
     int32_t v;
     rec_params saved = *p;
     if (i < 0) {
-        err(io, "unknown parameter");
-        return;
+        err(c, "unknown parameter");
+        return 0;
     }
     if (!parse_int(val, &v)) {
-        err(io, "value");
-        return;
+        err(c, "value");
+        return 0;
     }
     if (v < (int32_t)rec_param_lo((uint8_t)i) || v > (int32_t)rec_param_hi((uint8_t)i)) {
-        put(io, "err: range ");
-        show_param(io, p, (uint8_t)i);
-        return;
+        answer(c, J_MSGP, REC_STR("err: range "), (uint8_t)i, 0);
+        return 0;
     }
     rec_param_set(p, (uint8_t)i, v);
-    if (!check(io, p, &saved)) return;
+    if (!check(c, p, &saved)) return 0;
     rec_params_changed(p, st);
-    put(io, "ok ");
-    show_param(io, p, (uint8_t)i);
+    answer(c, J_MSGP, REC_STR("ok "), (uint8_t)i, 0);
+    return 1;
 }
 
-static void cmd_log(const rec_console_io *io, const rec_state *st)
+static void log_line(const rec_state *st, uint8_t k)
 {
     rec_event e;
-    uint8_t i;
-    put_num(io, rec_event_count(st));
-    put(io, " events of ");
-    put_num(io, st->ev_total);
-    nl(io);
-    for (i = 0; rec_event_get(st, i, &e); i++) {
-        put_num(io, (int32_t)e.time_ms);
-        put(io, " ms ");
-        put_rom(io, rec_state_name(e.from));
-        put(io, " > ");
-        put_rom(io, rec_state_name(e.to));
-        put(io, " ");
-        put_rom(io, rec_cause_name(e.cause));
-        nl(io);
+    if (k == 0) {
+        put_num(rec_event_count(st));
+        put(" events of ");
+        put_num(st->ev_total);
+    } else if (rec_event_get(st, (uint8_t)(k - 1U), &e)) {
+        put_num((int32_t)e.time_ms);
+        put(" ms ");
+        put_rom(rec_state_name(e.from));
+        put(" > ");
+        put_rom(rec_state_name(e.to));
+        put(" ");
+        put_rom(rec_cause_name(e.cause));
     }
+    nl();
 }
 
-static void cmd_status(const rec_console_io *io, const rec_state *st)
+static void status_line(const rec_state *st, uint8_t k)
 {
     uint8_t i;
-    put(io, "state ");
-    put_rom(io, rec_state_name(st->state));
-    put(io, " trigger ");
-    put_rom(io, rec_trigger_name(st));
-    put(io, " faults 0x");
-    put_hex8(io, st->faults);
-    put(io, " reset 0x");
-    put_hex8(io, st->reset_flags);
-    nl(io);
-    put(io, "batt ");
-    put_num(io, st->batt_mv);
-    put(io, " mV cells ");
-    put_num(io, st->cells);
-    put(io, " avcc ");
-    put_num(io, st->vref_mv);
-    put(io, " mV rbat ");
-    put_num(io, st->rbat_mv);
-    put(io, " mV acc");
-    for (i = 0; i < 3; i++) {
-        put(io, " ");
-        put_num(io, st->acc_mg[i]);
+    switch (k) {
+    case 0:
+        put("state ");
+        put_rom(rec_state_name(st->state));
+        put(" trigger ");
+        put_rom(rec_trigger_name(st));
+        put(" faults 0x");
+        put_hex8(st->faults);
+        put(" reset 0x");
+        put_hex8(st->reset_flags);
+        break;
+    case 1:
+        put("batt ");
+        put_num(st->batt_mv);
+        put(" mV cells ");
+        put_num(st->cells);
+        put(" avcc ");
+        put_num(st->vref_mv);
+        put(" mV rbat ");
+        put_num(st->rbat_mv);
+        put(" mV");
+        break;
+    case 2:
+        put("acc");
+        for (i = 0; i < 3; i++) {
+            put(" ");
+            put_num(st->acc_mg[i]);
+        }
+        put(" mg counts");
+        for (i = 0; i < 3; i++) {
+            put(" ");
+            put_num((st->acc_avg_q4[i] + 8U) >> 4);
+        }
+        break;
+    case 3:
+        put("gps ");
+        put_rom(st->gps.ever_fix ? REC_STR("fix") : REC_STR("nofix"));
+        put(" alt ");
+        put_num(st->gps.alt_cm);
+        put(" cm home ");
+        put_rom(st->home_set ? REC_STR("set") : REC_STR("none"));
+        break;
+    default:
+        put("ground ");
+        put_num(st->ground_set ? st->ground_alt_cm : 0);
+        put(" cm sink ");
+        put_num(st->sink_valid ? st->sink_cms : 0);
+        put(" cm/s");
+        break;
     }
-    put(io, " mg counts");
-    for (i = 0; i < 3; i++) {
-        put(io, " ");
-        put_num(io, (st->acc_avg_q4[i] + 8U) >> 4);
-    }
-    nl(io);
-    put(io, "gps ");
-    put_rom(io, st->gps.ever_fix ? REC_STR("fix") : REC_STR("nofix"));
-    put(io, " alt ");
-    put_num(io, st->gps.alt_cm);
-    put(io, " cm home ");
-    put_rom(io, st->home_set ? REC_STR("set") : REC_STR("none"));
-    put(io, " ground ");
-    put_num(io, st->ground_set ? st->ground_alt_cm : 0);
-    put(io, " cm sink ");
-    put_num(io, st->sink_valid ? st->sink_cms : 0);
-    put(io, " cm/s");
-    nl(io);
+    nl();
 }
 
 /* Calibration with the board at rest, flat, Z up: X and Y read 0 g, Z reads +1 g; the
  * zero of Z is taken as the mean of the X and Y zeros (same supply-ratiometric sensor). */
-static void cmd_cal(const rec_console_io *io, rec_params *p, rec_state *st)
+static uint8_t cmd_cal(rec_console *c, rec_params *p, rec_state *st)
 {
     rec_params saved = *p;
     uint16_t x = (uint16_t)((st->acc_avg_q4[0] + 8U) >> 4);
@@ -264,90 +310,225 @@ static void cmd_cal(const rec_console_io *io, rec_params *p, rec_state *st)
     uint16_t z = (uint16_t)((st->acc_avg_q4[2] + 8U) >> 4);
     uint16_t z0 = (uint16_t)((x + y + 1U) / 2U);
     if (z <= z0) {
-        err(io, "cal needs the board flat, Z up");
-        return;
+        err(c, "cal needs the board flat, Z up");
+        return 0;
     }
     p->acc_zero_x = x;
     p->acc_zero_y = y;
     p->acc_zero_z = z0;
     p->acc_cpg_x10 = (uint16_t)((z - z0) * 10U);
-    if (!check(io, p, &saved)) return;
+    if (!check(c, p, &saved)) return 0;
     st->faults &= (uint8_t)~REC_FAULT_ACC; /* re-tested at the next boot */
-    put(io, "ok cal (not saved)");
-    nl(io);
-    show_param(io, p, REC_PI_acc_zero_x);
-    show_param(io, p, REC_PI_acc_zero_y);
-    show_param(io, p, REC_PI_acc_zero_z);
-    show_param(io, p, REC_PI_acc_cpg_x10);
+    answer(c, J_MSG, REC_STR("ok cal (not saved)"), REC_PI_acc_zero_x, 4);
+    return 1;
 }
 
-static void run(const rec_console_io *io, rec_params *p, rec_state *st, char *line)
+/* Runs one command line (the answer follows through rec_console_poll); 1 = parameters
+ * changed. */
+static uint8_t run(rec_console *c, rec_params *p, rec_state *st, char *line,
+                   const rec_console_io *io)
 {
     char *args = split(line);
-    uint8_t ground = st->state <= REC_ST_DISARMED, i;
-    if (!*line) return;
-    if (!ground) { /* the console blocks the loop while it prints: on the ground only */
-        err(io, "refused: not on the ground (armed or deploying)");
+    uint8_t ground = st->state <= REC_ST_DISARMED;
+    if (!*line) return 0;
+    if (streq(line, "status")) {
+        answer(c, J_STATUS, 0, 0, 0);
+    } else if (streq(line, "disarm")) {
+        if (rec_disarm(p, st, st->now_ms))
+            err(c, "refused: flying or releasing");
+        else
+            say(c, "ok disarmed");
+    } else if (!ground) { /* armed: only status and disarm */
+        err(c, "refused: armed (status, disarm only)");
     } else if (streq(line, "help")) {
-        put(io, "list get set save defaults log status cal");
-        nl(io);
+        say(c, "list get set save defaults log status cal disarm");
     } else if (streq(line, "list")) {
-        for (i = 0; i < REC_PI_COUNT; i++)
-            show_param(io, p, i);
+        answer(c, J_LIST, 0, 0, 0);
     } else if (streq(line, "get")) {
         int16_t k = rec_param_index(args);
         if (k < 0)
-            err(io, "unknown parameter");
+            err(c, "unknown parameter");
         else
-            show_param(io, p, (uint8_t)k);
+            answer(c, J_MSGP, REC_STR(""), (uint8_t)k, 0);
     } else if (streq(line, "log")) {
-        cmd_log(io, st);
-    } else if (streq(line, "status")) {
-        cmd_status(io, st);
-    } else if (!streq(line, "set") && !streq(line, "save") && !streq(line, "defaults") &&
-               !streq(line, "cal")) {
-        err(io, "unknown command (help)");
+        answer(c, J_LOG, 0, 0, 0);
     } else if (streq(line, "set")) {
-        cmd_set(io, p, st, args);
+        return cmd_set(c, p, st, args);
     } else if (streq(line, "defaults")) {
         rec_params_default(p);
         rec_params_changed(p, st);
-        put(io, "ok defaults (not saved)");
-        nl(io);
+        say(c, "ok defaults (not saved)");
+        return 1;
     } else if (streq(line, "cal")) {
-        cmd_cal(io, p, st);
-    } else if (rec_params_validate(p) != REC_PV_OK || !io->ee_write(io->ctx, p)) {
-        err(io, "save failed");
+        return cmd_cal(c, p, st);
+    } else if (!streq(line, "save")) {
+        err(c, "unknown command (help)");
+    } else if (rec_params_validate(p) != REC_PV_OK || !io->ee_write ||
+               !io->ee_write(io->ctx, p)) {
+        err(c, "save failed");
     } else {
-        put(io, "ok saved");
-        nl(io);
+        answer(c, J_SAVE, 0, 0, 0);
     }
+    return 0;
+}
+
+/* Produces line c->k of the answer: 0 = there is none (answer done), 1 = produced,
+ * 2 = not yet (a save in progress). */
+static uint8_t job_line(rec_console *c, const rec_params *p, const rec_state *st,
+                        const rec_console_io *io)
+{
+    uint8_t k = c->k;
+    switch (c->job) {
+    case J_MSG:
+    case J_ERR:
+    case J_MSGP:
+        if (k == 0) {
+            if (c->job == J_ERR) put("err: ");
+            put_rom(c->msg);
+            if (c->job == J_MSGP)
+                show_param(p, c->pi);
+            else
+                nl();
+        } else if (k <= c->pn) {
+            show_param(p, (uint8_t)(c->pi + k - 1U));
+        } else {
+            return 0;
+        }
+        return 1;
+    case J_LIST:
+        if (k >= REC_PI_COUNT) return 0;
+        show_param(p, k);
+        return 1;
+    case J_LOG:
+        if (k > rec_event_count(st)) return 0;
+        log_line(st, k);
+        return 1;
+    case J_STATUS:
+        if (k > 4U) return 0;
+        status_line(st, k);
+        return 1;
+    case J_SAVE:
+        if (k) return 0;
+        if (c->ee_busy && c->ee_busy(io->ctx)) return 2;
+        put("ok saved");
+        nl();
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+/* A line that fits the free TX space goes out whole (values cannot change between its
+ * pieces); only a longer one (a long error, a parameter line) goes in pieces. */
+#define WHOLE_MAX 60U
+
+/* One step of the answer in progress; 1 while it continues. */
+static uint8_t step(rec_console *c, const rec_params *p, const rec_state *st,
+                    const rec_console_io *io)
+{
+    uint8_t r, room = 0xFFU, len;
+    g_out.io = io;
+    g_out.room = c->room;
+    g_out.skip = 0;
+    g_out.full = 0;
+    if (c->room) {
+        room = c->room(io->ctx);
+        if (room < REC_CONSOLE_MIN_ROOM) return 1;
+        g_out.n = 0;
+        g_out.dry = 1;
+        r = job_line(c, p, st, io);
+        g_out.dry = 0;
+        if (r != 1) {
+            if (!r) c->job = J_NONE;
+            return r != 0;
+        }
+        len = (uint8_t)(g_out.n - c->sent);
+        if (g_out.n <= WHOLE_MAX && len > room) return 1; /* wait until it fits whole */
+    }
+    g_out.skip = c->sent;
+    g_out.n = 0;
+    r = job_line(c, p, st, io);
+    if (!r) {
+        c->job = J_NONE;
+        return 0;
+    }
+    if (r == 1) {
+        if (g_out.full) {
+            c->sent = (uint8_t)(c->sent + g_out.n);
+        } else {
+            c->sent = 0;
+            c->k++;
+        }
+    }
+    return 1;
+}
+
+uint8_t rec_console_poll(rec_console *c, rec_params *p, rec_state *st, const rec_console_io *io)
+{
+    if (c->job) {
+        (void)step(c, p, st, io);
+        if (c->job) return 0;
+    }
+    if (!c->pend) return 0;
+    c->pend = 0;
+    c->line[c->len] = 0;
+    c->len = 0;
+    {
+        uint8_t ch = run(c, p, st, c->line, io);
+        if (!c->room) /* unlimited output: the whole answer now */
+            while (c->job && step(c, p, st, io)) {
+                if (c->job == J_SAVE && c->ee_busy && c->ee_busy(io->ctx)) break;
+            }
+        return ch;
+    }
+}
+
+uint8_t rec_console_busy(const rec_console *c)
+{
+    return c->job != J_NONE || c->pend;
 }
 
 void rec_console_init(rec_console *c)
 {
     c->len = 0;
     c->skip = 0;
+    c->pend = 0;
+    c->job = J_NONE;
+    c->room = 0;
+    c->ee_busy = 0;
 }
 
-void rec_console_feed(rec_console *c, rec_params *p, rec_state *st, uint8_t byte,
-                      const rec_console_io *io)
+void rec_console_async(rec_console *c, rec_console_query room, rec_console_query ee_busy)
 {
-    if (byte == '\r' || byte == '\n') {
-        if (!c->skip && c->len) {
-            c->line[c->len] = 0;
-            run(io, p, st, c->line);
-        }
-        c->len = 0;
-        c->skip = 0;
-        return;
+    c->room = room;
+    c->ee_busy = ee_busy;
+}
+
+uint8_t rec_console_feed(rec_console *c, rec_params *p, rec_state *st, uint8_t byte,
+                         const rec_console_io *io)
+{
+    if (c->pend) { /* a command waits for the answer in progress: bytes ignored, and the rest
+                      of a line cut by that is not a command */
+        c->skip = (byte == '\r' || byte == '\n') ? 0U : 1U;
+        return 0;
     }
-    if (c->skip) return;
+    if (byte == '\r' || byte == '\n') {
+        uint8_t run_it = !c->skip && c->len;
+        c->skip = 0;
+        if (!run_it) {
+            c->len = 0;
+            return 0;
+        }
+        c->pend = 1;
+        return rec_console_poll(c, p, st, io);
+    }
+    if (c->skip) return 0;
     if ((c->len == 0 && byte == '$') || c->len >= REC_CONSOLE_LINE - 1U || byte < 0x20U ||
         byte > 0x7EU) {
         c->skip = 1; /* NMEA, over-long or binary: not a command */
         c->len = 0;
-        return;
+        return 0;
     }
     c->line[c->len++] = (char)byte;
+    return 0;
 }

@@ -12,25 +12,51 @@
 /* ADC channel of the recovery battery divider (A6: analog-only pin of the Nano). */
 #define REC_HAL_ADC_RBAT 6
 
-/* Sets up Timer0 (1 kHz millisecond tick), ADC, UART0 (RX interrupt, TX polled), Timer1
+/* The stack canary: REC_HAL_CANARY_LEN bytes at __heap_start (just below the stack, above
+ * .noinit), written at start-up; the stack below them is painted with REC_HAL_STACK_PAINT
+ * (the high-water mark is read from RAM in PIL). */
+#define REC_HAL_CANARY_LEN 4
+#define REC_HAL_STACK_PAINT 0xA5
+
+/* Sets up Timer0 (1 kHz millisecond tick), ADC, UART0 (RX and TX interrupts), Timer1
  * servo PWM, INT0 pulse capture, relay and LED outputs (relay at `relay`, servo at servo_us:
  * after a reset in flight both are re-asserted before interrupts start), and enables
  * interrupts. Does not touch the watchdog. */
 void rec_hal_init(uint16_t servo_us, uint8_t relay);
 
-/* Reset cause (MCUSR bits: 1 power-on, 2 external, 4 brown-out, 8 watchdog) as read before
- * MCUSR was cleared at start-up. */
+/* Reset cause (MCUSR bits: 1 power-on, 2 external, 4 brown-out, 8 watchdog): MCUSR at
+ * start-up; when a bootloader cleared it, Optiboot >= 6's hand-over in r2 and the watchdog
+ * interrupt's .noinit marker (watchdog). 0 = unknown (the core treats it as power-on). */
 uint8_t rec_hal_reset_flags(void);
+
+/* 1 while the stack canary is intact. */
+uint8_t rec_hal_canary_ok(void);
 
 /* Count of the internal 1.1 V bandgap against the AVcc reference (for AVcc = 1.1 V * 1024 /
  * count); 0 if not measurable. */
 uint16_t rec_hal_adc_bandgap(void);
 
-/* Sends one byte on UART0 TX (9600 baud, polled; kicks the watchdog while waiting). */
-void rec_hal_uart_putc(char c);
+/* Queues one byte for UART0 TX (9600 baud, interrupt-driven ring); returns 0 and drops it when
+ * the ring is full. Never waits, never touches the watchdog. */
+uint8_t rec_hal_uart_putc(char c);
 
-/* Writes n bytes to EEPROM at addr (only bytes that differ). */
-void rec_hal_eeprom_write(uint16_t addr, const void *src, uint16_t n);
+/* Free bytes in the TX ring. */
+uint8_t rec_hal_uart_tx_room(void);
+
+/* 1 while an EEPROM byte write is in progress (about 3.4 ms each). */
+uint8_t rec_hal_ee_busy(void);
+
+/* Starts writing one EEPROM byte (only when rec_hal_ee_busy() is 0); returns at once. */
+void rec_hal_ee_put(uint16_t addr, uint8_t v);
+
+/* Reads one EEPROM byte (waits for a write in progress). */
+uint8_t rec_hal_ee_get(uint16_t addr);
+
+/* Microseconds since rec_hal_init (4 us resolution, wraps at 2^32). */
+uint32_t rec_hal_micros(void);
+
+/* Timer1 count (0.5 us ticks, wraps every 20 ms at 40000): short intervals. */
+uint16_t rec_hal_ticks(void);
 
 /* Milliseconds since rec_hal_init (wraps at 2^32). */
 uint32_t rec_hal_millis(void);
@@ -60,7 +86,7 @@ void rec_hal_set_led(uint8_t on);
 /* Reads n bytes of EEPROM from addr into dst. */
 void rec_hal_eeprom_read(void *dst, uint16_t addr, uint16_t n);
 
-/* Watchdog: enable (about 250 ms) and kick. */
+/* Watchdog: enable (about 250 ms, interrupt then reset) and kick (the main loop only). */
 void rec_hal_watchdog_enable(void);
 void rec_hal_watchdog_kick(void);
 
