@@ -99,6 +99,9 @@ static int set_if(cs_fw *fw, const char *name, long v, char *err, size_t errsz)
 static int fw_apply_params(cs_fw *fw, const cs_model *m, const cs_sensor_params *sp, char *err,
                            size_t errsz)
 {
+    /* a configured board: its parameter set saved in EEPROM (a blank EEPROM means defaults,
+     * fault code 3, and since issue 23 a board that refuses to arm) */
+    if (cs_fw_set_param(fw, "boot_ms", rec_param_table(0)->def, err, errsz)) return -1;
     if (m->sensors_acc_calibrated) {
         long zero = lround(0.5 * sp->acc_supply_mv * 1024.0 / 5000.0);
         long cpg = lround(10.0 * sp->acc_supply_mv / (2.0 * sp->acc_range_g) * 1024.0 / 5000.0);

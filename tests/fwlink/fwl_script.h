@@ -50,6 +50,11 @@ static inline int fwl_run(cs_fw *fw, const fwl_script *sc, fwl_result *r)
     memset(r, 0, sizeof *r);
     r->relay_s = r->servo_s = -1;
     cs_nmea_writer_init(&w, 9600);
+    {
+        /* a configured board: the parameter image in EEPROM (a blank one refuses to arm) */
+        char e[160];
+        (void)cs_fw_set_param(fw, "boot_ms", 1000, e, sizeof e);
+    }
     for (k = 0; k <= steps; k++) {
         double t = k * sc->dt_s, servo;
         int relay, led;
@@ -59,6 +64,7 @@ static inline int fwl_run(cs_fw *fw, const fwl_script *sc, fwl_result *r)
         cs_fw_set_adc_mv(fw, 2, 2500.0);
         cs_fw_set_adc_mv(fw, 3, 2500.0 + FWL_MV_PER_G);
         cs_fw_set_rc_pulse_us(fw, sc->op_cmd_s >= 0 && t >= sc->op_cmd_s ? 2000.0 : 1000.0);
+        cs_fw_set_arm_input(fw, t >= 1.5); /* the autopilot arms before the push */
         if (sc->with_gps) {
             uint8_t b[256];
             size_t n;

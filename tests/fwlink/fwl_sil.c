@@ -69,14 +69,14 @@ static void test_battery_sequence(void **state)
     assert_true(fabs(r.relay_s - exp_relay) <= 0.020);
     assert_true(fabs(r.servo_s - fwl_servo_pin_s(exp_relay + 0.5)) <= 0.020);
     assert_string_equal(r.trigger, "battery");
-    /* 9 events: the 6 transitions plus reset_power and ee_defaults (a fresh board with a
-     * blank EEPROM, as in PIL) and home_late (first good fix after arming) */
+    /* 9 events: the 6 transitions plus reset_power (a configured board: its parameter image
+     * in EEPROM), flying (the push) and home_late (first good fix after arming) */
     assert_int_equal(r.n_ev, 9);
     for (i = 0, n = 0; i < r.n_ev; i++) {
         if (r.ev[i].from == r.ev[i].to) {
             assert_true(!strcmp(r.ev[i].cause_name, "home_late") ||
                         !strcmp(r.ev[i].cause_name, "reset_power") ||
-                        !strcmp(r.ev[i].cause_name, "ee_defaults"));
+                        !strcmp(r.ev[i].cause_name, "flying"));
             continue;
         }
         assert_string_equal(r.ev[i].to_name, to[n]);
@@ -84,10 +84,9 @@ static void test_battery_sequence(void **state)
     }
     assert_int_equal(n, 6);
     assert_int_equal(tr[0].time_ms, 1000);            /* boot_ms */
-    /* the push (arm_acc_ms from 2020 ms) is confirmed by the first fix at 8 m/s: the 2.2 s
-     * GGA + RMC, on the line for ~0.13 s at 9600 baud */
-    assert_in_range(tr[1].time_ms, 2200, 2500);
-    assert_string_equal(tr[1].cause_name, "takeoff_accel");
+    /* the autopilot's armed output from 1.5 s, arm_in_ms 200 ms */
+    assert_in_range(tr[1].time_ms, 1700, 1720);
+    assert_string_equal(tr[1].cause_name, "arm_input");
     assert_string_equal(tr[2].cause_name, "battery");
     assert_int_equal(tr[5].time_ms - tr[4].time_ms, 1000); /* servo_travel_ms */
     cs_fw_destroy(fw);
@@ -127,8 +126,8 @@ static void test_params_and_reset_errors(void **state)
     assert_non_null(strstr(err, "no_such"));
     assert_int_equal(cs_fw_set_param(fw, "rbat_low_mv", 100, err, sizeof err), -1);
     assert_non_null(strstr(err, "3000..20000"));
-    assert_int_equal(cs_fw_set_param(fw, "arm_speed_cms", 0, err, sizeof err), -1);
-    assert_non_null(strstr(err, "no take-off cue"));
+    assert_int_equal(cs_fw_set_param(fw, "ff_thresh_mg", 800, err, sizeof err), -1);
+    assert_non_null(strstr(err, "ff_thresh_mg"));
     assert_int_equal(cs_fw_set_param(fw, "rbat_enable", 1, err, sizeof err), 0);
     n = cs_fw_events(fw, ev, 16);
     for (i = 0; i < n; i++)
