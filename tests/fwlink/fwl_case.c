@@ -35,21 +35,22 @@ static void ground_truth_at(const profile *pf, double t, cs_sim_truth *tr)
     /* PF_HILL */
     double td = PF_HILL_TD_S;
     if (t < 30) return; /* at rest at home */
+    /* a circle of 80 m through home (centre 80 m north), 12 m/s: never beyond 160 m */
+    double R = 80, w = 12 / R, ua = fmin(t, 90) - 30;
+    tr->pos[0] = R * sin(w * ua);
+    tr->pos[1] = R * (1 - cos(w * ua));
     if (t < 90) {
-        double u = t - 30;
-        tr->pos[0] = 12 * u;
-        tr->vel[0] = 12;
-        tr->pos[2] = u < 10 ? 5 * u : 50;
-        tr->vel[2] = u < 10 ? 5 : 0;
+        tr->vel[0] = 12 * cos(w * ua);
+        tr->vel[1] = 12 * sin(w * ua);
+        tr->pos[2] = ua < 10 ? 5 * ua : 50;
+        tr->vel[2] = ua < 10 ? 5 : 0;
         return;
     }
-    if (t < td) {
-        tr->pos[0] = 12 * 60;
+    if (t < td) { /* straight down onto the hill */
         tr->pos[2] = 50 - 5 * (t - 90);
         tr->vel[2] = -5;
         return;
     }
-    tr->pos[0] = 12 * 60;
     tr->pos[2] = 15;
     tr->on_ground = 1;
     if (pf->unplug_s > 0 && t >= td + pf->unplug_s) tr->battery_v = 0;

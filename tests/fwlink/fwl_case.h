@@ -31,8 +31,9 @@ typedef struct {
 } profile;
 
 /* PF_CAR: at rest on the back seat (z = 0) for 60 s, then east at 2 m/s^2 up to 20 m/s on a
- * 2 % grade. PF_HILL: at rest at home 30 s (armed), a climb at 12 m/s to 50 m, from 90 s a
- * descent at 5 m/s onto ground 15 m above home (touchdown 97 s), then unplug_s, flip_s
+ * 2 % grade. PF_HILL: at rest at home 30 s (armed), a circle of 80 m through home at 12 m/s
+ * climbing to 50 m, from 90 s a descent at 5 m/s onto ground 15 m above home (touchdown 97 s,
+ * 156 m from home), then unplug_s, flip_s
  * (turned over in 0.7 s), carry_s (1.4 m/s east for 400 m) and rc_on_s counted from touchdown. */
 enum { PF_FLIGHT = 0, PF_CAR, PF_HILL };
 #define PF_HILL_TD_S 97.0
