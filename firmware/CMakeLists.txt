@@ -40,7 +40,8 @@ else()
   set(REC_AVR_SOURCES ${REC_CORE_SOURCES}
     ${CMAKE_CURRENT_SOURCE_DIR}/avr/hal_avr.c
     ${CMAKE_CURRENT_SOURCE_DIR}/avr/main.c)
-  set(REC_AVR_FLAGS -mmcu=atmega328p -DF_CPU=16000000UL -Os -std=c11
+  # -mcall-prologues: register saves through shared prologue/epilogue code (~700 bytes of flash)
+  set(REC_AVR_FLAGS -mmcu=atmega328p -DF_CPU=16000000UL -Os -mcall-prologues -std=c11
     -Wall -Wextra -Werror -Wmissing-prototypes
     -ffunction-sections -fdata-sections
     -I${CMAKE_CURRENT_SOURCE_DIR}/core -I${CMAKE_CURRENT_SOURCE_DIR}/hal)

@@ -154,6 +154,15 @@ ISR(WDT_vect, ISR_NAKED)
     }
 }
 
+/* Timer1 count for a pulse width: 0 = no pulses, else clamped to 500..2500 us. */
+static uint16_t servo_count(uint16_t us)
+{
+    if (!us) return 0;
+    if (us < 500U) us = 500U;
+    if (us > 2500U) us = 2500U;
+    return (uint16_t)(us * 2U);
+}
+
 void rec_hal_init(uint16_t servo_us, uint8_t relay)
 {
     cli();
@@ -181,10 +190,10 @@ void rec_hal_init(uint16_t servo_us, uint8_t relay)
      * written before the clock is started */
     TCCR1B = 0;
     ICR1 = T1_TOP;
-    servo_ticks = (uint16_t)(servo_us * 2U);
+    servo_ticks = servo_count(servo_us);
     OCR1A = servo_ticks; /* rec_hal_set_servo_us writes on change only */
     TCNT1 = 0;
-    TCCR1A = (1 << COM1A1) | (1 << WGM11);
+    TCCR1A = servo_ticks ? (uint8_t)((1 << COM1A1) | (1 << WGM11)) : (uint8_t)(1 << WGM11);
     TCCR1B = (1 << WGM13) | (1 << WGM12) | (1 << CS11);
 
     /* ADC: AVcc reference, /128 (125 kHz), A0..A3 digital inputs disabled */
@@ -283,16 +292,19 @@ void rec_hal_set_relay(uint8_t on)
 
 void rec_hal_set_servo_us(uint16_t us)
 {
-    uint16_t ticks;
+    uint16_t ticks = servo_count(us);
     uint8_t s = SREG;
-    if (us < 500U) us = 500U;
-    if (us > 2500U) us = 2500U;
-    ticks = (uint16_t)(us * 2U);
     if (ticks == servo_ticks)
         return; /* write on change only (OCR1A is double-buffered to BOTTOM anyway) */
     servo_ticks = ticks;
     cli(); /* 16-bit register write uses the shared TEMP register */
+    if (!ticks) {
+        TCCR1A = (1 << WGM11); /* OC1A disconnected: D9 stays low (PORTB1 = 0), Timer1 runs on */
+        SREG = s;
+        return;
+    }
     OCR1A = ticks;
+    TCCR1A = (1 << COM1A1) | (1 << WGM11);
     /* Pausing the Timer1 clock for a few cycles is harmless on the chip (TCNT1 holds, the
      * frame is a few cycles longer, once per change); simavr 1.6 only recomputes its OC1A
      * compare when the clock is (re)started, so this makes the simulated D9 waveform follow
@@ -412,4 +424,18 @@ void rec_hal_idle(void)
 {
     set_sleep_mode(SLEEP_MODE_IDLE);
     sleep_mode();
+}
+
+void rec_hal_wait(uint32_t until_ms)
+{
+    set_sleep_mode(SLEEP_MODE_IDLE);
+    for (;;) {
+        cli(); /* checked with interrupts off; sei + sleep cannot miss the next one */
+        if ((int32_t)(ms_ticks - until_ms) >= 0 || uart_head != uart_tail) break;
+        sleep_enable();
+        sei();
+        sleep_cpu();
+        sleep_disable();
+    }
+    sei();
 }

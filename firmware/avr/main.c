@@ -31,7 +31,7 @@ FUSES = {.low = 0xFF, .high = 0xDA, .extended = 0xFC};
 typedef struct {
     uint16_t busy_max;   /* longest loop body (ADC to watchdog kick), Timer1 ticks (0.5 us) */
     uint16_t period_max; /* longest interval between loop starts, us */
-    uint16_t con_max;    /* longest console / EEPROM service between loops, ticks */
+    uint16_t con_max;    /* longest service between loops (GPS bytes, console, EEPROM), ticks */
     uint16_t loops;      /* loops run (saturating) */
 } rec_loop_stats;
 
@@ -87,6 +87,19 @@ static void ee_service(void)
     }
 }
 
+/* Sums mod 256 (Fletcher style) over the raw bytes of the live parameters: a stray write
+ * changes them (rec_params_checksum walks the parameter table: ~5000 cycles, this ~700). */
+static uint16_t params_sum(void)
+{
+    const uint8_t *b = (const uint8_t *)&params;
+    uint8_t s1 = 0x5A, s2 = 0xC3, n = (uint8_t)sizeof params;
+    while (n--) {
+        s1 = (uint8_t)(s1 + *b++);
+        s2 = (uint8_t)(s2 + s1);
+    }
+    return (uint16_t)((uint16_t)s2 << 8 | s1);
+}
+
 /* Timer1 ticks (0.5 us) since t0, for intervals below one 20 ms frame. */
 static uint16_t ticks_since(uint16_t t0)
 {
@@ -110,7 +123,7 @@ int main(void)
     /* a reset in flight: state, relay and servo back before the first loop */
     rec_keep_restore(&params, &state, &keep, rec_hal_reset_flags(), 0);
     rec_note_ee(&state, 0, ee_r);
-    psum = rec_params_checksum(&params);
+    psum = params_sum();
     rec_outputs_now(&params, &state, &out);
     rec_hal_init(out.servo_pulse_us, out.relay);
     rec_console_init(&console);
@@ -118,22 +131,30 @@ int main(void)
     rec_hal_watchdog_enable();
     next = rec_hal_millis();
     for (;;) {
-        t0 = rec_hal_ticks();
-        while ((c = rec_hal_uart_getc()) >= 0) {
-            rec_gps_feed_byte(&state, (uint8_t)c);
-            if (rec_console_feed(&console, &params, &state, (uint8_t)c, &con_io))
-                psum = rec_params_checksum(&params);
-        }
-        if (rec_console_poll(&console, &params, &state, &con_io))
-            psum = rec_params_checksum(&params);
-        ee_service();
-        {
-            uint16_t d = ticks_since(t0);
+        /* at every wake-up: GPS bytes, the console's answer, the EEPROM save */
+        c = rec_hal_uart_getc();
+        if (c >= 0 || rec_console_busy(&console) || ee.saving) {
+            uint16_t d;
+            t0 = rec_hal_ticks();
+            for (; c >= 0; c = rec_hal_uart_getc()) {
+                rec_gps_feed_byte(&state, (uint8_t)c);
+                if (rec_console_feed(&console, &params, &state, (uint8_t)c, &con_io))
+                    psum = params_sum();
+            }
+            if (rec_console_poll(&console, &params, &state, &con_io))
+                psum = params_sum();
+            ee_service();
+            d = ticks_since(t0);
             if (d > rec_stats.con_max) rec_stats.con_max = d;
         }
         in.now_ms = rec_hal_millis();
         if ((int32_t)(in.now_ms - next) < 0) {
-            rec_hal_idle();
+            /* idle sleep: until the next loop, or the next tick while an answer or a save
+               is in progress, or a received byte */
+            if (rec_console_busy(&console) || ee.saving)
+                rec_hal_idle();
+            else
+                rec_hal_wait(next);
             continue;
         }
         t0 = rec_hal_ticks();
@@ -163,12 +184,12 @@ int main(void)
         /* memory guards: a changed parameter set is reloaded (the save in progress is
            abandoned: its bank stays invalid); a broken canary stops the watchdog kicks, the
            watchdog resets the board and the .noinit block decides what is restored */
-        if (rec_params_checksum(&params) != psum) {
+        if (params_sum() != psum) {
             rec_mem_fault(&state, in.now_ms, REC_MEM_PARAMS);
             ee_r = rec_ee_load(&ee, &params, rec_hal_eeprom_read);
             rec_params_changed(&params, &state);
             if (ee_r != REC_EE_OK) rec_note_ee(&state, in.now_ms, ee_r);
-            psum = rec_params_checksum(&params);
+            psum = params_sum();
         }
         if (!rec_hal_canary_ok()) {
             if (!(state.faults & REC_FAULT_MEM)) rec_mem_fault(&state, in.now_ms, REC_MEM_CANARY);

@@ -463,7 +463,9 @@ static uint8_t step(rec_console *c, const rec_params *p, const rec_state *st,
     return 1;
 }
 
-uint8_t rec_console_poll(rec_console *c, rec_params *p, rec_state *st, const rec_console_io *io)
+/* rec_console_poll with work to do (out of line: the idle call stays a few instructions). */
+static uint8_t __attribute__((noinline)) poll_work(rec_console *c, rec_params *p, rec_state *st,
+                                                   const rec_console_io *io)
 {
     if (c->job) {
         (void)step(c, p, st, io);
@@ -481,6 +483,11 @@ uint8_t rec_console_poll(rec_console *c, rec_params *p, rec_state *st, const rec
             }
         return ch;
     }
+}
+
+uint8_t rec_console_poll(rec_console *c, rec_params *p, rec_state *st, const rec_console_io *io)
+{
+    return (c->job || c->pend) ? poll_work(c, p, st, io) : 0U;
 }
 
 uint8_t rec_console_busy(const rec_console *c)

@@ -77,7 +77,8 @@ uint8_t rec_hal_arm_input(void);
 /* D7 relay: 1 = energised (motors cut). */
 void rec_hal_set_relay(uint8_t on);
 
-/* D9 servo pulse width, us (clamped 500..2500), applied at the next 20 ms frame. */
+/* D9 servo pulse width, us (clamped 500..2500), applied at the next 20 ms frame; 0 = no
+ * pulses (D9 held low; Timer1 keeps running for rec_hal_ticks). */
 void rec_hal_set_servo_us(uint16_t us);
 
 /* D13 LED: 1 = on. */
@@ -92,5 +93,9 @@ void rec_hal_watchdog_kick(void);
 
 /* Idle until the next interrupt (millisecond tick or UART byte). */
 void rec_hal_idle(void);
+
+/* Idle (sleeping between interrupts) until the millisecond clock reaches until_ms or a UART
+ * byte is received; the ticks in between cost the ISR and a few instructions each. */
+void rec_hal_wait(uint32_t until_ms);
 
 #endif

@@ -99,6 +99,37 @@ void cs_fw_destroy(cs_fw *fw);
 /* ADC conversion of the ATmega328P with a 5 V reference: floor(mv * 1024 / 5000) in 0..1023. */
 uint16_t cs_fw_adc_counts(double mv);
 
+/* --- PIL only (simavr): measurements and test access. The bootloader is set by the
+ * environment: CHUTESIM_FW_BOOTLOADER=image.hex puts that image into flash at its address with
+ * BOOTRST (reset and watchdog reset start it; with it, a cs_fw_reset with 0x08 runs the
+ * watchdog timeout as the chip does: interrupt, reset 16 ms later, bootloader). --- */
+
+/* Figures the AVR main keeps in RAM (rec_stats) and the painted stack. */
+typedef struct {
+    double loop_busy_max_us;   /* longest loop body (ADC sampling to watchdog kick) */
+    double loop_period_max_us; /* longest interval between two loop starts */
+    double service_max_us;     /* longest console / EEPROM service between loops */
+    unsigned loops;            /* loops run (saturates at 65535) */
+    unsigned stack_peak_bytes; /* stack high-water mark (painted bytes overwritten) */
+    unsigned stack_free_bytes; /* painted bytes never reached */
+    int canary_ok;             /* the stack canary above .noinit is intact */
+} cs_fw_pil_stat;
+
+/* Fills *out; -1 for SIL or an image without rec_stats / __heap_start. */
+int cs_fw_pil_stats(const cs_fw *fw, cs_fw_pil_stat *out);
+
+/* Copies n bytes of the firmware's RAM at ELF symbol `symbol` (e.g. "params"); 0 or -1. */
+int cs_fw_pil_read_ram(const cs_fw *fw, const char *symbol, void *dst, size_t n);
+
+/* Overwrites n bytes of the firmware's RAM at symbol + offset (fault injection); 0 or -1. */
+int cs_fw_pil_write_ram(cs_fw *fw, const char *symbol, size_t offset, const void *src, size_t n);
+
+/* Moves up to max bytes the firmware sent on UART0 TX (console answers) into buf. */
+size_t cs_fw_pil_uart_tx(cs_fw *fw, char *buf, size_t max);
+
+/* Start address of the bootloader in flash, 0 without one. */
+uint32_t cs_fw_pil_bootloader(const cs_fw *fw);
+
 #ifdef __cplusplus
 }
 #endif

@@ -18,6 +18,9 @@
 #include "sim_avr.h"
 #include "sim_cycle_timers.h"
 #include "sim_elf.h"
+#include "sim_hex.h"
+#include "sim_interrupts.h"
+#include "sim_io.h"
 
 #define RC_FRAME_S CS_FW_RC_FRAME_S
 #define RC_PHASE_S CS_FW_RC_PHASE_S
@@ -40,7 +43,19 @@ struct cs_fw_pil {
     double sim_fall_us;  /* simavr's own (wrong) falling edge, diagnostic */
     double rc_fall_us;   /* width of the pulse in progress */
     avr_cycle_count_t target;
+    int ee_hold;          /* an EEPROM byte write is in progress (EEPE held, 3.4 ms) */
+    uint16_t ee_addr;     /* its address (torn by a reset or power loss) */
+    uint32_t boot_addr;   /* bootloader start (BOOTRST), 0 = none */
+    uint32_t heap_start;  /* data address of __heap_start (canary, then the painted stack) */
+    uint32_t stats_addr;  /* data address of rec_stats (0: not in the image) */
+    char tx[4096];        /* UART0 TX bytes not yet read (cs_fw_pil_uart_tx) */
+    size_t tx_len;
 };
+
+/* simavr runs up to this many cycles per avr_run call when no timer or interrupt is due
+ * (its run_cycle_limit; 1 by default, restored by every reset): same instructions, same
+ * cycle counts, fewer host calls. */
+#define PIL_RUN_CYCLES 1000000U
 
 static avr_cycle_count_t s_to_cycles(const cs_fw_pil *pil, double t_s)
 {
@@ -62,11 +77,55 @@ static void no_sleep(avr_t *avr, avr_cycle_count_t how_long)
     (void)how_long;
 }
 
+/* --- EEPROM write time: simavr 1.6 writes the byte and clears EEPE in the same cycle; the
+ * chip takes 3.4 ms (datasheet t_WD_EEPROM), during which EEPE reads 1 and the firmware must
+ * wait. The written value is seen at once (as simavr does), but a reset or power loss before
+ * the 3.4 ms leaves that byte erased (0xFF): a torn write. --- */
+#define REG_EECR 0x3F
+#define EE_WRITE_S 0.0034
+static avr_cycle_count_t ee_done(avr_t *avr, avr_cycle_count_t when, void *param)
+{
+    cs_fw_pil *pil = param;
+    (void)when;
+    avr->data[REG_EECR] &= (uint8_t)~0x02U;
+    pil->ee_hold = 0;
+    return 0;
+}
+
+static void on_eecr(avr_irq_t *irq, uint32_t value, void *param)
+{
+    cs_fw_pil *pil = param;
+    avr_t *avr = pil->avr;
+    (void)irq;
+    if ((value & 0x06U) != 0x06U || pil->ee_hold) /* EEMPE + EEPE: a write was started */
+        return;
+    pil->ee_hold = 1;
+    pil->ee_addr = (uint16_t)(avr->data[0x41] | (avr->data[0x42] << 8)); /* EEARL, EEARH */
+    avr->data[REG_EECR] |= 0x02U;
+    avr_cycle_timer_register(avr, s_to_cycles(pil, EE_WRITE_S), ee_done, pil);
+}
+
+/* A write in progress when the power goes or the chip resets is lost. */
+static void ee_tear(cs_fw_pil *pil)
+{
+    avr_eeprom_desc_t d = {NULL, 0, 0};
+    if (!pil->ee_hold)
+        return;
+    pil->ee_hold = 0;
+    d.offset = pil->ee_addr;
+    d.size = 1;
+    avr_ioctl(pil->avr, AVR_IOCTL_EEPROM_GET, &d);
+    if (d.ee)
+        d.ee[0] = 0xFF;
+}
+
 /* --- output pins (D7 is read from PORTD & DDRD: after a reset simavr need not raise the
  * pin irq when the firmware drives the same level again) --- */
 #define REG_DDRD 0x2A
 #define REG_PORTD 0x2B
 #define REG_MCUSR 0x54
+#define REG_WDTCSR 0x60
+#define REC_WDT_VECTOR 6 /* WDT_vect of the ATmega328P */
 
 static void on_led(avr_irq_t *irq, uint32_t value, void *param)
 {
@@ -100,6 +159,14 @@ static void on_servo(avr_irq_t *irq, uint32_t value, void *param)
         pil->servo_high = 0;
         pil->sim_fall_us = (double)(avr->cycle - pil->servo_rise) * 1e6 / avr->frequency;
     }
+}
+
+static void on_tx(avr_irq_t *irq, uint32_t value, void *param)
+{
+    cs_fw_pil *pil = param;
+    (void)irq;
+    if (pil->tx_len < sizeof pil->tx)
+        pil->tx[pil->tx_len++] = (char)value;
 }
 
 /* --- UART flow control and byte pacing --- */
@@ -205,8 +272,11 @@ static int pil_advance(void *be, double t_s)
         return 0;
     /* a timer at the target wakes a sleeping core exactly there */
     avr_cycle_timer_register(avr, pil->target - avr->cycle, stop_timer, pil);
+    avr->run_cycle_limit = PIL_RUN_CYCLES; /* every reset sets it back to 1 */
     while (avr->cycle < pil->target) {
         int s = avr_run(avr);
+        if (avr->run_cycle_limit != PIL_RUN_CYCLES) /* a watchdog reset inside simavr */
+            avr->run_cycle_limit = PIL_RUN_CYCLES;
         if (s == cpu_Done || s == cpu_Crashed) {
             avr_cycle_timer_cancel(avr, stop_timer, pil);
             return -1;
@@ -277,6 +347,45 @@ static int find_symbol(const elf_firmware_t *elf, const char *name, uint32_t *ad
     return 0;
 }
 
+/* A bootloader image (Intel hex) into flash at its address, with BOOTRST: power-on, reset and
+ * watchdog reset start it, and it starts the application. An image that does not fit the
+ * flash is refused (avrdude refuses it too). */
+static int load_bootloader(cs_fw_pil *pil, const char *path, char *err, size_t errsz)
+{
+    ihex_chunk_p ch = NULL;
+    int n = read_ihex_chunks(path, &ch), i;
+    uint32_t lo = 0xFFFFFFFFU, end = pil->avr->flashend + 1U;
+    if (n <= 0) {
+        snprintf(err, errsz, "%s: not a readable Intel hex bootloader image", path);
+        return -1;
+    }
+    for (i = 0; i < n; i++) {
+        if (ch[i].baseaddr + ch[i].size > end) {
+            snprintf(err, errsz,
+                     "%s: bootloader ends at 0x%X, past the end of flash (0x%X): cannot be "
+                     "flashed (Debian's optiboot_atmega328.hex is 532 bytes; see firmware/README.md)",
+                     path, ch[i].baseaddr + ch[i].size, end);
+            free_ihex_chunks(ch);
+            return -1;
+        }
+        if (ch[i].baseaddr < lo)
+            lo = ch[i].baseaddr;
+    }
+    if (lo < pil->avr->codeend) {
+        snprintf(err, errsz, "%s: bootloader at 0x%X overlaps the application (ends 0x%X)", path,
+                 lo, pil->avr->codeend);
+        free_ihex_chunks(ch);
+        return -1;
+    }
+    for (i = 0; i < n; i++)
+        memcpy(pil->avr->flash + ch[i].baseaddr, ch[i].data, ch[i].size);
+    free_ihex_chunks(ch);
+    pil->boot_addr = lo;
+    pil->avr->reset_pc = lo; /* BOOTRST */
+    pil->avr->pc = lo;
+    return 0;
+}
+
 static void *pil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz)
 {
     cs_fw_pil *pil;
@@ -336,6 +445,18 @@ static void *pil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz
     pil->avr->log = LOG_ERROR;
     avr_load_firmware(pil->avr, &pil->elf);
     pil->avr->sleep = no_sleep;
+    pil->avr->run_cycle_limit = PIL_RUN_CYCLES;
+    if (find_symbol(&pil->elf, "__heap_start", &addr))
+        pil->heap_start = addr & 0xFFFFU;
+    if (find_symbol(&pil->elf, "rec_stats", &addr))
+        pil->stats_addr = addr & 0xFFFFU;
+    {
+        const char *boot = getenv("CHUTESIM_FW_BOOTLOADER");
+        if (boot && boot[0] && load_bootloader(pil, boot, err, errsz) != 0) {
+            pil_destroy(pil);
+            return NULL;
+        }
+    }
     if (pil->state_addr + cs_fw_avr_rec_layout()->state_size > (uint32_t)pil->avr->ramend + 1U) {
         snprintf(err, errsz, "%s: symbol 'state' outside RAM", path);
         pil_destroy(pil);
@@ -355,6 +476,9 @@ static void *pil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz
     pil->arm_pin = avr_io_getirq(pil->avr, AVR_IOCTL_IOPORT_GETIRQ('D'), 4);
     avr_irq_register_notify(avr_io_getirq(pil->avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 5), on_led, pil);
     avr_irq_register_notify(avr_io_getirq(pil->avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 1), on_servo, pil);
+    avr_irq_register_notify(avr_iomem_getirq(pil->avr, REG_EECR, NULL, AVR_IOMEM_IRQ_ALL), on_eecr, pil);
+    avr_irq_register_notify(avr_io_getirq(pil->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), on_tx,
+                            pil);
     if (!pil->uart_in || !pil->rc_pin || !pil->arm_pin || !pil->adc_irq[0]) {
         snprintf(err, errsz, "%s: simavr MCU '%s' lacks UART0 / port D / ADC", path, pil->elf.mmcu);
         pil_destroy(pil);
@@ -372,6 +496,7 @@ static int pil_set_params(void *be, const rec_params *p)
 {
     cs_fw_pil *pil = be;
     uint8_t img[300];
+    uint8_t bank[260];
     long vals[160];
     int n = rec_param_n(), i;
     size_t psz;
@@ -391,16 +516,22 @@ static int pil_set_params(void *be, const rec_params *p)
     img[3] = (uint8_t)psz;
     img[4 + psz] = (uint8_t)(sum & 0xFFU);
     img[5 + psz] = (uint8_t)(sum >> 8);
-    d.ee = img;
+    img[6 + psz] = 1;    /* rec_ee bank A, sequence 1, then ~seq; bank B (256) blank */
+    img[7 + psz] = 0xFE;
+    if (psz + 8 > 256)
+        return -1;
+    memset(bank, 0xFF, sizeof bank);
+    memcpy(bank, img, psz + 8);
+    d.ee = bank;
     d.offset = 0;
-    d.size = (uint32_t)(psz + 6);
+    d.size = (uint32_t)sizeof bank;
     /* simavr 1.6 returns -1 from a successful EEPROM_SET (no res = 0): check by reading back */
     avr_ioctl(pil->avr, AVR_IOCTL_EEPROM_SET, &d);
     {
-        uint8_t back[sizeof img];
+        uint8_t back[sizeof bank];
         avr_eeprom_desc_t g = {back, 0, d.size};
         avr_ioctl(pil->avr, AVR_IOCTL_EEPROM_GET, &g);
-        return memcmp(back, img, d.size) == 0 ? 0 : -1;
+        return memcmp(back, bank, d.size) == 0 ? 0 : -1;
     }
 }
 
@@ -413,7 +544,17 @@ static void pil_reset(void *be, uint8_t mcusr, double t_s)
     avr_t *avr = pil->avr;
     double k, at;
     int ch;
+    if (pil->boot_addr && (mcusr & 0x08U) && (avr->data[REG_WDTCSR] & 0x40U) &&
+        avr->interrupts.vector[REC_WDT_VECTOR]) {
+        /* with a bootloader, a watchdog reset runs as on the chip: the timeout interrupt (the
+           firmware leaves its marker), then simavr's watchdog reset (WDRF, the watchdog left
+           on at 16 ms), then the bootloader */
+        avr_raise_interrupt(avr, avr->interrupts.vector[REC_WDT_VECTOR]);
+        return;
+    }
+    ee_tear(pil);
     avr_reset(avr);
+    avr->run_cycle_limit = PIL_RUN_CYCLES;
     avr->data[REG_MCUSR] = mcusr;
     pil->servo_high = 0;
     pil->xoff = 0;
@@ -473,3 +614,76 @@ const cs_fw_ops cs_fw_pil_ops = {
     pil_first_cause, pil_events, pil_seconds, pil_set_params, pil_reset, pil_ev_total,
     pil_set_arm,
 };
+
+/* --- PIL-only helpers (fwlink.h, end) --- */
+static cs_fw_pil *pil_of(const cs_fw *fw)
+{
+    return fw && fw->kind == CS_FW_PIL ? (cs_fw_pil *)fw->be : NULL;
+}
+
+int cs_fw_pil_read_ram(const cs_fw *fw, const char *symbol, void *dst, size_t n)
+{
+    cs_fw_pil *pil = pil_of(fw);
+    uint32_t addr;
+    if (!pil || !find_symbol(&pil->elf, symbol, &addr))
+        return -1;
+    addr &= 0xFFFFU;
+    if (addr + n > (uint32_t)pil->avr->ramend + 1U)
+        return -1;
+    memcpy(dst, pil->avr->data + addr, n);
+    return 0;
+}
+
+int cs_fw_pil_stats(const cs_fw *fw, cs_fw_pil_stat *out)
+{
+    cs_fw_pil *pil = pil_of(fw);
+    const uint8_t *d;
+    uint32_t a, end;
+    if (!pil || !pil->stats_addr || !pil->heap_start)
+        return -1;
+    d = pil->avr->data + pil->stats_addr;
+    out->loop_busy_max_us = (d[0] | d[1] << 8) * 0.5;
+    out->loop_period_max_us = d[2] | d[3] << 8;
+    out->service_max_us = (d[4] | d[5] << 8) * 0.5;
+    out->loops = (unsigned)(d[6] | d[7] << 8);
+    end = (uint32_t)pil->avr->ramend + 1U;
+    /* canary (4 bytes), then the stack painted with 0xA5 up to the first byte it reached */
+    out->canary_ok = memcmp(pil->avr->data + pil->heap_start, "REC!", 4) == 0;
+    for (a = pil->heap_start + 4U; a < end && pil->avr->data[a] == 0xA5U; a++)
+        ;
+    out->stack_peak_bytes = end - a;
+    out->stack_free_bytes = a - (pil->heap_start + 4U);
+    return 0;
+}
+
+size_t cs_fw_pil_uart_tx(cs_fw *fw, char *buf, size_t max)
+{
+    cs_fw_pil *pil = pil_of(fw);
+    size_t n;
+    if (!pil)
+        return 0;
+    n = pil->tx_len < max ? pil->tx_len : max;
+    memcpy(buf, pil->tx, n);
+    memmove(pil->tx, pil->tx + n, pil->tx_len - n);
+    pil->tx_len -= n;
+    return n;
+}
+
+int cs_fw_pil_write_ram(cs_fw *fw, const char *symbol, size_t offset, const void *src, size_t n)
+{
+    cs_fw_pil *pil = pil_of(fw);
+    uint32_t addr;
+    if (!pil || !find_symbol(&pil->elf, symbol, &addr))
+        return -1;
+    addr = (addr & 0xFFFFU) + (uint32_t)offset;
+    if (addr + n > (uint32_t)pil->avr->ramend + 1U)
+        return -1;
+    memcpy(pil->avr->data + addr, src, n);
+    return 0;
+}
+
+uint32_t cs_fw_pil_bootloader(const cs_fw *fw)
+{
+    cs_fw_pil *pil = pil_of(fw);
+    return pil ? pil->boot_addr : 0;
+}
