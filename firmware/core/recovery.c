@@ -619,6 +619,9 @@ static void arm(rec_state *st, uint32_t now, uint8_t cause)
     st->fence_off = 0;
     st->refused = 0;
     reset_flight_timers(st);
+    /* flight is judged afresh from arming on (a car ride before it is not a take-off);
+     * GPS take-off arms on evidence that sets it again in the same loop */
+    st->flying = 0;
 }
 
 static void disarm(rec_state *st, uint32_t now, uint8_t cause)
@@ -816,8 +819,11 @@ static void check_takeoff_gps(const rec_params *p, rec_state *st, uint32_t now, 
     }
     hi = p->arm_speed_cms && st->gps.speed_cms >= p->arm_speed_cms && st->launch &&
          h >= (int32_t)p->arm_alt_cm;
-    if (persist_step(&st->p_arm_gps, hi, !hi, now, p->arm_gps_ms) && prearm_ok(st, now))
+    if (persist_step(&st->p_arm_gps, hi, !hi, now, p->arm_gps_ms) && prearm_ok(st, now)) {
         arm(st, now, REC_CAUSE_TAKEOFF_CLIMB);
+        st->flying = 1; /* the take-off is the evidence */
+        st->fly_since_ms = now;
+    }
 }
 
 /* is_flying from the board's own sensors, latched. Set by a fresh fix with ground speed >=
