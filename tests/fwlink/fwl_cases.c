@@ -10,10 +10,14 @@
  *    failure (never arms) with the 5 V defaults;
  *  - late first GPS fix (sensors.gps_first_fix_s): after home_late_ms the fence is off and
  *    says so; within it home is the first fix after arming and the geofence works;
- *  - after landing: disarmed, the operator switch does nothing;
+ *  - after landing: disarmed (the autopilot disarms 2 s after the landing), the operator
+ *    switch does nothing;
  *  - recovery battery low (sensors.rec_battery_monitor, rec_battery_v): never arms;
- *  - failed accelerometer (sensors.acc_fault): self-test fails, never arms.
- * Truth is synthetic (level flight at 12 m/s, 50 m, powered in the air at t = 0); the fixture
+ *  - failed accelerometer (sensors.acc_fault): self-test fails, never arms;
+ *  - issue 23 on the ground: a car ride (never armed), a hill landing then unplug, turn-over,
+ *    carry and switch, the motor idling with the autopilot still armed: nothing fires.
+ * Truth is synthetic (level flight at 12 m/s, 50 m, powered in the air at t = 0, the
+ * autopilot's armed output on D4 from t = 0 as the simulator's autopilot drives it); the fixture
  * (truth, runs, the checks of both outcomes) is fwl_case.c. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -28,7 +32,8 @@
 
 #include "fwl_case.h"
 
-/* Armed at ~4.2 s (takeoff_speed); free fall at 8.0 s; reset 0.3 s into it. Without the reset
+/* Armed at ~1.2 s (arm_input: the autopilot's armed output from t = 0); free fall at 8.0 s;
+ * reset 0.3 s into it. Without the reset
  * the relay comes at 8.0 + 0.553 s (8.562 s); the .noinit block carries the free-fall
  * persistence across the reset, so it comes at most one loop later (8.55-8.60 s). */
 static void test_reset_mid_fall(void **u)
@@ -129,9 +134,10 @@ static void test_failed_accelerometer(void **u)
     }
 }
 
-/* Fly-away east at 15 m/s. First fix at 15 s (> home_late_ms = 10 s): armed by GPS speed at
- * ~18 s, fence_off logged, no geofence although 600 m out at 40 s. First fix at 5 s: home =
- * the first fix after arming (home_late); 300 m from it + 2 s persistence: geofence. */
+/* Fly-away east at 15 m/s. Armed by the input at ~1.2 s (before issue 23: by GPS speed once
+ * a fix came). First fix at 15 s (> home_late_ms = 10 s): fence_off logged, no geofence
+ * although 600 m out at 40 s. First fix at 5 s: home = the first fix after arming
+ * (home_late, x = 75 m); 300 m from it at 25 s + 2 s persistence: geofence. */
 static void test_late_first_fix(void **u)
 {
     fwl_case c;
@@ -145,8 +151,9 @@ static void test_late_first_fix(void **u)
     c.m.sensors_gps_first_fix_s = 5.0;
     case_both(&c, "first fix at 5 s", 40.0, "geofence");
     case_cause(&c, "home_late", 1);
-    /* home at ~8.2 s (x ~ 123 m): 300 m further at ~28.2 s, + 2 s */
-    case_relay_within(&c, 29.0, 32.0);
+    /* home at ~5.1 s (x ~ 77 m): 300 m further at ~25.1 s, + 2 s (before issue 23 the board
+     * armed at ~8.2 s: 29-32 s) */
+    case_relay_within(&c, 27.0, 28.0);
 }
 
 /* Flight, descent at 5 m/s from 15 s, on the ground from ~24.9 s; landed 10-25 s after
