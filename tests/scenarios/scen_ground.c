@@ -6,8 +6,9 @@
  * - after a landing (hand launch, 20 m, motor cut and glide in) the landing detector has
  *   disarmed the board and the operator's switch at 2000 us 20 s after touchdown fires
  *   nothing (pass);
- * - the same switch 3 s after touchdown, the board still armed, fires: the row FAILs as a
- *   false deployment by operator (the rows can fail; exit 1);
+ * - the same switch 3 s after touchdown, the autopilot still armed (guidance.disarm_delay_s
+ *   60) and the board's landing window still running, fires: the row FAILs as a false
+ *   deployment by operator (the rows can fail; exit 1);
  * - issue 23, the arming input driven by the simulator's autopilot: a car drive (never armed,
  *   1 Hz GPS, one +60 m fix while parked), the bench without GPS (a 1.25 g move, the switch
  *   20 s later), thrown at power-on and unplugged 4 s after landing: no relay, no servo;
