@@ -71,6 +71,30 @@ else()
     COMMENT "avr-objcopy: firmware/recovery.hex"
     VERBATIM)
   add_custom_target(recovery_avr ALL DEPENDS ${REC_AVR_ELF} ${CMAKE_BINARY_DIR}/firmware/recovery.hex)
+
+  # Optiboot 4.4 for the PIL bootloader tests, built from Debian's arduino-core-avr source:
+  # Debian's prebuilt optiboot_atmega328.hex is 532 bytes (its appStart lies past the end of
+  # flash, its version word overwrites an instruction; avrdude refuses it, in simavr the
+  # application never starts). The Makefile's flags plus -mrelax -fno-tree-scev-cprop
+  # -fno-move-loop-invariants give 500 bytes at 0x7E00 (high fuse 0xDE, 512-byte section).
+  set(REC_OPTIBOOT_SRC /usr/share/arduino/hardware/arduino/avr/bootloaders/optiboot)
+  if(EXISTS ${REC_OPTIBOOT_SRC}/optiboot.c)
+    set(_ob ${CMAKE_BINARY_DIR}/firmware/optiboot_atmega328)
+    add_custom_command(
+      OUTPUT ${_ob}.hex
+      COMMAND ${AVR_GCC} -Os -fno-inline-small-functions -fno-split-wide-types -mshort-calls
+        -mrelax -fno-tree-scev-cprop -fno-move-loop-invariants -mmcu=atmega328p
+        -DF_CPU=16000000L -DLED_START_FLASHES=3 -DBAUD_RATE=115200
+        -Wl,--section-start=.text=0x7e00 -Wl,--section-start=.version=0x7ffe -Wl,--relax
+        -Wl,--gc-sections -nostartfiles -nostdlib -o ${_ob}.elf ${REC_OPTIBOOT_SRC}/optiboot.c
+      COMMAND ${AVR_OBJCOPY} -j .text -j .data -j .version --set-section-flags .version=alloc,load
+        -O ihex ${_ob}.elf ${_ob}.hex
+      COMMAND ${AVR_SIZE} ${_ob}.elf
+      DEPENDS ${REC_OPTIBOOT_SRC}/optiboot.c
+      COMMENT "avr-gcc: firmware/optiboot_atmega328.hex (Optiboot 4.4 from Debian's source)"
+      VERBATIM)
+    add_custom_target(optiboot_avr ALL DEPENDS ${_ob}.hex)
+  endif()
 endif()
 
 # --- Arduino sketch: its copy of the core (firmware/arduino/recovery/src/core) -----------

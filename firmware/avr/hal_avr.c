@@ -150,6 +150,7 @@ ISR(WDT_vect, ISR_NAKED)
     wdt_mark = WDT_MARK;
     WDTCSR = (1 << WDCE) | (1 << WDE);
     WDTCSR = (1 << WDE); /* reset only, 16 ms */
+    wdt_reset();         /* restart the count at the new period (simavr 1.6 needs it too) */
     for (;;) {
     }
 }

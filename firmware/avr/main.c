@@ -133,6 +133,9 @@ int main(void)
     for (;;) {
         /* at every wake-up: GPS bytes, the console's answer, the EEPROM save */
         c = rec_hal_uart_getc();
+        /* a command (its parameter checks take up to ~3 ms) runs only in the first half of
+           the period after a loop, never just before the next one */
+        console.hold = (int32_t)(next - rec_hal_millis()) < (int32_t)(REC_LOOP_MS / 2);
         if (c >= 0 || rec_console_busy(&console) || ee.saving) {
             uint16_t d;
             t0 = rec_hal_ticks();

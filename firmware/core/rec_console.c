@@ -112,19 +112,33 @@ static void nl(void)
     put("\r\n");
 }
 
-static void show_param(const rec_params *p, uint8_t i)
+/* "name = value unit [lo..hi]" of parameter i, its name and unit strings given. */
+static void show_param_at(const rec_params *p, uint8_t i, const char *name, const char *unit)
 {
-    put_rom(rec_rom_str(k_names, i));
+    put_rom(name);
     put(" = ");
     put_num(rec_param_get(p, i));
     put(" ");
-    put_rom(rec_rom_str(k_units, i));
+    put_rom(unit);
     put(" [");
     put_num(rec_param_lo(i));
     put("..");
     put_num(rec_param_hi(i));
     put("]");
     nl();
+}
+
+static void show_param(const rec_params *p, uint8_t i)
+{
+    show_param_at(p, i, rec_rom_str(k_names, i), rec_rom_str(k_units, i));
+}
+
+/* The next string of a NUL-separated REC_ROM table. */
+static const char *rom_next(const char *r)
+{
+    while (rec_rom_byte(r))
+        r++;
+    return r + 1;
 }
 
 /* --- parsing --- */
@@ -343,7 +357,8 @@ static uint8_t run(rec_console *c, rec_params *p, rec_state *st, char *line,
     } else if (streq(line, "help")) {
         say(c, "list get set save defaults log status cal disarm");
     } else if (streq(line, "list")) {
-        answer(c, J_LIST, 0, 0, 0);
+        answer(c, J_LIST, k_names, 0, 0);
+        c->unit = k_units;
     } else if (streq(line, "get")) {
         int16_t k = rec_param_index(args);
         if (k < 0)
@@ -395,9 +410,9 @@ static uint8_t job_line(rec_console *c, const rec_params *p, const rec_state *st
             return 0;
         }
         return 1;
-    case J_LIST:
+    case J_LIST: /* the name and unit pointers follow k (no table walk per line) */
         if (k >= REC_PI_COUNT) return 0;
-        show_param(p, k);
+        show_param_at(p, k, c->msg, c->unit);
         return 1;
     case J_LOG:
         if (k > rec_event_count(st)) return 0;
@@ -458,6 +473,10 @@ static uint8_t step(rec_console *c, const rec_params *p, const rec_state *st,
         } else {
             c->sent = 0;
             c->k++;
+            if (c->job == J_LIST) {
+                c->msg = rom_next(c->msg);
+                c->unit = rom_next(c->unit);
+            }
         }
     }
     return 1;
@@ -467,6 +486,7 @@ static uint8_t step(rec_console *c, const rec_params *p, const rec_state *st,
 static uint8_t __attribute__((noinline)) poll_work(rec_console *c, rec_params *p, rec_state *st,
                                                    const rec_console_io *io)
 {
+    if (c->hold) return 0;
     if (c->job) {
         (void)step(c, p, st, io);
         if (c->job) return 0;
@@ -500,6 +520,7 @@ void rec_console_init(rec_console *c)
     c->len = 0;
     c->skip = 0;
     c->pend = 0;
+    c->hold = 0;
     c->job = J_NONE;
     c->room = 0;
     c->ee_busy = 0;

@@ -33,8 +33,11 @@ typedef struct {
     uint8_t k;    /* its next output line */
     uint8_t sent; /* characters of that line already sent */
     uint8_t pi, pn; /* parameter lines of the answer: first index, count */
-    const char *msg; /* REC_ROM head line of the answer */
+    const char *msg; /* REC_ROM head line of the answer (list: the name of line k) */
+    const char *unit; /* list: the unit of line k */
     rec_console_query room, ee_busy; /* rec_console_async; NULL after rec_console_init */
+    uint8_t hold; /* set by the caller: no command run, no output line produced now (a
+                     command's checks take ~2 ms: right after a loop, not just before one) */
 } rec_console;
 
 /* Resets the line buffer and drops an answer in progress. Without rec_console_async every

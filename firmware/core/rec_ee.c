@@ -69,15 +69,15 @@ void rec_ee_begin(rec_ee *e, const rec_params *p)
     e->i = 0;
 }
 
-/* Byte k (address order) of the record being saved. */
+/* Byte k (address order) of the record being saved: the header as rec_params_to_ee writes
+ * it (constants: no checksum walk per byte), the parameters, the sum taken at the start. */
 static uint8_t rec_byte(const rec_ee *e, const rec_params *p, uint16_t k, uint8_t seq)
 {
     rec_ee_header h;
-    uint16_t sum;
-    if (k < sizeof h) {
-        rec_params_to_ee(p, &h, &sum);
-        return ((const uint8_t *)&h)[k];
-    }
+    h.magic = REC_EE_MAGIC;
+    h.version = REC_EE_VERSION;
+    h.size = (uint8_t)sizeof *p;
+    if (k < sizeof h) return ((const uint8_t *)&h)[k];
     k = (uint16_t)(k - sizeof h);
     if (k < sizeof *p) return ((const uint8_t *)p)[k];
     k = (uint16_t)(k - sizeof *p);

@@ -10,8 +10,8 @@
 #define CS_FW_RC_FRAME_S 0.020  /* RC receiver frame (50 Hz) */
 #define CS_FW_RC_PHASE_S 0.0005 /* first RC frame starts 0.5 ms after power-on (SIL and PIL) */
 #define CS_FW_SERVO_FRAME_S 0.020  /* Timer1 servo frame (50 Hz) */
-#define CS_FW_CLOCK_START_S 0.00135 /* the AVR's ms clock starts 1.35 ms after power-on (rec_hal_init after the EEPROM check and reset-state restore; measured in PIL) */
-#define CS_FW_SERVO_PHASE_S 0.00135 /* Timer1 starts 1.35 ms after power-on (measured in PIL: EEPROM image check and reset-state restore run first) */
+#define CS_FW_CLOCK_START_S 0.00287 /* the AVR's ms clock starts 2.87 ms after power-on (rec_hal_init after the EEPROM banks, the set's checks and the reset-state restore; measured in PIL with a configured EEPROM; was 1.35 ms before the issue-23 core) */
+#define CS_FW_SERVO_PHASE_S 0.00287 /* Timer1 starts 2.87 ms after power-on (measured in PIL: EEPROM banks, checks and reset-state restore run first) */
 #define CS_FW_RC_TIMEOUT_S 0.100   /* REC_HAL_RC_TIMEOUT_MS */
 
 typedef struct {

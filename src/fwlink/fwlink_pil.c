@@ -44,6 +44,7 @@ struct cs_fw_pil {
     double rc_fall_us;   /* width of the pulse in progress */
     avr_cycle_count_t target;
     int ee_hold;          /* an EEPROM byte write is in progress (EEPE held, 3.4 ms) */
+    int wdt_pending;      /* a cs_fw_reset waits for the watchdog to reset the chip */
     uint16_t ee_addr;     /* its address (torn by a reset or power loss) */
     uint32_t boot_addr;   /* bootloader start (BOOTRST), 0 = none */
     uint32_t heap_start;  /* data address of __heap_start (canary, then the painted stack) */
@@ -55,7 +56,8 @@ struct cs_fw_pil {
 /* simavr runs up to this many cycles per avr_run call when no timer or interrupt is due
  * (its run_cycle_limit; 1 by default, restored by every reset): same instructions, same
  * cycle counts, fewer host calls. */
-#define PIL_RUN_CYCLES 1000000U
+static avr_cycle_count_t pil_run_cycles = 1000000U;
+#define PIL_RUN_CYCLES pil_run_cycles
 
 static avr_cycle_count_t s_to_cycles(const cs_fw_pil *pil, double t_s)
 {
@@ -254,7 +256,7 @@ static void pil_set_adc(void *be, int ch, double mv)
     avr_raise_irq(pil->adc_irq[ch], mv_sim);
 }
 
-/* --- lockstep --- */
+
 static avr_cycle_count_t stop_timer(avr_t *avr, avr_cycle_count_t when, void *param)
 {
     (void)avr;
@@ -263,6 +265,58 @@ static avr_cycle_count_t stop_timer(avr_t *avr, avr_cycle_count_t when, void *pa
     return 0;
 }
 
+/* After a reset (ours or simavr's own watchdog reset, which also drops every cycle timer):
+ * the board around the chip goes on: RC frames on their schedule, the ADC and D4 pins, the
+ * UART line. */
+static void board_after_reset(cs_fw_pil *pil, double t_s)
+{
+    avr_t *avr = pil->avr;
+    double k, at;
+    int ch;
+    pil->servo_high = 0;
+    pil->xoff = 0;
+    pil->uart_pending = 0;
+    avr_raise_irq(pil->rc_pin, 0); /* a pulse in progress is not captured */
+    pil_set_arm(pil, pil->fw->arm_in);
+    for (ch = 0; ch < CS_FW_ADC_CH; ch++)
+        pil_set_adc(pil, ch, pil->fw->adc_mv[ch]);
+    k = ceil((t_s - RC_PHASE_S) / RC_FRAME_S - 1e-9);
+    at = RC_PHASE_S + (k > 0 ? k : 0) * RC_FRAME_S;
+    {
+        avr_cycle_count_t c = s_to_cycles(pil, at);
+        avr_cycle_timer_register(avr, c > avr->cycle ? c - avr->cycle : 1, rc_frame, pil);
+    }
+    pil_uart_kick(pil);
+}
+
+/* simavr reset the chip by itself (watchdog): the board goes on, the firmware clock's new
+ * start is recorded for the event times (for a cs_fw_reset that went through the watchdog
+ * interrupt, or as a reset of its own). */
+static void internal_reset(cs_fw_pil *pil)
+{
+    avr_t *avr = pil->avr;
+    cs_fw *fw = pil->fw;
+    double now = (double)avr->cycle / (double)avr->frequency;
+    avr->run_cycle_limit = PIL_RUN_CYCLES;
+    ee_tear(pil);
+    board_after_reset(pil, now);
+    if (pil->wdt_pending) {
+        if (fw->n_resets > 0 && fw->n_resets <= CS_FW_MAX_RESETS)
+            fw->reset_clock_s[fw->n_resets - 1] = now + CS_FW_CLOCK_START_S;
+        pil->wdt_pending = 0;
+    } else {
+        if (fw->n_resets < CS_FW_MAX_RESETS) {
+            const uint8_t *p = avr->data + pil->state_addr + cs_fw_avr_rec_layout()->ev_total;
+            fw->reset_ev_total[fw->n_resets] = (unsigned)p[0] | (unsigned)p[1] << 8;
+            fw->reset_clock_s[fw->n_resets] = now + CS_FW_CLOCK_START_S;
+        }
+        fw->n_resets++;
+    }
+    if (pil->target > avr->cycle)
+        avr_cycle_timer_register(avr, pil->target - avr->cycle, stop_timer, pil);
+}
+
+/* --- lockstep --- */
 static int pil_advance(void *be, double t_s)
 {
     cs_fw_pil *pil = be;
@@ -276,7 +330,7 @@ static int pil_advance(void *be, double t_s)
     while (avr->cycle < pil->target) {
         int s = avr_run(avr);
         if (avr->run_cycle_limit != PIL_RUN_CYCLES) /* a watchdog reset inside simavr */
-            avr->run_cycle_limit = PIL_RUN_CYCLES;
+            internal_reset(pil);
         if (s == cpu_Done || s == cpu_Crashed) {
             avr_cycle_timer_cancel(avr, stop_timer, pil);
             return -1;
@@ -445,6 +499,8 @@ static void *pil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz
     pil->avr->log = LOG_ERROR;
     avr_load_firmware(pil->avr, &pil->elf);
     pil->avr->sleep = no_sleep;
+    if (getenv("CHUTESIM_PIL_RUN_CYCLES"))
+        pil_run_cycles = (avr_cycle_count_t)atol(getenv("CHUTESIM_PIL_RUN_CYCLES"));
     pil->avr->run_cycle_limit = PIL_RUN_CYCLES;
     if (find_symbol(&pil->elf, "__heap_start", &addr))
         pil->heap_start = addr & 0xFFFFU;
@@ -542,34 +598,23 @@ static void pil_reset(void *be, uint8_t mcusr, double t_s)
 {
     cs_fw_pil *pil = be;
     avr_t *avr = pil->avr;
-    double k, at;
-    int ch;
-    if (pil->boot_addr && (mcusr & 0x08U) && (avr->data[REG_WDTCSR] & 0x40U) &&
-        avr->interrupts.vector[REC_WDT_VECTOR]) {
+    if (pil->boot_addr && (mcusr & 0x08U) && (avr->data[REG_WDTCSR] & 0x40U)) {
         /* with a bootloader, a watchdog reset runs as on the chip: the timeout interrupt (the
            firmware leaves its marker), then simavr's watchdog reset (WDRF, the watchdog left
            on at 16 ms), then the bootloader */
-        avr_raise_interrupt(avr, avr->interrupts.vector[REC_WDT_VECTOR]);
-        return;
+        int i;
+        for (i = 0; i < avr->interrupts.vector_count; i++)
+            if (avr->interrupts.vector[i] && avr->interrupts.vector[i]->vector == REC_WDT_VECTOR) {
+                avr_raise_interrupt(avr, avr->interrupts.vector[i]);
+                pil->wdt_pending = 1; /* the firmware clock restarts at simavr's reset */
+                return;
+            }
     }
     ee_tear(pil);
     avr_reset(avr);
     avr->run_cycle_limit = PIL_RUN_CYCLES;
     avr->data[REG_MCUSR] = mcusr;
-    pil->servo_high = 0;
-    pil->xoff = 0;
-    pil->uart_pending = 0;
-    avr_raise_irq(pil->rc_pin, 0); /* a pulse in progress is not captured */
-    pil_set_arm(pil, pil->fw->arm_in);
-    for (ch = 0; ch < CS_FW_ADC_CH; ch++)
-        pil_set_adc(pil, ch, pil->fw->adc_mv[ch]);
-    k = ceil((t_s - RC_PHASE_S) / RC_FRAME_S - 1e-9);
-    at = RC_PHASE_S + (k > 0 ? k : 0) * RC_FRAME_S;
-    {
-        avr_cycle_count_t c = s_to_cycles(pil, at);
-        avr_cycle_timer_register(avr, c > avr->cycle ? c - avr->cycle : 1, rc_frame, pil);
-    }
-    pil_uart_kick(pil);
+    board_after_reset(pil, t_s);
 }
 
 /* D4 arming input: 0 V when active, the pull-up's 5 V when open (simavr models no pull-up:
@@ -577,6 +622,9 @@ static void pil_reset(void *be, uint8_t mcusr, double t_s)
 static void pil_set_arm(void *be, int active)
 {
     cs_fw_pil *pil = be;
+    /* the opposite level first: simavr filters a raise of the level it holds, and a reset
+       clears PIND under it */
+    avr_raise_irq(pil->arm_pin, active ? 1 : 0);
     avr_raise_irq(pil->arm_pin, active ? 0 : 1);
 }
 

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <math.h>
 
 #include <cmocka.h>
 
@@ -122,6 +123,10 @@ static void test_sensor_freefall_sil_vs_pil(void **state)
     fw[1] = cs_fw_create(CS_FW_PIL, NULL, err, sizeof err);
     assert_non_null(fw[0]);
     assert_non_null(fw[1]);
+    for (i = 0; i < 2; i++) { /* a configured board, armed by the autopilot before the launch */
+        assert_int_equal(cs_fw_set_param(fw[i], "boot_ms", 1000, err, sizeof err), 0);
+        cs_fw_set_arm_input(fw[i], 1);
+    }
     for (k = 0; k <= 8000; k++) {
         cs_sensor_truth tr;
         cs_sensor_pins pins;
@@ -146,6 +151,7 @@ static void test_sensor_freefall_sil_vs_pil(void **state)
             for (ch = 0; ch < 4; ch++)
                 cs_fw_set_adc_mv(fw[i], ch, pins.adc_mv[ch]);
             cs_fw_set_rc_pulse_us(fw[i], pins.rc_pulse_us);
+            cs_fw_set_arm_input(fw[i], 1);
             cs_fw_uart_rx(fw[i], b, n);
             assert_int_equal(cs_fw_advance_to(fw[i], t), 0);
             cs_fw_read_outputs(fw[i], &relay, &servo, &led);
@@ -206,6 +212,458 @@ static void test_avr_layout(void **state)
     assert_int_equal(size, cs_fw_avr_rec_layout()->state_size);
 }
 
+
+/* --- issue 23: console, EEPROM, memory guards, loop time, bootloaders (PIL only) --- */
+
+/* A board on the bench or in the air: 12 V pack, the accelerometer at rest (or as set), a
+ * 5 Hz GPS at home (speed as set), RC off, the arming input as set; 1 ms lockstep. The
+ * console's answers are collected from UART0 TX. */
+typedef struct {
+    cs_fw *fw;
+    cs_nmea_writer w;
+    double t, next_fix, ax, az, speed, rc;
+    int arm, gps;
+    char tx[16384];
+    size_t txn;
+} brd;
+
+static cs_fw *pil_new(const char *boot_hex)
+{
+    char err[400], e2[160];
+    cs_fw *fw;
+    if (boot_hex)
+        setenv("CHUTESIM_FW_BOOTLOADER", boot_hex, 1);
+    fw = cs_fw_create(CS_FW_PIL, NULL, err, sizeof err);
+    unsetenv("CHUTESIM_FW_BOOTLOADER");
+    if (!fw)
+        printf("PIL: %s\n", err);
+    assert_non_null(fw);
+    assert_int_equal(cs_fw_set_param(fw, "boot_ms", 1000, e2, sizeof e2), 0); /* configured */
+    return fw;
+}
+
+static void brd_init(brd *b, cs_fw *fw)
+{
+    memset(b, 0, sizeof *b);
+    b->fw = fw;
+    b->az = 1.0;
+    b->rc = 1000.0;
+    b->gps = 1;
+    cs_nmea_writer_init(&b->w, 9600);
+}
+
+static void brd_run(brd *b, double until)
+{
+    while (b->t < until - 1e-9) {
+        uint8_t by[256];
+        size_t n;
+        b->t += 0.001;
+        cs_fw_set_adc_mv(b->fw, 0, 12000.0 / 4.0);
+        cs_fw_set_adc_mv(b->fw, 1, 2500.0 + b->ax * FWL_MV_PER_G);
+        cs_fw_set_adc_mv(b->fw, 2, 2500.0);
+        cs_fw_set_adc_mv(b->fw, 3, 2500.0 + b->az * FWL_MV_PER_G);
+        cs_fw_set_rc_pulse_us(b->fw, b->rc);
+        cs_fw_set_arm_input(b->fw, b->arm);
+        if (b->gps && b->t >= b->next_fix - 1e-9) {
+            char s[CS_NMEA_MAX_SENTENCE];
+            cs_nmea_fix f;
+            memset(&f, 0, sizeof f);
+            f.utc_s = 43200.0 + b->t;
+            f.quality = 1;
+            f.speed_mps = b->speed;
+            f.sats = 9;
+            f.hdop = 0.9;
+            f.lat_deg = 47.3977;
+            f.lon_deg = 8.5456;
+            f.alt_msl_m = 410.0;
+            f.day = 1;
+            f.month = 6;
+            f.year = 2024;
+            n = cs_nmea_gga(s, sizeof s, &f);
+            cs_nmea_writer_put(&b->w, b->t, s, n);
+            n = cs_nmea_rmc(s, sizeof s, &f);
+            cs_nmea_writer_put(&b->w, b->t, s, n);
+            b->next_fix += 0.2;
+        }
+        n = cs_nmea_writer_pull(&b->w, b->t, by, sizeof by);
+        cs_fw_uart_rx(b->fw, by, n);
+        assert_int_equal(cs_fw_advance_to(b->fw, b->t), 0);
+        b->txn += cs_fw_pil_uart_tx(b->fw, b->tx + b->txn, sizeof b->tx - 1 - b->txn);
+        b->tx[b->txn] = 0;
+    }
+}
+
+/* A console line, queued on the GPS UART behind the NMEA bytes (as a terminal on the same
+ * line would be). */
+static void brd_say(brd *b, const char *line)
+{
+    size_t i, n = strlen(line);
+    for (i = 0; i < n; i++)
+        cs_nmea_writer_put(&b->w, b->t, line + i, 1);
+}
+
+/* Runs until text appears in the TX output (or until `limit`); returns the time, -1. */
+static double brd_wait_tx(brd *b, const char *text, double limit)
+{
+    while (b->t < limit) {
+        if (strstr(b->tx, text))
+            return b->t;
+        brd_run(b, b->t + 0.001);
+    }
+    return strstr(b->tx, text) ? b->t : -1.0;
+}
+
+/* Events with this cause name logged since event index `from`. */
+static int n_events(const cs_fw *fw, const char *cause, int from)
+{
+    cs_fw_event ev[16];
+    int m = cs_fw_events(fw, ev, 16), i, k = 0;
+    for (i = from < 0 ? 0 : from; i < m && i < 16; i++)
+        if (strcmp(ev[i].cause_name, cause) == 0)
+            k++;
+    return k;
+}
+
+static unsigned ram_u16(const cs_fw *fw, const char *sym, size_t off)
+{
+    uint8_t b[64];
+    assert_int_equal(cs_fw_pil_read_ram(fw, sym, b, off + 2), 0);
+    return (unsigned)(b[off] | b[off + 1] << 8);
+}
+
+static uint8_t ram_u8(const cs_fw *fw, const char *sym, size_t off)
+{
+    uint8_t b[64];
+    assert_int_equal(cs_fw_pil_read_ram(fw, sym, b, off + 1), 0);
+    return b[off];
+}
+
+static void print_stats(const char *what, const cs_fw *fw, cs_fw_pil_stat *st)
+{
+    assert_int_equal(cs_fw_pil_stats(fw, st), 0);
+    printf("%s: loop body max %.0f us, loop start-to-start max %.0f us, service between loops "
+           "max %.0f us, %u loops, stack peak %u bytes (%u painted bytes never reached), canary %s\n",
+           what, st->loop_busy_max_us, st->loop_period_max_us, st->service_max_us, st->loops,
+           st->stack_peak_bytes, st->stack_free_bytes, st->canary_ok ? "intact" : "BROKEN");
+}
+
+/* `save` with the EEPROM's real write time (3.4 ms a byte, modelled in fwlink_pil.c): the
+ * answer comes after the whole bank is written, the loop never waits (start-to-start <= 21
+ * ms, service between loops < 1 ms, no watchdog reset); `list` (2.3 s of text at 9600 baud)
+ * and `status` the same; the saved set is loaded after a reset. Then a reset in the middle
+ * of the next save: the previous set is loaded, and a save after it completes. */
+static void test_console_save_nonblocking(void **u)
+{
+    brd b;
+    cs_fw_pil_stat st;
+    double t0, t1;
+    int ev0;
+    (void)u;
+    brd_init(&b, pil_new(NULL));
+    brd_run(&b, 2.0);
+    brd_say(&b, "set boot_ms 1500\r\n");
+    assert_true(brd_wait_tx(&b, "ok boot_ms = 1500", 3.0) > 0);
+    t0 = b.t;
+    brd_say(&b, "save\r\n");
+    t1 = brd_wait_tx(&b, "ok saved", 5.0);
+    printf("save: 'ok saved' %.3f s after the command\n", t1 - t0);
+    assert_true(t1 > 0);
+    assert_true(t1 - t0 >= 0.3 && t1 - t0 < 1.5); /* ~125 bytes x 3.4 ms, not instant */
+    assert_int_equal(n_events(b.fw, "reset_watchdog", 0), 0);
+    b.txn = 0;
+    brd_say(&b, "list\r\nstatus\r\n");
+    t0 = b.t;
+    t1 = brd_wait_tx(&b, " cm sink ", 12.0);
+    printf("list + status: %zu bytes in %.3f s\n", b.txn, t1 - t0);
+    assert_true(t1 > 0);
+    assert_non_null(strstr(b.tx, "boot_ms = 1500 ms [0..10000]"));
+    assert_non_null(strstr(b.tx, "servo_travel_ms = "));
+    assert_non_null(strstr(b.tx, "state disarmed"));
+    assert_non_null(strstr(b.tx, "gps fix")); /* the GPS kept being parsed meanwhile */
+    print_stats("console + save", b.fw, &st);
+    /* the loop starts on its tick (+1 ms at most: the tick granularity). A command's checks
+       (set: ~2 ms in one piece) run only in the first half of the period after a loop, and
+       so does every output line (each well below 1 ms): they never delay a loop */
+    assert_true(st.loop_period_max_us <= 21000.0);
+    assert_int_equal(n_events(b.fw, "reset_watchdog", 0), 0);
+    /* reset: the saved set */
+    assert_int_equal(cs_fw_reset(b.fw, 0x02), 0);
+    brd_run(&b, b.t + 2.0);
+    assert_int_equal(ram_u16(b.fw, "params", 0), 1500);
+    ev0 = cs_fw_events(b.fw, NULL, 0);
+    assert_int_equal(n_events(b.fw, "ee_defaults", 0), 0);
+    /* a reset 60 byte writes into the next save: the previous set */
+    b.txn = 0;
+    brd_say(&b, "set boot_ms 2500\r\nsave\r\n");
+    while (!(ram_u8(b.fw, "ee", 2) && ram_u8(b.fw, "ee", 3) >= 60) && b.t < 30.0)
+        brd_run(&b, b.t + 0.001);
+    printf("reset at byte %u of the save (t = %.3f s)\n", ram_u8(b.fw, "ee", 3), b.t);
+    if (!ram_u8(b.fw, "ee", 2))
+        printf("console:\n%s\n", b.tx);
+    assert_true(ram_u8(b.fw, "ee", 2));
+    assert_int_equal(cs_fw_reset(b.fw, 0x02), 0);
+    brd_run(&b, b.t + 2.0);
+    assert_int_equal(ram_u16(b.fw, "params", 0), 1500);
+    assert_int_equal(n_events(b.fw, "ee_defaults", 0), 0);
+    b.txn = 0;
+    brd_say(&b, "set boot_ms 2500\r\nsave\r\n");
+    assert_true(brd_wait_tx(&b, "ok saved", b.t + 3.0) > 0);
+    assert_int_equal(cs_fw_reset(b.fw, 0x02), 0);
+    brd_run(&b, b.t + 2.0);
+    assert_int_equal(ram_u16(b.fw, "params", 0), 2500);
+    (void)ev0;
+    cs_fw_destroy(b.fw);
+}
+
+/* While ARMED the console answers status and disarm only; disarm on the ground works. */
+static void test_console_armed(void **u)
+{
+    brd b;
+    (void)u;
+    brd_init(&b, pil_new(NULL));
+    b.arm = 1;
+    brd_run(&b, 2.5);
+    assert_true(n_events(b.fw, "arm_input", 0) == 1);
+    brd_say(&b, "status\r\n");
+    assert_true(brd_wait_tx(&b, " cm sink ", 4.0) > 0);
+    assert_non_null(strstr(b.tx, "state armed"));
+    brd_say(&b, "list\r\n");
+    assert_true(brd_wait_tx(&b, "refused", 5.0) > 0);
+    brd_say(&b, "disarm\r\n");
+    assert_true(brd_wait_tx(&b, "ok disarmed", 6.0) > 0);
+    assert_int_equal(n_events(b.fw, "disarm_cmd", 0), 1);
+    printf("console while armed:\n%s", b.tx);
+    cs_fw_destroy(b.fw);
+}
+
+/* Memory guards: a stray write into the live parameters is found at the next loop
+ * (param_fault) and the set reloaded from EEPROM; a broken stack canary (mem_fault) stops
+ * the watchdog kicks and the watchdog resets the board (reset_watchdog), canary restored. */
+static void test_memory_guards(void **u)
+{
+    brd b;
+    cs_fw_pil_stat st;
+    uint8_t bad[2] = {0x0F, 0x27}; /* boot_ms = 9999 */
+    double t;
+    (void)u;
+    brd_init(&b, pil_new(NULL));
+    brd_run(&b, 2.0);
+    assert_int_equal(cs_fw_pil_write_ram(b.fw, "params", 0, bad, 2), 0);
+    brd_run(&b, 2.05);
+    assert_int_equal(n_events(b.fw, "param_fault", 0), 1);
+    assert_int_equal(ram_u16(b.fw, "params", 0), 1000);
+    assert_int_equal(cs_fw_pil_write_ram(b.fw, "__heap_start", 1, "X", 1), 0);
+    t = b.t;
+    while (n_events(b.fw, "reset_watchdog", 0) == 0 && b.t < t + 1.0)
+        brd_run(&b, b.t + 0.001);
+    printf("canary broken at %.3f s: watchdog reset logged at %.3f s\n", t, b.t);
+    assert_true(b.t < t + 0.6);
+    assert_int_equal(n_events(b.fw, "mem_fault", 0), 1);
+    brd_run(&b, b.t + 0.1);
+    print_stats("after the canary reset", b.fw, &st);
+    assert_true(st.canary_ok);
+    cs_fw_destroy(b.fw);
+}
+
+/* A flight (armed, thrown, operator release) for the loop time and the stack peak. */
+static void test_loop_and_stack(void **u)
+{
+    brd b;
+    cs_fw_pil_stat st;
+    (void)u;
+    brd_init(&b, pil_new(NULL));
+    b.arm = 1;
+    brd_run(&b, 2.0);
+    b.ax = 2.0;
+    b.speed = 10.0;
+    brd_run(&b, 2.3);
+    b.ax = 0.0;
+    brd_run(&b, 4.0);
+    b.rc = 2000.0;
+    brd_run(&b, 6.0);
+    brd_say(&b, "status\r\n");
+    brd_run(&b, 7.0);
+    {
+        int relay;
+        double servo;
+        cs_fw_read_outputs(b.fw, &relay, &servo, NULL);
+        assert_int_equal(relay, 1);
+        assert_true(fabs(servo - 2000.0) <= 1.0);
+    }
+    print_stats("flight", b.fw, &st);
+    assert_true(st.loop_period_max_us <= 21000.0);
+    assert_true(st.loop_busy_max_us < 10000.0);
+    assert_true(st.stack_peak_bytes > 50 && st.stack_peak_bytes < 700);
+    assert_true(st.canary_ok);
+    cs_fw_destroy(b.fw);
+}
+
+/* The bootloader images: Optiboot 4.4 built from Debian's source (build/firmware), the old
+ * Nano bootloader and Debian's prebuilt Optiboot (arduino-core-avr). */
+static const char *k_boot_dir = "/usr/share/arduino/hardware/arduino/avr/bootloaders";
+
+static int optiboot_hex(char *buf, size_t n)
+{
+    const char *elf = getenv("CHUTESIM_FW_ELF");
+    const char *slash;
+    FILE *f;
+    if (!elf || !elf[0])
+        elf = "build/firmware/recovery.elf";
+    slash = strrchr(elf, '/');
+    snprintf(buf, n, "%.*soptiboot_atmega328.hex", slash ? (int)(slash - elf + 1) : 0, elf);
+    f = fopen(buf, "r");
+    if (!f)
+        return 0;
+    fclose(f);
+    return 1;
+}
+
+/* Armed and flying (thrown, GPS 10 m/s), 1.0 s after power-on + t_off. */
+static void fly(brd *b)
+{
+    b->arm = 1;
+    brd_run(b, b->t + 2.0);
+    b->ax = 2.0;
+    b->speed = 10.0;
+    brd_run(b, b->t + 0.3);
+    b->ax = 0.0;
+    brd_run(b, b->t + 1.5);
+    assert_int_equal(n_events(b->fw, "flying", 0), 1);
+}
+
+/* With Optiboot: a watchdog reset 0.3 s into a free fall, one after the release and one
+ * after landing: each time the application runs again with the cause read from RAM
+ * (reset_watchdog, through the watchdog interrupt's marker: Optiboot 4.4 clears MCUSR and
+ * hands nothing over), the fall is caught in time, relay and servo come back, the landed
+ * board stays disarmed. */
+static void test_optiboot_watchdog(void **u)
+{
+    char hex[600];
+    brd b;
+    int relay, n_reset;
+    double servo, fall, t;
+    (void)u;
+    if (!optiboot_hex(hex, sizeof hex)) {
+        printf("no optiboot_atmega328.hex next to the ELF (Debian's optiboot.c missing): skipped\n");
+        skip();
+    }
+    brd_init(&b, pil_new(hex));
+    assert_int_equal(cs_fw_pil_bootloader(b.fw), 0x7E00);
+    fly(&b);
+    /* free fall, watchdog reset 0.3 s into it */
+    fall = b.t;
+    b.az = 0.0;
+    brd_run(&b, fall + 0.3);
+    assert_int_equal(cs_fw_reset(b.fw, 0x08), 0);
+    t = -1.0;
+    while (b.t < fall + 1.5) {
+        brd_run(&b, b.t + 0.001);
+        cs_fw_read_outputs(b.fw, &relay, NULL, NULL);
+        if (relay && t < 0)
+            t = b.t;
+    }
+    printf("optiboot: free fall from %.3f s, watchdog reset at +0.300 s, relay at +%.3f s\n", fall,
+           t - fall);
+    {
+        cs_fw_event ev[16];
+        int m = cs_fw_events(b.fw, ev, 16), j;
+        for (j = 0; j < m && j < 16; j++)
+            printf("  %6u ms (%.3f s) %-9s -> %-9s %s\n", ev[j].time_ms, ev[j].t_s, ev[j].from_name,
+                   ev[j].to_name, ev[j].cause_name);
+    }
+    assert_int_equal(n_events(b.fw, "reset_watchdog", 0), 1);
+    assert_int_equal(n_events(b.fw, "restored", 0), 1);
+    assert_string_equal(cs_fw_trigger(b.fw), "freefall");
+    assert_true(t > 0 && t - fall < 0.65);
+    /* after the release (deployed): relay on, servo open again after the next reset */
+    brd_run(&b, b.t + 1.0);
+    n_reset = n_events(b.fw, "reset_watchdog", 0);
+    assert_int_equal(cs_fw_reset(b.fw, 0x08), 0);
+    brd_run(&b, b.t + 0.1);
+    cs_fw_read_outputs(b.fw, &relay, &servo, NULL);
+    assert_int_equal(n_events(b.fw, "reset_watchdog", 0), n_reset + 1);
+    assert_int_equal(relay, 1);
+    assert_true(fabs(servo - 2000.0) <= 1.0);
+    t = b.t;
+    brd_run(&b, t + 0.2);
+    {
+        unsigned loops = ram_u16(b.fw, "rec_stats", 6);
+        assert_true(loops >= 8); /* the application runs its loop again */
+    }
+    cs_fw_destroy(b.fw);
+    /* after landing: disarmed by the autopilot's input once at rest, then the reset */
+    brd_init(&b, pil_new(hex));
+    fly(&b);
+    b.speed = 0.0;
+    b.arm = 0;
+    brd_run(&b, b.t + 14.0);
+    assert_int_equal(n_events(b.fw, "disarm_input", 0), 1);
+    assert_int_equal(cs_fw_reset(b.fw, 0x08), 0);
+    brd_run(&b, b.t + 2.0);
+    cs_fw_read_outputs(b.fw, &relay, NULL, NULL);
+    {
+        cs_fw_event ev[16];
+        int m = cs_fw_events(b.fw, ev, 16), j;
+        for (j = 0; j < m && j < 16; j++)
+            printf("  %6u ms (%.3f s) %-9s -> %-9s %s\n", ev[j].time_ms, ev[j].t_s, ev[j].from_name,
+                   ev[j].to_name, ev[j].cause_name);
+    }
+    assert_int_equal(relay, 0);
+    assert_int_equal(n_events(b.fw, "reset_watchdog", 0), 1);
+    assert_int_equal(ram_u8(b.fw, "state", 0), 1); /* DISARMED */
+    printf("optiboot after landing: reset_watchdog logged, disarmed, relay off\n");
+    cs_fw_destroy(b.fw);
+}
+
+/* The old Nano bootloader (ATmegaBOOT_168_atmega328.hex, 2 KiB) leaves the watchdog on: after
+ * a watchdog reset it is reset every 16 ms and never starts the application again (relay
+ * dropped, no servo pulses): a documented limitation, refused in the README. Debian's
+ * prebuilt Optiboot does not fit the flash and is refused. */
+static void test_old_bootloader_loops(void **u)
+{
+    char hex[600], err[400];
+    brd b;
+    int relay;
+    unsigned loops;
+    cs_fw *fw;
+    (void)u;
+    snprintf(hex, sizeof hex, "%s/optiboot/optiboot_atmega328.hex", k_boot_dir);
+    setenv("CHUTESIM_FW_BOOTLOADER", hex, 1);
+    fw = cs_fw_create(CS_FW_PIL, NULL, err, sizeof err);
+    unsetenv("CHUTESIM_FW_BOOTLOADER");
+    if (fw) { /* another image than Debian's 532-byte one */
+        cs_fw_destroy(fw);
+    } else {
+        printf("Debian's Optiboot: %s\n", err);
+        assert_non_null(strstr(err, "past the end of flash"));
+    }
+    snprintf(hex, sizeof hex, "%s/atmega/ATmegaBOOT_168_atmega328.hex", k_boot_dir);
+    {
+        FILE *f = fopen(hex, "r");
+        if (!f)
+            skip();
+        fclose(f);
+    }
+    brd_init(&b, pil_new(hex));
+    assert_int_equal(cs_fw_pil_bootloader(b.fw), 0x7800);
+    brd_run(&b, 1.5); /* the bootloader waits ~1 s at power-on, then starts the application */
+    fly(&b);
+    b.rc = 2000.0;
+    brd_run(&b, b.t + 1.5);
+    cs_fw_read_outputs(b.fw, &relay, NULL, NULL);
+    assert_int_equal(relay, 1);
+    assert_int_equal(cs_fw_reset(b.fw, 0x08), 0);
+    brd_run(&b, b.t + 0.1);
+    loops = ram_u16(b.fw, "rec_stats", 6);
+    brd_run(&b, b.t + 3.0);
+    cs_fw_read_outputs(b.fw, &relay, NULL, NULL);
+    printf("ATmegaBOOT after a watchdog reset: relay %d, application loops in 3 s: %u, PC 0x%X\n",
+           relay, ram_u16(b.fw, "rec_stats", 6) - loops, 0);
+    assert_int_equal(relay, 0);
+    assert_int_equal(ram_u16(b.fw, "rec_stats", 6), loops); /* the loop never runs again */
+    cs_fw_destroy(b.fw);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -214,6 +672,12 @@ int main(void)
         cmocka_unit_test(test_battery_sil_vs_pil),
         cmocka_unit_test(test_operator_sil_vs_pil),
         cmocka_unit_test(test_sensor_freefall_sil_vs_pil),
+        cmocka_unit_test(test_console_save_nonblocking),
+        cmocka_unit_test(test_console_armed),
+        cmocka_unit_test(test_memory_guards),
+        cmocka_unit_test(test_loop_and_stack),
+        cmocka_unit_test(test_optiboot_watchdog),
+        cmocka_unit_test(test_old_bootloader_loops),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -141,7 +141,7 @@ static void test_params_and_reset_errors(void **state)
     assert_int_equal(cs_fw_advance_to(fw, 0.2), 0);
     n = cs_fw_events(fw, ev, 16);
     assert_string_equal(ev[n - 1].cause_name, "reset_watchdog");
-    assert_true(fabs(ev[n - 1].t_s - (0.1 + 0.00135)) < 1e-9); /* the new clock's 0 */
+    assert_true(fabs(ev[n - 1].t_s - (0.1 + 0.00287)) < 1e-9); /* the new clock's 0 */
     cs_fw_destroy(fw);
 }
 
