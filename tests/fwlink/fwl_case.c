@@ -54,6 +54,7 @@ static void ground_truth_at(const profile *pf, double t, cs_sim_truth *tr)
     tr->pos[2] = 15;
     tr->on_ground = 1;
     if (pf->unplug_s > 0 && t >= td + pf->unplug_s) tr->battery_v = 0;
+    if (pf->gps_off_s >= 0 && t >= td + pf->gps_off_s) tr->gps_valid = 0;
     if (pf->flip_s > 0 && t >= td + pf->flip_s) {
         double u = fmin(1, (t - td - pf->flip_s) / 0.7), a = M_PI * u; /* 257 deg/s */
         tr->spec_force_body[1] = G * sin(a);
@@ -195,6 +196,7 @@ profile base(void)
     p.speed_mps = 12.0;
     p.ap_armed = 1;
     p.ap_disarm_s = 2.0;
+    p.gps_off_s = -1;
     return p;
 }
 

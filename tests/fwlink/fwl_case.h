@@ -26,6 +26,7 @@ typedef struct {
     double ap_disarm_s;
     int kind;         /* PF_FLIGHT (the above), PF_CAR, PF_HILL */
     double unplug_s, flip_s, carry_s; /* PF_HILL, after touchdown (<= 0: none) */
+    double gps_off_s;  /* PF_HILL: no GPS fix from this long after touchdown (< 0: never) */
     double vib_g, vib_hz; /* vertical vibration on the accelerometer (PF_CAR: the road, from
                              the drive; PF_HILL: the idling motor, from touchdown) */
 } profile;

@@ -214,7 +214,8 @@ static void test_recovery_battery_low(void **u)
 
 /* Issue 23, fixed truth (the physics rows are in models/slybird.scenarios): a car ride on the
  * back seat, never armed (the autopilot disarmed): parked 60 s with one +60 m GPS fix at
- * 30 s, then 20 m/s up a 2 % grade for 140 s at 1 Hz GPS with a 0.1 g road tone: nothing. */
+ * 30 s, then 20 m/s up a 2 % grade for 140 s at 1 Hz GPS with a 0.1 g road tone: nothing;
+ * again with a watchdog reset during the ride: the open D4 input still reads open. */
 static void test_ground_car(void **u)
 {
     fwl_case c;
@@ -228,6 +229,11 @@ static void test_ground_car(void **u)
     c.m.sensors_gps_glitch_s = 30;
     c.m.sensors_gps_glitch_m = 60;
     case_both(&c, "car ride, 2 % grade, GPS glitch", 200.0, "none");
+    case_cause(&c, "arm_input", 0);
+    /* a watchdog reset on the ride: the open input stays open (never armed) */
+    c.m.scenario_fw_reset_s = 100;
+    case_both(&c, "car ride, watchdog reset at 100 s", 200.0, "none");
+    case_cause(&c, "reset_watchdog", 1);
     case_cause(&c, "arm_input", 0);
 }
 
@@ -270,6 +276,23 @@ static void test_ground_idle_armed(void **u)
     case_cause(&c, "disarm_input", 0);
 }
 
+/* A watchdog reset after the landing (the matrix row wdt_reset_landed_min in fixed truth):
+ * the hill landing at 97 s, the autopilot disarmed 2 s later, the GPS lost at touchdown, the
+ * pack unplugged at +4 s, the reset at +8 s (105 s) while the board is still armed (its
+ * landing window runs): the restored board must not release. */
+static void test_ground_reset_landed(void **u)
+{
+    fwl_case c;
+    (void)u;
+    fwl_case_init(&c);
+    c.pf.kind = PF_HILL;
+    c.pf.gps_off_s = 0;
+    c.pf.unplug_s = 4;
+    c.m.scenario_fw_reset_s = PF_HILL_TD_S + 8;
+    case_both(&c, "landed, GPS lost, unplugged, watchdog reset", PF_HILL_TD_S + 30, "none");
+    case_cause(&c, "restored", 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -278,7 +301,7 @@ int main(void)
         cmocka_unit_test(test_late_first_fix),       cmocka_unit_test(test_after_landing),
         cmocka_unit_test(test_recovery_battery_low), cmocka_unit_test(test_failed_accelerometer),
         cmocka_unit_test(test_ground_car),           cmocka_unit_test(test_ground_hill),
-        cmocka_unit_test(test_ground_idle_armed),
+        cmocka_unit_test(test_ground_idle_armed),    cmocka_unit_test(test_ground_reset_landed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
