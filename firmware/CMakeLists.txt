@@ -172,7 +172,7 @@ if(ARDUINO_BUILDER AND EXISTS ${REC_ARDUINO_HW}/arduino/avr/cores/arduino/Arduin
     COMMAND ${ARDUINO_BUILDER} -compile -hardware ${REC_ARDUINO_HW} -tools ${REC_ARDUINO_HW}/tools
       -built-in-libraries ${REC_ARDUINO_HW}/arduino/avr/libraries -fqbn arduino:avr:nano:cpu=atmega328
       -build-path ${CMAKE_BINARY_DIR}/firmware/arduino/build -warnings default
-      -prefs compiler.cpp.extra_flags=-DDECIMAL_DIG=17 ${_sk}/recovery.ino
+      "-prefs=compiler.cpp.extra_flags=-DDECIMAL_DIG=17 -mcall-prologues" -prefs compiler.c.extra_flags=-mcall-prologues ${_sk}/recovery.ino
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/core
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/arduino/recovery/recovery.ino ${_core_in}
     COMMENT "arduino-builder: firmware/arduino/recovery against the Arduino AVR core (Nano)"

@@ -102,8 +102,12 @@ static void no_sleep(struct avr_t *a, avr_cycle_count_t how_long)
     (void)how_long;
 }
 
+static uint32_t adc_mv[8]; /* pin voltages as last set */
+static int arm_in;         /* D4 as last set */
+
 static void set_adc(int ch, uint32_t mv)
 {
+    adc_mv[ch] = mv;
     avr_raise_irq(avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + ch), mv);
 }
 
@@ -183,6 +187,49 @@ static void boot(const char *elf)
     avr_cycle_timer_register_usec(avr, 1100, uart_byte, NULL);
 }
 
+/* D4 arming input: 1 = the autopilot's armed output pulls it low; 0 = open (high). The
+ * opposite level first: simavr filters a raise of the level it holds. */
+static void set_arm(int active)
+{
+    avr_irq_t *pin = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), 4);
+    arm_in = active;
+    avr_raise_irq(pin, active ? 1 : 0);
+    avr_raise_irq(pin, active ? 0 : 1);
+}
+
+/* A reset with the cause `mcusr`: SRAM survives, the I/O registers and every cycle timer of
+ * simavr are cleared; the board around the chip goes on (RC frames, the UART line, the ADC
+ * and D4 pins). */
+static void board_reset(uint8_t mcusr)
+{
+    int ch;
+    avr_reset(avr);
+    avr->data[0x54] = mcusr;
+    rc_high = 0;
+    avr_cycle_timer_register_usec(avr, 1000, rc_edge, NULL);
+    avr_cycle_timer_register_usec(avr, 1100, uart_byte, NULL);
+    for (ch = 0; ch < 8; ch++)
+        set_adc(ch, adc_mv[ch]);
+    set_arm(arm_in);
+}
+
+/* A configured board: `save` of the defaults over the console (a blank EEPROM refuses to arm
+ * and drives no servo pulses), then a power-on reset. Returns the time of the restart. */
+static double configure(void)
+{
+    double t = now_s();
+    tx_len = 0;
+    uart_text = "\r\nsave\r\n";
+    while (!strstr(tx_buf, "ok saved") && now_s() < t + 3.0)
+        run_until(now_s() + 0.01);
+    expect(strstr(tx_buf, "ok saved") != NULL, "console 'save' of the defaults answers ok saved");
+    set_arm(0);
+    board_reset(0x01); /* MCUSR: PORF */
+    relay = 0;
+    relay_on_s = servo_open_s = -1.0;
+    return now_s();
+}
+
 /* Appends "$body*hh\r\n" to buf. */
 static void nmea_append(char *buf, size_t n, const char *body)
 {
@@ -199,7 +246,15 @@ static void geofence_phase(const char *elf)
 {
     static char text[8192];
     int i;
+    double t0;
     boot(elf);
+    set_arm(0);
+    set_adc(0, 3000);
+    set_adc(1, 2500);
+    set_adc(2, 2500);
+    set_adc(3, 3333);
+    run_until(1.2);
+    t0 = configure();
     text[0] = 0;
     for (i = 0; i < 8; i++) { /* fixes at home after the throw, flying at 10 kn */
         nmea_append(text, sizeof text,
@@ -213,18 +268,16 @@ static void geofence_phase(const char *elf)
         nmea_append(text, sizeof text,
                     "GPRMC,123529,A,4807.038,N,01131.806,E,010.0,084.4,230394,003.1,W");
     }
-    set_adc(0, 3000);
-    set_adc(1, 2500);
-    set_adc(2, 2500);
-    set_adc(3, 3333);
-    run_until(2.0);
+    run_until(t0 + 1.5);
+    set_arm(1); /* the autopilot arms */
+    run_until(t0 + 2.0);
     set_adc(1, 2500 + 2083); /* throw */
-    run_until(2.3);
+    run_until(t0 + 2.3);
     set_adc(1, 2500);
     uart_text = text; /* ~145 bytes per GGA + RMC at 1.2 ms per byte: one fix per ~175 ms */
-    run_until(9.0);
+    run_until(t0 + 9.0);
     expect(relay == 1, "GGA over UART0: 1 km from home -> geofence, relay on");
-    run_until(10.0);
+    run_until(t0 + 10.0);
     expect(ocr1a_us() == 2000, "geofence: servo open");
     printf("geofence relay at %.3f s\n", relay_on_s);
 }
@@ -236,6 +289,7 @@ static void failed_acc_phase(const char *elf)
     static char text[4096];
     int i;
     boot(elf);
+    set_arm(0);
     text[0] = 0;
     for (i = 0; i < 12; i++) {
         nmea_append(text, sizeof text,
@@ -248,6 +302,7 @@ static void failed_acc_phase(const char *elf)
     set_adc(2, 2500);
     set_adc(3, 3333);
     run_until(2.0);
+    set_arm(1); /* armed input, but the self-test failed: refused */
     set_adc(2, 2500 + 2083); /* throw on Y */
     run_until(2.3);
     set_adc(2, 2500);
@@ -258,7 +313,7 @@ static void failed_acc_phase(const char *elf)
     run_until(7.5);
     printf("console:\n%s", tx_buf);
     expect(relay == 0 && strstr(tx_buf, "state disarmed") != NULL,
-           "failed accelerometer: never armed on a GPS-confirmed throw");
+           "failed accelerometer: never armed (input active, GPS-confirmed throw)");
     expect(strstr(tx_buf, "faults 0x01") != NULL || strstr(tx_buf, "faults 0x05") != NULL,
            "failed accelerometer: fault bit 1 (LED code 1) reported on the console");
 }
@@ -268,54 +323,78 @@ int main(int argc, char **argv)
     static const char gga[] =
         "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n"
         "$GPRMC,123519,A,4807.038,N,01131.000,E,000.0,084.4,230394,003.1,W*6C\r\n";
+    double t0;
     if (argc < 2) {
         fprintf(stderr, "usage: %s recovery.elf [arduino]\n", argv[0]);
         return 2;
     }
     arduino = argc > 2 && strcmp(argv[2], "arduino") == 0;
     boot(argv[1]);
+    set_arm(0);
 
-    /* on the ground: 12.0 V battery (3.0 V on A0), 1 g on Z, no GPS, RC switch off */
+    /* blank EEPROM: defaults, fault 0x04, no servo pulses (a reversed servo is not driven) */
     set_adc(0, 3000);
     set_adc(1, 2500);
     set_adc(2, 2500);
     set_adc(3, 3333);
-    run_until(1.5);
+    run_until(1.2);
     uart_text = "\r\nstatus\r\n"; /* console on the same UART, once it listens */
-    run_until(3.0);
+    run_until(1.6);
     printf("console:\n%s", tx_buf);
     expect(strstr(tx_buf, "state disarmed") != NULL, "console 'status' answers on UART0 TX");
+    expect(strstr(tx_buf, "faults 0x04") != NULL, "blank EEPROM: fault 0x04 (defaults in use)");
+    expect(pb1_width_us == 0, "blank EEPROM: no servo pulses on D9");
+    t0 = configure();
+
+    /* a configured board on the ground: 12.0 V battery (3.0 V on A0), 1 g on Z, no GPS, RC
+       switch off, the arming input open */
+    run_until(t0 + 1.5);
+    tx_len = 0;
+    uart_text = "\r\nstatus\r\n";
+    run_until(t0 + 3.0);
+    printf("console:\n%s", tx_buf);
+    expect(strstr(tx_buf, "state disarmed") != NULL && strstr(tx_buf, "faults 0x00") != NULL,
+           "configured: disarmed, no fault");
     expect(relay == 0, "no GPS, on the ground, 3 s: relay off");
     expect(ocr1a_us() == 1000, "servo command closed (1000 us)");
     expect(pb1_width_us == 0 || (pb1_width_us >= 990 && pb1_width_us <= 1010),
            "D9 pulse closed (if the pin is modelled)");
 
-    /* operator switch on the ground: ignored (disarmed) */
+    /* operator switch on the ground, disarmed: ignored */
     rc_us = 2000;
-    run_until(5.0);
+    run_until(t0 + 5.0);
     expect(relay == 0, "operator command on the ground: ignored");
     rc_us = 1000;
 
     /* GPS bytes, a 2 g jolt for 100 ms, the main pack unplugged on the bench: nothing */
     uart_text = gga;
     set_adc(1, 2500 + 1443); /* 1.73 g on X + 1 g on Z = 2 g */
-    run_until(5.1);
+    run_until(t0 + 5.1);
     set_adc(1, 2500);
     set_adc(0, 0);
-    run_until(9.0);
+    run_until(t0 + 9.0);
     set_adc(0, 3000);
     expect(relay == 0, "jolt 2 g / 100 ms, NMEA, main pack unplugged on the ground: relay off");
 
-    /* throw: 2.5 g on X for 300 ms, no fresh GPS: not armed, but flying -> the operator
-       command releases (operator release independent of arming) */
+    /* the autopilot arms (the pack back for 2 s: cells detected again, no battery fault), a
+       throw (2.5 g on X for 300 ms, no fresh GPS): flying; the operator command releases */
+    run_until(t0 + 11.0);
+    set_arm(1);
+    run_until(t0 + 11.3); /* arm_in_ms (200 ms) */
+    tx_len = 0;
+    tx_buf[0] = 0;
+    uart_text = "\r\nstatus\r\n";
+    run_until(t0 + 11.5);
+    expect(strstr(tx_buf, "state armed") != NULL, "arming input active: armed (console status)");
+    if (!strstr(tx_buf, "state armed")) printf("console:\n%s", tx_buf);
     set_adc(1, 2500 + 2083);
-    run_until(9.3);
+    run_until(t0 + 11.8);
     set_adc(1, 2500);
-    run_until(10.0);
+    run_until(t0 + 12.0);
     rc_us = 2000;
-    run_until(12.5);
-    expect(relay == 1 && relay_on_s > 10.45 && relay_on_s < 10.65,
-           "operator 2000 us for 0.5 s while flying: relay on");
+    run_until(t0 + 14.5);
+    expect(relay == 1 && relay_on_s - t0 > 12.45 && relay_on_s - t0 < 12.65,
+           "armed and flying, operator 2000 us for 0.5 s: relay on");
     expect(ocr1a_us() == 2000, "servo command open (2000 us)");
     if (pb1_width_us) {
         expect(pb1_width_us >= 1990 && pb1_width_us <= 2010, "D9 pulse open 2000 us");
@@ -324,16 +403,15 @@ int main(int argc, char **argv)
     } else {
         printf("note: D9 pin edges not modelled by this simavr; checked OCR1A only\n");
     }
-    printf("relay at %.3f s, servo open at %.3f s, D9 pulse %u us\n", relay_on_s, servo_open_s,
-           pb1_width_us);
+    printf("relay at %.3f s, servo open at %.3f s after the restart, D9 pulse %u us\n",
+           relay_on_s - t0, servo_open_s - t0, pb1_width_us);
     /* watchdog reset after the deployment: SRAM survives (.noinit), relay and servo come
        back at once, without the 1 s boot */
     {
         double t_reset;
         rc_us = 1000;
-        run_until(14.0);
-        avr_reset(avr);
-        avr->data[0x54] = 0x08; /* MCUSR: WDRF */
+        run_until(t0 + 16.0);
+        board_reset(0x08); /* MCUSR: WDRF */
         relay = 0;
         t_reset = now_s();
         expect((avr->data[0x2B] & 0x80) == 0, "reset clears PORTD (the relay would drop)");
