@@ -67,3 +67,7 @@ add_subdirectory(batch)
 add_subdirectory(fuzz)
 add_subdirectory(vehicle)
 cs_scale_timeouts()
+# the mutation table (scripts/mutants.txt) in step with firmware/core: every mutant's anchor
+# matches exactly once (scripts/mutate.sh --check: no copy, no build; docs/MUTATION.md)
+add_test(NAME mutate_selfcheck COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/mutate.sh --check)
+set_tests_properties(mutate_selfcheck PROPERTIES TIMEOUT 60)
