@@ -258,6 +258,11 @@ int16_t rec_hal_uart_getc(void)
     return c;
 }
 
+uint8_t rec_hal_uart_avail(void)
+{
+    return uart_tail != uart_head;
+}
+
 uint8_t rec_hal_arm_input(void)
 {
     return (PIND & (1 << PD4)) ? 0U : 1U;
@@ -432,7 +437,7 @@ void rec_hal_wait(uint32_t until_ms)
     set_sleep_mode(SLEEP_MODE_IDLE);
     for (;;) {
         cli(); /* checked with interrupts off; sei + sleep cannot miss the next one */
-        if ((int32_t)(ms_ticks - until_ms) >= 0 || uart_head != uart_tail) break;
+        if ((int32_t)(ms_ticks - until_ms) >= 0) break;
         sleep_enable();
         sei();
         sleep_cpu();

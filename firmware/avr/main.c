@@ -131,15 +131,18 @@ int main(void)
     rec_hal_watchdog_enable();
     next = rec_hal_millis();
     for (;;) {
-        /* at every wake-up: GPS bytes, the console's answer, the EEPROM save */
-        c = rec_hal_uart_getc();
-        /* a command (its parameter checks take up to ~3 ms) runs only in the first half of
-           the period after a loop, never just before the next one */
+        /* at every wake-up: GPS bytes, the console's answer, the EEPROM save. A command (its
+           parameter checks take up to ~2 ms) and the answer's lines run only in the first
+           half of the period after a loop, never just before the next one; while a complete
+           command waits for that, the bytes after it stay in the RX ring */
         console.hold = (int32_t)(next - rec_hal_millis()) < (int32_t)(REC_LOOP_MS / 2);
-        if (c >= 0 || rec_console_busy(&console) || ee.saving) {
+        if (rec_hal_uart_avail() || rec_console_busy(&console) || ee.saving) {
             uint16_t d;
             t0 = rec_hal_ticks();
-            for (; c >= 0; c = rec_hal_uart_getc()) {
+            if (rec_console_poll(&console, &params, &state, &con_io)) /* a waiting command */
+                psum = params_sum();
+            while (!(console.pend && console.hold && !console.job) &&
+                   (c = rec_hal_uart_getc()) >= 0) {
                 rec_gps_feed_byte(&state, (uint8_t)c);
                 if (rec_console_feed(&console, &params, &state, (uint8_t)c, &con_io))
                     psum = params_sum();
@@ -152,8 +155,9 @@ int main(void)
         }
         in.now_ms = rec_hal_millis();
         if ((int32_t)(in.now_ms - next) < 0) {
-            /* idle sleep: until the next loop, or the next tick while an answer or a save
-               is in progress, or a received byte */
+            /* idle sleep: until the next loop (GPS bytes wait in the RX ring and are parsed
+               before rec_update, as they would be on arrival), or the next tick while an
+               answer or a save is in progress */
             if (rec_console_busy(&console) || ee.saving)
                 rec_hal_idle();
             else

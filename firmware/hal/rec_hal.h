@@ -64,6 +64,9 @@ uint32_t rec_hal_millis(void);
 /* One 10-bit conversion of channel ch (0..3 = A0..A3), AVcc reference, counts. */
 uint16_t rec_hal_adc_read(uint8_t ch);
 
+/* 1 when the UART0 RX ring holds a byte. */
+uint8_t rec_hal_uart_avail(void);
+
 /* Next received GPS byte from the UART0 ring buffer, or -1 if it is empty (never blocks). */
 int16_t rec_hal_uart_getc(void);
 
@@ -94,8 +97,9 @@ void rec_hal_watchdog_kick(void);
 /* Idle until the next interrupt (millisecond tick or UART byte). */
 void rec_hal_idle(void);
 
-/* Idle (sleeping between interrupts) until the millisecond clock reaches until_ms or a UART
- * byte is received; the ticks in between cost the ISR and a few instructions each. */
+/* Idle (sleeping between interrupts) until the millisecond clock reaches until_ms; received
+ * bytes wait in the 64-byte ring (9600 baud: 20 bytes a 20 ms loop); the ticks in between
+ * cost the ISR and a few instructions each. */
 void rec_hal_wait(uint32_t until_ms);
 
 #endif
