@@ -437,7 +437,7 @@ void rec_hal_wait(uint32_t until_ms)
     set_sleep_mode(SLEEP_MODE_IDLE);
     for (;;) {
         cli(); /* checked with interrupts off; sei + sleep cannot miss the next one */
-        if ((int32_t)(ms_ticks - until_ms) >= 0) break;
+        if ((int32_t)(ms_ticks - until_ms) >= 0 || uart_head != uart_tail) break;
         sleep_enable();
         sei();
         sleep_cpu();

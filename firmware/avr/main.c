@@ -155,9 +155,9 @@ int main(void)
         }
         in.now_ms = rec_hal_millis();
         if ((int32_t)(in.now_ms - next) < 0) {
-            /* idle sleep: until the next loop (GPS bytes wait in the RX ring and are parsed
-               before rec_update, as they would be on arrival), or the next tick while an
-               answer or a save is in progress */
+            /* idle sleep: until the next loop or a received byte (parsed on arrival: a burst
+               parsed just before the loop would move its ADC sampling instants), or the next
+               tick while an answer or a save is in progress */
             if (rec_console_busy(&console) || ee.saving)
                 rec_hal_idle();
             else

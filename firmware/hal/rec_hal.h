@@ -97,9 +97,8 @@ void rec_hal_watchdog_kick(void);
 /* Idle until the next interrupt (millisecond tick or UART byte). */
 void rec_hal_idle(void);
 
-/* Idle (sleeping between interrupts) until the millisecond clock reaches until_ms; received
- * bytes wait in the 64-byte ring (9600 baud: 20 bytes a 20 ms loop); the ticks in between
- * cost the ISR and a few instructions each. */
+/* Idle (sleeping between interrupts) until the millisecond clock reaches until_ms or a UART
+ * byte is received; the ticks in between cost the ISR and a few instructions each. */
 void rec_hal_wait(uint32_t until_ms);
 
 #endif
