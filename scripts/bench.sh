@@ -46,8 +46,9 @@ if $CS run --dynamics lumped --firmware sil --out "$T/s" --force >/dev/null 2>&1
   printf "%-44s %s\n" "lumped + SIL firmware real-time factor" "$(rtf lumped sil)x"
 fi
 if [ -x build/src/fwlink/cs_pil_bench ]; then
+  # 20 s of MCU time (5 Hz GPS, 50 Hz RC, on the ground); wall time, so a loaded machine reads low
   for i in $(seq "$N"); do build/src/fwlink/cs_pil_bench 2>/dev/null | sed -n 's/.*= \([0-9.]*\) x real time.*/\1/p'; done \
-    | median | xargs printf "%-44s %sx real time (goal >= 2x)\n" "PIL: MCU seconds per wall second"
+    | median | xargs printf "%-44s %sx real time (goal >= 300x; 62x before issue 23)\n" "PIL: MCU seconds per wall second"
 fi
 if $CS run --dynamics lumped --firmware pil --out "$T/p" --force >/dev/null 2>&1; then
   printf "%-44s %s\n" "lumped + PIL firmware real-time factor" "$(rtf lumped pil)x"
@@ -78,6 +79,11 @@ if $CS montecarlo --samples 2 --jobs 1 --out "$T/mc" --force >/dev/null 2>&1; th
   printf "%-44s %s\n" "montecarlo per CPU minute (--jobs 1)" "$c1"
   printf "%-44s %s %% (goal >= 90 %%)\n" "parallel efficiency, 2 jobs" \
     "$(python3 -c "print(round(100*$r2/(2*$r1)) if $r1 else 'n/a')")"
+  # the same missions with the AVR image in simavr (PIL), 2 jobs
+  if [ -f build/firmware/recovery.elf ]; then
+    rp=$(MC=${MC_PIL_SAMPLES:-60}; mc_rpm runs_per_min $CS montecarlo --firmware pil --jobs 2)
+    printf "%-44s %s (goal >= 1000; 262 before issue 23)\n" "montecarlo lumped+PIL, --jobs 2 (missions/min)" "$rp"
+  fi
   if [ -x build/chutesim-mpi ] && command -v mpirun >/dev/null; then
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
     rm=$(mc_rpm runs_per_min mpirun --oversubscribe -np 2 build/chutesim-mpi montecarlo)
