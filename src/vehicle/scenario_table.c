@@ -348,7 +348,8 @@ int cs_scen_table_judge(const cs_scen_table *t, const cs_scen_row *r, const cs_s
     char what[200];
     if (r->expect == CS_SCEN_EXPECT_OUTSIDE || beyond_limits(t, r, what, sizeof what)) {
         if (r->expect == CS_SCEN_EXPECT_OUTSIDE)
-            snprintf(what, sizeof what, "below the recovery envelope");
+            snprintf(what, sizeof what, "declared outside the recovery envelope (the row's "
+                     "comment in the matrix says why: too low, or a refused pre-arm check)");
         if (o->landed && isfinite(o->impact_J))
             snprintf(why, n, "outside the envelope: %s (%s; %s; impact %.1f J)", what,
                      o->deployed ? "deployed" : "no deployment",
