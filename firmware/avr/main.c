@@ -65,7 +65,7 @@ static uint8_t con_save(void *ctx, const rec_params *p)
 static uint8_t con_busy(void *ctx)
 {
     (void)ctx;
-    return ee.saving;
+    return ee.saving ? 1U : ee.aborted ? 2U : 0U;
 }
 
 /* Up to 8 bytes of a save in progress: unchanged bytes are skipped, a changed one starts a

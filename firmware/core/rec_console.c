@@ -424,7 +424,15 @@ static uint8_t job_line(rec_console *c, const rec_params *p, const rec_state *st
         return 1;
     case J_SAVE:
         if (k) return 0;
-        if (c->ee_busy && c->ee_busy(io->ctx)) return 2;
+        if (c->ee_busy) {
+            uint8_t b = c->ee_busy(io->ctx);
+            if (b == 1U) return 2;
+            if (b) { /* abandoned (the set was reloaded meanwhile) */
+                put("err: save failed");
+                nl();
+                return 1;
+            }
+        }
         put("ok saved");
         nl();
         return 1;
@@ -499,7 +507,7 @@ static uint8_t __attribute__((noinline)) poll_work(rec_console *c, rec_params *p
         uint8_t ch = run(c, p, st, c->line, io);
         if (!c->room) /* unlimited output: the whole answer now */
             while (c->job && step(c, p, st, io)) {
-                if (c->job == J_SAVE && c->ee_busy && c->ee_busy(io->ctx)) break;
+                if (c->job == J_SAVE && c->ee_busy && c->ee_busy(io->ctx) == 1U) break;
             }
         return ch;
     }

@@ -21,7 +21,8 @@ typedef struct {
     void *ctx;
 } rec_console_io;
 
-/* Free TX bytes, or 1 while a save started by ee_write runs (rec_console_async). */
+/* Free TX bytes; or for ee_busy 1 while a save started by ee_write runs, 2 when it was
+ * abandoned, 0 when done (rec_console_async). */
 typedef uint8_t (*rec_console_query)(void *ctx);
 
 typedef struct {
@@ -46,7 +47,8 @@ void rec_console_init(rec_console *c);
 
 /* After rec_console_init: answers go out a line (or the part of one that fits) at a time
  * through rec_console_poll while room(ctx) reports free TX bytes, so the caller's loop never
- * waits for the UART; "ok saved" waits until ee_busy(ctx) (may be NULL) reports 0. */
+ * waits for the UART; "ok saved" waits until ee_busy(ctx) (may be NULL) reports 0 ("err:
+ * save failed" for 2). */
 void rec_console_async(rec_console *c, rec_console_query room, rec_console_query ee_busy);
 
 /* Feeds one received byte; on CR or LF runs the command line:

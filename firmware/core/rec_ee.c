@@ -36,6 +36,7 @@ static uint8_t bank_load(uint8_t b, rec_params *p, rec_ee_read_fn rd)
 uint8_t rec_ee_load(rec_ee *e, rec_params *p, rec_ee_read_fn rd)
 {
     uint8_t sa, sb, va = bank_seq(0, rd, &sa), vb = bank_seq(1, rd, &sb), first, r, r0;
+    e->aborted = e->saving == 1U; /* (e may be uninitialised at start-up: only 1 counts) */
     e->bank = 0xFFU;
     e->seq = 0;
     e->saving = 0;
@@ -66,6 +67,7 @@ void rec_ee_begin(rec_ee *e, const rec_params *p)
     rec_ee_header h;
     rec_params_to_ee(p, &h, &e->sum);
     e->saving = 1;
+    e->aborted = 0;
     e->i = 0;
 }
 

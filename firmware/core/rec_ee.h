@@ -25,13 +25,15 @@ typedef struct {
     uint8_t saving; /* a save is in progress */
     uint8_t i;      /* next byte of the save (write order, not address order) */
     uint16_t sum;   /* rec_params_to_ee checksum of the set being saved */
+    uint8_t aborted; /* the last save was abandoned (rec_ee_load during it) */
 } rec_ee;
 
 /* Reads n EEPROM bytes at addr into dst (the HAL's rec_hal_eeprom_read). */
 typedef void (*rec_ee_read_fn)(void *dst, uint16_t addr, uint16_t n);
 
 /* Loads the newest valid bank into *p (defaults if none); returns REC_EE_OK or the reason
- * of the newest bank (REC_EE_BLANK when neither holds a record) for rec_note_ee. */
+ * of the newest bank (REC_EE_BLANK when neither holds a record) for rec_note_ee. A save in
+ * progress is abandoned (aborted = 1; its bank stays invalid). */
 uint8_t rec_ee_load(rec_ee *e, rec_params *p, rec_ee_read_fn rd);
 
 /* Starts a save of *p into the other bank (aborts one in progress). */

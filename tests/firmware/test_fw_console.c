@@ -23,6 +23,7 @@ static unsigned r_head, r_tail; /* bytes queued: head - tail */
 static char out[16384];
 static size_t n_out;
 static int busy_polls; /* ee_busy answers 1 this many more times */
+static int save_fails; /* then ee_busy answers 2 (abandoned) */
 static int max_piece;  /* longest run of bytes queued by one poll */
 static int piece;
 static int line_len;   /* bytes queued since the last '\n' */
@@ -50,7 +51,7 @@ static uint8_t ee_busy(void *ctx)
         busy_polls--;
         return 1;
     }
-    return 0;
+    return save_fails ? 2 : 0;
 }
 
 static int ee_writes;
@@ -201,6 +202,14 @@ static void test_save_waits(void **u)
     assert_null(strstr(out, "ok saved")); /* the EEPROM still busy */
     drain(&c, &s, 5000);
     assert_non_null(strstr(out, "ok saved"));
+    /* a save abandoned on the way (the set reloaded after a stray write) is not "ok" */
+    n_out = 0;
+    save_fails = 1;
+    say(&c, &s, "save\r\n");
+    drain(&c, &s, 5000);
+    save_fails = 0;
+    assert_non_null(strstr(out, "err: save failed"));
+    assert_null(strstr(out, "ok saved"));
 }
 
 static void test_armed_status_disarm(void **u)

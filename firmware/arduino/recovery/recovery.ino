@@ -113,7 +113,7 @@ static uint8_t con_save(void *ctx, const rec_params *p)
 static uint8_t con_busy(void *ctx)
 {
     (void)ctx;
-    return ee.saving;
+    return ee.saving ? 1U : ee.aborted ? 2U : 0U;
 }
 
 static void ee_read(void *dst, uint16_t addr, uint16_t n)
