@@ -75,3 +75,44 @@ double cs_deploy_overlap(const cs_model *m, const double x[3], double r, double 
     }
     return best;
 }
+
+const char *cs_deploy_part(const cs_model *m, const double x[3], double r)
+{
+    double c[2][3], hs[2][3], best = -INFINITY;
+    int k_best = 0;
+    cs_deploy_boxes(m, c, hs);
+    for (int k = 0; k < 2; k++) { /* the smallest distance to the box's surface wins */
+        double out = 0, in = INFINITY;
+        for (int i = 0; i < 3; i++) {
+            double d = fabs(x[i] - c[k][i]) - hs[k][i];
+            if (d > 0) out += d * d;
+            if (-d < in) in = -d;
+        }
+        double depth = out > 0 ? r - sqrt(out) : r + in;
+        if (depth > best) best = depth, k_best = k;
+    }
+    if (k_best == 1) return "wing";
+    return x[0] < c[1][0] - hs[1][0] ? "tail" : "fuselage";
+}
+
+const char *cs_deploy_line_fouls(const cs_model *m, const double pack_b[3], double skip_m)
+{
+    double h[3], c[2][3], hs[2][3], d[3];
+    cs_deploy_hatch(m, h);
+    cs_deploy_boxes(m, c, hs);
+    for (int i = 0; i < 3; i++) d[i] = pack_b[i] - h[i];
+    double L = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    double end = L - m->parachute_pack_radius_m;
+    if (end <= skip_m) return NULL;
+    const char *part = NULL;
+    for (int j = 0; j <= 64; j++) {
+        double sj = skip_m + (end - skip_m) * j / 64, x[3];
+        for (int i = 0; i < 3; i++) x[i] = h[i] + d[i] * sj / L;
+        for (int k = 0; k < 2; k++) {
+            int in = 1;
+            for (int i = 0; i < 3; i++) in &= fabs(x[i] - c[k][i]) < hs[k][i];
+            if (in) part = cs_deploy_part(m, x, 0);
+        }
+    }
+    return part;
+}

@@ -25,4 +25,14 @@ void cs_deploy_boxes(const cs_model *m, double c[2][3], double hs[2][3]);
 /* Overlap depth [m] of a sphere of radius r at body-frame point x with the airframe boxes
  * (<= 0: clear), and the outward unit normal n (body axes) of the deepest box. */
 double cs_deploy_overlap(const cs_model *m, const double x[3], double r, double n[3]);
+
+/* The part of the airframe a sphere of radius r at body-frame point x is nearest: "wing"
+ * (the wing box), "tail" (the fuselage aft of the wing's trailing edge) or "fuselage". */
+const char *cs_deploy_part(const cs_model *m, const double x[3], double r);
+
+/* A line fouling the airframe: whether the straight line from the hatch to the pack centre
+ * pack_b (body axes, m) passes through the airframe's boxes farther than skip_m from the
+ * hatch and short of the pack (64 points along it); the part (cs_deploy_part) of the point
+ * inside farthest from the hatch, or NULL when it is clear. */
+const char *cs_deploy_line_fouls(const cs_model *m, const double pack_b[3], double skip_m);
 #endif

@@ -76,6 +76,16 @@ typedef struct {
     double energy_J;        /* kinetic + potential (structural mass) */
     double ang_mom[3];      /* angular momentum about the CG, ground frame [kg m^2/s] */
     int line_stretched;     /* set by models that detect line stretch physically */
+    double riser_peak_N;    /* largest riser tension within the last step [N], every substep
+                               unfiltered (multibody); the transmitted force (lumped) */
+    double snatch_N, snatch_dv_mps; /* lumped: the snatch dv sqrt(k m_eff) at its line-stretch
+                               join [N] (cs_snatch_stiffness, cs_snatch_meff) and dv, the pack's
+                               speed along the line relative to the hatch [m/s]; 0 before */
+    int pack_contacts;      /* contacts of the pack with the airframe begun since ejection,
+                               before line stretch (a new one: the count goes up) */
+    const char *contact_part; /* the part the first contact struck ("tail", "fuselage",
+                               "wing"; cs_deploy_part), NULL none */
+    double contact_speed_mps; /* its relative speed towards the airframe [m/s] */
     const char *fault;      /* non-NULL: a force source went non-finite (named); not stepped */
 } cs_dyn_sample;
 

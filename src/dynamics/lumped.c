@@ -68,6 +68,7 @@ typedef struct {
     double L_w[3]; /* angular momentum about the CG, ground frame */
     double pack_p[3], pack_v[3]; /* the pack from ejection to line stretch (ground) */
     int pack_armed;              /* 1 once the pack has cleared the airframe */
+    int pack_touch;              /* 1 while the pack touches the airframe */
     double r_hatch[3];           /* hatch (riser attachment) in airframe body axes */
     double m_pack;
     cs_airframe af;              /* under canopy: the airframe's own attitude and rates */
@@ -322,12 +323,13 @@ static void fill(lumped *L, const cs_dyn_input *in, double dt)
         double T[3];
         for (int i = 0; i < 3; i++) T[i] = L->m->uav_mass_kg * s->spec_force[i] - s->F_payload[i];
         s->line_tension_N = sqrt(dot3(T, T));
+        s->riser_peak_N = s->line_tension_N;
         memcpy(L->T_riser, T, sizeof T);
         for (int i = 0; i < 3; i++) s->F_added[i] = L->F_mom[i] - L->ma * a[i];
     } else {
         s->inflation = 0;
         s->canopy_radius_m = 0;
-        s->line_tension_N = 0;
+        s->line_tension_N = s->riser_peak_N = 0;
         memcpy(s->canopy_pos, s->pos, sizeof s->canopy_pos);
         if (L->ejected) {
             /* the pack where it flies, the canopy axis along the line from the hatch */
@@ -509,12 +511,21 @@ static void pack_update(lumped *L, double dt)
         L->pack_armed = ov <= 0; /* contact from the moment it has left the hatch */
     } else if (ov > 0) {
         double n[3], w[3] = {wv[0], wv[1], wv[2]}, wxr[3], vr[3];
+        int first = !L->pack_touch;
+        const char *part = first ? cs_deploy_part(m, rb, m->parachute_pack_radius_m) : NULL;
         rot(R, nb, n);
         for (int i = 0; i < 3; i++) L->pack_p[i] += ov * n[i];
         for (int i = 0; i < 3; i++) rg[i] = L->pack_p[i] - p[i];
         cross3(w, rg, wxr);
         for (int i = 0; i < 3; i++) vr[i] = L->pack_v[i] - v[i] - wxr[i];
         double vn = dot3(vr, n);
+        if (first) { /* a new contact (pack_contact event of the sim) */
+            L->pack_touch = 1;
+            if (L->s.pack_contacts++ == 0) {
+                L->s.contact_part = part;
+                L->s.contact_speed_mps = vn < 0 ? -vn : 0;
+            }
+        }
         if (vn < 0) {
             double mu = L->m_struct - L->m_pack, J = -vn * L->m_pack * mu / (L->m_pack + mu);
             double dv[3], Jn[3], dl[3], wn[3];
@@ -530,6 +541,7 @@ static void pack_update(lumped *L, double dt)
             dBodySetAngularVel(b, wn[0], wn[1], wn[2]);
         }
     }
+    if (ov <= 0) L->pack_touch = 0;
     double h[3], d[3];
     rot(R, L->r_hatch, h);
     for (int i = 0; i < 3; i++) d[i] = L->pack_p[i] - p[i] - h[i];
@@ -708,6 +720,17 @@ static void join(lumped *L)
     for (int i = 0; i < 3; i++) a[i] = L->pack_p[i] - pc[i] - h[i];
     double n = sqrt(dot3(a, a));
     for (int i = 0; i < 3; i++) a[i] = n > 1e-9 ? a[i] / n : zb[i];
+    /* the snatch of this join (PHYSICS 2, 3b): the pack's speed along the line relative to
+     * the hatch, taken out by the lines and riser in series against the reduced mass,
+     * F = dv sqrt(k m_eff) (the join itself is inelastic: the force is not integrated) */
+    {
+        double wxh[3], dvl = 0;
+        cross3(w0, h, wxh);
+        for (int i = 0; i < 3; i++) dvl += (L->pack_v[i] - vu[i] - wxh[i]) * a[i];
+        if (dvl < 0) dvl = 0;
+        L->s.snatch_dv_mps = dvl;
+        L->s.snatch_N = dvl * sqrt(cs_snatch_stiffness(L->m) * cs_snatch_meff(L->m));
+    }
     rot(R, zb, z);
     double c = dot3(z, a), ax[3];
     cross3(z, a, ax);

@@ -153,6 +153,8 @@ typedef struct {
     dGeomID g_box[2], g_pack; /* airframe boxes (on the payload), the pack (on the canopy) */
     int pack_armed;           /* 1 once the pack has cleared the airframe */
     long pack_contacts;       /* contact points created so far */
+    int pack_touch;           /* 1 while the pack touches the airframe (a contact episode) */
+    double riser_step_max_N;  /* largest riser tension over the substeps of this step */
     double pack_depth;        /* deepest contact depth since ejection [m] */
     cs_dyn_sample s;
 } mb;
@@ -1315,7 +1317,6 @@ static void mb_tensions(mb *M, double dt)
 {
     const cs_model *m = M->m;
     int exact = m->multibody_solver == CS_SOLVER_EXACT;
-    M->new_break = -1;
     memset(M->line_tension, 0, sizeof M->line_tension);
     memset(M->F_lines_payload, 0, sizeof M->F_lines_payload);
     if (!M->deployed_bodies) return;
@@ -1339,13 +1340,14 @@ static void mb_tensions(mb *M, double dt)
     double a = dt / (dt + 1.0 / (2 * M_PI * 100.0));
     M->riser_raw_N = riser;
     if (riser > M->peak_riser_raw_N) M->peak_riser_raw_N = riser;
+    if (riser > M->riser_step_max_N) M->riser_step_max_N = riser;
     M->riser_filt_N += a * (riser - M->riser_filt_N);
     for (int i = 0; i < M->n_lines; i++) {
         if (M->line_tension[i] > M->peak_line_tension[i])
             M->peak_line_tension[i] = M->line_tension[i];
         if (!M->broken[i] && M->line_tension[i] > m->parachute_line_strength_N) {
             M->broken[i] = 1; /* flagged; the line keeps carrying (no failure model) */
-            M->new_break = i;
+            if (M->new_break < 0) M->new_break = i; /* the step's first, whichever substep */
         }
     }
 }
@@ -1499,6 +1501,20 @@ static void pack_contact(mb *M)
         }
     }
     if (!any) M->pack_armed = 1;
+    if (any && M->pack_armed && !M->pack_touch) { /* a new contact: its part and speed */
+        const dReal *pp = dBodyGetPosition(M->canopy), *vp = dBodyGetLinearVel(M->canopy);
+        const dReal *pl = dBodyGetPosition(M->payload), *Rl = dBodyGetRotation(M->payload);
+        dVector3 va;
+        dBodyGetPointVel(M->payload, pp[0], pp[1], pp[2], va);
+        double rg[3] = {pp[0] - pl[0], pp[1] - pl[1], pp[2] - pl[2]}, rb[3];
+        rotT(Rl, rg, rb);
+        if (M->s.pack_contacts++ == 0) {
+            double dv[3] = {vp[0] - va[0], vp[1] - va[1], vp[2] - va[2]};
+            M->s.contact_part = cs_deploy_part(M->m, rb, M->m->parachute_pack_radius_m);
+            M->s.contact_speed_mps = sqrt(dot3(dv, dv));
+        }
+    }
+    M->pack_touch = any && M->pack_armed;
 }
 
 /* The line nodes' forces (fn) to ODE, before ODE steps them; the solver's copies of their
@@ -1614,6 +1630,9 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
     double acc[5][3];
     double *src[5] = {s->F_canopy, s->F_payload, s->F_gravity, s->F_added, s->M_canopy};
     memset(acc, 0, sizeof acc);
+    /* overloads and the riser peak of every substep count (new_break: the step's first) */
+    M->new_break = -1;
+    M->riser_step_max_N = 0;
     for (int k = 0; k < n; k++) {
         mb_substep(M, in, dt / n);
         for (int q = 0; q < 5; q++)
@@ -1624,6 +1643,7 @@ static void mb_step(void *d, const cs_dyn_input *in, double dt)
     if (canopy) solver_effort(M, in, dt);
     double mp = M->deployed_bodies ? M->m_uav : M->m_uav + M->m_pack;
     s->line_tension_N = M->riser_filt_N;
+    s->riser_peak_N = M->riser_step_max_N;
 
     /* sample */
     const dReal *p = dBodyGetPosition(M->payload), *v = dBodyGetLinearVel(M->payload);

@@ -17,6 +17,7 @@
 #include "seed.h"
 #include "summary.h"
 #include "turbulence.h"
+#include "deploy.h"
 #include "twodof.h"
 #include "uav.h"
 #include "vec3.h"
@@ -25,7 +26,7 @@
 static const char *k_events[CS_EV_COUNT] = {"failure",   "detection",    "motor_cut",
                                             "door_open", "pack_ejection", "line_stretch",
                                             "full_inflation", "touchdown", "line_overload",
-                                            "autopilot_arm", "autopilot_disarm"};
+                                            "autopilot_arm", "autopilot_disarm", "pack_contact"};
 static const char *k_phases[] = {"cruise", "failure", "deploying", "inflating", "descent", "landed"};
 
 const char *cs_event_name(int ev) { return ev >= 0 && ev < CS_EV_COUNT ? k_events[ev] : "?"; }
@@ -42,6 +43,8 @@ typedef struct {
 } sim_env;
 
 struct cs_sim {
+    double pack_b[3]; /* the pack in airframe body axes at the last step (stage_contact) */
+    int pack_b_ok, line_touch, line_base; /* line_base: 1 once the lines fouled the airframe */
     const cs_model *m;
     cs_sim_options o;
     sim_env env;
@@ -314,6 +317,7 @@ cs_sim *cs_sim_create(const cs_model *m, const cs_sim_options *o, char *err, siz
     s->r.peak_F = s->r.peak_T = s->r.peak_a2 = 0;
     s->r.min_axis_z = 1;
     s->r.line_peaks = ops->peak_line_tension != NULL;
+    s->r.peak_line_idx = -1;
     int nh = (int)(sizeof s->r.vz_hist / sizeof s->r.vz_hist[0]);
     s->r.vz_every = (int)ceil(0.5 / (s->dt * nh));
     if (s->r.vz_every < 1) s->r.vz_every = 1;
@@ -1007,6 +1011,49 @@ static int stage_integrate(cs_sim *s)
     return s->status;
 }
 
+/* The pack against the airframe before line stretch (the models' contacts): the first
+ * is the pack_contact event, the count goes into the results. */
+static void stage_contact(cs_sim *s)
+{
+    const cs_dyn_sample *d = &s->st;
+    cs_sim_results *r = &s->r;
+    if (isnan(r->ev_t[CS_EV_PACK_EJECT]) || s->o.start_under_canopy) return;
+    /* the lines from the hatch to the pack (straight while they pay out) through the
+     * airframe, beyond the pack's radius from the hatch: they drape over it */
+    const cs_model *m = s->m;
+    double w = d->quat[0], x = d->quat[1], y = d->quat[2], z = d->quat[3];
+    double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                   2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                   2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)};
+    double g[3], b[3];
+    for (int i = 0; i < 3; i++) g[i] = d->canopy_pos[i] - d->pos[i];
+    for (int i = 0; i < 3; i++) b[i] = R[i] * g[0] + R[3 + i] * g[1] + R[6 + i] * g[2];
+    double hdt = s->hdt > 0 ? s->hdt : s->dt, vb = 0;
+    if (s->pack_b_ok)
+        for (int i = 0; i < 3; i++) vb += (b[i] - s->pack_b[i]) * (b[i] - s->pack_b[i]);
+    vb = sqrt(vb) / hdt;
+    memcpy(s->pack_b, b, sizeof b);
+    s->pack_b_ok = 1;
+    const char *lf = cs_deploy_line_fouls(m, b, m->parachute_pack_radius_m);
+    if (lf && !s->line_touch && r->pack_contacts == 0 && d->pack_contacts == 0) {
+        r->contact_part = lf;
+        r->contact_speed = vb;
+        r->pack_contacts = 1;
+        r->contact_lines = 1;
+        s->line_base = 1;
+        add_event(s, CS_EV_PACK_CONTACT, s->t, "the lines struck the %s at %.2f m/s (the pack "
+                  "%.2f m aft of the CG, %.2f m above it)", lf, vb, -b[0], b[2]);
+    }
+    s->line_touch = lf != NULL;
+    if (d->pack_contacts + s->line_base <= r->pack_contacts) return;
+    r->pack_contacts = d->pack_contacts + s->line_base;
+    if (r->contact_part) return;
+    r->contact_part = d->contact_part ? d->contact_part : "airframe";
+    r->contact_speed = d->contact_speed_mps;
+    add_event(s, CS_EV_PACK_CONTACT, s->t, "the pack struck the %s at %.2f m/s",
+              r->contact_part, r->contact_speed);
+}
+
 /* Full inflation and the peaks under canopy (after the step; prev_vz: the vertical speed
  * before it). */
 static void stage_results(cs_sim *s, double prev_vz)
@@ -1030,11 +1077,16 @@ static void stage_results(cs_sim *s, double prev_vz)
         r->peak_F_v = norm3(d->vel);
     }
     if (d->line_tension_N > r->peak_T) r->peak_T = d->line_tension_N;
+    /* the structural peaks: the riser over every substep, the lumped join's snatch */
+    if (d->snatch_N > r->snatch_join) r->snatch_join = d->snatch_N, r->snatch_dv = d->snatch_dv_mps;
+    double rs = d->riser_peak_N > d->snatch_N ? d->riser_peak_N : d->snatch_N;
+    if (rs > r->peak_riser) r->peak_riser = rs, r->peak_riser_t = s->t;
     if (s->ops->line_nodes && ts < 0.2 && d->line_tension_N > r->snatch_T)
         r->snatch_T = d->line_tension_N;
     if (s->ops->peak_line_tension) {
         int which = -1;
         r->peak_line1 = s->ops->peak_line_tension(s->dyn, &which);
+        r->peak_line_idx = which;
         int b = s->ops->new_overload(s->dyn);
         if (b >= 0)
             add_event(s, CS_EV_LINE_OVERLOAD, s->t,
@@ -1271,6 +1323,7 @@ int cs_sim_step(cs_sim *s)
     memcpy(prev_pos, s->st.pos, sizeof prev_pos);
     memcpy(prev_vel, s->st.vel, sizeof prev_vel);
     if (stage_integrate(s)) return -1;
+    if (!canopy) stage_contact(s);
     if (canopy) stage_results(s, prev_vel[2]);
     if (s->o.keep_log) hold_update(s);
     if (s->o.stop_at_touchdown && s->st.pos[2] <= 0 && prev_pos[2] > 0) {

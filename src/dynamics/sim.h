@@ -24,6 +24,7 @@ enum { CS_EV_FAILURE = 0, CS_EV_DETECTION, CS_EV_MOTOR_CUT, CS_EV_DOOR_OPEN, CS_
        CS_EV_LINE_STRETCH, CS_EV_FULL_INFLATION, CS_EV_TOUCHDOWN,
        CS_EV_LINE_OVERLOAD /* multibody: a line loaded past its breaking strength */,
        CS_EV_AUTOPILOT_ARM, CS_EV_AUTOPILOT_DISARM /* the autopilot's armed output (board D4) */,
+       CS_EV_PACK_CONTACT /* 6-DOF models: the pack met the airframe before line stretch */,
        CS_EV_COUNT };
 const char *cs_event_name(int ev); /* "failure", "detection", "motor_cut", ... */
 
@@ -118,6 +119,15 @@ typedef struct {
     double peak_line1;             /* multibody: most loaded single line [N] */
     double snatch_T;               /* multibody: peak tension in the first 0.2 s after stretch */
     int line_peaks;                /* 1: peak_line1 and snatch_T are meaningful (multibody) */
+    int peak_line_idx;             /* multibody: the line peak_line1 is on (0-based), -1 none */
+    double peak_riser, peak_riser_t; /* largest riser tension [N] (every step and substep,
+                                        unfiltered; lumped: its snatch or the transmitted
+                                        force after it) and its time [s] */
+    double snatch_join, snatch_dv; /* lumped: snatch dv sqrt(k m_eff) at the join [N], dv */
+    int pack_contacts;             /* pack contacts with the airframe before line stretch */
+    const char *contact_part;      /* the first one's part (NULL none) */
+    double contact_speed;          /* and its relative speed [m/s] */
+    int contact_lines;             /* 1: the first was the lines (hatch to pack), 0 the pack */
     double td_t, td_v, td_vel[3], td_pos[3]; /* touchdown (interpolated within the step) */
     /* vertical speed samples over the last 0.5 s after full inflation (steady descent) */
     double vz_hist[2048];

@@ -8,6 +8,7 @@
 
 #include "plot.h"
 #include "sim_report.h"
+#include "design.h"
 #include "inflation.h"
 #include "traj_stream.h"
 #include "twodof.h"
@@ -260,6 +261,48 @@ int cs_sim_write_lines(const cs_sim *s, const char *path)
     return cs_file_commit(f, tmp, path);
 }
 
+/* The structural figures (the verdict judges them, cs_mission_verdict): the riser and the
+ * most loaded line against their allowed loads (cs_allowed_*: rated strength x joint
+ * efficiency / design factor), the smallest margin allowed / load - 1 and its element. */
+static void structural(const cs_model *m, const cs_sim_results *r, cs_summary *o)
+{
+    o->allowed_line_load_N = cs_allowed_line_N(m);
+    o->allowed_riser_load_N = cs_allowed_riser_N(m);
+    o->allowed_attachment_load_N = cs_allowed_attachment_N(m);
+    o->peak_riser_tension_N = r->peak_riser;
+    if (r->line_peaks) {
+        o->peak_line_load_N = r->peak_line1;
+        snprintf(o->peak_line_element, sizeof o->peak_line_element, "line %d", r->peak_line_idx);
+        snprintf(o->line_load_method, sizeof o->line_load_method,
+                 "multibody: line and riser elements at every substep, unfiltered");
+    } else {
+        o->snatch_force_N = r->snatch_join;
+        o->snatch_dv_mps = r->snatch_dv;
+        o->peak_line_load_N = r->peak_riser * cs_line_share(m);
+        snprintf(o->peak_line_element, sizeof o->peak_line_element, "each line (equal share)");
+        snprintf(o->line_load_method, sizeof o->line_load_method,
+                 "lumped: snatch dv sqrt(k m_eff) at the line-stretch join, then the opening "
+                 "force transmitted; a line takes 1/(n cos gamma) of the riser");
+    }
+    struct {
+        const char *name;
+        double load, allowed;
+    } el[3] = {{o->peak_line_element, o->peak_line_load_N, o->allowed_line_load_N},
+               {"riser", o->peak_riser_tension_N, o->allowed_riser_load_N},
+               {"attachment", o->peak_riser_tension_N, o->allowed_attachment_load_N}};
+    o->structural_margin = INFINITY;
+    for (int i = 0; i < 3; i++) {
+        if (!(el[i].load > 0)) continue;
+        double mg = el[i].allowed / el[i].load - 1;
+        if (mg < o->structural_margin) {
+            o->structural_margin = mg;
+            snprintf(o->structural_element, sizeof o->structural_element, "%s",
+                     i == 0 && !r->line_peaks ? "lines" : el[i].name);
+        }
+    }
+    if (isinf(o->structural_margin)) o->structural_margin = NAN;
+}
+
 void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
 {
     const cs_model *m = cs_sim_model(s);
@@ -288,6 +331,7 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
             o->snatch_force_N = r->snatch_T;
         }
         o->peak_payload_accel_g = sqrt(r->peak_a2) / m->env_gravity_mps2;
+        structural(m, r, o);
         o->mass_ratio = cs_mass_ratio(mt, r->rho_stretch, cs_model_cds0(m), r->v_stretch, r->tf);
         o->shock_factor = r->q_stretch > 0 ? r->peak_F / (r->q_stretch * cs_model_cds0(m)) : NAN;
     }
@@ -312,6 +356,11 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
         o->time_to_ground_s = r->td_t - t0;
         double dx = r->td_pos[0] - r->deploy_pos[0], dy = r->td_pos[1] - r->deploy_pos[1];
         if (o->deployed || under) o->drift_m = sqrt(dx * dx + dy * dy);
+    }
+    if (r->pack_contacts > 0) {
+        snprintf(o->pack_contact_part, sizeof o->pack_contact_part, "%s", r->contact_part);
+        o->pack_contact_speed_mps = r->contact_speed;
+        snprintf(o->pack_contact_by, sizeof o->pack_contact_by, "%s", r->contact_lines ? "lines" : "pack");
     }
     size_t ne;
     const cs_sim_event *evs = cs_sim_events(s, &ne);

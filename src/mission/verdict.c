@@ -52,6 +52,28 @@ int cs_mission_verdict(const cs_model *m, cs_summary *s)
         }
         out = s->n_verdict_reasons ? CS_VERDICT_UNSAFE : CS_VERDICT_SAFE;
     }
+    /* the structure and the deployment, whatever the landing: a line, the riser or its
+     * attachment above strength x efficiency / design factor, a pack that struck the
+     * airframe before line stretch (ASTM F3322: deployment free of entanglement) */
+    if (strcmp(s->status, "ok") == 0 && s->deployed) {
+        int n0 = s->n_verdict_reasons;
+        char a[32], b[32];
+        if (s->peak_line_load_N > s->allowed_line_load_N)
+            reason(s, "%s overloaded: %s N > %s N allowed",
+                   strncmp(s->peak_line_element, "line ", 5) == 0 ? s->peak_line_element : "lines",
+                   num(a, sizeof a, s->peak_line_load_N), num(b, sizeof b, s->allowed_line_load_N));
+        double ra = s->allowed_riser_load_N, aa = s->allowed_attachment_load_N;
+        int att = aa < ra;
+        double lim = att ? aa : ra;
+        if (s->peak_riser_tension_N > lim)
+            reason(s, "%s overloaded: %s N > %s N allowed", att ? "attachment" : "riser",
+                   num(a, sizeof a, s->peak_riser_tension_N), num(b, sizeof b, lim));
+        if (s->pack_contact_part[0])
+            reason(s, "pack struck the %s (%s, %s m/s, before line stretch)", s->pack_contact_part,
+                   strcmp(s->pack_contact_by, "lines") == 0 ? "its lines" : "the pack",
+                   num(a, sizeof a, s->pack_contact_speed_mps));
+        if (s->n_verdict_reasons > n0) out = CS_VERDICT_UNSAFE;
+    }
     snprintf(s->verdict, sizeof s->verdict, "%s", out == CS_VERDICT_UNSAFE ? "unsafe" : "safe");
     return out;
 }

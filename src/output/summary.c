@@ -47,6 +47,15 @@ cJSON *cs_summary_json(const cs_summary *s)
         cs_json_add_real(o, #k, s->k);
     CS_SUMMARY_REALS(CS_S_ADD)
 #undef CS_S_ADD
+    if (s->line_load_method[0]) {
+        cJSON_AddStringToObject(o, "peak_line_element", s->peak_line_element);
+        cJSON_AddStringToObject(o, "structural_element", s->structural_element);
+        cJSON_AddStringToObject(o, "line_load_method", s->line_load_method);
+    }
+    if (s->pack_contact_part[0]) {
+        cJSON_AddStringToObject(o, "pack_contact_part", s->pack_contact_part);
+        cJSON_AddStringToObject(o, "pack_contact_by", s->pack_contact_by);
+    }
     cJSON_AddBoolToObject(o, "landed", s->landed);
     cJSON_AddStringToObject(o, "faa_category", s->faa_category[0] ? s->faa_category
                                                                    : cs_faa_category(s->impact_energy_J));

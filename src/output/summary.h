@@ -10,7 +10,10 @@
     X(peak_opening_time_s) X(peak_opening_after_stretch_s) X(speed_at_peak_mps) X(peak_line_tension_N) X(peak_payload_accel_g) \
     X(steady_descent_mps) X(landing_speed_mps) X(impact_energy_J) X(time_to_ground_s)         \
     X(drift_m) X(max_swing_deg) X(sim_time_s) X(wall_time_s) X(real_time_factor)             \
-    X(mass_ratio) X(shock_factor) X(fill_duration_s) X(snatch_force_N) X(peak_single_line_tension_N)
+    X(mass_ratio) X(shock_factor) X(fill_duration_s) X(snatch_force_N) X(peak_single_line_tension_N) \
+    X(snatch_dv_mps) X(peak_riser_tension_N) X(peak_line_load_N) X(allowed_line_load_N)         \
+    X(allowed_riser_load_N) X(allowed_attachment_load_N) X(structural_margin)                  \
+    X(pack_contact_speed_mps)
 
 /* One mission event (failure, detection, motor_cut, door_open, ...) for summary.json. */
 #define CS_SUMMARY_MAX_EVENTS 16
@@ -34,6 +37,12 @@ typedef struct {
     int n_verdict_reasons;
 #define CS_SUMMARY_MAX_REASONS 6
     char verdict_reasons[CS_SUMMARY_MAX_REASONS][128];
+    /* the structural verdict (cs_sim_fill_summary): the element the largest single-line
+     * load is on ("line 7"; "each line (equal share)" in the lumped model), the element
+     * with the smallest margin ("line 7", "riser", "attachment"), how the line loads were
+     * obtained; the part the pack struck before line stretch ("" none) */
+    char peak_line_element[32], structural_element[32], line_load_method[160];
+    char pack_contact_part[16], pack_contact_by[8]; /* by: "pack" | "lines" */
 #define CS_S_FIELD(k) double k;
     CS_SUMMARY_REALS(CS_S_FIELD)
 #undef CS_S_FIELD

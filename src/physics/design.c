@@ -291,6 +291,38 @@ double cs_snatch_dv(const cs_model *m, double *t_stretch_s)
     return sqrt(u * u + w * w);
 }
 
+double cs_snatch_meff(const cs_model *m)
+{
+    double mc = m->parachute_mass_kg + m->parachute_lines_mass_kg / 3, mp = m->uav_mass_kg;
+    return mc * mp / (mc + mp);
+}
+
+double cs_line_share(const cs_model *m)
+{
+    double Rp = m->parachute_inflated_radius_ratio * m->parachute_diameter_m / 2;
+    double sg = (Rp - m->uav_payload_side_m / sqrt(2)) / m->parachute_line_length_m;
+    if (sg > 1) sg = 1;
+    return 1 / (m->parachute_line_count * cos(asin(sg)));
+}
+
+double cs_allowed_line_N(const cs_model *m)
+{
+    return m->parachute_line_strength_N * m->parachute_joint_efficiency / m->design_design_factor;
+}
+
+double cs_allowed_riser_N(const cs_model *m)
+{
+    double s = m->parachute_riser_strength_N > 0 ? m->parachute_riser_strength_N
+                                                 : m->parachute_line_count * m->parachute_line_strength_N;
+    return s * m->parachute_joint_efficiency / m->design_design_factor;
+}
+
+double cs_allowed_attachment_N(const cs_model *m)
+{
+    if (!(m->parachute_attachment_strength_N > 0)) return cs_allowed_riser_N(m);
+    return m->parachute_attachment_strength_N * m->parachute_joint_efficiency / m->design_design_factor;
+}
+
 /* Snatch, line strength, descent and impact with the model's canopy. */
 static void design_loads(const cs_model *m, cs_design *d)
 {
@@ -302,8 +334,7 @@ static void design_loads(const cs_model *m, cs_design *d)
     double n = m->parachute_line_count;
     d->snatch_dv_mps = cs_snatch_dv(m, NULL);
     d->snatch_k_Npm = cs_snatch_stiffness(m);
-    double mc = m->parachute_mass_kg + m->parachute_lines_mass_kg / 3, mp = m->uav_mass_kg;
-    d->snatch_meff_kg = mc * mp / (mc + mp);
+    d->snatch_meff_kg = cs_snatch_meff(m);
     d->snatch_force_N = d->snatch_dv_mps * sqrt(d->snatch_k_Npm * d->snatch_meff_kg);
 
     /* line strength from the governing load, the line angle and joint efficiency */

@@ -62,4 +62,17 @@ double cs_snatch_stiffness(const cs_model *m);
  * at 0.1 ms until |r| = line_length + riser_length (at most 20 s). t_stretch_s (may be NULL):
  * the time from ejection. */
 double cs_snatch_dv(const cs_model *m, double *t_stretch_s);
+
+/* Reduced mass of the snatch [kg]: the pack (canopy + 1/3 of the lines) against the payload
+ * uav.mass_kg, m_c m_p / (m_c + m_p) (Knacke ch. 5 spring-mass snatch; PHYSICS 3b). */
+double cs_snatch_meff(const cs_model *m);
+/* Share of the riser tension one line carries, 1 / (n cos gamma) with gamma the line angle
+ * at the confluence, asin((Rp - a/sqrt 2) / Ls) (the design's line load). */
+double cs_line_share(const cs_model *m);
+/* Allowed loads [N]: rated strength x parachute.joint_efficiency / design.design_factor
+ * (paper eq. 7.17; PHYSICS 3b) of one line, of the riser (parachute.riser_strength_N, 0 =
+ * line_count lines) and of its attachment (parachute.attachment_strength_N, 0 = riser). */
+double cs_allowed_line_N(const cs_model *m);
+double cs_allowed_riser_N(const cs_model *m);
+double cs_allowed_attachment_N(const cs_model *m);
 #endif
