@@ -37,7 +37,10 @@ static const cmp_key k_keys[] = {
     {"drift_m", "drift", "m"},
     {"max_swing_deg", "maximum swing", "deg"},
     {"peak_opening_force_N", "peak opening force", "N"},
-    {"peak_line_tension_N", "peak line tension", "N"},
+    {"peak_line_tension_N", "logged line tension", "N"},
+    {"peak_riser_tension_N", "peak riser (structure)", "N"},
+    {"peak_line_load_N", "peak single-line load", "N"},
+    {"structural_margin", "structural margin", "-"},
     {"peak_payload_accel_g", "peak payload accel.", "g"},
     {"full_inflation_altitude_m", "full-inflation altitude", "m"},
     {"impact_energy_J", "impact energy", "J"},
@@ -58,10 +61,24 @@ static const char *reason(const char *key, const cJSON *L, const cJSON *M)
 {
     double lsL = jnum(L, "line_stretch_time_s"), lsM = jnum(M, "line_stretch_time_s");
     double fiM = jnum(M, "full_inflation_altitude_m");
-    if (!strcmp(key, "peak_line_tension_N") || !strcmp(key, "peak_payload_accel_g"))
-        return "snatch: in the multibody model the elastic lines go taut at line stretch and "
-               "jerk the payload (dv sqrt(k m)); the lumped body has no line elasticity and "
-               "feels only the canopy drag";
+    if (!strcmp(key, "peak_riser_tension_N"))
+        return "riser with riser: the lumped figure is the closed-form snatch dv sqrt(k m_eff) "
+               "of its line-stretch join (lines and riser in series, undamped); the multibody "
+               "riser is lower by its line damping (parachute.line_damping_ratio: with 0 the "
+               "two agree within 5 % on the Slybird mission, tests/mission/test_structure), "
+               "the rest by its own pack's dv and its distributed line mass";
+    if (!strcmp(key, "peak_line_load_N") || !strcmp(key, "structural_margin"))
+        return "the lumped model shares the riser equally among the lines (1/(n cos gamma)); "
+               "the multibody lines load unevenly (the canopy's attitude at stretch) and its "
+               "single-line peak depends on the segments and the step (issue 25, finding 3)";
+    if (!strcmp(key, "peak_payload_accel_g"))
+        return "the lumped join is inelastic: the payload's velocity change at line stretch "
+               "is a jump, not an acceleration the log can show; the multibody lines stretch "
+               "over milliseconds and the payload feels the snatch (riser / m)";
+    if (!strcmp(key, "peak_line_tension_N"))
+        return "not like with like: the logged lumped tension is the force transmitted after "
+               "the join (the opening force; the snatch is an impulse there), the multibody "
+               "one the riser through a 100 Hz low-pass; compare the riser peaks above";
     if (!strcmp(key, "payout_time_s"))
         return "line payout: both packs fly the same ballistic path after the spring throws "
                "them (gravity, pack and pilot-chute drag, the aircraft's own motion); the "
