@@ -18,7 +18,10 @@ static const char *k_usage =
     "  --render also draws the frames (render's --width, --height, --fps, --video).\n"
     "  --json prints summary.json on stdout. Prints and records (summary.json verdict,\n"
     "  verdict_reasons) whether the recovery was safe: unsafe when not deployed, not fully\n"
-    "  inflated at touchdown, or the impact energy is above [safety] impact_energy_max_J.\n"
+    "  inflated at touchdown, the impact energy is above [safety] impact_energy_max_J, a\n"
+    "  line, the riser or its attachment carried more than its rated strength x\n"
+    "  parachute.joint_efficiency / design.design_factor, or the pack or its lines struck\n"
+    "  the airframe before line stretch (pack_contact).\n"
     "  Exit 0 when the simulation completes, safe or unsafe; 1 if it diverged or its\n"
     "  outputs could not be written; 2 usage or input error.\n";
 

@@ -32,6 +32,7 @@ int cs_scen_run_row(const cs_model *base, const cs_scen_table *t, const cs_scen_
     res->latency_s = res->altitude_loss_m = res->landing_speed_mps = res->impact_energy_J = NAN;
     res->fail_alt_m = res->fail_t_s = res->servo_open_s = res->deploy_time_s = NAN;
     res->full_inflation_alt_m = res->peak_force_N = res->descent_mps = NAN;
+    res->riser_N = res->line_N = res->margin = NAN;
     cs_model m;
     char err[700];
     if (cs_scen_table_row_model(t, r, base, &m, err, sizeof err)) {
@@ -94,7 +95,17 @@ int cs_scen_run_row(const cs_model *base, const cs_scen_table *t, const cs_scen_
     for (int i = 0; i < s->n_verdict_reasons; i++) {
         size_t l = strlen(res->reasons);
         snprintf(res->reasons + l, sizeof res->reasons - l, "%s%s", i ? "; " : "", s->verdict_reasons[i]);
+        if (strstr(s->verdict_reasons[i], " overloaded: ") || strstr(s->verdict_reasons[i], "pack struck")) {
+            size_t k = strlen(res->struct_why);
+            snprintf(res->struct_why + k, sizeof res->struct_why - k, "%s%s", k ? "; " : "",
+                     s->verdict_reasons[i]);
+        }
     }
+    res->riser_N = s->peak_riser_tension_N;
+    res->line_N = s->peak_line_load_N;
+    res->margin = s->structural_margin;
+    snprintf(res->line_el, sizeof res->line_el, "%s", s->peak_line_element);
+    snprintf(res->contact, sizeof res->contact, "%s", s->pack_contact_part);
     return rc < 0 ? -1 : 0;
 }
 
@@ -109,6 +120,10 @@ int cs_scen_judge(const cs_scen_table *t, const cs_scen_row *r, const cs_scen_re
     int v = cs_scen_table_judge(t, r, &o, why, whysz);
     if (v == CS_SCEN_FAIL && x->ran && !x->status_ok)
         snprintf(why, whysz, "the run did not complete (status %s)", x->status);
+    if (v == CS_SCEN_PASS && x->struct_why[0]) { /* the structure and the deployment */
+        v = CS_SCEN_FAIL;
+        snprintf(why, whysz, "%s", x->struct_why);
+    }
     return v;
 }
 
@@ -164,6 +179,11 @@ static cJSON *row_json(const cs_scen_row *r, const cs_scen_result *x, int v, con
     cs_json_add_real(o, "deploy_time_s", x->deploy_time_s);
     cs_json_add_real(o, "full_inflation_altitude_m", x->full_inflation_alt_m);
     cs_json_add_real(o, "peak_opening_force_N", x->peak_force_N);
+    cs_json_add_real(o, "peak_riser_tension_N", x->riser_N);
+    cs_json_add_real(o, "peak_line_load_N", x->line_N);
+    cJSON_AddStringToObject(o, "peak_line_element", x->line_el);
+    cs_json_add_real(o, "structural_margin", x->margin);
+    cJSON_AddStringToObject(o, "pack_contact_part", x->contact);
     cs_json_add_real(o, "sim_time_s", x->sim_time_s);
     return o;
 }
@@ -314,12 +334,17 @@ const char *cs_scen_legend(void)
            "  wind = mean wind [m/s] (calm; T: with moderate turbulence); lat = failure to servo-open\n"
            "  command [s]; dh = height lost from door open to full inflation [m] (- when the canopy\n"
            "  never fully inflated); v = touchdown speed over ground [m/s]; E = impact energy\n"
-           "  1/2 m v^2 [J], wind drift included.\n"
+           "  1/2 m v^2 [J], wind drift included; riser = peak riser tension [N] (the lumped\n"
+           "  model's snatch at line stretch or the opening force after it); margin = the smallest\n"
+           "  allowed / load - 1 of the lines, riser and attachment (allowed: rated strength x\n"
+           "  parachute.joint_efficiency / design.design_factor).\n"
            "pass: a deploy row passes when the canopy was released, fully inflated before touchdown,\n"
            "  E <= the model's [safety] impact_energy_max_J and the vertical descent <= [matrix]\n"
            "  descent_max_mps; without a deployment it FAILs (missed). A no_deploy row FAILs on any\n"
            "  deployment, and on a relay cut or servo-open command without one (false release;\n"
-           "  trigger = the firmware's). OUTSIDE = below the envelope or the wind above [matrix]\n"
+           "  trigger = the firmware's). A row that would pass FAILs on an overloaded line, riser\n"
+           "  or attachment, or a pack (or its lines) striking the airframe before line stretch.\n"
+           "  OUTSIDE = below the envelope or the wind above [matrix]\n"
            "  wind_limit_mps: reported and counted apart, never a pass.\n";
 }
 
@@ -336,9 +361,9 @@ cJSON *cs_scen_report(const cs_scen_table *t, const int *sel, int nsel, const cs
     memset(tot, 0, sizeof *tot);
     size_t tl = 0;
     tl += snprintf(table + tl, tablesz - tl,
-                   "%-28s %-9s %-9s %-9s %-5s %-5s %6s %6s %6s %6s %6s  %s\n", "scenario",
+                   "%-28s %-9s %-9s %-9s %-5s %-5s %6s %6s %6s %6s %6s %7s %6s  %s\n", "scenario",
                    "failure", "expect", "trigger", "mass", "wind", "alt[m]", "lat[s]", "dh[m]",
-                   "v[m/s]", "E[J]", "result");
+                   "v[m/s]", "E[J]", "riser[N]", "margin", "result");
     for (int k = 0; k < nsel; k++) {
         const cs_scen_row *sr = &t->rows[sel[k]];
         const cs_scen_result *x = &res[sel[k]];
@@ -355,6 +380,9 @@ cJSON *cs_scen_report(const cs_scen_table *t, const int *sel, int nsel, const cs
         fmt_num(dh, sizeof dh, "%.1f", x->altitude_loss_m);
         fmt_num(sp, sizeof sp, "%.2f", x->landing_speed_mps);
         fmt_num(e, sizeof e, "%.0f", x->impact_energy_J);
+        char rs[16], mg[16];
+        fmt_num(rs, sizeof rs, "%.0f", x->riser_N);
+        fmt_num(mg, sizeof mg, "%.2f", x->margin);
         if (sr->wind == CS_SCEN_CALM)
             snprintf(w, sizeof w, "calm");
         else
@@ -362,10 +390,10 @@ cJSON *cs_scen_report(const cs_scen_table *t, const int *sel, int nsel, const cs
         const char *fw = param_word("scenario", "failure", sr->failure);
         if (tl < tablesz - 200)
             tl += snprintf(table + tl, tablesz - tl,
-                           "%-28s %-9.9s %-9s %-9s %-5.3g %-5s %6.0f %6s %6s %6s %6s  %s\n",
+                           "%-28s %-9.9s %-9s %-9s %-5.3g %-5s %6.0f %6s %6s %6s %6s %7s %6s  %s\n",
                            sr->name, !strcmp(fw, "loss_of_control") ? "loc" : fw,
                            k_expect[sr->expect], x->ran ? x->trigger : "-", sr->mass_kg, w,
-                           sr->altitude_m, lat, dh, sp, e,
+                           sr->altitude_m, lat, dh, sp, e, rs, mg,
                            v == CS_SCEN_PASS ? "PASS" : v == CS_SCEN_OUTSIDE ? "OUTSIDE" : "FAIL");
     }
     if (tl < tablesz)

@@ -8,7 +8,8 @@
  * criterion of chutesim run) and the vertical descent within [matrix] descent_max_mps; a
  * failure the firmware missed is a failed row with the reason; a row outside the envelope
  * (EXPECT outside, or its wind above [matrix] wind_limit_mps) is reported as outside and
- * counted apart, never as a pass. */
+ * counted apart, never as a pass. A row that would pass fails on the run's structural
+ * verdict (a line, the riser or the attachment overloaded) or a pack contact (issue 25). */
 #ifndef CS_SCENARIOS_H
 #define CS_SCENARIOS_H
 #include <cjson/cJSON.h>
@@ -33,6 +34,12 @@ typedef struct {
     double peak_force_N, sim_time_s, wall_s;
     int outcome;                /* cs_mission_verdict's (CS_VERDICT_*) */
     char reasons[400];          /* the verdict's reasons, "; "-joined ("" when safe) */
+    double riser_N, line_N, margin; /* the structural verdict: peak riser, single-line load
+                                       [N] and the smallest margin allowed / load - 1 */
+    char line_el[32], contact[16]; /* the single-line load's element; the part the pack
+                                      struck before line stretch ("" none) */
+    char struct_why[200];       /* the structural or contact reasons ("" none): a deploy row
+                                   that meets them fails */
     int input_error;            /* 1: the row could not run (message) */
     char message[600];
 } cs_scen_result;

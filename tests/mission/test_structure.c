@@ -14,7 +14,8 @@
  * - without the pilot chute (parachute.pilot_cds_m2 = 0) the lines drape over the tail
  *   before line stretch: a pack_contact event before line_stretch and an unsafe verdict
  *   ("pack struck the tail") in both models; the default mission has no contact;
- * - the line-fouling geometry (cs_deploy_line_fouls) on points of known answer. */
+ * - the line-fouling geometry (cs_deploy_line_fouls) on points of known answer;
+ * - a scenario row carries the loads and fails on weak lines. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -27,6 +28,7 @@
 
 #include "deploy.h"
 #include "mission.h"
+#include "scenarios.h"
 
 static int has_reason(const cs_summary *s, const char *frag)
 {
@@ -167,12 +169,42 @@ static void test_fouling_geometry(void **st)
     assert_string_equal(cs_deploy_line_fouls(&m, wing, 0.06), "wing");
 }
 
+/* A scenario row (cruise_motor_calm_min of models/slybird.scenarios, SIL firmware) passes
+ * with the Slybird's lines and carries its loads; with 15 N lines it fails on them. */
+static void test_scenario_row(void **st)
+{
+    (void)st;
+    cs_model m;
+    char err[700];
+    assert_int_equal(cs_model_load(&m, "models/slybird.ini", err, sizeof err), 0);
+    cs_scen_table t;
+    assert_int_equal(cs_scen_table_load("models/slybird.scenarios", &m, &t, err, sizeof err), 0);
+    const cs_scen_row *row = NULL;
+    for (size_t i = 0; i < t.n; i++)
+        if (!strcmp(t.rows[i].name, "cruise_motor_calm_min")) row = &t.rows[i];
+    assert_non_null(row);
+    for (int k = 0; k < 2; k++) {
+        if (k) assert_int_equal(cs_model_set(&m, "parachute.line_strength_N=15", err, sizeof err), 0);
+        cs_scen_result x;
+        assert_int_equal(cs_scen_run_row(&m, &t, row, "sil", "/tmp/chutesim-test-structure-row", &x), 0);
+        char why[600];
+        int v = cs_scen_judge(&t, row, &x, why, sizeof why);
+        printf("%s lines: riser %.0f N, %s %.1f N, margin %.2f: %s %s\n", k ? "15 N" : "445 N",
+               x.riser_N, x.line_el, x.line_N, x.margin, cs_scen_verdict_name(v), why);
+        assert_true(x.riser_N > 100 && isfinite(x.margin));
+        assert_int_equal(v, k ? CS_SCEN_FAIL : CS_SCEN_PASS);
+        if (k) assert_non_null(strstr(why, "overloaded"));
+    }
+    cs_scen_table_free(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest t[] = {cmocka_unit_test(test_fouling_geometry),
                                    cmocka_unit_test(test_weak_lines_unsafe),
                                    cmocka_unit_test(test_overload_any_substep),
                                    cmocka_unit_test(test_lumped_snatch),
-                                   cmocka_unit_test(test_pack_contact)};
+                                   cmocka_unit_test(test_pack_contact),
+                                   cmocka_unit_test(test_scenario_row)};
     return cmocka_run_group_tests(t, NULL, NULL);
 }
