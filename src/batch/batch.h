@@ -80,6 +80,11 @@ typedef struct {
     double landing_x_m, landing_y_m, landing_speed_mps, impact_energy_J;
     double full_inflation_altitude_m, deploy_altitude_m, steady_descent_mps;
     double time_to_ground_s, sim_time_s, wall_s;
+    /* the structural verdict: peak riser and single-line load [N], the load fraction (the
+     * largest load / allowed over lines, riser and attachment: 1 / (1 + structural_margin),
+     * > 1 overloaded; NaN before line stretch) and 1 when the pack struck the airframe */
+    double peak_riser_N, peak_line_N, load_fraction;
+    int pack_contact;
     char message[160];          /* diagnostic for status != ok */
 } cs_mission_outcome;
 

@@ -12,7 +12,8 @@
 
 /* The recovery verdict of a sample: the one criterion of chutesim run and scenarios
  * (cs_mission_verdict: deployed, fully inflated before touchdown, impact energy within
- * [safety] impact_energy_max_J), plus the run's own status. */
+ * [safety] impact_energy_max_J, no element overloaded, no pack contact), plus the run's own
+ * status. */
 static void verdict(const cs_summary *s, cs_mission_outcome *o)
 {
     const char *why = "safe";
@@ -58,6 +59,10 @@ int cs_batch_mission(const cs_model *m, const char *dynamics, const char *firmwa
     o->steady_descent_mps = s->steady_descent_mps;
     o->time_to_ground_s = s->time_to_ground_s;
     o->sim_time_s = s->sim_time_s;
+    o->peak_riser_N = s->peak_riser_tension_N;
+    o->peak_line_N = s->peak_line_load_N;
+    o->load_fraction = isfinite(s->structural_margin) ? 1 / (1 + s->structural_margin) : NAN;
+    o->pack_contact = s->pack_contact_part[0] != 0;
     verdict(s, o);
     o->wall_s = cs_wall_now() - w0;
     return 0;

@@ -85,6 +85,8 @@ typedef struct {
     long n, safe, deployed, landed, diverged, errors, faa[4];
     double mx, my, sxx, syy, sxy; /* Welford over landed samples */
     double emax, smax;            /* impact energy, landing speed: maxima over every sample */
+    double rmax, lfmax;           /* peak riser tension, load fraction: maxima */
+    long overloaded, contacts;    /* samples with load fraction > 1, with a pack contact */
     long cap;                     /* samples kept for the percentiles, ranks and plots */
     long worst_i;                 /* the sample whose impact energy is emax (-1: none) */
     int worst_seed;
@@ -95,7 +97,7 @@ typedef struct {
         cv_hi[CS_MC_CONV_MAX + 1];
     int ncv;
     long cv_next;
-    dvec lx, ly, energy, speed, dist, in[CS_BATCH_MAX_DISP];
+    dvec lx, ly, energy, speed, dist, riser, lfrac, in[CS_BATCH_MAX_DISP];
     unsigned char *safe_l;        /* per landed sample */
     size_t safe_cap;
     long total;
@@ -113,7 +115,8 @@ static void write_header(mc_acc *a)
     fprintf(a->csv, "index,seed");
     for (int k = 0; k < a->ds->n; k++) fprintf(a->csv, ",%s", a->ds->d[k].key);
     fprintf(a->csv, ",status,deployed,trigger,landing_x_m,landing_y_m,landing_speed_mps,"
-                    "impact_energy_J,faa_category,full_inflation_altitude_m,verdict,reason,sim_time_s\n");
+                    "impact_energy_J,faa_category,full_inflation_altitude_m,verdict,reason,sim_time_s,"
+                    "peak_riser_tension_N,peak_line_load_N,load_fraction,pack_contact\n");
     fprintf(a->kml,
             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
             "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n"
@@ -163,7 +166,17 @@ static int sink_mc(void *ctx, const cs_batch_result *r)
     num(a->csv, o->full_inflation_altitude_m, 3);
     fprintf(a->csv, ",%s,%s,", o->safe ? "safe" : "unsafe", o->reason);
     num(a->csv, o->sim_time_s, 3);
-    fputc('\n', a->csv);
+    fputc(',', a->csv);
+    num(a->csv, o->peak_riser_N, 2);
+    fputc(',', a->csv);
+    num(a->csv, o->peak_line_N, 3);
+    fputc(',', a->csv);
+    num(a->csv, o->load_fraction, 4);
+    fprintf(a->csv, ",%d\n", o->pack_contact);
+    a->overloaded += o->load_fraction > 1;
+    a->contacts += o->pack_contact;
+    if (isfinite(o->peak_riser_N) && !(o->peak_riser_N <= a->rmax)) a->rmax = o->peak_riser_N;
+    if (isfinite(o->load_fraction) && !(o->load_fraction <= a->lfmax)) a->lfmax = o->load_fraction;
 
     a->n++;
     a->safe += o->safe;
@@ -212,7 +225,8 @@ static int sink_mc(void *ctx, const cs_batch_result *r)
         a->smax = o->landing_speed_mps;
     if (a->n <= a->cap) {
         a->oom |= push(&a->energy, o->impact_energy_J) | push(&a->speed, o->landing_speed_mps) |
-                  push(&a->dist, dist);
+                  push(&a->dist, dist) | push(&a->riser, o->peak_riser_N) |
+                  push(&a->lfrac, o->load_fraction);
         for (int k = 0; k < a->ds->n; k++) a->oom |= push(&a->in[k], r->in[k]);
     }
     if (a->oom) return 1;
@@ -426,6 +440,11 @@ static cJSON *mc_doc(mc_acc *acc, const cs_model *base, const cs_mc_args *a,
     }
     cJSON_AddItemToObject(doc, "impact_energy_J", pct_json(&acc->energy, acc->emax));
     cJSON_AddItemToObject(doc, "landing_speed_mps", pct_json(&acc->speed, acc->smax));
+    /* the structural verdict: loads and the load fraction (load / allowed, > 1 overloaded) */
+    cJSON_AddItemToObject(doc, "peak_riser_tension_N", pct_json(&acc->riser, acc->rmax));
+    cJSON_AddItemToObject(doc, "load_fraction", pct_json(&acc->lfrac, acc->lfmax));
+    cs_json_add_real(doc, "overload_fraction", acc->n ? (double)acc->overloaded / acc->n : NAN);
+    cs_json_add_real(doc, "pack_contact_fraction", acc->n ? (double)acc->contacts / acc->n : NAN);
     cJSON *ff = cJSON_AddObjectToObject(doc, "faa_category_fraction");
     for (int q = 0; q < 4; q++)
         cs_json_add_real(ff, k_faa[q], acc->n ? (double)acc->faa[q] / acc->n : NAN);
@@ -580,7 +599,7 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     acc.ds = &ds;
     acc.total = a.samples;
     acc.until_ci = a.until_ci;
-    acc.emax = acc.smax = NAN;
+    acc.emax = acc.smax = acc.rmax = acc.lfmax = NAN;
     acc.worst_i = -1;
     acc.cap = CS_MC_STATS_CAP;
     const char *capenv = getenv("CHUTESIM_MC_STATS_CAP");
@@ -650,6 +669,7 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     }
     cJSON_Delete(doc);
     free(acc.lx.v), free(acc.ly.v), free(acc.energy.v), free(acc.speed.v), free(acc.dist.v);
+    free(acc.riser.v), free(acc.lfrac.v);
     free(acc.safe_l);
     for (int k = 0; k < ds.n; k++) free(acc.in[k].v);
     cs_mc_signals_restore();

@@ -36,6 +36,7 @@ void cs_batch_run_one(const cs_batch_job *j, int64_t i, cs_batch_result *r)
         double nan = 0.0 / 0.0;
         r->o.landing_x_m = r->o.landing_y_m = r->o.landing_speed_mps = r->o.impact_energy_J = nan;
         r->o.full_inflation_altitude_m = r->o.deploy_altitude_m = r->o.steady_descent_mps = nan;
+        r->o.peak_riser_N = r->o.peak_line_N = r->o.load_fraction = nan;
         r->o.time_to_ground_s = r->o.sim_time_s = nan;
     }
 }

@@ -166,6 +166,10 @@ static int sink_sw(void *ctx, const cs_batch_result *r)
     cs_json_add_real(row, "deploy_altitude_m", o->deploy_altitude_m);
     cs_json_add_real(row, "steady_descent_mps", o->steady_descent_mps);
     cJSON_AddStringToObject(row, "faa_category", o->faa);
+    cs_json_add_real(row, "peak_riser_tension_N", o->peak_riser_N);
+    cs_json_add_real(row, "peak_line_load_N", o->peak_line_N);
+    cs_json_add_real(row, "load_fraction", o->load_fraction);
+    cJSON_AddBoolToObject(row, "pack_contact", o->pack_contact);
     static const char *st[] = {"ok", "diverged", "error"};
     cJSON_AddStringToObject(row, "status", st[o->status]);
     cJSON_AddItemToArray(a->rows, row);

@@ -36,6 +36,29 @@ assert "wind.speed_mps" in d["sensitivity"]
 s = d["sensitivity"]["wind.speed_mps"]
 assert "impact_energy_J" in s and "landing_distance_m" in s
 EOF
+# the structural verdict in every sample (issue 25): loads, load fraction, contact
+python3 - "$T/j1/montecarlo.json" "$T/j1/samples.csv" <<'EOF' && ok || bad "montecarlo structural keys"
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+for k in ("peak_riser_tension_N", "load_fraction"):
+    for q in ("p50", "p95", "p99", "max"):
+        assert q in d[k], (k, q)
+assert 100 < d["peak_riser_tension_N"]["p50"] < 1000
+assert 0 < d["load_fraction"]["max"] < 1 and d["overload_fraction"] == 0
+assert d["pack_contact_fraction"] == 0
+rows = list(csv.DictReader(open(sys.argv[2])))
+for r in rows:
+    if r["deployed"] == "1":
+        f = float(r["load_fraction"])
+        assert 0 < f < 1 and float(r["peak_riser_tension_N"]) > 100 and r["pack_contact"] == "0"
+EOF
+expect_rc 0 "mc weak lines" "$CS" montecarlo --samples 4 --jobs 1 --set parachute.line_strength_N=15 --out "$T/weak"
+python3 - "$T/weak/montecarlo.json" <<'EOF' && ok || bad "weak lines: every deployed sample overloaded and unsafe"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["overload_fraction"] == d["deploy_fraction"] > 0, d["overload_fraction"]
+assert d["safe_fraction"] == 0 and d["load_fraction"]["max"] > 1
+EOF
 # landing.kml: well-formed, home + one placemark per landed sample + 3 ellipses + geofence,
 # the landing points at home + (x, y) on a 6371 km sphere (to 1e-6 deg)
 python3 - "$T/j1/landing.kml" "$T/j1/samples.csv" <<'EOF' && ok || bad "landing.kml"
