@@ -280,6 +280,45 @@ static void test_cli_paper_column(void **st)
     assert_non_null(strstr(out, "paper rounds 1.785 s to 1.8 s"));
 }
 
+/* Envelope-wide sizing (issue 25, finding 4): design.max_deploy_speed_mps sizes the lines and
+ * the riser at the snatch and opening loads of the fastest deployment: the same figures as a
+ * nominal design at that speed (1e-9), the per-line requirement max(snatch, opening) /
+ * (n cos gamma) x DF / efficiency by hand, and a warning when the rated lines fall short
+ * there but not at the nominal speed. */
+static void test_envelope_sizing(void **st)
+{
+    (void)st;
+    cs_model m = g_m, m18 = g_m;
+    m.design_max_deploy_speed_mps = 18;
+    m18.scenario_speed_mps = m18.design_deploy_speed_mps = 18;
+    m18.design_max_deploy_speed_mps = 0;
+    cs_design d, d18;
+    assert_int_equal(cs_design_compute(&m, &d), 0);
+    assert_int_equal(cs_design_compute(&m18, &d18), 0);
+    printf("envelope 18 m/s: snatch %.1f N (nominal %.1f N), opening %.1f N, per line %.1f N, "
+           "riser %.0f N\n", d.env_snatch_N, d.snatch_force_N, d.env_opening_N,
+           d.env_line_strength_req_N, d.env_riser_strength_req_N);
+    assert_true(fabs(d.env_snatch_N - d18.snatch_force_N) <= 1e-9 * d18.snatch_force_N);
+    assert_true(fabs(d.env_opening_N - d18.opening_force_N) <= 1e-9 * d18.opening_force_N);
+    assert_true(d.env_snatch_N > 1.3 * d.snatch_force_N);
+    double F = d.env_snatch_N > d.env_opening_N ? d.env_snatch_N : d.env_opening_N;
+    double req = F / (m.parachute_line_count * cos(d.line_angle_deg * M_PI / 180)) *
+                 m.design_design_factor / m.parachute_joint_efficiency;
+    NEAR_PCT(d.env_line_strength_req_N, req, 1e-6);
+    NEAR_PCT(d.env_riser_strength_req_N, F * m.design_design_factor / m.parachute_joint_efficiency, 1e-6);
+    assert_int_equal(warning_with(&d, "for the envelope"), -1); /* 445 N lines suffice */
+    /* 200 N lines: enough at 12 m/s, too weak at 18 m/s */
+    m.parachute_line_strength_N = 200;
+    assert_int_equal(cs_design_compute(&m, &d), 0);
+    assert_true(d.line_strength_req_N < 200 && d.env_line_strength_req_N > 200);
+    assert_true(warning_with(&d, "lines too weak for the envelope") >= 0);
+    assert_int_equal(warning_with(&d, "lines too weak: each line"), -1);
+    m.design_max_deploy_speed_mps = 0; /* not declared: nominal only */
+    assert_int_equal(cs_design_compute(&m, &d), 0);
+    assert_true(isnan(d.env_snatch_N));
+    assert_int_equal(warning_with(&d, "for the envelope"), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -288,6 +327,7 @@ int main(void)
         cmocka_unit_test(test_table71_parallel_axis), cmocka_unit_test(test_min_deploy_root),
         cmocka_unit_test(test_other_vehicle),    cmocka_unit_test(test_paper_case_checks),
         cmocka_unit_test(test_cli_paper_column), cmocka_unit_test(test_snatch_series),
+        cmocka_unit_test(test_envelope_sizing),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -74,6 +74,14 @@ static void design_print_json(const cs_model *m, const cs_design *d)
     cs_json_add_real(k, "line_strength_N", d->line_strength_req_N);
     cs_json_add_real(k, "line_angle_deg", d->line_angle_deg);
     cs_json_add_real(k, "line_rated_strength_N", d->line_strength_N);
+    cs_json_add_real(k, "riser_strength_N", d->riser_strength_req_N);
+    cs_json_add_real(k, "riser_rated_strength_N", d->riser_strength_N);
+    cJSON *env = cJSON_AddObjectToObject(k, "envelope");
+    cs_json_add_real(env, "max_deploy_speed_mps", d->env_speed_mps);
+    cs_json_add_real(env, "snatch_force_N", d->env_snatch_N);
+    cs_json_add_real(env, "opening_force_N", d->env_opening_N);
+    cs_json_add_real(env, "line_strength_N", d->env_line_strength_req_N);
+    cs_json_add_real(env, "riser_strength_N", d->env_riser_strength_req_N);
     cs_json_add_real(k, "steady_descent_mps", d->steady_descent_mps);
     cs_json_add_real(k, "impact_energy_J", d->impact_energy_J);
     cs_json_add_real(k, "impact_force_N", d->impact_force_N);
@@ -150,6 +158,13 @@ static void design_print_corrected(const cs_model *m, const cs_design *d)
     printf("  line strength required, per line       %8.1f N  (max load %.0f N / (%d cos %.1f deg) x DF %.0f / eff %.2f); rated %.0f N\n",
            d->line_strength_req_N, d->governing_force_N, m->parachute_line_count, d->line_angle_deg,
            m->design_design_factor, m->parachute_joint_efficiency, d->line_strength_N);
+    printf("  riser strength required                %8.1f N  (max load x DF / eff); rated %.0f N\n",
+           d->riser_strength_req_N, d->riser_strength_N);
+    if (isfinite(d->env_speed_mps))
+        printf("  envelope (design.max_deploy_speed_mps %.1f m/s): snatch %.0f N, opening %.0f N; "
+               "per line %.1f N, riser %.0f N required\n",
+               d->env_speed_mps, d->env_snatch_N, d->env_opening_N, d->env_line_strength_req_N,
+               d->env_riser_strength_req_N);
     if (g_paper)
         printf("  steady descent at the ground           %8.2f m/s (with the text's C_D %.2f: %.2f m/s)\n",
                d->steady_descent_mps, m->design_cd_text, d->steady_descent_cd_text_mps);

@@ -32,7 +32,7 @@ int cs_scen_run_row(const cs_model *base, const cs_scen_table *t, const cs_scen_
     res->latency_s = res->altitude_loss_m = res->landing_speed_mps = res->impact_energy_J = NAN;
     res->fail_alt_m = res->fail_t_s = res->servo_open_s = res->deploy_time_s = NAN;
     res->full_inflation_alt_m = res->peak_force_N = res->descent_mps = NAN;
-    res->riser_N = res->line_N = res->margin = NAN;
+    res->riser_N = res->line_N = res->margin = res->stretch_mps = NAN;
     cs_model m;
     char err[700];
     if (cs_scen_table_row_model(t, r, base, &m, err, sizeof err)) {
@@ -41,6 +41,7 @@ int cs_scen_run_row(const cs_model *base, const cs_scen_table *t, const cs_scen_
         return 2;
     }
     res->impact_limit_J = m.safety_impact_energy_max_J;
+    res->max_deploy_mps = m.design_max_deploy_speed_mps;
     if (cs_mkdirs(dir)) return -1;
     cs_mission_opts o;
     cs_mission_opts_default(&o);
@@ -102,6 +103,7 @@ int cs_scen_run_row(const cs_model *base, const cs_scen_table *t, const cs_scen_
         }
     }
     res->riser_N = s->peak_riser_tension_N;
+    res->stretch_mps = s->line_stretch_airspeed_mps;
     res->line_N = s->peak_line_load_N;
     res->margin = s->structural_margin;
     snprintf(res->line_el, sizeof res->line_el, "%s", s->peak_line_element);
@@ -184,6 +186,7 @@ static cJSON *row_json(const cs_scen_row *r, const cs_scen_result *x, int v, con
     cJSON_AddStringToObject(o, "peak_line_element", x->line_el);
     cs_json_add_real(o, "structural_margin", x->margin);
     cJSON_AddStringToObject(o, "pack_contact_part", x->contact);
+    cs_json_add_real(o, "line_stretch_airspeed_mps", x->stretch_mps);
     cs_json_add_real(o, "sim_time_s", x->sim_time_s);
     return o;
 }
@@ -395,6 +398,26 @@ cJSON *cs_scen_report(const cs_scen_table *t, const int *sel, int nsel, const cs
                            k_expect[sr->expect], x->ran ? x->trigger : "-", sr->mass_kg, w,
                            sr->altitude_m, lat, dh, sp, e, rs, mg,
                            v == CS_SCEN_PASS ? "PASS" : v == CS_SCEN_OUTSIDE ? "OUTSIDE" : "FAIL");
+    }
+    /* the fastest deployment against the one the lines are sized for (design) */
+    double vmax = NAN, vdecl = nsel ? res[sel[0]].max_deploy_mps : 0;
+    const char *vrow = NULL;
+    for (int k = 0; k < nsel; k++)
+        if (res[sel[k]].stretch_mps > vmax || (isnan(vmax) && isfinite(res[sel[k]].stretch_mps)))
+            vmax = res[sel[k]].stretch_mps, vrow = t->rows[sel[k]].name;
+    cs_json_add_real(doc, "fastest_line_stretch_mps", vmax);
+    cJSON_AddStringToObject(doc, "fastest_line_stretch_row", vrow ? vrow : "");
+    cs_json_add_real(doc, "max_deploy_speed_mps", vdecl > 0 ? vdecl : NAN);
+    if (vrow && tl < tablesz - 400) {
+        tl += snprintf(table + tl, tablesz - tl,
+                       "\nfastest deployment: %s, %.1f m/s air speed at line stretch; ", vrow, vmax);
+        if (vdecl <= 0)
+            tl += snprintf(table + tl, tablesz - tl, "design.max_deploy_speed_mps = 0: `design` "
+                           "sizes the lines at the nominal deployment only\n");
+        else
+            tl += snprintf(table + tl, tablesz - tl, "%s design.max_deploy_speed_mps %.1f m/s "
+                           "(`design` sizes the lines and riser there)\n",
+                           vmax > vdecl ? "ABOVE" : "within", vdecl);
     }
     if (tl < tablesz)
         snprintf(table + tl, tablesz - tl, "%s", cs_scen_legend());

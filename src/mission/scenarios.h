@@ -38,6 +38,8 @@ typedef struct {
                                        [N] and the smallest margin allowed / load - 1 */
     char line_el[32], contact[16]; /* the single-line load's element; the part the pack
                                       struck before line stretch ("" none) */
+    double stretch_mps, max_deploy_mps; /* air speed at line stretch; the row model's
+                                           design.max_deploy_speed_mps (0: not declared) */
     char struct_why[200];       /* the structural or contact reasons ("" none): a deploy row
                                    that meets them fails */
     int input_error;            /* 1: the row could not run (message) */

@@ -331,6 +331,7 @@ void cs_sim_fill_summary(const cs_sim *s, cs_summary *o)
             o->snatch_force_N = r->snatch_T;
         }
         o->peak_payload_accel_g = sqrt(r->peak_a2) / m->env_gravity_mps2;
+        o->line_stretch_airspeed_mps = r->v_stretch;
         structural(m, r, o);
         o->mass_ratio = cs_mass_ratio(mt, r->rho_stretch, cs_model_cds0(m), r->v_stretch, r->tf);
         o->shock_factor = r->q_stretch > 0 ? r->peak_F / (r->q_stretch * cs_model_cds0(m)) : NAN;

@@ -3,6 +3,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 #include <math.h>
+#include <stdlib.h>
 #include <stdarg.h>
 #include <string.h>
 
@@ -350,6 +351,11 @@ static void design_loads(const cs_model *m, cs_design *d)
     d->line_strength_req_N =
         d->line_load_N * m->design_design_factor / m->parachute_joint_efficiency;
     d->line_strength_N = m->parachute_line_strength_N;
+    d->riser_strength_N = m->parachute_riser_strength_N > 0
+                              ? m->parachute_riser_strength_N
+                              : m->parachute_line_count * m->parachute_line_strength_N;
+    d->riser_strength_req_N =
+        d->governing_force_N * m->design_design_factor / m->parachute_joint_efficiency;
 
     /* descent and impact with the model's canopy at the ground */
     double rho_g = cs_atm_density(m, 0);
@@ -397,6 +403,24 @@ static void design_warnings(const cs_model *m, cs_design *d)
              "%.0f, joint efficiency %.2f) but is rated %.0f N",
              d->line_strength_req_N, d->line_angle_deg, m->design_design_factor,
              m->parachute_joint_efficiency, d->line_strength_N);
+    if (d->riser_strength_req_N > d->riser_strength_N)
+        warn(d,
+             "riser too weak: it needs %.0f N (governing load %.0f N, DF %.0f, joint efficiency "
+             "%.2f) but is rated %.0f N",
+             d->riser_strength_req_N, d->governing_force_N, m->design_design_factor,
+             m->parachute_joint_efficiency, d->riser_strength_N);
+    if (isfinite(d->env_speed_mps) && d->env_line_strength_req_N > d->line_strength_N)
+        warn(d,
+             "lines too weak for the envelope: deployed at %.1f m/s (design.max_deploy_speed_mps) "
+             "the snatch is %.0f N and the opening %.0f N, each line needs %.0f N but is rated "
+             "%.0f N",
+             d->env_speed_mps, d->env_snatch_N, d->env_opening_N, d->env_line_strength_req_N,
+             d->line_strength_N);
+    if (isfinite(d->env_speed_mps) && d->env_riser_strength_req_N > d->riser_strength_N)
+        warn(d,
+             "riser too weak for the envelope: deployed at %.1f m/s it needs %.0f N but is "
+             "rated %.0f N",
+             d->env_speed_mps, d->env_riser_strength_req_N, d->riser_strength_N);
     if (d->line_strength_req_N > 3 * d->paper_line_strength_N)
         warn(d,
              "the paper's line strength of %.1f N per line (F_max*DF/n) is %.0fx too low: it "
@@ -430,6 +454,30 @@ static void design_warnings(const cs_model *m, cs_design *d)
          m->parachute_diameter_m);
 }
 
+/* Envelope-wide sizing (PHYSICS 3b): the same snatch and opening loads with the deployment
+ * at design.max_deploy_speed_mps (scenario and design speeds both set to it). */
+static void design_envelope(const cs_model *m, cs_design *d)
+{
+    d->env_speed_mps = d->env_snatch_N = d->env_opening_N = NAN;
+    d->env_line_strength_req_N = d->env_riser_strength_req_N = NAN;
+    double vn = m->scenario_speed_mps > 0 ? m->scenario_speed_mps : m->design_deploy_speed_mps;
+    double vx = m->design_max_deploy_speed_mps;
+    if (!(vx > vn)) return;
+    cs_model m2 = *m;
+    m2.scenario_speed_mps = m2.design_deploy_speed_mps = vx;
+    m2.design_max_deploy_speed_mps = 0;
+    cs_design *d2 = malloc(sizeof *d2);
+    if (!d2) return;
+    if (cs_design_compute(&m2, d2) == 0) {
+        d->env_speed_mps = vx;
+        d->env_snatch_N = d2->snatch_force_N;
+        d->env_opening_N = d2->opening_force_N;
+        d->env_line_strength_req_N = d2->line_strength_req_N;
+        d->env_riser_strength_req_N = d2->riser_strength_req_N;
+    }
+    free(d2);
+}
+
 int cs_design_compute(const cs_model *m, cs_design *d)
 {
     memset(d, 0, sizeof *d);
@@ -438,6 +486,7 @@ int cs_design_compute(const cs_model *m, cs_design *d)
     if (design_opening(m, d, &rc)) return -1;
     design_min_altitude(d, &rc);
     design_loads(m, d);
+    design_envelope(m, d);
     design_warnings(m, d);
     cs_design_check(m, d); /* vehicle checks; paper remarks only for design.paper_case */
     return 0;

@@ -22,6 +22,11 @@ typedef struct {
     double snatch_force_N, snatch_dv_mps, snatch_k_Npm, snatch_meff_kg;
     double governing_force_N, line_angle_deg, line_load_N, line_strength_req_N;
     double line_strength_N;          /* the model's line breaking strength */
+    /* envelope-wide sizing at design.max_deploy_speed_mps (NaN when it is 0 or not above
+     * the nominal deployment): the snatch and opening loads there [N] and the line and riser
+     * strengths they need (load / (n cos gamma) resp. load, x DF / joint efficiency) [N] */
+    double env_speed_mps, env_snatch_N, env_opening_N, env_line_strength_req_N;
+    double env_riser_strength_req_N, riser_strength_N, riser_strength_req_N;
     double steady_descent_mps, steady_descent_cd_text_mps, d0_cd_text_m;
     double impact_energy_J, impact_force_N, impact_speed_mps;
     double cat2_speed_mps, cat3_speed_mps;
