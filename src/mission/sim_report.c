@@ -274,7 +274,8 @@ static void structural(const cs_model *m, const cs_sim_results *r, cs_summary *o
         o->peak_line_load_N = r->peak_line1;
         snprintf(o->peak_line_element, sizeof o->peak_line_element, "line %d", r->peak_line_idx);
         snprintf(o->line_load_method, sizeof o->line_load_method,
-                 "multibody: line and riser elements at every substep, unfiltered");
+                 "multibody: line and riser elements at every substep, unfiltered (the riser "
+                 "converged to 3 %% in step and segments; the single-line peak is not)");
     } else {
         o->snatch_force_N = r->snatch_join;
         o->snatch_dv_mps = r->snatch_dv;

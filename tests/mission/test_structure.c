@@ -15,7 +15,8 @@
  *   before line stretch: a pack_contact event before line_stretch and an unsafe verdict
  *   ("pack struck the tail") in both models; the default mission has no contact;
  * - the line-fouling geometry (cs_deploy_line_fouls) on points of known answer;
- * - a scenario row carries the loads and fails on weak lines. */
+ * - a scenario row carries the loads and fails on weak lines;
+ * - the multibody riser peak converged in step and segments within 3 %. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -169,6 +170,24 @@ static void test_fouling_geometry(void **st)
     assert_string_equal(cs_deploy_line_fouls(&m, wing, 0.06), "wing");
 }
 
+/* The multibody riser peak the verdict judges is converged: halving the step (and so the
+ * substep around the snatch) and doubling the segments per line each move it by < 3 %
+ * (measured -0.2 % and +2.2 %). The single-line peak is not (21 -> 25 N, see the report). */
+static void test_riser_converged(void **st)
+{
+    (void)st;
+    cs_summary a = fly("multibody", NULL, NULL);
+    cs_summary h = fly("multibody", "sim.step_s=0.0005", NULL);
+    cs_summary g = fly("multibody", "multibody.segments=16", NULL);
+    double eh = h.peak_riser_tension_N / a.peak_riser_tension_N - 1;
+    double eg = g.peak_riser_tension_N / a.peak_riser_tension_N - 1;
+    printf("riser %.1f N; step / 2: %.1f N (%+.1f %%); segments x 2: %.1f N (%+.1f %%); single "
+           "line %.1f, %.1f, %.1f N\n", a.peak_riser_tension_N, h.peak_riser_tension_N,
+           100 * eh, g.peak_riser_tension_N, 100 * eg, a.peak_line_load_N, h.peak_line_load_N,
+           g.peak_line_load_N);
+    assert_true(fabs(eh) < 0.03 && fabs(eg) < 0.03);
+}
+
 /* A scenario row (cruise_motor_calm_min of models/slybird.scenarios, SIL firmware) passes
  * with the Slybird's lines and carries its loads; with 15 N lines it fails on them. */
 static void test_scenario_row(void **st)
@@ -205,6 +224,7 @@ int main(void)
                                    cmocka_unit_test(test_overload_any_substep),
                                    cmocka_unit_test(test_lumped_snatch),
                                    cmocka_unit_test(test_pack_contact),
-                                   cmocka_unit_test(test_scenario_row)};
+                                   cmocka_unit_test(test_scenario_row),
+                                   cmocka_unit_test(test_riser_converged)};
     return cmocka_run_group_tests(t, NULL, NULL);
 }
