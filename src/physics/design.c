@@ -3,6 +3,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 #include <math.h>
+#include <stdlib.h>
 #include <stdarg.h>
 #include <string.h>
 
@@ -291,6 +292,38 @@ double cs_snatch_dv(const cs_model *m, double *t_stretch_s)
     return sqrt(u * u + w * w);
 }
 
+double cs_snatch_meff(const cs_model *m)
+{
+    double mc = m->parachute_mass_kg + m->parachute_lines_mass_kg / 3, mp = m->uav_mass_kg;
+    return mc * mp / (mc + mp);
+}
+
+double cs_line_share(const cs_model *m)
+{
+    double Rp = m->parachute_inflated_radius_ratio * m->parachute_diameter_m / 2;
+    double sg = (Rp - m->uav_payload_side_m / sqrt(2)) / m->parachute_line_length_m;
+    if (sg > 1) sg = 1;
+    return 1 / (m->parachute_line_count * cos(asin(sg)));
+}
+
+double cs_allowed_line_N(const cs_model *m)
+{
+    return m->parachute_line_strength_N * m->parachute_joint_efficiency / m->design_design_factor;
+}
+
+double cs_allowed_riser_N(const cs_model *m)
+{
+    double s = m->parachute_riser_strength_N > 0 ? m->parachute_riser_strength_N
+                                                 : m->parachute_line_count * m->parachute_line_strength_N;
+    return s * m->parachute_joint_efficiency / m->design_design_factor;
+}
+
+double cs_allowed_attachment_N(const cs_model *m)
+{
+    if (!(m->parachute_attachment_strength_N > 0)) return cs_allowed_riser_N(m);
+    return m->parachute_attachment_strength_N * m->parachute_joint_efficiency / m->design_design_factor;
+}
+
 /* Snatch, line strength, descent and impact with the model's canopy. */
 static void design_loads(const cs_model *m, cs_design *d)
 {
@@ -302,8 +335,7 @@ static void design_loads(const cs_model *m, cs_design *d)
     double n = m->parachute_line_count;
     d->snatch_dv_mps = cs_snatch_dv(m, NULL);
     d->snatch_k_Npm = cs_snatch_stiffness(m);
-    double mc = m->parachute_mass_kg + m->parachute_lines_mass_kg / 3, mp = m->uav_mass_kg;
-    d->snatch_meff_kg = mc * mp / (mc + mp);
+    d->snatch_meff_kg = cs_snatch_meff(m);
     d->snatch_force_N = d->snatch_dv_mps * sqrt(d->snatch_k_Npm * d->snatch_meff_kg);
 
     /* line strength from the governing load, the line angle and joint efficiency */
@@ -319,6 +351,11 @@ static void design_loads(const cs_model *m, cs_design *d)
     d->line_strength_req_N =
         d->line_load_N * m->design_design_factor / m->parachute_joint_efficiency;
     d->line_strength_N = m->parachute_line_strength_N;
+    d->riser_strength_N = m->parachute_riser_strength_N > 0
+                              ? m->parachute_riser_strength_N
+                              : m->parachute_line_count * m->parachute_line_strength_N;
+    d->riser_strength_req_N =
+        d->governing_force_N * m->design_design_factor / m->parachute_joint_efficiency;
 
     /* descent and impact with the model's canopy at the ground */
     double rho_g = cs_atm_density(m, 0);
@@ -366,6 +403,24 @@ static void design_warnings(const cs_model *m, cs_design *d)
              "%.0f, joint efficiency %.2f) but is rated %.0f N",
              d->line_strength_req_N, d->line_angle_deg, m->design_design_factor,
              m->parachute_joint_efficiency, d->line_strength_N);
+    if (d->riser_strength_req_N > d->riser_strength_N)
+        warn(d,
+             "riser too weak: it needs %.0f N (governing load %.0f N, DF %.0f, joint efficiency "
+             "%.2f) but is rated %.0f N",
+             d->riser_strength_req_N, d->governing_force_N, m->design_design_factor,
+             m->parachute_joint_efficiency, d->riser_strength_N);
+    if (isfinite(d->env_speed_mps) && d->env_line_strength_req_N > d->line_strength_N)
+        warn(d,
+             "lines too weak for the envelope: deployed at %.1f m/s (design.max_deploy_speed_mps) "
+             "the snatch is %.0f N and the opening %.0f N, each line needs %.0f N but is rated "
+             "%.0f N",
+             d->env_speed_mps, d->env_snatch_N, d->env_opening_N, d->env_line_strength_req_N,
+             d->line_strength_N);
+    if (isfinite(d->env_speed_mps) && d->env_riser_strength_req_N > d->riser_strength_N)
+        warn(d,
+             "riser too weak for the envelope: deployed at %.1f m/s it needs %.0f N but is "
+             "rated %.0f N",
+             d->env_speed_mps, d->env_riser_strength_req_N, d->riser_strength_N);
     if (d->line_strength_req_N > 3 * d->paper_line_strength_N)
         warn(d,
              "the paper's line strength of %.1f N per line (F_max*DF/n) is %.0fx too low: it "
@@ -399,6 +454,30 @@ static void design_warnings(const cs_model *m, cs_design *d)
          m->parachute_diameter_m);
 }
 
+/* Envelope-wide sizing (PHYSICS 3b): the same snatch and opening loads with the deployment
+ * at design.max_deploy_speed_mps (scenario and design speeds both set to it). */
+static void design_envelope(const cs_model *m, cs_design *d)
+{
+    d->env_speed_mps = d->env_snatch_N = d->env_opening_N = NAN;
+    d->env_line_strength_req_N = d->env_riser_strength_req_N = NAN;
+    double vn = m->scenario_speed_mps > 0 ? m->scenario_speed_mps : m->design_deploy_speed_mps;
+    double vx = m->design_max_deploy_speed_mps;
+    if (!(vx > vn)) return;
+    cs_model m2 = *m;
+    m2.scenario_speed_mps = m2.design_deploy_speed_mps = vx;
+    m2.design_max_deploy_speed_mps = 0;
+    cs_design *d2 = malloc(sizeof *d2);
+    if (!d2) return;
+    if (cs_design_compute(&m2, d2) == 0) {
+        d->env_speed_mps = vx;
+        d->env_snatch_N = d2->snatch_force_N;
+        d->env_opening_N = d2->opening_force_N;
+        d->env_line_strength_req_N = d2->line_strength_req_N;
+        d->env_riser_strength_req_N = d2->riser_strength_req_N;
+    }
+    free(d2);
+}
+
 int cs_design_compute(const cs_model *m, cs_design *d)
 {
     memset(d, 0, sizeof *d);
@@ -407,6 +486,7 @@ int cs_design_compute(const cs_model *m, cs_design *d)
     if (design_opening(m, d, &rc)) return -1;
     design_min_altitude(d, &rc);
     design_loads(m, d);
+    design_envelope(m, d);
     design_warnings(m, d);
     cs_design_check(m, d); /* vehicle checks; paper remarks only for design.paper_case */
     return 0;
