@@ -36,7 +36,7 @@ build() {
     nmea)  "$CLANG" "${FLAGS[@]}" -Ifirmware/core tests/firmware/fuzz_nmea.c \
              firmware/core/recovery.c firmware/core/rec_params.c firmware/core/rec_geo.c \
              firmware/core/rec_nmea.c -lm -o "$OUT/fw_fuzz_nmea" ;;
-    model) "$CLANG" "${FLAGS[@]}" -Isrc/model tests/fuzz/fuzz_model.c src/model/model.c \
+    model) "$CLANG" "${FLAGS[@]}" -Isrc/model tests/fuzz/fuzz_model.c src/model/model.c src/model/strict.c \
              -lm -o "$OUT/cs_fuzz_model" ;;
     csv)   "$CLANG" "${FLAGS[@]}" -Isrc/output tests/fuzz/fuzz_csv.c src/output/csvread.c \
              -lm -o "$OUT/cs_fuzz_csv" ;;

@@ -4,7 +4,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 
 # model: parameter table, loader, overrides
-add_library(cs_model STATIC model/model.c)
+add_library(cs_model STATIC model/model.c model/strict.c)
 target_include_directories(cs_model PUBLIC model)
 target_link_libraries(cs_model PUBLIC m)
 

@@ -6,6 +6,7 @@
  * refused; every table is checked when the model loads. Every message starts with
  * FILE:LINE (or --set ASSIGNMENT), names [section] key and gives the allowed range. */
 #include "model.h"
+#include "strict.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -125,103 +126,14 @@ static void quote(char *buf, size_t bn, const char *s, size_t n, size_t max)
         snprintf(buf, bn, "%.*s", (int)n, s);
 }
 
-/* A decimal number: [+-] digits [. digits] [(e|E) [+-] digits], at least one mantissa digit.
- * Parses [s, s+n) exactly. 0 ok; otherwise a reason in why. */
 static int parse_decimal(const char *s, size_t n, double *out, char *why, size_t wn)
 {
-    char buf[400];
-    size_t i = 0, mant = 0;
-    int nonzero = 0;
-    if (n == 0) {
-        snprintf(why, wn, "empty value");
-        return 1;
-    }
-    if (i < n && (s[i] == '+' || s[i] == '-')) i++;
-    while (i < n && s[i] >= '0' && s[i] <= '9') nonzero |= s[i++] != '0', mant++;
-    if (i < n && s[i] == '.') {
-        i++;
-        while (i < n && s[i] >= '0' && s[i] <= '9') nonzero |= s[i++] != '0', mant++;
-    }
-    if (mant == 0) {
-        size_t k = (s[0] == '+' || s[0] == '-') ? 1 : 0;
-        const char *w = s + k;
-        size_t wl = n - k;
-        if ((wl == 3 && (!strncasecmp(w, "nan", 3) || !strncasecmp(w, "inf", 3))) ||
-            (wl == 8 && !strncasecmp(w, "infinity", 8)))
-            snprintf(why, wn, "not a finite number");
-        else
-            snprintf(why, wn, "not a number");
-        return 1;
-    }
-    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
-        size_t j = i + 1, ed = 0;
-        if (j < n && (s[j] == '+' || s[j] == '-')) j++;
-        while (j < n && s[j] >= '0' && s[j] <= '9') j++, ed++;
-        if (ed) i = j;
-    }
-    if (i < n) {
-        char q[64];
-        quote(q, sizeof q, s + i, n - i, 40);
-        if ((s[i] == 'x' || s[i] == 'X') && i > 0 && s[i - 1] == '0')
-            snprintf(why, wn, "not a decimal number (hexadecimal '%s' is not allowed)", q);
-        else
-            snprintf(why, wn, "trailing characters '%s' after the number", q);
-        return 1;
-    }
-    if (n >= sizeof buf) {
-        snprintf(why, wn, "number too long (%zu characters)", n);
-        return 1;
-    }
-    memcpy(buf, s, n);
-    buf[n] = 0;
-    errno = 0;
-    char *end;
-    double v = strtod(buf, &end);
-    if (end != buf + n) {
-        snprintf(why, wn, "not a number");
-        return 1;
-    }
-    if (!isfinite(v) || (errno == ERANGE && fabs(v) > 1)) {
-        snprintf(why, wn, "overflows (magnitude above %g)", DBL_MAX);
-        return 1;
-    }
-    if ((nonzero && v == 0) || (v != 0 && fabs(v) < DBL_MIN) || (errno == ERANGE && v != 0)) {
-        snprintf(why, wn, "underflows (nonzero magnitude below %g)", DBL_MIN);
-        return 1;
-    }
-    *out = v == 0 ? 0.0 : v; /* no -0 */
-    return 0;
+    return cs_parse_real(s, n, out, why, wn);
 }
 
-/* An integer: [+-] digits. */
 static int parse_integer(const char *s, size_t n, long long *out, char *why, size_t wn)
 {
-    size_t i = 0;
-    if (n == 0) {
-        snprintf(why, wn, "empty value");
-        return 1;
-    }
-    if (s[0] == '+' || s[0] == '-') i++;
-    size_t d0 = i;
-    while (i < n && s[i] >= '0' && s[i] <= '9') i++;
-    if (i == d0 || i < n) {
-        double v;
-        char w2[200];
-        if (parse_decimal(s, n, &v, w2, sizeof w2) == 0)
-            snprintf(why, wn, "not an integer");
-        else
-            snprintf(why, wn, "%s", w2);
-        return 1;
-    }
-    if (i - d0 > 15) {
-        snprintf(why, wn, "out of range");
-        return 1;
-    }
-    char buf[24];
-    memcpy(buf, s, n);
-    buf[n] = 0;
-    *out = strtoll(buf, NULL, 10);
-    return 0;
+    return cs_parse_int(s, n, out, why, wn);
 }
 
 static int parse_table(const char *s, size_t n, cs_table *t, char *why, size_t wn)
@@ -584,15 +496,7 @@ static void model_name_from_path(cs_model *m, const char *path)
     m->name[len] = 0;
 }
 
-/* The first control byte of a line (tab allowed), or -1. */
-static long control_at(const char *s, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        unsigned char c = (unsigned char)s[i];
-        if ((c < 0x20 && c != '\t') || c == 0x7f) return (long)i;
-    }
-    return -1;
-}
+static long control_at(const char *s, size_t n) { return cs_text_control_at(s, n); }
 
 static int is_name_char(char c)
 {
@@ -614,22 +518,7 @@ static const char *const k_forms =
 static int check_control(const char *name, int line, const char *s, size_t n, char *err,
                          size_t errsz)
 {
-    long bad = control_at(s, n);
-    if (bad >= 0) {
-        unsigned char c = (unsigned char)s[bad];
-        if (c == 0)
-            snprintf(err, errsz,
-                     "%s:%d: NUL byte at column %ld (allowed: text; a model file has no "
-                     "NUL bytes)",
-                     name, line, bad + 1);
-        else
-            snprintf(err, errsz,
-                     "%s:%d: control character 0x%02x at column %ld (allowed: printable "
-                     "text and tabs)",
-                     name, line, c, bad + 1);
-        return 2;
-    }
-    return 0;
+    return cs_text_check_control(name, line, s, n, "model file", err, errsz);
 }
 
 /* A '[section]' header line (s[0] == '['): the name into section (secsz bytes) and
@@ -688,17 +577,12 @@ static int parse_text(cs_model *m, const char *name, const char *text, size_t le
 {
     char section[64] = "";
     int have_section = 0, in_dispersion = 0;
-    size_t pos = 0;
-    int line = 0;
-    if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3)) pos = 3; /* UTF-8 byte-order mark */
-    while (pos < len) {
-        line++;
-        const char *nl = memchr(text + pos, '\n', len - pos);
-        size_t end = nl ? (size_t)(nl - text) : len;
-        const char *s = text + pos;
-        size_t n = end - pos;
-        pos = nl ? end + 1 : len;
-        if (n && s[n - 1] == '\r') n--; /* CRLF */
+    cs_text_lines it;
+    cs_text_lines_init(&it, text, len);
+    const char *s;
+    size_t n;
+    while (cs_text_next_line(&it, &s, &n)) {
+        int line = it.line;
         if (check_control(name, line, s, n, err, errsz)) return 2;
         trim(&s, &n);
         if (n == 0 || s[0] == ';' || s[0] == '#') continue;
@@ -787,81 +671,12 @@ int cs_model_load_text(cs_model *m, const char *name, const char *text, size_t l
     return cs_model_validate(m, err, errsz);
 }
 
-static const char *file_kind(mode_t mode)
-{
-    if (S_ISDIR(mode)) return "a directory";
-    if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
-    if (S_ISCHR(mode)) return "a character device";
-    if (S_ISBLK(mode)) return "a block device";
-    if (S_ISSOCK(mode)) return "a socket";
-    return "not a regular file";
-}
-
 int cs_model_load(cs_model *m, const char *path, char *err, size_t errsz)
 {
     cs_model_default(m);
-    /* O_NONBLOCK: opening a FIFO must not wait for a writer */
-    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-    if (fd < 0) {
-        snprintf(err, errsz, "%s: cannot open model file: %s", path, strerror(errno));
-        return 2;
-    }
-    struct stat st;
-    if (fstat(fd, &st) != 0) {
-        snprintf(err, errsz, "%s: cannot read model file: %s", path, strerror(errno));
-        close(fd);
-        return 2;
-    }
-    if (!S_ISREG(st.st_mode)) {
-        snprintf(err, errsz, "%s: is %s, not a model file (allowed: a regular INI file)", path,
-                 file_kind(st.st_mode));
-        close(fd);
-        return 2;
-    }
-    if (st.st_size > (off_t)MAX_FILE_BYTES) {
-        snprintf(err, errsz, "%s: model file too large (%lld bytes; allowed: up to %u bytes)",
-                 path, (long long)st.st_size, MAX_FILE_BYTES);
-        close(fd);
-        return 2;
-    }
-    size_t cap = (size_t)st.st_size + 1, len = 0;
-    char *buf = malloc(cap);
-    if (!buf) {
-        snprintf(err, errsz, "%s: out of memory reading the model file", path);
-        close(fd);
-        return 2;
-    }
-    for (;;) {
-        if (len == cap) { /* the file grew while we read it */
-            if (cap > MAX_FILE_BYTES) {
-                snprintf(err, errsz, "%s: model file too large (allowed: up to %u bytes)",
-                         path, MAX_FILE_BYTES);
-                free(buf);
-                close(fd);
-                return 2;
-            }
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                snprintf(err, errsz, "%s: out of memory reading the model file", path);
-                free(buf);
-                close(fd);
-                return 2;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        ssize_t r = read(fd, buf + len, cap - len);
-        if (r < 0 && errno == EINTR) continue;
-        if (r < 0) {
-            snprintf(err, errsz, "%s: read error: %s", path, strerror(errno));
-            free(buf);
-            close(fd);
-            return 2;
-        }
-        if (r == 0) break;
-        len += (size_t)r;
-    }
-    close(fd);
+    char *buf;
+    size_t len;
+    if (cs_text_read_file(path, "model file", MAX_FILE_BYTES, &buf, &len, err, errsz)) return 2;
     int rc = cs_model_load_text(m, path, buf, len, err, errsz);
     free(buf);
     return rc;

@@ -1,4 +1,5 @@
 #include "scenario_table.h"
+#include "strict.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -44,11 +45,11 @@ static int enum_col(const char *sec, const char *key, const char *w, int *out, c
     return 0;
 }
 
+/* a number by the model reader's rules (cs_parse_real: no hexadecimal, no NaN) */
 static int num(const char *s, double *v)
 {
-    char *e;
-    *v = strtod(s, &e);
-    return e != s && *e == 0 && isfinite(*v);
+    char why[200];
+    return cs_parse_real_str(s, v, why, sizeof why) == 0;
 }
 
 static char *trim(char *s)
@@ -64,10 +65,16 @@ static int parse_row(const char *path, int line, char *s, const cs_model *m, cs_
 {
     char *tok[8 + CS_SCEN_SET_MAX + 1];
     int nt = 0;
+    int nover = 0;
     for (char *p = strtok(s, " \t"); p; p = strtok(NULL, " \t")) {
+        /* columns 9.. : at most CS_SCEN_SET_MAX section.key=value overrides and the row
+         * option operator_after_s */
+        if (nt >= 8 && strncmp(p, "operator_after_s=", 17) != 0 && ++nover > CS_SCEN_SET_MAX)
+            return fail(err, n, "%s:%d: more than %d section.key=value overrides in a row "
+                        "(allowed: at most %d)", path, line, CS_SCEN_SET_MAX, CS_SCEN_SET_MAX);
         if (nt == (int)(sizeof tok / sizeof tok[0]))
-            return fail(err, n, "%s:%d: more than %d overrides in a row", path, line,
-                        CS_SCEN_SET_MAX);
+            return fail(err, n, "%s:%d: too many columns (allowed: 8 columns, at most %d "
+                        "overrides and one operator_after_s)", path, line, CS_SCEN_SET_MAX);
         tok[nt++] = p;
     }
     if (nt < 8)
@@ -179,12 +186,16 @@ static int parse_row(const char *path, int line, char *s, const cs_model *m, cs_
                             tok[i]);
             if (isnan(r->failure_time_s))
                 return fail(err, n, "%s: option %s needs AT t=SECONDS", where, tok[i]);
+            if (!isnan(r->operator_after_s))
+                return fail(err, n, "%s: option %s given twice", where, tok[i]);
             r->operator_after_s = v;
             continue;
         }
         if (strlen(tok[i]) >= sizeof r->set[0])
             return fail(err, n, "%s: override %s: longer than %zu characters", where, tok[i],
                         sizeof r->set[0] - 1);
+        if (r->n_set >= CS_SCEN_SET_MAX) /* counted above; kept as the bound of set[] */
+            return fail(err, n, "%s: more than %d overrides", where, CS_SCEN_SET_MAX);
         if (cs_model_set(&tmp, tok[i], e2, sizeof e2))
             return fail(err, n, "%s: override %s: %s", where, tok[i], e2);
         snprintf(r->set[r->n_set++], sizeof r->set[0], "%s", tok[i]);
@@ -201,22 +212,51 @@ int cs_scen_table_load(const char *path, const cs_model *m, cs_scen_table *t, ch
     t->wind_mps = 5.0;
     t->wind_limit_mps = 60.0;
     t->turb_limit = 1;
-    FILE *f = fopen(path, "r");
-    if (!f) return fail(err, errsz, "%s: cannot open", path);
-    char buf[2048];
+    char *text;
+    size_t len;
+    if (cs_text_read_file(path, "matrix file", CS_TEXT_MAX_BYTES, &text, &len, err, errsz))
+        return 2;
+    cs_text_lines it;
+    cs_text_lines_init(&it, text, len);
+    const char *ls;
+    size_t ln;
+    char *buf = NULL;
+    size_t bufcap = 0;
     int line = 0, sec = 0; /* 1 matrix, 2 rows */
+    int sec_line[3] = {0, 0, 0};
+    int key_line[5] = {0, 0, 0, 0, 0}; /* the [matrix] keys: first line of each */
     size_t cap = 0;
     int rc = 0;
-    while (!rc && fgets(buf, sizeof buf, f)) {
-        line++;
+    while (!rc && cs_text_next_line(&it, &ls, &ln)) {
+        line = it.line;
+        if ((rc = cs_text_check_control(path, line, ls, ln, "matrix file", err, errsz))) break;
+        if (ln + 1 > bufcap) { /* the whole line, however long */
+            char *nb = realloc(buf, ln + 1);
+            if (!nb) {
+                rc = fail(err, errsz, "%s:%d: out of memory", path, line);
+                break;
+            }
+            buf = nb;
+            bufcap = ln + 1;
+        }
+        memcpy(buf, ls, ln);
+        buf[ln] = 0;
         char *h = strchr(buf, '#');
         if (h) *h = 0;
         char *s = trim(buf);
         if (!*s) continue;
         if (*s == '[') {
-            if (!strcmp(s, "[matrix]")) sec = 1;
-            else if (!strcmp(s, "[rows]")) sec = 2;
-            else rc = fail(err, errsz, "%s:%d: section %s (allowed: [matrix], [rows])", path, line, s);
+            int k = !strcmp(s, "[matrix]") ? 1 : !strcmp(s, "[rows]") ? 2 : 0;
+            if (!k) {
+                rc = fail(err, errsz, "%s:%d: section %.80s%s (allowed: [matrix], [rows])", path,
+                          line, s, strlen(s) > 80 ? "..." : "");
+            } else if (sec_line[k]) {
+                rc = fail(err, errsz, "%s:%d: section %s repeated (first on line %d; allowed: "
+                          "each section once)", path, line, s, sec_line[k]);
+            } else {
+                sec = k;
+                sec_line[k] = line;
+            }
             continue;
         }
         if (sec == 1) {
@@ -228,6 +268,16 @@ int cs_scen_table_load(const char *path, const cs_model *m, cs_scen_table *t, ch
             }
             *eq = 0;
             char *k = trim(s), *val = trim(eq + 1);
+            static const char *const mkeys[] = {"turbulence_limit", "descent_max_mps",
+                                                "wind_mps", "wind_limit_mps"};
+            for (int q = 0; q < 4; q++)
+                if (!strcmp(k, mkeys[q]) && key_line[q]) {
+                    rc = fail(err, errsz, "%s:%d: [matrix] %s: duplicate key (first set on line "
+                              "%d)", path, line, k, key_line[q]);
+                } else if (!strcmp(k, mkeys[q])) {
+                    key_line[q] = line;
+                }
+            if (rc) break;
             if (!strcmp(k, "turbulence_limit")) {
                 t->turb_limit = word_index("none|moderate", val);
                 if (t->turb_limit < 0)
@@ -247,12 +297,12 @@ int cs_scen_table_load(const char *path, const cs_model *m, cs_scen_table *t, ch
                           "impact limit is the model's [safety] impact_energy_max_J (the verdict "
                           "of chutesim run; set it in the model or with --set)", path, line);
             else if (i == sizeof keys / sizeof keys[0])
-                rc = fail(err, errsz, "%s:%d: [matrix] %s: unknown key (allowed: "
+                rc = fail(err, errsz, "%s:%d: [matrix] %.80s%s: unknown key (allowed: "
                           "descent_max_mps, wind_mps, wind_limit_mps, turbulence_limit)", path,
-                          line, k);
+                          line, k, strlen(k) > 80 ? "..." : "");
             else if (!num(val, &v) || v < keys[i].lo || v > keys[i].hi)
-                rc = fail(err, errsz, "%s:%d: [matrix] %s = %s (allowed: %g..%g)", path, line, k,
-                          val, keys[i].lo, keys[i].hi);
+                rc = fail(err, errsz, "%s:%d: [matrix] %s = %.80s%s (allowed: %g..%g)", path,
+                          line, k, val, strlen(val) > 80 ? "..." : "", keys[i].lo, keys[i].hi);
             else
                 *keys[i].p = v;
             continue;
@@ -279,7 +329,8 @@ int cs_scen_table_load(const char *path, const cs_model *m, cs_scen_table *t, ch
                           r->name, t->rows[i].line);
         if (!rc) t->n++;
     }
-    fclose(f);
+    free(buf);
+    free(text);
     for (size_t i = 0; !rc && i < t->n; i++)
         if (isnan(t->rows[i].wind_mps)) t->rows[i].wind_mps = t->wind_mps;
     if (!rc && t->n == 0) rc = fail(err, errsz, "%s: no rows (a [rows] section is needed)", path);

@@ -19,7 +19,7 @@ set(CS_FUZZ_FLAGS -std=c11 -D_DEFAULT_SOURCE -g -O1 -Wall -Wextra -Werror -Wmiss
 # name, harness, sources, include dir
 foreach(h model csv)
   if(h STREQUAL model)
-    set(_srcs ${_src}/model/model.c)
+    set(_srcs ${_src}/model/model.c ${_src}/model/strict.c)
     set(_inc ${_src}/model)
     set(_deps ${_src}/model/model.h ${_src}/model/params.def)
   else()

@@ -1,5 +1,6 @@
 /* The scenario matrix file: parse models/slybird.scenarios, resolve masses from the model,
  * reject bad rows with FILE:LINE and the allowed words, and the pass rule. */
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "veh_util.h"
@@ -231,11 +232,133 @@ static void test_pass_rule(void **st)
     assert_string_equal(cs_scen_verdict_name(CS_SCEN_OUTSIDE), "outside");
 }
 
+
+/* issue 24: the matrix reader as strict as the model reader */
+static void expect_error_bytes(const char *text, size_t n, const char *needle)
+{
+    cs_model m;
+    veh_slybird(&m);
+    static char path[64];
+    snprintf(path, sizeof path, "/tmp/veh_scen_b_%d.scenarios", (int)getpid());
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, n, f), n);
+    fclose(f);
+    cs_scen_table t;
+    char err[1024];
+    int rc = cs_scen_table_load(path, &m, &t, err, sizeof err);
+    if (rc != 2 || !strstr(err, needle))
+        fprintf(stderr, "rc %d message: %s\nwanted: %s\n", rc, err, needle);
+    assert_int_equal(rc, 2);
+    assert_non_null(strstr(err, needle));
+    assert_int_equal(t.n, 0);
+    remove(path);
+}
+
+static void test_strict_reader(void **st)
+{
+    (void)st;
+    const char *row = "x loiter motor min calm 100 t=5 deploy";
+    char buf[4096];
+    /* item 1: 9 overrides in a row (set[] holds 8): refused, never written past the end */
+    snprintf(buf, sizeof buf, "[rows]\n%s a.b=1 a.b=2 a.b=3 a.b=4 a.b=5 a.b=6 a.b=7 a.b=8 a.b=9\n",
+             row);
+    expect_error(buf, ":2: more than 8 section.key=value overrides in a row");
+    /* ... as the 32nd row too (the heap block of 32 rows) */
+    char *big = malloc(200000);
+    size_t k = (size_t)sprintf(big, "[rows]\n");
+    for (int i = 0; i < 31; i++) k += (size_t)sprintf(big + k, "r%d loiter motor min calm 100 t=5 deploy\n", i);
+    k += (size_t)sprintf(big + k, "r31 loiter motor min calm 100 t=5 deploy");
+    for (int i = 0; i < 9; i++) k += (size_t)sprintf(big + k, " wind.speed_mps=%d", i);
+    sprintf(big + k, "\n");
+    expect_error(big, ":33: more than 8 section.key=value overrides");
+    /* 8 overrides and an operator option are fine */
+    snprintf(buf, sizeof buf, "[rows]\n%s wind.speed_mps=1 wind.speed_mps=2 wind.speed_mps=3 "
+             "wind.speed_mps=1 wind.speed_mps=2 wind.speed_mps=3 wind.speed_mps=1 "
+             "wind.speed_mps=2 operator_after_s=3\n", row);
+    {
+        cs_model m;
+        veh_slybird(&m);
+        const char *p = tmpfile_with(buf);
+        cs_scen_table t;
+        char err[1024];
+        assert_int_equal(cs_scen_table_load(p, &m, &t, err, sizeof err), 0);
+        assert_int_equal(t.rows[0].n_set, 8);
+        cs_scen_table_free(&t);
+        remove(p);
+    }
+    /* item 5: a row hidden after a 2045-character comment is part of the comment; a long
+     * line is one line (the error names the right line) */
+    k = (size_t)sprintf(big, "[rows]\n#");
+    memset(big + k, 'c', 2044);
+    k += 2044;
+    k += (size_t)sprintf(big + k, "y loiter motor min calm 100 t=5 deploy\nx loiter motor min calm\n");
+    expect_error(big, ":3: 5 columns");
+    k = (size_t)sprintf(big, "[rows]\n%s\n#", row);
+    memset(big + k, 'c', 150000);
+    k += 150000;
+    sprintf(big + k, "\nz loiter motor min calm\n");
+    expect_error(big, ":4: 5 columns");
+    free(big);
+    /* item 15: numbers by the model reader's rules */
+    expect_error("[rows]\nx loiter motor min wind=0x2 100 t=5 deploy\n", "column WIND = 'wind=0x2'");
+    expect_error("[rows]\nx loiter motor 0x4 calm 100 t=5 deploy\n", "column MASS = '0x4'");
+    expect_error("[rows]\nx loiter motor min calm 1e999 t=5 deploy\n", "column ALTITUDE_M");
+    expect_error("[rows]\nx loiter motor min calm nan t=5 deploy\n", "column ALTITUDE_M");
+    expect_error("[rows]\nx loiter motor min calm 100 t=0x5 deploy\n", "column AT");
+    expect_error("[matrix]\nwind_mps = 0x2\n[rows]\nx loiter motor min calm 100 t=5 deploy\n",
+                 ":2: [matrix] wind_mps = 0x2");
+    /* item 20: duplicates, repeated sections, NUL, BOM */
+    expect_error("[matrix]\nwind_mps = 2\nwind_mps = 3\n[rows]\nx loiter motor min calm 100 t=5 deploy\n",
+                 ":3: [matrix] wind_mps: duplicate key (first set on line 2)");
+    expect_error("[rows]\nx loiter motor min calm 100 t=5 deploy\n[rows]\n",
+                 ":3: section [rows] repeated (first on line 1");
+    expect_error("[matrix]\n[rows]\nx loiter motor min calm 100 t=5 deploy\n[matrix]\n",
+                 ":4: section [matrix] repeated");
+    expect_error_bytes("[rows]\nx loiter motor min calm 100 t=5 deploy\0 y\n", 49,
+                       ":2: NUL byte at column 39");
+    char *nul = calloc(1, 1 << 20);
+    expect_error_bytes(nul, 1 << 20, ":1: NUL byte at column 1");
+    free(nul);
+    expect_error_bytes("[rows]\nx loiter motor min calm 100 t=5 deploy\x01\n", 47,
+                       ":2: control character 0x01");
+    {
+        cs_model m;
+        veh_slybird(&m);
+        const char *p = tmpfile_with("\xEF\xBB\xBF[rows]\r\nx loiter motor min calm 100 t=5 deploy\r\n");
+        cs_scen_table t;
+        char err[1024];
+        int rc = cs_scen_table_load(p, &m, &t, err, sizeof err);
+        if (rc) fprintf(stderr, "%s\n", err);
+        assert_int_equal(rc, 0);
+        assert_int_equal(t.n, 1);
+        cs_scen_table_free(&t);
+        remove(p);
+    }
+    /* item 6 and 20: only regular files (a directory, /dev/zero, a FIFO never block) */
+    cs_model m;
+    veh_slybird(&m);
+    cs_scen_table t;
+    char err[1024];
+    assert_int_equal(cs_scen_table_load("/dev/zero", &m, &t, err, sizeof err), 2);
+    assert_non_null(strstr(err, "/dev/zero: is a character device, not a matrix file"));
+    assert_int_equal(cs_scen_table_load("/tmp", &m, &t, err, sizeof err), 2);
+    assert_non_null(strstr(err, "/tmp: is a directory"));
+    char fifo[64];
+    snprintf(fifo, sizeof fifo, "/tmp/veh_scen_fifo_%d", (int)getpid());
+    unlink(fifo);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    assert_int_equal(cs_scen_table_load(fifo, &m, &t, err, sizeof err), 2);
+    assert_non_null(strstr(err, "is a FIFO"));
+    unlink(fifo);
+}
+
 int main(void)
 {
     const struct CMUnitTest t[] = {cmocka_unit_test(test_slybird_matrix),
                                    cmocka_unit_test(test_masses_from_model),
                                    cmocka_unit_test(test_errors), cmocka_unit_test(test_pass_rule),
-                                   cmocka_unit_test(test_wind_and_options)};
+                                   cmocka_unit_test(test_wind_and_options),
+                                   cmocka_unit_test(test_strict_reader)};
     return cmocka_run_group_tests(t, NULL, NULL);
 }
