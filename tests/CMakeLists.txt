@@ -46,6 +46,9 @@ add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh ${CMAKE_B
 set_tests_properties(test_cli PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME test_cli_robust COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_robust.sh ${CMAKE_BINARY_DIR}/chutesim)
 set_tests_properties(test_cli_robust PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# issue 24: hostile inputs end to end (options, numbers, --force, matrix files, signals)
+add_test(NAME test_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.sh ${CMAKE_BINARY_DIR}/chutesim)
+set_tests_properties(test_hostile PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 900)
 
 add_subdirectory(dynamics)
 add_subdirectory(firmware)

@@ -1,5 +1,7 @@
 #include "cli.h"
 
+#include "strict.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,15 +15,12 @@ static int has(const char *allowed, const char *name)
     return 0;
 }
 
-static int need_arg(int i, int argc, char **argv, const char *cmd)
-{
-    if (i + 1 >= argc) {
-        fprintf(stderr, "chutesim %s: option %s needs a value (see chutesim %s --help)\n", cmd,
-                argv[i], cmd);
-        return 0;
-    }
-    return 1;
-}
+/* every option of every command; a command accepts those named in its `allowed` list */
+static const cs_opt_spec k_all_opts[] = {
+    {"json", 0},     {"force", 0},  {"render", 0},   {"markdown", 0}, {"video", 0},
+    {"set", 1},      {"out", 1},    {"only", 1},     {"matrix", 1},   {"dynamics", 1},
+    {"firmware", 1}, {"seed", 1},   {"width", 1},    {"height", 1},   {"fps", 1},
+    {"camera", 1},   {NULL, 0}};
 
 int cs_cli_parse(cs_cli *c, int argc, char **argv, const char *cmd, const char *allowed,
                  const char *usage)
@@ -33,96 +32,111 @@ int cs_cli_parse(cs_cli *c, int argc, char **argv, const char *cmd, const char *
     c->width = 1280;
     c->height = 720;
     c->fps = 30;
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        char opt[64] = "";
-        if (a[0] == '-' && a[1] == '-') snprintf(opt, sizeof opt, "%s", a + 2);
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+    cs_opt_spec specs[sizeof k_all_opts / sizeof k_all_opts[0]];
+    int ns = 0;
+    for (int k = 0; k_all_opts[k].name; k++)
+        if (has(allowed, k_all_opts[k].name)) specs[ns++] = k_all_opts[k];
+    specs[ns] = (cs_opt_spec){NULL, 0};
+    const char *needs_render = NULL; /* the first render option given (run, compare) */
+    cs_opt_iter it = {0};
+    for (;;) {
+        const cs_opt_spec *sp;
+        const char *v;
+        char err[300];
+        int k = cs_opt_next(&it, argc, argv, specs, &sp, &v, err, sizeof err);
+        if (k == CS_OPT_END) break;
+        if (k == CS_OPT_HELP) {
             fputs(usage, stdout);
             return 3;
         }
-        if (a[0] == '-' && a[1] && !(a[1] >= '0' && a[1] <= '9')) {
-            char *eq = strchr(opt, '=');
-            const char *inl = NULL;
-            if (eq) {
-                *eq = 0;
-                inl = a + 2 + (eq - opt) + 1;
-            }
-            if (!opt[0] || !has(allowed, opt)) {
-                fprintf(stderr, "chutesim %s: unknown option '%s' (see chutesim %s --help)\n",
-                        cmd, a, cmd);
-                return 2;
-            }
-            int flag = !strcmp(opt, "json") || !strcmp(opt, "force") || !strcmp(opt, "render") ||
-                       !strcmp(opt, "markdown") || !strcmp(opt, "video");
-            if (flag) {
-                if (!strcmp(opt, "json")) c->json = 1;
-                if (!strcmp(opt, "force")) c->force = 1;
-                if (!strcmp(opt, "render")) c->render = 1;
-                if (!strcmp(opt, "markdown")) c->markdown = 1;
-                if (!strcmp(opt, "video")) c->video = 1;
-                continue;
-            }
-            const char *v = inl;
-            if (!v) {
-                if (!need_arg(i, argc, argv, cmd)) return 2;
-                v = argv[++i];
-            }
-            if (!strcmp(opt, "set")) {
-                if (c->nsets >= 64) {
-                    fprintf(stderr, "chutesim %s: too many --set (max 64)\n", cmd);
-                    return 2;
-                }
-                c->sets[c->nsets++] = v;
-            } else if (!strcmp(opt, "out")) {
-                c->out_dir = v;
-            } else if (!strcmp(opt, "only")) {
-                c->only = v;
-            } else if (!strcmp(opt, "matrix")) {
-                c->matrix = v;
-            } else if (!strcmp(opt, "dynamics")) {
-                if (strcmp(v, "2dof") && strcmp(v, "lumped") && strcmp(v, "multibody")) {
-                    fprintf(stderr, "chutesim %s: --dynamics %s: unknown model (allowed: 2dof|lumped|multibody)\n", cmd, v);
-                    return 2;
-                }
-                c->dynamics = v;
-            } else if (!strcmp(opt, "firmware")) {
-                if (strcmp(v, "none") && strcmp(v, "sil") && strcmp(v, "pil")) {
-                    fprintf(stderr, "chutesim %s: --firmware %s: unknown mode (allowed: none|sil|pil)\n", cmd, v);
-                    return 2;
-                }
-                c->firmware = v;
-            } else if (!strcmp(opt, "seed") || !strcmp(opt, "width") || !strcmp(opt, "height") ||
-                       !strcmp(opt, "fps")) {
-                char *end;
-                double x = strtod(v, &end);
-                int bad = (*v == 0 || *end != 0);
-                if (!strcmp(opt, "seed") && (bad || x < 0 || x > 2147483647 || x != (long)x)) {
-                    fprintf(stderr, "chutesim %s: --seed %s: not an integer (allowed: 0 .. 2147483647)\n", cmd, v);
-                    return 2;
-                }
-                if ((!strcmp(opt, "width") || !strcmp(opt, "height")) &&
-                    (bad || x < 16 || x > 8192 || x != (int)x)) {
-                    fprintf(stderr, "chutesim %s: --%s %s: bad size (allowed: integer 16 .. 8192)\n", cmd, opt, v);
-                    return 2;
-                }
-                if (!strcmp(opt, "fps") && (bad || !(x >= 1 && x <= 240))) {
-                    fprintf(stderr, "chutesim %s: --fps %s: bad rate (allowed: 1 .. 240)\n", cmd, v);
-                    return 2;
-                }
-                if (!strcmp(opt, "seed")) c->seed = (long)x;
-                if (!strcmp(opt, "width")) c->width = (int)x;
-                if (!strcmp(opt, "height")) c->height = (int)x;
-                if (!strcmp(opt, "fps")) c->fps = x;
-            }
-            continue;
-        }
-        if (c->npositional >= 1) {
-            fprintf(stderr, "chutesim %s: unexpected argument '%s' (see chutesim %s --help)\n",
-                    cmd, a, cmd);
+        if (k == CS_OPT_ERROR) {
+            fprintf(stderr, "chutesim %s: %s (see chutesim %s --help)\n", cmd, err, cmd);
             return 2;
         }
-        c->positional[c->npositional++] = a;
+        if (k == CS_OPT_WORD) {
+            if (c->npositional >= 1) {
+                fprintf(stderr, "chutesim %s: unexpected argument '%.200s' (see chutesim %s --help)\n",
+                        cmd, v, cmd);
+                return 2;
+            }
+            c->positional[c->npositional++] = v;
+            continue;
+        }
+        const char *opt = sp->name;
+        if (!strcmp(opt, "json")) c->json = 1;
+        else if (!strcmp(opt, "force")) c->force = 1;
+        else if (!strcmp(opt, "render")) c->render = 1;
+        else if (!strcmp(opt, "markdown")) c->markdown = 1;
+        else if (!strcmp(opt, "video")) c->video = 1;
+        if (!strcmp(opt, "video") || !strcmp(opt, "width") || !strcmp(opt, "height") ||
+            !strcmp(opt, "fps"))
+            if (!needs_render) needs_render = opt;
+        if (!sp->takes_value) continue;
+        char why[200];
+        long long n;
+        double x;
+        if (!strcmp(opt, "set")) {
+            if (c->nsets >= CS_CLI_MAX_SETS) {
+                fprintf(stderr, "chutesim %s: too many --set (allowed: at most %d)\n", cmd,
+                        CS_CLI_MAX_SETS);
+                return 2;
+            }
+            c->sets[c->nsets++] = v;
+        } else if (!strcmp(opt, "out")) {
+            c->out_dir = v;
+        } else if (!strcmp(opt, "only")) {
+            c->only = v;
+        } else if (!strcmp(opt, "matrix")) {
+            c->matrix = v;
+        } else if (!strcmp(opt, "dynamics")) {
+            if (strcmp(v, "2dof") && strcmp(v, "lumped") && strcmp(v, "multibody")) {
+                fprintf(stderr, "chutesim %s: --dynamics %.200s: unknown model (allowed: 2dof|lumped|multibody)\n", cmd, v);
+                return 2;
+            }
+            c->dynamics = v;
+        } else if (!strcmp(opt, "firmware")) {
+            if (strcmp(v, "none") && strcmp(v, "sil") && strcmp(v, "pil")) {
+                fprintf(stderr, "chutesim %s: --firmware %.200s: unknown mode (allowed: none|sil|pil)\n", cmd, v);
+                return 2;
+            }
+            c->firmware = v;
+            c->firmware_given = 1;
+        } else if (!strcmp(opt, "camera")) {
+            if (!strcmp(v, "chase"))
+                c->camera = 0;
+            else if (!strcmp(v, "ground"))
+                c->camera = 1;
+            else {
+                fprintf(stderr, "chutesim %s: --camera %.200s: unknown (allowed: chase|ground)\n", cmd, v);
+                return 2;
+            }
+        } else if (!strcmp(opt, "seed")) {
+            if (cs_parse_int_range(v, 0, 2147483647, &n, why, sizeof why)) {
+                fprintf(stderr, "chutesim %s: --seed %.200s: %s (allowed: integer 0 .. 2147483647)\n", cmd, v, why);
+                return 2;
+            }
+            c->seed = (long)n;
+        } else if (!strcmp(opt, "width") || !strcmp(opt, "height")) {
+            if (cs_parse_int_range(v, 16, 8192, &n, why, sizeof why)) {
+                fprintf(stderr, "chutesim %s: --%s %.200s: %s (allowed: integer 16 .. 8192)\n", cmd, opt, v, why);
+                return 2;
+            }
+            if (!strcmp(opt, "width")) c->width = (int)n;
+            else c->height = (int)n;
+        } else if (!strcmp(opt, "fps")) {
+            if (cs_parse_real_str(v, &x, why, sizeof why) || !(x >= 1 && x <= 240)) {
+                fprintf(stderr, "chutesim %s: --fps %.200s: %s (allowed: 1 .. 240)\n", cmd, v,
+                        cs_parse_real_str(v, &x, why, sizeof why) ? why : "out of range");
+                return 2;
+            }
+            c->fps = x;
+        }
+    }
+    /* run and compare draw frames only with --render: its options alone would do nothing */
+    if (needs_render && has(allowed, "render") && !c->render) {
+        fprintf(stderr, "chutesim %s: --%s needs --render (see chutesim %s --help)\n", cmd,
+                needs_render, cmd);
+        return 2;
     }
     c->model_path = c->npositional ? c->positional[0] : "models/slybird.ini";
     return 0;

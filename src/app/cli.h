@@ -7,6 +7,8 @@
 #include "outdir.h"
 #include "render.h"
 
+#define CS_CLI_MAX_SETS 1024 /* --set options a command takes */
+
 typedef struct {
     const char *model_path;
     const char *out_dir;
@@ -15,10 +17,12 @@ typedef struct {
     const char *only;
     const char *matrix;     /* scenarios --matrix FILE */
     int json, force, render, markdown, video;
+    int firmware_given;     /* --firmware was on the command line */
+    int camera;             /* render --camera: 0 chase, 1 ground */
     long seed;              /* -1: the model's sim.seed */
     int width, height;
     double fps;
-    const char *sets[64];
+    const char *sets[CS_CLI_MAX_SETS];
     int nsets;
     const char *positional[4];
     int npositional;

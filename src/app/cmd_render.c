@@ -36,32 +36,13 @@ int cs_render_dir_cli(const char *dir, const cs_cli *c, int camera)
 
 int cs_cmd_render(int argc, char **argv)
 {
-    /* --camera is specific to this command: take it out before the common parser */
-    int camera = 0;
-    char *args[128];
-    int n = 0;
-    for (int i = 0; i < argc && n < 128; i++) {
-        if (!strcmp(argv[i], "--camera") && i + 1 < argc) {
-            const char *v = argv[++i];
-            if (!strcmp(v, "chase"))
-                camera = 0;
-            else if (!strcmp(v, "ground"))
-                camera = 1;
-            else {
-                fprintf(stderr, "chutesim render: --camera %s: unknown (allowed: chase|ground)\n", v);
-                return 2;
-            }
-            continue;
-        }
-        args[n++] = argv[i];
-    }
     cs_cli c;
-    int r = cs_cli_parse(&c, n, args, "render", "width,height,fps,force,video", k_usage);
+    int r = cs_cli_parse(&c, argc, argv, "render", "width,height,fps,force,video,camera", k_usage);
     if (r) return r == 3 ? 0 : r;
     if (c.npositional != 1) {
         fprintf(stderr, "chutesim render: RUN_DIR missing (usage: chutesim render RUN_DIR)\n");
         return 2;
     }
     cs_outdir_install_signal_handlers(); /* frames.tmp-PID is removed on a stop */
-    return cs_render_dir_cli(c.positional[0], &c, camera);
+    return cs_render_dir_cli(c.positional[0], &c, c.camera);
 }

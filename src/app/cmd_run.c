@@ -64,9 +64,7 @@ int cs_cmd_run(int argc, char **argv)
     int is2 = !strcmp(c.dynamics, "2dof");
     if (is2 && strcmp(c.firmware, "none") != 0) {
         /* the 2-DOF model starts at deployment: no firmware in the loop */
-        int given = 0;
-        for (int i = 0; i < argc; i++) given |= strncmp(argv[i], "--firmware", 10) == 0;
-        if (given) {
+        if (c.firmware_given) {
             fprintf(stderr, "chutesim run: --dynamics 2dof supports only --firmware none\n");
             return 2;
         }

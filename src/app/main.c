@@ -57,6 +57,12 @@ int main(int argc, char **argv)
     }
     const char *cmd = argv[1];
     cs_batch_set_program(argv[0]);
+    if (!strcmp(cmd, "--version") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
+        if (argc > 2) {
+            fprintf(stderr, "chutesim: %s takes no argument (got '%.200s')\n", cmd, argv[2]);
+            return 2;
+        }
+    }
     if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
         usage(stdout);
         return 0;

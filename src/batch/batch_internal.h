@@ -4,7 +4,7 @@
 #include "batch.h"
 #include "outdir.h"
 
-#define CS_MC_MAX_ARGS 64
+#define CS_MC_MAX_ARGS 1024
 #define CS_SWEEP_MAX_GRID 4
 
 typedef struct {

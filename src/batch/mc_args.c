@@ -9,26 +9,13 @@
 #include <unistd.h>
 
 #include "batch_internal.h"
+#include "strict.h"
 
 double cs_mc_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int known(const char *cmd, const char *opt)
-{
-    static const char *common[] = {"out", "force", "json", "set", "jobs", "firmware",
-                                   "dynamics", "seed", NULL};
-    static const char *mc[] = {"samples", "disperse", "until-ci", "require", NULL};
-    static const char *sw[] = {"grid", NULL};
-    for (int i = 0; common[i]; i++)
-        if (!strcmp(opt, common[i])) return 1;
-    const char **x = !strcmp(cmd, "sweep") ? sw : mc;
-    for (int i = 0; x[i]; i++)
-        if (!strcmp(opt, x[i])) return 1;
-    return 0;
 }
 
 #define USAGE_ERR(...)                                                                          \
@@ -41,12 +28,13 @@ static int known(const char *cmd, const char *opt)
         return 2;                                                                               \
     } while (0)
 
-static int real_arg(const char *v, double *x)
-{
-    char *end;
-    *x = strtod(v, &end);
-    return *v && !*end && isfinite(*x);
-}
+static const cs_opt_spec k_mc_opts[] = {
+    {"out", 1},      {"force", 0},    {"json", 0},     {"set", 1},      {"jobs", 1},
+    {"firmware", 1}, {"dynamics", 1}, {"seed", 1},     {"samples", 1},  {"disperse", 1},
+    {"until-ci", 1}, {"require", 1},  {NULL, 0}};
+static const cs_opt_spec k_sweep_opts[] = {
+    {"out", 1},      {"force", 0},    {"json", 0},     {"set", 1},      {"jobs", 1},
+    {"firmware", 1}, {"dynamics", 1}, {"seed", 1},     {"grid", 1},     {NULL, 0}};
 
 int cs_mc_parse(cs_mc_args *a, int argc, char **argv, const char *cmd, const char *usage,
                 int quiet)
@@ -61,87 +49,79 @@ int cs_mc_parse(cs_mc_args *a, int argc, char **argv, const char *cmd, const cha
     a->until_ci = NAN;
     a->require = NAN;
     int npos = 0;
-    for (int i = 0; i < argc; i++) {
-        const char *s = argv[i];
-        if (!strcmp(s, "-h") || !strcmp(s, "--help")) {
+    const cs_opt_spec *specs = !strcmp(cmd, "sweep") ? k_sweep_opts : k_mc_opts;
+    cs_opt_iter it = {0};
+    for (;;) {
+        const cs_opt_spec *sp;
+        const char *v;
+        char e[300], why[200];
+        int k = cs_opt_next(&it, argc, argv, specs, &sp, &v, e, sizeof e);
+        if (k == CS_OPT_END) break;
+        if (k == CS_OPT_HELP) {
             if (!quiet) fputs(usage, stdout);
             return 3;
         }
-        if (s[0] == '-' && s[1] == '-') {
-            char opt[64];
-            snprintf(opt, sizeof opt, "%s", s + 2);
-            const char *v = NULL;
-            char *eq = strchr(opt, '=');
-            if (eq) {
-                *eq = 0;
-                v = strchr(s, '=') + 1;
-            }
-            if (!known(cmd, opt))
-                USAGE_ERR("unknown option '%s' (see chutesim %s --help)", s, cmd);
-            if (!strcmp(opt, "json")) {
-                a->json = 1;
-                continue;
-            }
-            if (!strcmp(opt, "force")) {
-                a->force = 1;
-                continue;
-            }
-            if (!v) {
-                if (i + 1 >= argc)
-                    USAGE_ERR("option %s needs a value (see chutesim %s --help)", s, cmd);
-                v = argv[++i];
-            }
-            double x;
-            if (!strcmp(opt, "out")) {
-                a->out_dir = v;
-            } else if (!strcmp(opt, "set")) {
-                if (a->nsets >= CS_MC_MAX_ARGS) USAGE_ERR("too many --set (max %d)", CS_MC_MAX_ARGS);
-                a->sets[a->nsets++] = v;
-            } else if (!strcmp(opt, "disperse")) {
-                if (a->ndisperse >= CS_MC_MAX_ARGS)
-                    USAGE_ERR("too many --disperse (max %d)", CS_MC_MAX_ARGS);
-                a->disperse[a->ndisperse++] = v;
-            } else if (!strcmp(opt, "grid")) {
-                if (a->ngrid >= CS_SWEEP_MAX_GRID)
-                    USAGE_ERR("--grid %s: too many grid keys (allowed: at most %d)", v,
-                              CS_SWEEP_MAX_GRID);
-                a->grid[a->ngrid++] = v;
-            } else if (!strcmp(opt, "dynamics")) {
-                if (strcmp(v, "lumped") && strcmp(v, "multibody"))
-                    USAGE_ERR("--dynamics %s: unknown model (allowed: lumped|multibody)", v);
-                a->dynamics = v;
-            } else if (!strcmp(opt, "firmware")) {
-                if (strcmp(v, "none") && strcmp(v, "sil") && strcmp(v, "pil"))
-                    USAGE_ERR("--firmware %s: unknown mode (allowed: none|sil|pil)", v);
-                a->firmware = v;
-            } else if (!strcmp(opt, "seed")) {
-                if (!real_arg(v, &x) || x < 0 || x > 2147483647 || x != floor(x))
-                    USAGE_ERR("--seed %s: not an integer (allowed: 0 .. 2147483647)", v);
-                a->seed = (long)x;
-            } else if (!strcmp(opt, "samples")) {
-                if (!real_arg(v, &x) || x < 1 || x > 1e9 || x != floor(x))
-                    USAGE_ERR("--samples %s: not a count (allowed: integer 1 .. 1000000000)", v);
-                a->samples = (long)x;
-                a->samples_given = 1;
-            } else if (!strcmp(opt, "jobs")) {
-                if (!real_arg(v, &x) || x < 1 || x > 256 || x != floor(x))
-                    USAGE_ERR("--jobs %s: not a count (allowed: integer 1 .. 256)", v);
-                a->jobs = (int)x;
-            } else if (!strcmp(opt, "until-ci")) {
-                if (!real_arg(v, &x) || !(x > 0 && x < 1))
-                    USAGE_ERR("--until-ci %s: bad width (allowed: 0 < W < 1, the width of the "
-                              "95 %% interval of the safe fraction)", v);
-                a->until_ci = x;
-            } else if (!strcmp(opt, "require")) {
-                if (!real_arg(v, &x) || !(x >= 0 && x <= 1))
-                    USAGE_ERR("--require %s: bad fraction (allowed: 0 .. 1)", v);
-                a->require = x;
-            }
+        if (k == CS_OPT_ERROR) USAGE_ERR("%s (see chutesim %s --help)", e, cmd);
+        if (k == CS_OPT_WORD) {
+            if (npos >= 1)
+                USAGE_ERR("unexpected argument '%.200s' (see chutesim %s --help)", v, cmd);
+            a->model_path = v;
+            npos++;
             continue;
         }
-        if (npos >= 1) USAGE_ERR("unexpected argument '%s' (see chutesim %s --help)", s, cmd);
-        a->model_path = s;
-        npos++;
+        const char *opt = sp->name;
+        long long n;
+        double x;
+        if (!strcmp(opt, "json")) {
+            a->json = 1;
+        } else if (!strcmp(opt, "force")) {
+            a->force = 1;
+        } else if (!strcmp(opt, "out")) {
+            a->out_dir = v;
+        } else if (!strcmp(opt, "set")) {
+            if (a->nsets >= CS_MC_MAX_ARGS)
+                USAGE_ERR("too many --set (allowed: at most %d)", CS_MC_MAX_ARGS);
+            a->sets[a->nsets++] = v;
+        } else if (!strcmp(opt, "disperse")) {
+            if (a->ndisperse >= CS_MC_MAX_ARGS)
+                USAGE_ERR("too many --disperse (allowed: at most %d)", CS_MC_MAX_ARGS);
+            a->disperse[a->ndisperse++] = v;
+        } else if (!strcmp(opt, "grid")) {
+            if (a->ngrid >= CS_SWEEP_MAX_GRID)
+                USAGE_ERR("--grid %.200s: too many grid keys (allowed: at most %d)", v,
+                          CS_SWEEP_MAX_GRID);
+            a->grid[a->ngrid++] = v;
+        } else if (!strcmp(opt, "dynamics")) {
+            if (strcmp(v, "lumped") && strcmp(v, "multibody"))
+                USAGE_ERR("--dynamics %.200s: unknown model (allowed: lumped|multibody)", v);
+            a->dynamics = v;
+        } else if (!strcmp(opt, "firmware")) {
+            if (strcmp(v, "none") && strcmp(v, "sil") && strcmp(v, "pil"))
+                USAGE_ERR("--firmware %.200s: unknown mode (allowed: none|sil|pil)", v);
+            a->firmware = v;
+        } else if (!strcmp(opt, "seed")) {
+            if (cs_parse_int_range(v, 0, 2147483647, &n, why, sizeof why))
+                USAGE_ERR("--seed %.200s: %s (allowed: integer 0 .. 2147483647)", v, why);
+            a->seed = (long)n;
+        } else if (!strcmp(opt, "samples")) {
+            if (cs_parse_int_range(v, 1, 1000000000, &n, why, sizeof why))
+                USAGE_ERR("--samples %.200s: %s (allowed: integer 1 .. 1000000000)", v, why);
+            a->samples = (long)n;
+            a->samples_given = 1;
+        } else if (!strcmp(opt, "jobs")) {
+            if (cs_parse_int_range(v, 1, 256, &n, why, sizeof why))
+                USAGE_ERR("--jobs %.200s: %s (allowed: integer 1 .. 256)", v, why);
+            a->jobs = (int)n;
+        } else if (!strcmp(opt, "until-ci")) {
+            if (cs_parse_real_str(v, &x, why, sizeof why) || !(x > 0 && x < 1))
+                USAGE_ERR("--until-ci %.200s: bad width (allowed: 0 < W < 1, the width of the "
+                          "95 %% interval of the safe fraction)", v);
+            a->until_ci = x;
+        } else if (!strcmp(opt, "require")) {
+            if (cs_parse_real_str(v, &x, why, sizeof why) || !(x >= 0 && x <= 1))
+                USAGE_ERR("--require %.200s: bad fraction (allowed: 0 .. 1)", v);
+            a->require = x;
+        }
     }
     if (!a->model_path) a->model_path = "models/slybird.ini";
     if (!isnan(a->until_ci) && !a->samples_given) a->samples = 100000;
@@ -157,11 +137,11 @@ int cs_mc_load_model(const cs_mc_args *a, cs_model *m, int quiet)
         if (!quiet) fprintf(stderr, "chutesim: %s\n", err);
         return 2;
     }
-    for (int i = 0; i < a->nsets; i++)
-        if (cs_model_set(m, a->sets[i], err, sizeof err)) {
-            if (!quiet) fprintf(stderr, "chutesim: %s\n", err);
-            return 2;
-        }
+    /* all --set together, as run applies them (a table and its breakpoints resized at once) */
+    if (a->nsets && cs_model_set_all(m, a->sets, a->nsets, err, sizeof err)) {
+        if (!quiet) fprintf(stderr, "chutesim: %s\n", err);
+        return 2;
+    }
     if (a->seed >= 0) m->sim_seed = (int)a->seed;
     return 0;
 }
