@@ -72,4 +72,55 @@ expect_rc 0 "run with resized tables" "$CS" $RUN2 $TBL --out "$T/t13r"
 expect_rc 0 "montecarlo with resized tables" "$CS" montecarlo --samples 2 --jobs 1 --firmware none $TBL --out "$T/t13m"
 # shellcheck disable=SC2086
 expect_rc 0 "sweep with resized tables" "$CS" sweep --grid wind.speed_mps=0:1:1 --jobs 1 --firmware none $TBL --out "$T/t13s"
+
+# ---- item 2: render --force never deletes through a symbolic link
+expect_rc 0 "run for render" "$CS" $RUN2 --out "$T/rr"
+mkdir -p "$T/victim/sub" && echo keep > "$T/victim/a.txt" && echo keep > "$T/victim/sub/b.txt"
+ln -s "$T/victim" "$T/rr/frames"
+expect_rc 0 "render --force over a frames link" "$CS" render "$T/rr" --width 64 --height 48 --fps 2 --force
+[ -f "$T/victim/a.txt" ] && [ -f "$T/victim/sub/b.txt" ] && ok || bad "render --force deleted through the link"
+[ -d "$T/rr/frames" ] && [ ! -L "$T/rr/frames" ] && [ -f "$T/rr/frames/frame_00000.png" ] && ok || bad "frames not a real directory"
+ls "$T/rr" | grep -q "frames.old-" && bad "frames.old-PID left" || ok
+# a frames/ holding what render did not write: not replaced, even with --force
+mkdir -p "$T/rr2" && cp -r "$T/rr/." "$T/rr2/" && echo mine > "$T/rr2/frames/notes.txt"
+expect_msg 2 "holds 'notes.txt', which chutesim render did not write" "render --force over foreign frames" \
+  "$CS" render "$T/rr2" --width 64 --height 48 --fps 2 --force
+[ -f "$T/rr2/frames/notes.txt" ] && ok || bad "render --force deleted a foreign file"
+rm -rf "$T/rr2/frames" && echo x > "$T/rr2/frames"
+expect_msg 2 "is not a directory" "render --force over a frames file" "$CS" render "$T/rr2" --width 64 --height 48 --fps 2 --force
+[ -f "$T/rr2/frames" ] && ok || bad "render --force deleted the file frames"
+
+# ---- item 4: --force never deletes a regular file
+echo precious > "$T/afile"
+for cmd in "$RUN2" "montecarlo --samples 1 --jobs 1 --firmware none" "sweep --grid wind.speed_mps=0:1:1 --jobs 1 --firmware none"; do
+  # shellcheck disable=SC2086
+  expect_msg 2 "exists and is not a directory" "$cmd --out FILE --force" "$CS" $cmd --out "$T/afile" --force
+done
+[ "$(cat "$T/afile")" = precious ] && ok || bad "--force replaced a file"
+grep -q "replacing directory" "$T/err" && bad "said replacing directory for a file" || ok
+# a symbolic link as --out: needs --force, then the link itself is replaced
+mkdir -p "$T/target" && echo keep > "$T/target/k.txt" && ln -s "$T/target" "$T/olink"
+expect_msg 2 "is a symbolic link" "--out LINK" "$CS" $RUN2 --out "$T/olink"
+expect_msg 0 "replacing symbolic link" "--out LINK --force" "$CS" $RUN2 --out "$T/olink" --force
+[ -f "$T/target/k.txt" ] && [ ! -L "$T/olink" ] && [ -f "$T/olink/summary.json" ] && ok || bad "--force through an --out link"
+
+# ---- item 25: --out never the directory holding an input
+mkdir -p "$T/M" && cp models/slybird.ini "$T/M/x.ini"
+expect_msg 2 "holds the input" "run M/x.ini --out M --force" "$CS" $RUN2 "$T/M/x.ini" --out "$T/M" --force
+expect_msg 2 "holds the input" "run M/x.ini --out PARENT --force" "$CS" $RUN2 "$T/M/x.ini" --out "$T" --force
+expect_msg 2 "holds the input" "montecarlo M/x.ini --out M --force" "$CS" montecarlo "$T/M/x.ini" --samples 1 --out "$T/M" --force
+cp tests/fixtures/mini.scenarios "$T/M/m.scenarios" 2>/dev/null
+expect_msg 2 "holds the input" "scenarios --matrix M/m --out M --force" "$CS" scenarios --matrix "$T/M/m.scenarios" --out "$T/M" --force
+[ -f "$T/M/x.ini" ] && [ -f "$T/M/m.scenarios" ] && ok || bad "an input was deleted"
+expect_rc 0 "--out beside the input is fine" "$CS" $RUN2 "$T/M/x.ini" --out "$T/M/out"
+
+# ---- item 18: montecarlo and sweep say when they replace; another command's results need --force
+expect_rc 0 "montecarlo" "$CS" montecarlo --samples 2 --jobs 1 --firmware none --out "$T/mc"
+expect_msg 0 "replacing earlier run" "montecarlo again" "$CS" montecarlo --samples 2 --jobs 1 --firmware none --out "$T/mc"
+expect_msg 2 "holds the results of chutesim montecarlo" "sweep --out MCDIR" \
+  "$CS" sweep --grid wind.speed_mps=0:1:1 --jobs 1 --firmware none --out "$T/mc"
+[ -f "$T/mc/montecarlo.json" ] && ok || bad "sweep replaced the Monte Carlo results"
+expect_msg 0 "replacing earlier run" "sweep --out MCDIR --force" \
+  "$CS" sweep --grid wind.speed_mps=0:1:1 --jobs 1 --firmware none --out "$T/mc" --force
+expect_msg 0 "replacing earlier run" "sweep again" "$CS" sweep --grid wind.speed_mps=0:1:1 --jobs 1 --firmware none --out "$T/mc"
 finish test_hostile

@@ -255,9 +255,10 @@ static void test_foreign_refused(void **state)
     assert_int_equal(cs_outdir_replaced(&o), CS_OUT_FOREIGN);
     assert_false(exists("mine/thesis.tex"));
     assert_true(cs_outdir_is_run_dir("mine"));
-    assert_int_equal(cs_outdir_begin(&o, "afile", 1, err, sizeof err), 0);
-    assert_int_equal(cs_outdir_commit(&o, err, sizeof err), 0);
-    assert_true(cs_outdir_is_run_dir("afile"));
+    /* issue 24 item 4: a regular file is never replaced, --force or not */
+    assert_int_equal(cs_outdir_begin(&o, "afile", 1, err, sizeof err), 2);
+    assert_non_null(strstr(err, "exists and is not a directory"));
+    assert_string_equal(slurp("afile"), "x");
     /* the symlink is replaced by a directory; its target is untouched */
     assert_int_equal(cs_outdir_begin(&o, "link", 1, err, sizeof err), 0);
     assert_int_equal(cs_outdir_commit(&o, err, sizeof err), 0);

@@ -53,6 +53,7 @@ static int load_matrix(const cs_cli *c, const cs_model *m, cs_scen_table *t)
         snprintf(path, sizeof path, "%s", c->matrix);
     else
         cs_scen_matrix_path(c->model_path, path, sizeof path);
+    cs_outdir_protect_input(path); /* --out never the directory holding it */
     if (!c->matrix && access(path, R_OK) != 0) {
         fprintf(stderr, "chutesim scenarios: %s: no scenario matrix for the model %s (write one "
                         "beside it, format in src/vehicle/scenario_table.h, e.g. from "

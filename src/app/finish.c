@@ -33,10 +33,7 @@ int cs_app_finish(const char *cmd, cs_outdir *o, int io_err, const cJSON *doc, i
         fprintf(stderr, "chutesim %s: %s\n", cmd, err);
         return cs_stop_exit_code(1);
     }
-    if (cs_outdir_replaced(o))
-        fprintf(stderr, "chutesim %s: replacing %s %s\n", cmd,
-                cs_outdir_replaced(o) == CS_OUT_OWN ? "earlier run" : "directory (--force)",
-                o->final_dir);
+    cs_outdir_say_replaced(cmd, o);
     if (json) {
         char *t = cJSON_Print(doc);
         if (t) puts(t);

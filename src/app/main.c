@@ -57,6 +57,8 @@ int main(int argc, char **argv)
     }
     const char *cmd = argv[1];
     cs_batch_set_program(argv[0]);
+    cs_outdir_set_command(argc, argv); /* recorded in each directory's marker */
+    cs_outdir_set_version(CS_VERSION);
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
         if (argc > 2) {
             fprintf(stderr, "chutesim: %s takes no argument (got '%.200s')\n", cmd, argv[2]);

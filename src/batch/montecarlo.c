@@ -639,6 +639,7 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
         if (io) cs_outdir_abort(&o);
         ret = 1;
     }
+    if (ret == 0) cs_outdir_say_replaced("montecarlo", &o);
     if (ret == 0) {
         if (a.json) {
             char *t = cJSON_Print(doc);

@@ -302,11 +302,13 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
                 o.stage_dir, io ? cs_output_error() : err);
         if (io) cs_outdir_abort(&o);
         ret = 1;
-    } else if (a.json) {
+    }
+    if (ret == 0) cs_outdir_say_replaced("sweep", &o);
+    if (ret == 0 && a.json) {
         char *t = cJSON_Print(doc);
         puts(t);
         free(t);
-    } else {
+    } else if (ret == 0) {
         sw_print(&g, &acc, &base, &a, &o);
     }
     cJSON_Delete(doc);

@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "batch.h"
+#include "outdir.h"
 
 #define CHUNK 4       /* indices per message */
 #define OUTSTANDING 2 /* chunks per rank in flight */
@@ -187,6 +188,7 @@ int main(int argc, char **argv)
     MPI_Comm_size(MPI_COMM_WORLD, &s.size);
     cs_batch_exec ex = {mpi_run, &s, s.rank == 0, s.size, "chutesim-mpi", mpi_sync};
     cs_batch_set_program(argv[0]);
+    cs_outdir_set_command(argc, argv); /* recorded in the directory's marker */
     int rc = 2;
     if (argc >= 2 && !strcmp(argv[1], "montecarlo"))
         rc = cs_montecarlo_main(argc - 2, argv + 2, &ex);

@@ -361,6 +361,8 @@ static int classify(const char *dir)
 {
     struct stat st;
     if (lstat(dir, &st) != 0) return CS_OUT_NONE;
+    if (S_ISLNK(st.st_mode)) return CS_OUT_LINK; /* replaced itself (--force), never followed */
+    if (!S_ISDIR(st.st_mode)) return CS_OUT_NOTDIR; /* a file: never replaced */
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (fd < 0) return errno == ENOENT ? CS_OUT_NONE : CS_OUT_FOREIGN;
     int kind = CS_OUT_FOREIGN;
@@ -386,7 +388,55 @@ static int classify(const char *dir)
 
 int cs_outdir_is_run_dir(const char *dir) { return classify(dir) == CS_OUT_OWN; }
 
+/* The command word of a recorded command line ("build/chutesim sweep ..." -> "sweep"): 1, or
+ * 0 when there is none. */
+static int command_word(const char *cmdline, char *buf, size_t n)
+{
+    const char *p = strchr(cmdline, ' ');
+    if (!p) return 0;
+    p++;
+    size_t l = strcspn(p, " ");
+    if (l == 0 || l >= n) return 0;
+    memcpy(buf, p, l);
+    buf[l] = 0;
+    return 1;
+}
+
+/* The command that wrote DIR, from its marker's "command:" line: 1, or 0 if not recorded. */
+static int marker_command(const char *dir, char *buf, size_t n)
+{
+    char mark[1200], text[4096];
+    snprintf(mark, sizeof mark, "%s/%s", dir, CS_OUTDIR_MARKER);
+    int fd = open(mark, O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) return 0;
+    ssize_t k = read(fd, text, sizeof text - 1);
+    close(fd);
+    if (k <= 0) return 0;
+    text[k] = 0;
+    char *c = strstr(text, "\ncommand: ");
+    if (!c) return 0;
+    c += 10;
+    char *e = strchr(c, '\n');
+    if (e) *e = 0;
+    return command_word(c, buf, n);
+}
+
+int cs_outdir_command_of(const char *dir, char *buf, size_t n)
+{
+    return classify(dir) == CS_OUT_OWN && marker_command(dir, buf, n);
+}
+
 int cs_outdir_replaced(const cs_outdir *o) { return o->replaced; }
+
+void cs_outdir_say_replaced(const char *cmd, const cs_outdir *o)
+{
+    if (!o->replaced) return;
+    fprintf(stderr, "chutesim %s: replacing %s %s\n", cmd,
+            o->replaced == CS_OUT_OWN    ? "earlier run"
+            : o->replaced == CS_OUT_LINK ? "symbolic link (--force; its target untouched)"
+                                         : "directory (--force)",
+            o->final_dir);
+}
 
 /* strip trailing slashes (keeping a lone "/"); returns the length */
 static size_t stripped_len(const char *dir)
@@ -394,6 +444,38 @@ static size_t stripped_len(const char *dir)
     size_t len = strlen(dir);
     while (len > 1 && dir[len - 1] == '/') len--;
     return len;
+}
+
+/* ---- inputs that an output directory must never hold ------------------------------- */
+#define MAX_INPUTS 8
+static char g_inputs[MAX_INPUTS][PATH_MAX];
+static int g_ninputs;
+
+void cs_outdir_protect_input(const char *path)
+{
+    char *rp = path ? realpath(path, NULL) : NULL;
+    if (!rp) return;
+    for (int i = 0; i < g_ninputs; i++)
+        if (!strcmp(g_inputs[i], rp)) {
+            free(rp);
+            return;
+        }
+    if (g_ninputs < MAX_INPUTS && strlen(rp) < PATH_MAX)
+        snprintf(g_inputs[g_ninputs++], PATH_MAX, "%s", rp);
+    free(rp);
+}
+
+void cs_outdir_protect_reset(void) { g_ninputs = 0; }
+
+/* The protected input inside directory rp (a realpath), or NULL. */
+static const char *input_inside(const char *rp)
+{
+    size_t rl = strlen(rp);
+    for (int i = 0; i < g_ninputs; i++)
+        if (!strcmp(rp, g_inputs[i]) ||
+            (!strncmp(g_inputs[i], rp, rl) && (g_inputs[i][rl] == '/' || !strcmp(rp, "/"))))
+            return g_inputs[i];
+    return NULL;
 }
 
 int cs_outdir_check_path(const char *dir, char *err, size_t errsz)
@@ -439,7 +521,15 @@ int cs_outdir_check_path(const char *dir, char *err, size_t errsz)
             bad = 2;
         else if (cwd && strncmp(cwd, rp, rl) == 0 && cwd[rl] == '/')
             bad = 3;
-        if (bad)
+        const char *in = bad ? NULL : input_inside(rp);
+        struct stat lst;
+        /* a symbolic link is replaced itself: what it points to is not at stake */
+        if (in && lstat(p, &lst) == 0 && S_ISLNK(lst.st_mode)) in = NULL;
+        if (in) {
+            snprintf(err, errsz, "--out '%s': holds the input %s (allowed: a directory that "
+                     "holds no input of the command)", dir, in);
+            bad = 4;
+        } else if (bad)
             snprintf(err, errsz, "--out '%s': %s", dir,
                      bad == 1   ? "is the filesystem root"
                      : bad == 2 ? "is the current directory"
@@ -535,6 +625,30 @@ int cs_outdir_begin(cs_outdir *o, const char *dir, int force, char *err, size_t 
     o->force = force;
     clean_stale(o->final_dir);
     o->existing = classify(o->final_dir);
+    if (o->existing == CS_OUT_NOTDIR) {
+        snprintf(err, errsz,
+                 "%s: exists and is not a directory (chutesim never replaces a file, --force "
+                 "or not; allowed: a new path, a directory chutesim wrote, or with --force "
+                 "another directory)",
+                 o->final_dir);
+        return 2;
+    }
+    if (o->existing == CS_OUT_LINK && !force) {
+        snprintf(err, errsz,
+                 "%s: is a symbolic link (use --force to replace the link itself; what it "
+                 "points to is never touched)",
+                 o->final_dir);
+        return 2;
+    }
+    char was[64] = "", now[64] = "";
+    if (o->existing == CS_OUT_OWN && !force && marker_command(o->final_dir, was, sizeof was) &&
+        command_word(g_command, now, sizeof now) && strcmp(was, now) != 0) {
+        snprintf(err, errsz,
+                 "%s: holds the results of chutesim %s (use --force to replace them with "
+                 "those of chutesim %s)",
+                 o->final_dir, was, now);
+        return 2;
+    }
     if (o->existing == CS_OUT_FOREIGN && !force) {
         snprintf(err, errsz,
                  "%s: output directory exists (use --force to replace it; without it chutesim "
@@ -649,6 +763,16 @@ int cs_outdir_commit(cs_outdir *o, char *err, size_t errsz)
         /* DIR exists (from before, or written meanwhile by another process) */
         int kind = classify(o->final_dir);
         if (kind == CS_OUT_NONE) continue; /* removed meanwhile: try again */
+        if (kind == CS_OUT_NOTDIR) {
+            snprintf(err, errsz, "%s: a file appeared there during the run (chutesim never "
+                     "replaces a file)", o->final_dir);
+            return commit_fail(o);
+        }
+        if (kind == CS_OUT_LINK && !o->force) {
+            snprintf(err, errsz, "%s: a symbolic link appeared there during the run (use "
+                     "--force to replace it)", o->final_dir);
+            return commit_fail(o);
+        }
         if (kind == CS_OUT_FOREIGN && !o->force) {
             snprintf(err, errsz,
                      "%s: a directory not written by chutesim appeared during the run "

@@ -26,7 +26,7 @@
 #define CS_OUTDIR_MARKER ".chutesim-run" /* ownership marker inside a committed directory */
 
 /* what an existing DIR is (cs_outdir.existing after begin, .replaced after commit) */
-enum { CS_OUT_NONE = 0, CS_OUT_OWN = 1, CS_OUT_FOREIGN = 2 };
+enum { CS_OUT_NONE = 0, CS_OUT_OWN = 1, CS_OUT_FOREIGN = 2, CS_OUT_LINK = 3, CS_OUT_NOTDIR = 4 };
 
 typedef struct {
     char final_dir[1024];
@@ -38,12 +38,22 @@ typedef struct {
     char made[1100]; /* topmost parent directory created by begin ("" if none) */
 } cs_outdir;
 
+/* Protects an input file of the command (the model, the matrix): an --out that is the
+ * directory holding it or one of its parents is refused (realpath compared). */
+void cs_outdir_protect_input(const char *path);
+/* Forgets the protected inputs (tests). */
+void cs_outdir_protect_reset(void);
+/* The command word ("run", "montecarlo", ...) recorded in DIR's marker: 1, or 0 when DIR is
+ * not a chutesim directory or the marker names none. */
+int cs_outdir_command_of(const char *dir, char *buf, size_t n);
 /* Validates an --out path: empty, longer than CS_OUTDIR_MAX, "/", ".", "..", any path whose
  * last component is "." or "..", the filesystem root, the current directory or a directory
- * containing it are refused. 0 ok, 2 input error (err names the path and why). */
+ * containing it, and a directory holding a protected input are refused. 0 ok, 2 input error (err names the path and why). */
 int cs_outdir_check_path(const char *dir, char *err, size_t errsz);
 /* Validates DIR, cleans leftovers of killed runs, checks ownership (an existing DIR without
- * the marker needs force) and creates the staging directory. Ignores SIGXFSZ from here on
+ * the marker, a symbolic link (replaced itself, its target untouched) or a chutesim
+ * directory written by another command needs force; a file is never replaced) and creates
+ * the staging directory. Ignores SIGXFSZ from here on
  * (a file-size limit makes writes fail with EFBIG, reported like a full disk).
  * 0 ok; 2 input error (bad path, foreign DIR without force, cannot create it);
  * 1 I/O failure (no space, I/O error). */
@@ -57,8 +67,12 @@ int cs_outdir_commit(cs_outdir *o, char *err, size_t errsz);
 /* Removes the staging directory (and parents begin created); harmless after commit. */
 void cs_outdir_abort(cs_outdir *o);
 /* After commit: CS_OUT_OWN when an earlier chutesim run was replaced (the caller says
- * "replacing earlier run DIR"), CS_OUT_FOREIGN when another directory was (--force). */
+ * "replacing earlier run DIR"), CS_OUT_FOREIGN when another directory was, CS_OUT_LINK
+ * when a symbolic link was (--force). */
 int cs_outdir_replaced(const cs_outdir *o);
+/* After a commit that replaced something: "chutesim CMD: replacing earlier run DIR" (or the
+ * directory / symbolic link replaced with --force) on stderr; nothing otherwise. */
+void cs_outdir_say_replaced(const char *cmd, const cs_outdir *o);
 /* 1 when DIR is a directory carrying the chutesim marker. */
 int cs_outdir_is_run_dir(const char *dir);
 /* Optional: the command line and version recorded in the marker (call once in main). */

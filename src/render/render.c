@@ -7,6 +7,7 @@
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 #include <dirent.h>
+#include <fcntl.h>
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
@@ -54,20 +55,62 @@ static int path_exists(const char *p)
     return lstat(p, &st) == 0;
 }
 
-/* Removes a directory and the files in it (frames directories are flat). */
+/* Removes a frames directory (flat: the files in it, then itself). A symbolic link is
+ * removed itself, never followed; a subdirectory is not entered (rmdir then fails). */
 static int remove_flat_dir(const char *dir)
 {
-    DIR *d = opendir(dir);
-    if (!d) return errno == ENOENT ? 0 : -1;
+    struct stat st;
+    if (lstat(dir, &st) != 0) return errno == ENOENT ? 0 : -1;
+    if (!S_ISDIR(st.st_mode)) return unlink(dir);
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    DIR *d = fd >= 0 ? fdopendir(fd) : NULL;
+    if (!d) {
+        if (fd >= 0) close(fd);
+        return -1;
+    }
     struct dirent *e;
-    char p[1400];
     while ((e = readdir(d)) != NULL) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
-        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-        if (unlink(p) != 0 && is_dir(p)) remove_flat_dir(p);
+        unlinkat(fd, e->d_name, 0); /* EISDIR for a directory: left, and so is dir */
     }
     closedir(d);
     return rmdir(dir);
+}
+
+/* What an existing frames path is: 0 a directory of frame_NNNNN.png files only (or empty),
+ * 1 a symbolic link (replaced itself), -1 anything else (the reason in why). */
+static int frames_kind(const char *frames, char *why, size_t n)
+{
+    struct stat st;
+    if (lstat(frames, &st) != 0) return 0;
+    if (S_ISLNK(st.st_mode)) return 1;
+    if (!S_ISDIR(st.st_mode)) {
+        snprintf(why, n, "is not a directory");
+        return -1;
+    }
+    DIR *d = opendir(frames);
+    if (!d) {
+        snprintf(why, n, "cannot be read: %s", strerror(errno));
+        return -1;
+    }
+    struct dirent *e;
+    int bad = 0;
+    while (!bad && (e = readdir(d)) != NULL) {
+        const char *nm = e->d_name;
+        if (!strcmp(nm, ".") || !strcmp(nm, "..")) continue;
+        int k = 0;
+        unsigned idx;
+        char p[1400];
+        struct stat fs;
+        snprintf(p, sizeof p, "%s/%s", frames, nm);
+        if (sscanf(nm, "frame_%5u.png%n", &idx, &k) != 1 || k != (int)strlen(nm) ||
+            strlen(nm) != 15 || lstat(p, &fs) != 0 || !S_ISREG(fs.st_mode)) {
+            snprintf(why, n, "holds '%.200s', which chutesim render did not write", nm);
+            bad = 1;
+        }
+    }
+    closedir(d);
+    return bad ? -1 : 0;
 }
 
 static int mkdir_p(const char *path)
@@ -514,6 +557,13 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
     clean_stale(out_dir, frames);
     if (path_exists(frames) && !o->force) {
         cs_set_err(err, errsz, "%s exists (use --force)", frames);
+        return 2;
+    }
+    char why[300];
+    if (path_exists(frames) && frames_kind(frames, why, sizeof why) < 0) {
+        cs_set_err(err, errsz, "%s %s: not replaced, --force or not (allowed: a frames "
+                   "directory of frame_NNNNN.png files, or a symbolic link, replaced itself)",
+                   frames, why);
         return 2;
     }
     double t0;

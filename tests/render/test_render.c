@@ -364,16 +364,25 @@ static void test_force_and_tmp(void **state)
     assert_int_equal(cs_render_run_dir(dir, &o, err, sizeof err), 0);
     assert_int_equal(count_entries(dir, "frames.tmp"), 0);
     assert_int_equal(count_entries(frames, "frame_"), 6);
-    /* A stale file in frames/ must be gone after a forced re-render. */
-    write_file(frames, "stale.txt", "x");
+    /* A stale frame in frames/ must be gone after a forced re-render. */
+    write_file(frames, "frame_00099.png", "x");
     assert_int_equal(cs_render_run_dir(dir, &o, err, sizeof err), 2);
     assert_non_null(strstr(err, "frames exists (use --force)"));
-    assert_int_equal(count_entries(frames, "stale.txt"), 1);
+    assert_int_equal(count_entries(frames, "frame_00099"), 1);
+    /* issue 24: a file render did not write keeps frames/ from being replaced, even with
+     * --force */
+    write_file(frames, "stale.txt", "x");
     o.force = 1;
+    assert_int_equal(cs_render_run_dir(dir, &o, err, sizeof err), 2);
+    assert_non_null(strstr(err, "holds 'stale.txt', which chutesim render did not write"));
+    assert_int_equal(count_entries(frames, "stale.txt"), 1);
+    char st[800];
+    snprintf(st, sizeof st, "%s/stale.txt", frames);
+    assert_int_equal(unlink(st), 0);
     o.fps = 4; /* 0.5 s at 4 fps: 3 frames */
     assert_int_equal(cs_render_run_dir(dir, &o, err, sizeof err), 0);
     assert_int_equal(count_entries(frames, "frame_"), 3);
-    assert_int_equal(count_entries(frames, "stale.txt"), 0);
+    assert_int_equal(count_entries(frames, "frame_00099"), 0);
     assert_int_equal(count_entries(dir, "frames."), 0);
     assert_int_equal(count_entries(frames, "frame_00000.png.tmp"), 0);
 }
