@@ -123,4 +123,40 @@ expect_msg 2 "holds the results of chutesim montecarlo" "sweep --out MCDIR" \
 expect_msg 0 "replacing earlier run" "sweep --out MCDIR --force" \
   "$CS" sweep --grid wind.speed_mps=0:1:1 --jobs 1 --firmware none --out "$T/mc" --force
 expect_msg 0 "replacing earlier run" "sweep again" "$CS" sweep --grid wind.speed_mps=0:1:1 --jobs 1 --firmware none --out "$T/mc"
+
+# ---- item 7: SIGTERM/SIGINT to the whole process group (Slurm's scancel, Ctrl-C) or to a
+# worker alone: the finished samples are kept (a contiguous prefix), exit 128 + signal
+mc_group_stop() { # signal want-rc name target(group|worker)
+  local sig=$1 want=$2 name=$3 target=$4
+  setsid "$CS" montecarlo --samples 100000 --jobs 2 --firmware none --out "$T/$name" >"$T/$name.out" 2>"$T/$name.err" &
+  local pid=$!
+  for _ in $(seq 1 60); do
+    [ "$(cat "$T/$name".tmp-*/samples.csv.tmp 2>/dev/null | wc -l)" -gt 3 ] && break
+    sleep 0.25
+  done
+  if [ "$target" = group ]; then kill -"$sig" -- -"$pid"
+  else kill -"$sig" "$(pgrep -P "$pid" | head -1)"; fi
+  wait $pid; local rc=$?
+  [ $rc -eq "$want" ] && ok || bad "montecarlo SIG$sig to the $target: rc=$rc want $want; $(tail -c 300 "$T/$name.err")"
+  grep -q "ended unexpectedly" "$T/$name.err" && bad "montecarlo SIG$sig $target: a worker 'ended unexpectedly'" || ok
+  python3 - "$T/$name/montecarlo.json" "$T/$name/samples.csv" <<'PY' && ok || bad "montecarlo SIG$sig $target: outputs"
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert d["stopped_by"] == "interrupt" and d["samples"] == len(rows) >= 1
+assert [int(r["index"]) for r in rows] == list(range(len(rows)))
+PY
+  ls "$T" | grep -q "^$name\.tmp" && bad "$name: staging directory left" || ok
+}
+for i in 1 2 3; do mc_group_stop TERM 143 "mcgt$i" group; done
+mc_group_stop INT 130 mcgi group
+mc_group_stop TERM 143 mcwt worker
+# sweep: an interrupted sweep commits nothing and exits 143 (not 1)
+setsid "$CS" sweep --grid scenario.altitude_m=10:1000:1 --jobs 2 --firmware none --out "$T/swg" >"$T/swg.out" 2>"$T/swg.err" &
+pid=$!
+for _ in $(seq 1 40); do ls "$T" | grep -q "^swg.tmp-" && break; sleep 0.1; done
+sleep 1; kill -TERM -- -"$pid"; wait $pid; rc=$?
+[ $rc -eq 143 ] && ok || bad "sweep SIGTERM to the group: rc=$rc want 143; $(tail -c 300 "$T/swg.err")"
+grep -q "ended unexpectedly" "$T/swg.err" && bad "sweep: a worker 'ended unexpectedly'" || ok
+ls "$T" | grep -qE "^swg($|\.tmp|\.old)" && bad "sweep SIGTERM left $(ls "$T" | grep "^swg")" || ok
 finish test_hostile

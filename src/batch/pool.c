@@ -66,10 +66,20 @@ static int write_full(int fd, const void *buf, size_t n)
     return 0;
 }
 
+/* A stop signal to a worker (the whole process group: Ctrl-C, Slurm's scancel; or the
+ * worker alone) goes to the parent, which decides: it keeps the finished samples and ends
+ * with 128 + signal. The worker itself carries on until its command pipe closes. */
+static void worker_forward(int sig) { kill(getppid(), sig); }
+
 static void worker(const cs_batch_job *j, int cmd, int res)
 {
-    signal(SIGINT, SIG_IGN); /* the parent decides what an interrupt means */
-    signal(SIGTERM, SIG_DFL);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = worker_forward;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     int64_t i;
     static cs_batch_result r;
     while (read_full(cmd, &i, sizeof i) == 0 && i >= 0) {
@@ -90,7 +100,7 @@ static void stop_workers(wk *w, int n)
     for (int k = 0; k < n; k++) {
         if (w[k].cmd >= 0) close(w[k].cmd);
         if (w[k].res >= 0) close(w[k].res);
-        if (w[k].pid > 0) kill(w[k].pid, SIGTERM);
+        if (w[k].pid > 0) kill(w[k].pid, SIGKILL); /* SIGTERM would be forwarded back */
     }
     for (int k = 0; k < n; k++)
         if (w[k].pid > 0) waitpid(w[k].pid, NULL, 0);
@@ -190,6 +200,9 @@ int64_t cs_pool_run(const cs_batch_job *j, int64_t n, int jobs, cs_batch_sink si
             }
         }
     }
+    /* a worker that ended during a stop (a signal it did not forward in time): the
+     * samples handed over so far are a contiguous prefix, kept like any interrupt */
+    if (failed && stop && *stop) failed = 0;
     if (failed)
         fprintf(stderr, "chutesim: a worker process ended unexpectedly after %lld samples\n",
                 (long long)next_out);
