@@ -96,6 +96,7 @@ typedef struct {
     uint64_t seed64;            /* sample seed (montecarlo) */
     int32_t sim_seed;           /* sim.seed the mission ran with */
     int32_t pad;
+    double cpu_s;               /* CPU seconds the sample took (its process's thread) */
     double in[CS_BATCH_MAX_DISP]; /* dispersed (or grid) inputs */
     cs_mission_outcome o;
 } cs_batch_result;

@@ -83,6 +83,7 @@ typedef struct {
     FILE *csv, *kml;
     char csv_path[1300], csv_tmp[1400], kml_path[1300], kml_tmp[1400];
     long n, safe, deployed, landed, diverged, errors, faa[4];
+    double sample_cpu_s;          /* CPU seconds of the samples themselves, every rank */
     double mx, my, sxx, syy, sxy; /* Welford over landed samples */
     double emax, smax;            /* impact energy, landing speed: maxima over every sample */
     long cap;                     /* samples kept for the percentiles, ranks and plots */
@@ -145,6 +146,7 @@ static int sink_mc(void *ctx, const cs_batch_result *r)
     mc_acc *a = ctx;
     const cs_mission_outcome *o = &r->o;
     char v[64];
+    a->sample_cpu_s += r->cpu_s;
     fprintf(a->csv, "%lld,%d", (long long)r->index, r->sim_seed);
     for (int k = 0; k < a->ds->n; k++) {
         cs_disp_format(&a->ds->d[k], r->in[k], v, sizeof v);
@@ -467,7 +469,9 @@ static cJSON *mc_doc(mc_acc *acc, const cs_model *base, const cs_mc_args *a,
                  ru_c.ru_stime.tv_sec + 1e-6 * (ru_s.ru_utime.tv_usec + ru_s.ru_stime.tv_usec +
                                                 ru_c.ru_utime.tv_usec + ru_c.ru_stime.tv_usec);
     cJSON_AddNumberToObject(doc, "cpu_time_s", cpu);
-    if (ex->ranks == 1) cs_json_add_real(doc, "runs_per_cpu_min", cpu > 0 ? 60.0 * acc->n / cpu : NAN);
+    /* MPI: the other ranks' CPU is not in rank 0's rusage; the samples' own CPU time is */
+    double cpu_rate = ex->ranks == 1 ? cpu : acc->sample_cpu_s;
+    cs_json_add_real(doc, "runs_per_cpu_min", cpu_rate > 0 ? 60.0 * acc->n / cpu_rate : NAN);
     cJSON_AddNumberToObject(doc, "jobs", ex->ranks > 1 ? 1 : a->jobs);
     cJSON_AddNumberToObject(doc, "ranks", ex->ranks);
     return doc;
@@ -569,8 +573,12 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
     }
     if (!ex->is_root) {
         if (ex->sync && ex->sync(ex->self, 0)) return 2;
+        /* a stop signal here is passed to rank 0, which keeps what is finished */
+        cs_mc_stop = 0;
+        cs_mc_signals_install();
         ex->run(ex->self, &job, a.samples, a.jobs, NULL, NULL, &cs_mc_stop);
-        return 0;
+        cs_mc_signals_restore();
+        return cs_mc_stop ? 128 + (int)cs_mc_stop : 0;
     }
     cs_outdir o;
     if (cs_batch_outdir_begin("montecarlo", &a, base.name, "montecarlo", ex, &o)) return 2;
@@ -640,6 +648,9 @@ int cs_montecarlo_main(int argc, char **argv, const cs_batch_exec *ex)
         ret = 1;
     }
     if (ret == 0) cs_outdir_say_replaced("montecarlo", &o);
+    if (ret == 0 && st.sig)
+        fprintf(stderr, "chutesim montecarlo: interrupted by signal %d: the first %lld samples "
+                "kept in %s\n", st.sig, (long long)acc.n, o.final_dir);
     if (ret == 0) {
         if (a.json) {
             char *t = cJSON_Print(doc);

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "batch.h"
@@ -22,6 +23,8 @@ void cs_batch_run_one(const cs_batch_job *j, int64_t i, cs_batch_result *r)
 {
     memset(r, 0, sizeof *r);
     r->index = i;
+    struct timespec c0, c1;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     static cs_model m; /* static: the model is large for a worker's stack */
     char err[1024];
     int rc = j->make(j, i, &m, r, err, sizeof err);
@@ -38,6 +41,8 @@ void cs_batch_run_one(const cs_batch_job *j, int64_t i, cs_batch_result *r)
         r->o.full_inflation_altitude_m = r->o.deploy_altitude_m = r->o.steady_descent_mps = nan;
         r->o.time_to_ground_s = r->o.sim_time_s = nan;
     }
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+    r->cpu_s = (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
 }
 
 static int read_full(int fd, void *buf, size_t n)

@@ -235,8 +235,12 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     cs_batch_job job = {&base, a.dynamics, a.firmware, make_sw, &g};
     if (!ex->is_root) {
         if (ex->sync && ex->sync(ex->self, 0)) return 2;
+        /* a stop signal here is passed to rank 0, which keeps what is finished */
+        cs_mc_stop = 0;
+        cs_mc_signals_install();
         ex->run(ex->self, &job, g.total, a.jobs, NULL, NULL, &cs_mc_stop);
-        return 0;
+        cs_mc_signals_restore();
+        return cs_mc_stop ? 128 + (int)cs_mc_stop : 0;
     }
     cs_outdir o;
     if (cs_batch_outdir_begin("sweep", &a, base.name, "sweep", ex, &o)) return 2;
@@ -271,6 +275,7 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     if (acc.n) cs_mc_progress("sweep", acc.n, acc.total, "", 1);
     if (got < 0 || sig) {
         if (got < 0) fprintf(stderr, "chutesim sweep: the run failed; nothing written\n");
+        else fprintf(stderr, "chutesim sweep: interrupted by signal %d; nothing written\n", sig);
         cs_outdir_abort(&o);
         cJSON_Delete(doc);
         free(acc.x), free(acc.y), free(acc.v), free(acc.safe);

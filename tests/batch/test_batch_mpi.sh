@@ -28,5 +28,48 @@ import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
 assert a["rows"] == b["rows"] and len(a["rows"]) == 4
 PY
+# issue 24 item 19: runs_per_cpu_min under MPI too (the samples' own CPU time)
+python3 - "$T/mpi/montecarlo.json" <<'PY' || { echo "FAIL: MPI montecarlo.json lacks runs_per_cpu_min"; fail=1; }
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert isinstance(d.get("runs_per_cpu_min"), (int, float)) and d["runs_per_cpu_min"] > 0, d.get("runs_per_cpu_min")
+PY
+# issue 24 item 8: a stop signal to mpirun, to the process group or to one rank keeps the
+# finished samples (a contiguous prefix, stopped_by interrupt) with a message and no
+# staging directory; a signalled rank ends with 128 + signal (mpirun itself exits 1 when it
+# is the one signalled: Open MPI's status, documented)
+mpi_stop() { # name signal target(mpirun|group|rank1|rank0) want-rc
+  local name=$1 sig=$2 tgt=$3 want=$4
+  setsid "$MPIEXEC" --oversubscribe -np 2 "$MPI_CS" montecarlo --samples 100000 --firmware none \
+    --out "$T/$name" > "$T/$name.out" 2> "$T/$name.err" &
+  local p=$!
+  for _ in $(seq 1 80); do
+    [ "$(cat "$T/$name".tmp-*/samples.csv.tmp 2>/dev/null | wc -l)" -gt 20 ] && break
+    sleep 0.25
+  done
+  local ranks; ranks=$(pgrep -s "$p" -f "chutesim-mpi montecarlo" | grep -vx "$p" | sort -n)
+  case $tgt in
+    mpirun) kill -"$sig" "$p" ;;
+    group) kill -"$sig" -- -"$p" ;;
+    rank0) kill -"$sig" "$(echo "$ranks" | head -1)" ;;
+    rank1) kill -"$sig" "$(echo "$ranks" | tail -1)" ;;
+  esac
+  wait $p; local rc=$?
+  [ "$rc" -eq "$want" ] || { echo "FAIL: MPI $name: rc=$rc want $want; $(tail -c 300 "$T/$name.err")"; fail=1; }
+  grep -q "interrupted by signal" "$T/$name.err" || { echo "FAIL: MPI $name: no message: $(tail -c 300 "$T/$name.err")"; fail=1; }
+  python3 - "$T/$name/montecarlo.json" "$T/$name/samples.csv" <<'PY' || { echo "FAIL: MPI $name: samples not kept"; fail=1; }
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert d["stopped_by"] == "interrupt" and d["samples"] == len(rows) >= 1
+assert [int(r["index"]) for r in rows] == list(range(len(rows)))
+PY
+  ! ls "$T" | grep -q "^$name\.tmp" || { echo "FAIL: MPI $name: staging left"; fail=1; }
+}
+mpi_stop mpint INT mpirun 1
+mpi_stop mpterm TERM mpirun 1
+mpi_stop mpgroup TERM group 1
+mpi_stop mprank1 TERM rank1 143
+mpi_stop mprank0 INT rank0 130
 [ $fail -eq 0 ] && echo "test_batch_mpi: jobs 1 = jobs 2 = MPI 2 ranks"
 exit $fail
