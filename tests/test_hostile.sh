@@ -159,4 +159,24 @@ sleep 1; kill -TERM -- -"$pid"; wait $pid; rc=$?
 [ $rc -eq 143 ] && ok || bad "sweep SIGTERM to the group: rc=$rc want 143; $(tail -c 300 "$T/swg.err")"
 grep -q "ended unexpectedly" "$T/swg.err" && bad "sweep: a worker 'ended unexpectedly'" || ok
 ls "$T" | grep -qE "^swg($|\.tmp|\.old)" && bad "sweep SIGTERM left $(ls "$T" | grep "^swg")" || ok
+
+# ---- item 9 (and 23's empty ELF): the PIL image is checked before simavr reads it
+ELF="$(dirname "$CS")/firmware/recovery.elf"
+if [ -f "$ELF" ]; then
+  : > "$T/empty.elf"
+  head -c 2000 "$ELF" > "$T/cut.elf"
+  python3 - "$ELF" "$T/arm.elf" <<'PY'
+import sys
+b = bytearray(open(sys.argv[1], "rb").read()); b[18:20] = (40).to_bytes(2, "little")  # EM_ARM
+open(sys.argv[2], "wb").write(b)
+PY
+  for e in "$(command -v ls)" /dev/null "$T/empty.elf" "$T/cut.elf" "$T/arm.elf" "$T/nonexistent.elf"; do
+    CHUTESIM_FW_ELF="$e" "$CS" run --firmware pil --out "$T/pil" >"$T/out" 2>"$T/err"; rc=$?
+    [ $rc -eq 2 ] && grep -qE "not an AVR firmware image|cannot open" "$T/err" && ok \
+      || bad "PIL with $e: rc=$rc; $(head -c 300 "$T/err")"
+    grep -q "File exists" "$T/err" && bad "PIL with $e: stale 'File exists'" || ok
+    ls "$T" | grep -qE "^pil($|\.tmp)" && bad "PIL with $e left $(ls "$T" | grep ^pil)" || ok
+  done
+  grep -q "machine 40, not AVR" <(CHUTESIM_FW_ELF="$T/arm.elf" "$CS" run --firmware pil --out "$T/pil" 2>&1) && ok || bad "machine not named"
+fi
 finish test_hostile

@@ -2,7 +2,8 @@
 pkg_check_modules(SIMAVR REQUIRED IMPORTED_TARGET simavr)
 pkg_check_modules(LIBELF REQUIRED IMPORTED_TARGET libelf)
 
-add_library(cs_fwlink STATIC fwlink.c fwlink_pins.c fwlink_sil.c fwlink_pil.c fwlink_avr_layout.c)
+add_library(cs_fwlink STATIC fwlink.c fwlink_pins.c fwlink_sil.c fwlink_pil.c fwlink_avr_layout.c
+            fwlink_elfcheck.c)
 target_include_directories(cs_fwlink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cs_fwlink PUBLIC rec_core PRIVATE PkgConfig::SIMAVR PkgConfig::LIBELF m)
 if(REC_AVR_BUILT)

@@ -70,4 +70,7 @@ void cs_fw_event_fill(cs_fw_event *out, uint32_t time_ms, int from, int to, int 
 
 #include "fwlink_layout_decl.h"
 
+/* Checks the PIL image before simavr reads it (fwlink_elfcheck.c): regular file, ELF32 LE,
+ * machine AVR, headers inside the file, .mmcu and the symbol `state`. 0, or -1 with err. */
+int cs_fw_elf_check(const char *path, char *err, size_t errsz);
 #endif

@@ -302,6 +302,7 @@ static void *pil_create(cs_fw *fw, const char *elf_path, char *err, size_t errsz
         return NULL;
     }
     fclose(f);
+    if (cs_fw_elf_check(path, err, errsz)) return NULL; /* before simavr's reader trusts it */
     pil = calloc(1, sizeof *pil);
     if (!pil) {
         snprintf(err, errsz, "fwlink: out of memory");
