@@ -179,4 +179,42 @@ PY
   done
   grep -q "machine 40, not AVR" <(CHUTESIM_FW_ELF="$T/arm.elf" "$CS" run --firmware pil --out "$T/pil" 2>&1) && ok || bad "machine not named"
 fi
+
+# ---- items 10, 11: waypoints in whole triples; the door's two pulses differ; mass range ordered
+expect_msg 2 "not a whole number of waypoints" "mission.waypoints=1" "$CS" $RUN2 --out "$T/v" --set mission.waypoints=1
+expect_msg 2 "not a whole number of waypoints" "mission.waypoints of 4" "$CS" $RUN2 --out "$T/v" --set mission.waypoints=1,2,3,4
+expect_rc 0 "mission.waypoints of 3" "$CS" params --set mission.waypoints=100,100,80
+expect_msg 2 "the door would never open" "servo_closed_us = servo_open_us" "$CS" $RUN2 --out "$T/v" --set parachute.servo_closed_us=1500 --set parachute.servo_open_us=1500
+expect_msg 2 "mass_min_kg 6 above mass_max_kg 5" "mass_min_kg > mass_max_kg" "$CS" $RUN2 --out "$T/v" --set uav.mass_min_kg=6
+printf '[uav]\nmass_kg = 4\nmass_min_kg = 5\nmass_max_kg = 3\n' > "$T/mm.ini"
+expect_msg 2 "mm.ini:4: [uav] mass_max_kg = 3: mass_min_kg 5 above mass_max_kg 3" "file mass range" "$CS" $RUN2 "$T/mm.ini" --out "$T/v"
+[ ! -e "$T/v" ] && ok || bad "a refused model wrote $T/v"
+
+# ---- item 12: a # comment after a [dispersion] value, in montecarlo as in run and params
+sed '/^\[dispersion\]/,$d' models/slybird.ini > "$T/d.ini"
+printf '\n[dispersion]\nwind.speed_mps = uniform 0 2   # gusty days\nuav.mass_kg = normal 0.1 ; sigma\n' >> "$T/d.ini"
+expect_rc 0 "run with a # comment in [dispersion]" "$CS" $RUN2 "$T/d.ini" --out "$T/d1"
+expect_rc 0 "params with a # comment in [dispersion]" "$CS" params "$T/d.ini"
+expect_rc 0 "montecarlo with a # comment in [dispersion]" "$CS" montecarlo "$T/d.ini" --samples 2 --jobs 1 --firmware none --out "$T/d2"
+grep -qP '"wind.speed_mps":\s*"uniform 0 2"' "$T/d2/montecarlo.json" && ok || bad "the # comment was part of the spec"
+printf '[dispersion]\nwind.speed_mps = uniform 0 0x2\n' > "$T/dx.ini"
+expect_msg 2 "dx.ini:2: [dispersion] wind.speed_mps = uniform 0 0x2" "hex in a spec" "$CS" montecarlo "$T/dx.ini" --samples 1 --out "$T/d3"
+
+# ---- item 14: a switch dispersed with uniform is refused when the spec is read
+expect_msg 2 "--disperse parachute.added_mass=uniform 0 1: [dispersion] parachute.added_mass = uniform 0 1: a switch (0|1) takes only choice" \
+  "--disperse switch=uniform" "$CS" montecarlo --samples 2 --disperse "parachute.added_mass=uniform 0 1" --out "$T/d4"
+grep -q -- "--set" "$T/err" && ! grep -q -- "--disperse" "$T/err" && bad "message about a --set" || ok
+expect_msg 2 "takes only choice" "--disperse switch=normal" "$CS" montecarlo --samples 2 --disperse "parachute.added_mass=normal 0.1" --out "$T/d4"
+expect_rc 0 "--disperse switch=choice" "$CS" montecarlo --samples 2 --jobs 1 --firmware none --disperse "parachute.added_mass=choice 0 1" --out "$T/d4"
+
+# ---- item 23: messages
+expect_msg 2 "2..32 strictly increasing" "one alpha breakpoint" "$CS" $RUN2 --out "$T/v" --set parachute.alpha_deg=10
+"$CS" params | grep "^parachute.alpha_deg" | grep -q "2..32 strictly increasing" && ok || bad "params and the check disagree on alpha_deg"
+python3 -c 'import sys; open(sys.argv[1],"w").write("[uav]\n" + "k"*1000000 + " = 1\n")' "$T/bigkey.ini"
+expect_msg 2 "bigkey.ini:2: key 'kkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkk...' of 1000000 characters" "1 MB key" "$CS" $RUN2 "$T/bigkey.ini" --out "$T/v"
+long=$(printf 'a%.0s' $(seq 1500))
+for cmd in "$RUN2" "montecarlo --samples 1" "sweep --grid wind.speed_mps=0:1:1"; do
+  # shellcheck disable=SC2086
+  expect_msg 2 "path of 1500 bytes" "$cmd --out of 1500 bytes" "$CS" $cmd --out "$long"
+done
 finish test_hostile

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "batch.h"
+#include "strict.h"
 
 #define SPEC_HELP "normal SIGMA | normal MEAN SIGMA | uniform LO HI | choice WORD WORD ..."
 /* the smallest share of a normal spec's probability inside the allowed range */
@@ -45,12 +46,11 @@ static double field(const cs_model *m, const cs_param_info *p)
     return p->type == CS_PT_REAL ? *(const double *)b : (double)*(const int *)b;
 }
 
+/* a number by the model reader's rules (cs_parse_real: no hexadecimal, NaN or overflow) */
 static int num(const char *s, double *v)
 {
-    char *end;
-    errno = 0;
-    *v = strtod(s, &end);
-    return end != s && *end == 0 && isfinite(*v);
+    char why[200];
+    return cs_parse_real_str(s, v, why, sizeof why) == 0;
 }
 
 static int fail(char *err, size_t n, const cs_disp *d, const char *spec, const char *what)
@@ -145,6 +145,8 @@ int cs_disp_parse(cs_disp *d, const char *key, const char *spec, const cs_model 
         return 0;
     }
     if (is_enum) return fail(err, errsz, d, spec, "an enumeration takes only choice");
+    if (d->p->type == CS_PT_BOOL)
+        return fail(err, errsz, d, spec, "a switch (0|1) takes only choice, e.g. choice 0 1");
     if (!strcmp(tok[0], "normal")) {
         double a, b;
         if (nt == 2 && num(tok[1], &b)) {
@@ -212,18 +214,34 @@ static char *trim(char *s)
 int cs_disp_load_file(cs_disp_set *s, const char *path, const cs_model *base, char *err,
                       size_t errsz)
 {
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(err, errsz, "%s:0: cannot open model file: %s", path, strerror(errno));
+    char *text;
+    size_t len;
+    if (cs_text_read_file(path, "model file", CS_TEXT_MAX_BYTES, &text, &len, err, errsz))
         return 2;
-    }
-    char line[2048], seen[CS_BATCH_MAX_DISP][128];
-    int seen_line[CS_BATCH_MAX_DISP], nseen = 0, ln = 0, in = 0, rc = 0;
-    while (fgets(line, sizeof line, f)) {
-        ln++;
-        /* comments: whole-line ; or #, inline ; (as the model loader, inih) */
-        char *c = line;
-        char *t = trim(c);
+    char seen[CS_BATCH_MAX_DISP][128], *line = NULL;
+    size_t linecap = 0;
+    int seen_line[CS_BATCH_MAX_DISP], nseen = 0, in = 0, rc = 0;
+    cs_text_lines it;
+    cs_text_lines_init(&it, text, len);
+    const char *ls;
+    size_t ln;
+    while (cs_text_next_line(&it, &ls, &ln)) {
+        if ((rc = cs_text_check_control(path, it.line, ls, ln, "model file", err, errsz))) break;
+        if (ln + 1 > linecap) {
+            char *nl = realloc(line, ln + 1);
+            if (!nl) {
+                snprintf(err, errsz, "%s:%d: out of memory", path, it.line);
+                rc = 2;
+                break;
+            }
+            line = nl;
+            linecap = ln + 1;
+        }
+        memcpy(line, ls, ln);
+        line[ln] = 0;
+        /* comments as the model reader: a whole-line ; or #, and an inline ; or # at the
+         * start of the value or after a blank */
+        char *t = trim(line);
         if (!*t || *t == ';' || *t == '#') continue;
         if (*t == '[') {
             char *e = strchr(t, ']');
@@ -232,16 +250,16 @@ int cs_disp_load_file(cs_disp_set *s, const char *path, const cs_model *base, ch
             continue;
         }
         if (!in) continue;
-        for (char *q = t; *q; q++)
-            if (*q == ';' && (q == t || isspace((unsigned char)q[-1]))) {
+        char *eq = strchr(t, '=');
+        for (char *q = eq ? eq + 1 : t; *q; q++)
+            if ((*q == ';' || *q == '#') && (q == eq + 1 || isspace((unsigned char)q[-1]))) {
                 *q = 0;
                 break;
             }
-        char *eq = strchr(t, '=');
         char origin[300];
-        snprintf(origin, sizeof origin, "%s:%d", path, ln);
+        snprintf(origin, sizeof origin, "%.250s:%d", path, it.line);
         if (!eq) {
-            snprintf(err, errsz, "%s: [dispersion] %s: malformed line (allowed: section.key = "
+            snprintf(err, errsz, "%s: [dispersion] %.200s: malformed line (allowed: section.key = "
                                  "SPEC with SPEC " SPEC_HELP ")", origin, t);
             rc = 2;
             break;
@@ -250,8 +268,8 @@ int cs_disp_load_file(cs_disp_set *s, const char *path, const cs_model *base, ch
         char *key = trim(t), *spec = trim(eq + 1);
         for (int i = 0; i < nseen; i++)
             if (!strcmp(seen[i], key)) {
-                snprintf(err, errsz, "%s: [dispersion] %s = %s: duplicate key (first set on line "
-                                     "%d)", origin, key, spec, seen_line[i]);
+                snprintf(err, errsz, "%s: [dispersion] %s = %.200s: duplicate key (first set on "
+                                     "line %d)", origin, key, spec, seen_line[i]);
                 rc = 2;
                 break;
             }
@@ -261,10 +279,11 @@ int cs_disp_load_file(cs_disp_set *s, const char *path, const cs_model *base, ch
         if ((rc = cs_disp_set_put(s, &d, err, errsz))) break;
         if (nseen < CS_BATCH_MAX_DISP) {
             snprintf(seen[nseen], sizeof seen[0], "%s", key);
-            seen_line[nseen++] = ln;
+            seen_line[nseen++] = it.line;
         }
     }
-    fclose(f);
+    free(line);
+    free(text);
     return rc;
 }
 

@@ -226,11 +226,10 @@ void cs_mc_progress(const char *what, long done, long total, const char *extra, 
 int cs_batch_outdir_begin(const char *cmd, const cs_mc_args *a, const char *model,
                           const char *suffix, const cs_batch_exec *ex, cs_outdir *o)
 {
-    char outd[1100], err[2048];
-    if (a->out_dir)
-        snprintf(outd, sizeof outd, "%s", a->out_dir);
-    else
-        snprintf(outd, sizeof outd, "renders/%s-%s", model, suffix);
+    char defd[1100], err[2048];
+    snprintf(defd, sizeof defd, "renders/%s-%s", model, suffix);
+    /* --out as given: never cut here (begin checks and reports its length) */
+    const char *outd = a->out_dir ? a->out_dir : defd;
     if (cs_outdir_begin(o, outd, a->force, err, sizeof err)) {
         fprintf(stderr, "chutesim %s: %s\n", cmd, err);
         if (ex->sync) ex->sync(ex->self, 2);

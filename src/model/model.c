@@ -179,9 +179,20 @@ void cs_param_allowed(const cs_param_info *p, char *buf, size_t n)
     case CS_PT_INT: snprintf(buf, n, "integer %.0f .. %.0f", p->lo, p->hi); break;
     case CS_PT_BOOL: snprintf(buf, n, "0|1"); break;
     case CS_PT_ENUM: snprintf(buf, n, "%s", p->words); break;
-    case CS_PT_TABLE:
-        snprintf(buf, n, "1..%d comma-separated values in %g .. %g %s", CS_TABLE_MAX, p->lo,
-                 p->hi, p->unit);
+    case CS_PT_TABLE: /* the counts validate() checks */
+        if (!strcmp(p->section, "parachute") && !strcmp(p->key, "alpha_deg"))
+            snprintf(buf, n, "2..%d strictly increasing comma-separated values in %g .. %g %s",
+                     CS_TABLE_MAX, p->lo, p->hi, p->unit);
+        else if (!strcmp(p->section, "mission") && !strcmp(p->key, "waypoints"))
+            snprintf(buf, n, "1..%d x,y,altitude triples (3..%d comma-separated values) in "
+                     "%g .. %g %s", CS_TABLE_MAX / 3, CS_TABLE_MAX / 3 * 3, p->lo, p->hi,
+                     p->unit);
+        else if (!strcmp(p->section, "parachute"))
+            snprintf(buf, n, "one comma-separated value per alpha_deg breakpoint (2..%d), in "
+                     "%g .. %g %s", CS_TABLE_MAX, p->lo, p->hi, p->unit);
+        else
+            snprintf(buf, n, "1..%d comma-separated values in %g .. %g %s", CS_TABLE_MAX, p->lo,
+                     p->hi, p->unit);
         break;
     }
 }
@@ -455,6 +466,43 @@ static int validate(const origin_ctx *o, char *err, size_t errsz)
                      "one %s entry per alpha_deg breakpoint)",
                      k_params[tabs[k]].key, t->n, w1, a->n, w2, k_params[tabs[k]].key);
     }
+    /* mission.waypoints: x,y,altitude triples (a cut triple would be dropped silently) */
+    const cs_table *wp = &m->mission_waypoints;
+    if (wp->n % 3 != 0)
+        return blame(o, CS_P_mission_waypoints, err, errsz,
+                     "%d values, not a whole number of waypoints (allowed: 1..%d x,y,altitude "
+                     "triples, 3..%d values)",
+                     wp->n, CS_TABLE_MAX / 3, CS_TABLE_MAX / 3 * 3);
+    /* the door: the two servo pulse widths must differ, or it never opens */
+    if (m->parachute_servo_closed_us == m->parachute_servo_open_us) {
+        cs_param_id who = origin_rank(o, CS_P_parachute_servo_open_us) >=
+                                  origin_rank(o, CS_P_parachute_servo_closed_us)
+                              ? CS_P_parachute_servo_open_us
+                              : CS_P_parachute_servo_closed_us;
+        return blame(o, who, err, errsz,
+                     "servo_closed_us and servo_open_us are both %g us: the door would never "
+                     "open (allowed: two different pulse widths in 500 .. 2500 us)",
+                     m->parachute_servo_open_us);
+    }
+    /* the scenario matrix's take-off mass range */
+    if (m->uav_mass_min_kg > 0 && m->uav_mass_max_kg > 0 &&
+        m->uav_mass_min_kg > m->uav_mass_max_kg) {
+        cs_param_id who = origin_rank(o, CS_P_uav_mass_min_kg) >=
+                                  origin_rank(o, CS_P_uav_mass_max_kg)
+                              ? CS_P_uav_mass_min_kg
+                              : CS_P_uav_mass_max_kg;
+        return blame(o, who, err, errsz,
+                     "mass_min_kg %g above mass_max_kg %g (allowed: mass_min_kg <= "
+                     "mass_max_kg, or 0 for not declared)",
+                     m->uav_mass_min_kg, m->uav_mass_max_kg);
+    }
+    if ((m->uav_mass_min_kg > 0) != (m->uav_mass_max_kg > 0)) {
+        cs_param_id who = m->uav_mass_min_kg > 0 ? CS_P_uav_mass_max_kg : CS_P_uav_mass_min_kg;
+        return blame(o, who, err, errsz,
+                     "only one of mass_min_kg (%g) and mass_max_kg (%g) declared (allowed: "
+                     "both, or neither: 0)",
+                     m->uav_mass_min_kg, m->uav_mass_max_kg);
+    }
     /* line geometry (paper eq. 7.19): the lines run from the skirt (radius Rp) to the
      * payload's top corners (radius a/sqrt 2); sin(gamma) = (Rp - a/sqrt 2)/Ls must be
      * >= -1, else the corners lie farther out than the lines reach (NaN line angle). */
@@ -606,6 +654,16 @@ static int parse_text(cs_model *m, const char *name, const char *text, size_t le
         trim(&key, &kn);
         int okk = kn > 0 && kn < 64;
         for (size_t i = 0; okk && i < kn; i++) okk = is_name_char(key[i]);
+        int allname = kn > 0;
+        for (size_t i = 0; allname && i < kn; i++) allname = is_name_char(key[i]);
+        if (allname && kn >= 64) {
+            quote(q, sizeof q, key, kn, 40);
+            snprintf(err, errsz,
+                     "%s:%d: key '%s' of %zu characters (allowed: a key of chutesim params, "
+                     "at most 63 characters)",
+                     name, line, q, kn);
+            return 2;
+        }
         if (!okk) {
             quote(q, sizeof q, key, kn, 60);
             snprintf(err, errsz,
