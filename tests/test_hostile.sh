@@ -217,4 +217,34 @@ for cmd in "$RUN2" "montecarlo --samples 1" "sweep --grid wind.speed_mps=0:1:1";
   # shellcheck disable=SC2086
   expect_msg 2 "path of 1500 bytes" "$cmd --out of 1500 bytes" "$CS" $cmd --out "$long"
 done
+
+# ---- item 22: a read-only or forbidden --out is "could not write its outputs": exit 1
+if [ "$(id -u)" -ne 0 ]; then
+  mkdir -p "$T/ro" && chmod 555 "$T/ro"
+  expect_msg 1 "cannot create output directory" "read-only --out" "$CS" $RUN2 --out "$T/ro/x"
+  chmod 755 "$T/ro"
+else # root writes through permissions: /sys refuses a new directory (EPERM)
+  expect_msg 1 "cannot create output directory" "forbidden --out" "$CS" $RUN2 --out /sys/chutesim-test-out
+fi
+echo x > "$T/plainfile"
+expect_msg 2 "cannot create output directory" "--out through a file" "$CS" $RUN2 --out "$T/plainfile/x"
+
+# ---- item 26: sweep memory does not grow with the points (rows streamed to sweep.json)
+peak_rss() { # command...: the largest VmRSS (kB) of the process while it runs
+  "$@" >/dev/null 2>&1 &
+  local p=$! m=0 r
+  while kill -0 $p 2>/dev/null; do
+    r=$(awk '/^VmRSS/{print $2}' /proc/$p/status 2>/dev/null); [ -n "$r" ] && [ "$r" -gt "$m" ] && m=$r
+    sleep 0.05
+  done
+  wait $p
+  echo $m
+}
+SW="sweep --firmware none --jobs 2 --set scenario.failure_time_s=0.1 --set scenario.deploy_time_s=0.2 --set sim.settle_s=0"
+# shellcheck disable=SC2086
+small=$(peak_rss "$CS" $SW --grid scenario.altitude_m=10:10.599:0.001 --out "$T/swa")
+# shellcheck disable=SC2086
+large=$(peak_rss "$CS" $SW --grid scenario.altitude_m=10:12.399:0.001 --out "$T/swb")
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d["rows"]) == d["points"] == 2400' "$T/swb/sweep.json" && ok || bad "sweep.json of 2400 rows"
+[ $((large - small)) -lt 1500 ] && ok || bad "sweep memory grows with the points: $small kB at 600, $large kB at 2400 points"
 finish test_hostile

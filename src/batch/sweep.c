@@ -147,7 +147,22 @@ typedef struct {
     double *x, *y, *v;
     unsigned char *safe;
     long n, nsafe, total;
+    FILE *json;      /* sweep.json.tmp: the rows are streamed (memory bounded in the points) */
+    int io;          /* a write failed */
 } sw_acc;
+
+/* cJSON_Print of o with each line indented by one more tab: o as a value at depth 1 */
+static int put_indented(FILE *f, const cJSON *o)
+{
+    char *t = cJSON_Print(o);
+    if (!t) return -1;
+    for (const char *c = t; *c; c++) {
+        fputc(*c, f);
+        if (*c == '\n') fputc('\t', f);
+    }
+    free(t);
+    return 0;
+}
 
 static int sink_sw(void *ctx, const cs_batch_result *r)
 {
@@ -168,7 +183,9 @@ static int sink_sw(void *ctx, const cs_batch_result *r)
     cJSON_AddStringToObject(row, "faa_category", o->faa);
     static const char *st[] = {"ok", "diverged", "error"};
     cJSON_AddStringToObject(row, "status", st[o->status]);
-    cJSON_AddItemToArray(a->rows, row);
+    if (a->n) fputs(", ", a->json);
+    if (put_indented(a->json, row)) a->io = 1;
+    cJSON_Delete(row);
     long i = a->n++;
     a->x[i] = r->in[0];
     a->y[i] = a->g->nk > 1 ? r->in[1] : NAN;
@@ -244,7 +261,8 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     }
     cs_outdir o;
     if (cs_batch_outdir_begin("sweep", &a, base.name, "sweep", ex, &o)) return 2;
-    sw_acc acc = {&g, NULL, NULL, NULL, NULL, NULL, 0, 0, g.total};
+    sw_acc acc = {&g, NULL, NULL, NULL, NULL, NULL, 0, 0, g.total, NULL, 0};
+    /* sweep.json: the head, the rows as they come, the tail (the layout of cJSON_Print) */
     cJSON *doc = cJSON_CreateObject();
     cJSON_AddStringToObject(doc, "model", base.name);
     cJSON_AddStringToObject(doc, "dynamics", a.dynamics);
@@ -252,14 +270,27 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     cJSON_AddNumberToObject(doc, "seed", base.sim_seed);
     cJSON *gk = cJSON_AddArrayToObject(doc, "grid");
     for (int k = 0; k < g.nk; k++) cJSON_AddItemToArray(gk, cJSON_CreateString(g.key[k]));
-    acc.rows = cJSON_AddArrayToObject(doc, "rows");
+    char json_path[1300], json_tmp[1400];
+    cs_outdir_path(&o, "sweep.json", json_path, sizeof json_path);
+    acc.json = cs_file_open(json_path, json_tmp, sizeof json_tmp);
+    char *head = acc.json ? cJSON_Print(doc) : NULL;
+    if (head && strlen(head) >= 2) {
+        head[strlen(head) - 2] = 0; /* "\n}" */
+        fprintf(acc.json, "%s,\n\t\"rows\":\t[", head);
+    }
+    free(head);
+    cJSON_Delete(doc);
+    doc = cJSON_CreateObject();
     size_t N = (size_t)g.total;
     acc.x = malloc(N * sizeof *acc.x);
     acc.y = malloc(N * sizeof *acc.y);
     acc.v = malloc(N * sizeof *acc.v);
     acc.safe = malloc(N);
-    if (!acc.x || !acc.y || !acc.v || !acc.safe) {
-        fprintf(stderr, "chutesim sweep: out of memory\n");
+    if (!acc.x || !acc.y || !acc.v || !acc.safe || !acc.json) {
+        fprintf(stderr, "chutesim sweep: %s\n", acc.json ? "out of memory" : cs_output_error());
+        if (acc.json) cs_file_discard(acc.json, json_tmp);
+        cJSON_Delete(doc);
+        free(acc.x), free(acc.y), free(acc.v), free(acc.safe);
         cs_outdir_abort(&o);
         if (ex->sync) ex->sync(ex->self, 2);
         return 1;
@@ -274,6 +305,7 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     int sig = (int)cs_mc_stop;
     if (acc.n) cs_mc_progress("sweep", acc.n, acc.total, "", 1);
     if (got < 0 || sig) {
+        cs_file_discard(acc.json, json_tmp);
         if (got < 0) fprintf(stderr, "chutesim sweep: the run failed; nothing written\n");
         else fprintf(stderr, "chutesim sweep: interrupted by signal %d; nothing written\n", sig);
         cs_outdir_abort(&o);
@@ -285,8 +317,11 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
     cJSON_AddNumberToObject(doc, "safe_points", (double)acc.nsafe);
     cs_json_add_real(doc, "runs_per_min", wall > 0 ? 60.0 * acc.n / wall : NAN);
     char path[1300], pd[1300], title[300];
-    cs_outdir_path(&o, "sweep.json", path, sizeof path);
-    int io = cs_json_write(path, doc);
+    char *tail = cJSON_Print(doc); /* "{\n\t\"points\": ...\n}": after the rows */
+    fprintf(acc.json, "]%s%s", tail && tail[1] == '\n' && tail[2] ? ",\n" : "\n",
+            tail && tail[1] == '\n' ? tail + 2 : "}");
+    free(tail);
+    int io = acc.io | cs_file_commit(acc.json, json_tmp, json_path);
     cs_outdir_path(&o, "plots", pd, sizeof pd);
     if (cs_mkdirs(pd)) io = -1;
     snprintf(title, sizeof title, "%s (%s + %s): safe region, %ld of %ld points safe%s",
@@ -309,10 +344,15 @@ int cs_sweep_main(int argc, char **argv, const cs_batch_exec *ex)
         ret = 1;
     }
     if (ret == 0) cs_outdir_say_replaced("sweep", &o);
-    if (ret == 0 && a.json) {
-        char *t = cJSON_Print(doc);
-        puts(t);
-        free(t);
+    if (ret == 0 && a.json) { /* the committed sweep.json, as written */
+        char fin[1300];
+        snprintf(fin, sizeof fin, "%s/sweep.json", o.final_dir);
+        FILE *f = fopen(fin, "r");
+        char buf[65536];
+        size_t k;
+        while (f && (k = fread(buf, 1, sizeof buf, f)) > 0) fwrite(buf, 1, k, stdout);
+        if (f) fclose(f);
+        putchar('\n');
     } else if (ret == 0) {
         sw_print(&g, &acc, &base, &a, &o);
     }

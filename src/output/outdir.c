@@ -608,7 +608,13 @@ static void rmdir_up(const char *leaf, const char *top)
     }
 }
 
-static int io_errno(int e) { return e == ENOSPC || e == EDQUOT || e == EIO || e == ENOMEM; }
+/* "could not write its outputs" (exit 1): a full, read-only or forbidden place; the other
+ * reasons (a path through a file, too long) are input errors (exit 2) */
+static int io_errno(int e)
+{
+    return e == ENOSPC || e == EDQUOT || e == EIO || e == ENOMEM || e == EROFS || e == EACCES ||
+           e == EPERM;
+}
 
 int cs_outdir_begin(cs_outdir *o, const char *dir, int force, char *err, size_t errsz)
 {

@@ -55,8 +55,9 @@ int cs_outdir_check_path(const char *dir, char *err, size_t errsz);
  * directory written by another command needs force; a file is never replaced) and creates
  * the staging directory. Ignores SIGXFSZ from here on
  * (a file-size limit makes writes fail with EFBIG, reported like a full disk).
- * 0 ok; 2 input error (bad path, foreign DIR without force, cannot create it);
- * 1 I/O failure (no space, I/O error). */
+ * 0 ok; 2 input error (bad path, foreign DIR without force, a path through a file);
+ * 1 I/O failure (no space, I/O error, a read-only file system, permission denied: "could
+ * not write its outputs"). */
 int cs_outdir_begin(cs_outdir *o, const char *dir, int force, char *err, size_t errsz);
 /* Path of NAME inside the staging directory (buf is "" when it does not fit). */
 void cs_outdir_path(const cs_outdir *o, const char *name, char *buf, size_t n);
