@@ -247,4 +247,44 @@ small=$(peak_rss "$CS" $SW --grid scenario.altitude_m=10:10.599:0.001 --out "$T/
 large=$(peak_rss "$CS" $SW --grid scenario.altitude_m=10:12.399:0.001 --out "$T/swb")
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d["rows"]) == d["points"] == 2400' "$T/swb/sweep.json" && ok || bad "sweep.json of 2400 rows"
 [ $((large - small)) -lt 1500 ] && ok || bad "sweep memory grows with the points: $small kB at 600, $large kB at 2400 points"
+
+# ---- item 24: render reads its JSON strictly and says when a multibody run has no lines
+expect_rc 0 "run for render checks" "$CS" run --firmware none --out "$T/rj"
+cp -r "$T/rj" "$T/rj1"; printf '\ngarbage' >> "$T/rj1/summary.json"
+expect_msg 2 "summary.json" "summary.json with trailing garbage" "$CS" render "$T/rj1" --width 64 --height 48 --fps 2
+grep -q "trailing characters after the JSON object" "$T/err" && ok || bad "trailing garbage not named: $(head -c 200 "$T/err")"
+cp -r "$T/rj" "$T/rj2"
+python3 - "$T/rj2/scene.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["line_count"] = 16.5; json.dump(d, open(sys.argv[1], "w"))
+PY
+expect_msg 2 "key 'line_count' = 16.5 must be an integer" "scene.json line_count 16.5" "$CS" render "$T/rj2" --width 64 --height 48 --fps 2
+cp -r "$T/rj" "$T/rj3"
+python3 - "$T/rj3/summary.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["dynamics"] = "multibody"; json.dump(d, open(sys.argv[1], "w"))
+PY
+rm -f "$T/rj3/lines.csv"
+expect_msg 0 "lines.csv missing: a multibody run, drawn without its suspension lines" "multibody without lines.csv" \
+  "$CS" render "$T/rj3" --width 64 --height 48 --fps 2
+[ ! -d "$T/rj1/frames" ] && [ ! -d "$T/rj2/frames" ] && ok || bad "a refused render wrote frames"
+
+# ---- item 23: a failed or interrupted --video keeps the earlier frames and video as they were
+mkdir -p "$T/bin"
+printf '#!/bin/sh\nexit 3\n' > "$T/bin/ffmpeg"; chmod +x "$T/bin/ffmpeg"
+cp -r "$T/rj" "$T/rv"
+expect_rc 0 "render once" "$CS" render "$T/rv" --width 64 --height 48 --fps 2
+echo old-video > "$T/rv/descent.mp4"
+n0=$(ls "$T/rv/frames" | wc -l)
+expect_msg 1 "ffmpeg failed (exit status 3)" "ffmpeg fails" env PATH="$T/bin:$PATH" "$CS" render "$T/rv" --width 64 --height 48 --fps 4 --force --video
+grep -q "status 65280\|(status" "$T/err" && bad "raw wait status in the message" || ok
+[ "$(ls "$T/rv/frames" | wc -l)" -eq "$n0" ] && [ "$(cat "$T/rv/descent.mp4")" = old-video ] && ok || bad "failed --video changed the frames or the video"
+printf '#!/bin/sh\nsleep 20\n' > "$T/bin/ffmpeg"
+env PATH="$T/bin:$PATH" setsid "$CS" render "$T/rv" --width 64 --height 48 --fps 4 --force --video >"$T/out" 2>"$T/err" &
+p=$!
+for _ in $(seq 1 100); do pgrep -s $p -x sleep >/dev/null && break; sleep 0.05; done
+kill -INT -- -$p; wait $p; rc=$?
+[ $rc -eq 130 ] && grep -q "interrupted by signal 2 while ffmpeg made the video" "$T/err" && ok || bad "interrupted --video: rc=$rc; $(head -c 300 "$T/err")"
+[ "$(ls "$T/rv/frames" | wc -l)" -eq "$n0" ] && [ "$(cat "$T/rv/descent.mp4")" = old-video ] && ok || bad "interrupted --video changed the frames or the video"
+ls "$T/rv" | grep -qE "frames\.(tmp|old)-|\.tmp\.mp4" && bad "interrupted --video left $(ls "$T/rv")" || ok
 finish test_hostile

@@ -355,18 +355,20 @@ static int on_path(const char *prog)
     return 0;
 }
 
-static int make_video(const char *out_dir, const char *name, double fps, char *err, size_t errsz)
+/* Encodes frames_dir/frame_%05d.png into out_dir/NAME.tmp.mp4 (tmp, tmpsz): 0, or 1/2 with
+ * err (the .tmp.mp4 removed). The caller renames it into place with the frames. */
+static int make_video(const char *frames_dir, const char *out_dir, const char *name, double fps,
+                      char *tmp, size_t tmpsz, char *err, size_t errsz)
 {
     if (!on_path("ffmpeg")) { /* checked before drawing too (check_opts) */
         cs_set_err(err, errsz, "ffmpeg is not on PATH: no video made (frames are in %s/frames)",
                    out_dir);
         return 2;
     }
-    char rate[32], in[1200], tmp[1200], out[1200];
+    char rate[32], in[1200];
     snprintf(rate, sizeof rate, "%g", fps);
-    snprintf(in, sizeof in, "%s/frames/frame_%%05d.png", out_dir);
-    snprintf(tmp, sizeof tmp, "%s/%s.tmp.mp4", out_dir, name);
-    snprintf(out, sizeof out, "%s/%s.mp4", out_dir, name);
+    snprintf(in, sizeof in, "%s/frame_%%05d.png", frames_dir);
+    snprintf(tmp, tmpsz, "%s/%s.tmp.mp4", out_dir, name);
     char *argv[] = {"ffmpeg",     "-y",         "-loglevel", "error",
                     "-framerate", rate,         "-i",        in,
                     "-pix_fmt",   "yuv420p",    "-vf",       "pad=ceil(iw/2)*2:ceil(ih/2)*2",
@@ -381,18 +383,26 @@ static int make_video(const char *out_dir, const char *name, double fps, char *e
     while (waitpid(pid, &status, 0) < 0)
         if (errno != EINTR) {
             cs_set_err(err, errsz, "waiting for ffmpeg: %s", strerror(errno));
+            remove(tmp);
             return 1;
         }
+    if (cs_stop_requested()) { /* ffmpeg had the signal too (one process group) */
+        remove(tmp);
+        cs_set_err(err, errsz, "interrupted by signal %d while ffmpeg made the video; no frames "
+                   "or video written (the earlier ones are kept)", cs_stop_requested());
+        return 1;
+    }
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         remove(tmp);
-        cs_set_err(err, errsz, "ffmpeg failed (status %d) making %s", status, out);
+        if (WIFSIGNALED(status))
+            cs_set_err(err, errsz, "ffmpeg was killed by signal %d making %s/%s.mp4; no frames "
+                       "or video written", WTERMSIG(status), out_dir, name);
+        else
+            cs_set_err(err, errsz, "ffmpeg failed (exit status %d) making %s/%s.mp4; no frames "
+                       "or video written", WIFEXITED(status) ? WEXITSTATUS(status) : -1, out_dir,
+                       name);
         return 1;
     }
-    if (rename(tmp, out) != 0) {
-        cs_set_err(err, errsz, "%s: rename failed: %s", out, strerror(errno));
-        return 1;
-    }
-    fprintf(stderr, "render: wrote %s\n", out);
     return 0;
 }
 
@@ -667,10 +677,32 @@ static int render_views(view_ctx *views, int nviews, const char *out_dir, const 
         cs_outdir_unregister_dir(tmpdir);
         return rc;
     }
+    /* the video from the new frames before either is published: a failed or interrupted
+     * ffmpeg leaves the earlier frames and video as they were */
+    char vtmp[1300] = "", vout[1300];
+    snprintf(vout, sizeof vout, "%s/%s.mp4", out_dir, video_name);
+    if (o->video) {
+        int vr = make_video(tmpdir, out_dir, video_name, o->fps, vtmp, sizeof vtmp, err, errsz);
+        if (vr) {
+            remove_flat_dir(tmpdir);
+            cs_outdir_unregister_dir(tmpdir);
+            return vr;
+        }
+    }
     int pub = publish_frames(tmpdir, frames, olddir, err, errsz);
     cs_outdir_unregister_dir(tmpdir);
-    if (pub) return 1;
-    if (o->video) return make_video(out_dir, video_name, o->fps, err, errsz);
+    if (pub) {
+        if (vtmp[0]) remove(vtmp);
+        return 1;
+    }
+    if (vtmp[0]) {
+        if (rename(vtmp, vout) != 0) {
+            cs_set_err(err, errsz, "%s: rename failed: %s", vout, strerror(errno));
+            remove(vtmp);
+            return 1;
+        }
+        fprintf(stderr, "render: wrote %s\n", vout);
+    }
     return 0;
 }
 

@@ -355,6 +355,26 @@ static cJSON *load_json(const char *path, int *status, char *err, size_t errsz)
     }
     const char *end = NULL;
     cJSON *j = cJSON_ParseWithOpts(buf, &end, 0);
+    const char *rest = end;
+    while (j && rest && (*rest == ' ' || *rest == '\t' || *rest == '\n' || *rest == '\r')) rest++;
+    if (j && cJSON_IsObject(j) && rest && (*rest || (size_t)(rest - buf) != len)) {
+        /* one JSON document and nothing after it (trailing text, a NUL) */
+        int line = 1, col = 1;
+        for (const char *c = buf; c < rest; c++) {
+            if (*c == '\n') {
+                line++;
+                col = 1;
+            } else {
+                col++;
+            }
+        }
+        cs_set_err(err, errsz, "%s:%d:%d: trailing characters after the JSON object (allowed: "
+                   "one JSON object)", path, line, col);
+        cJSON_Delete(j);
+        free(buf);
+        *status = 2;
+        return NULL;
+    }
     if (!j || !cJSON_IsObject(j)) {
         const char *at = j ? buf : (end ? end : cJSON_GetErrorPtr());
         int line = 1, col = 1;
@@ -391,6 +411,22 @@ static int json_number(const cJSON *o, const char *key, const char *path, double
     return 0;
 }
 
+/* json_number of a whole number */
+static int json_integer(const cJSON *o, const char *key, const char *path, double lo, double hi,
+                        double *out, char *err, size_t errsz)
+{
+    double v = *out;
+    int st = json_number(o, key, path, lo, hi, &v, err, errsz);
+    if (st) return st;
+    if (v != floor(v)) {
+        cs_set_err(err, errsz, "%s: key '%s' = %g must be an integer in [%g, %g]", path, key, v,
+                   lo, hi);
+        return 2;
+    }
+    *out = v;
+    return 0;
+}
+
 static void json_string(const cJSON *o, const char *key, char *out, size_t n)
 {
     const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, key);
@@ -410,8 +446,8 @@ static int load_scene(cs_run_data *rd, const char *path, char *err, size_t errsz
     if (!j) return st;
     cs_scene_params *s = &rd->scene;
     double lc = s->line_count, gc = s->gore_count;
-    st = json_number(j, "line_count", path, 1, 256, &lc, err, errsz);
-    if (!st) st = json_number(j, "gore_count", path, 3, 256, &gc, err, errsz);
+    st = json_integer(j, "line_count", path, 1, 256, &lc, err, errsz);
+    if (!st) st = json_integer(j, "gore_count", path, 3, 256, &gc, err, errsz);
     if (!st) st = json_number(j, "canopy_d0_m", path, 0.01, 1000, &s->canopy_d0_m, err, errsz);
     if (!st) st = json_number(j, "canopy_eps", path, 0.05, 5, &s->canopy_eps, err, errsz);
     if (!st) st = json_number(j, "line_length_m", path, 0.01, 1000, &s->line_length_m, err, errsz);
@@ -486,7 +522,11 @@ int cs_run_data_load(cs_run_data *rd, const char *dir, char *err, size_t errsz)
     }
     if (!rc) {
         snprintf(path, sizeof path, "%s/lines.csv", dir);
-        if (file_exists(path)) rc = load_lines(rd, path, err, errsz);
+        if (file_exists(path))
+            rc = load_lines(rd, path, err, errsz);
+        else if (!strcmp(rd->dynamics, "multibody"))
+            fprintf(stderr, "chutesim render: warning: %s missing: a multibody run, drawn without "
+                            "its suspension lines\n", path);
     }
     if (rc) {
         cs_run_data_free(rd);
