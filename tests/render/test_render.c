@@ -535,7 +535,8 @@ static void test_video_with_ffmpeg(void **state)
     all[n] = '\0';
     fclose(f);
     assert_non_null(strstr(all, "-framerate\n10\n"));
-    assert_non_null(strstr(all, "frames/frame_%05d.png"));
+    assert_non_null(strstr(all, "frames.tmp-")); /* encoded before the frames are published */
+    assert_non_null(strstr(all, "/frame_%05d.png"));
     assert_non_null(strstr(all, "yuv420p"));
 }
 
