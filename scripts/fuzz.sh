@@ -3,6 +3,8 @@
 #   nmea   the firmware NMEA parser and GPS byte feed + rec_update (tests/firmware/fuzz_nmea.c)
 #   model  the strict model reader and --set (tests/fuzz/fuzz_model.c)
 #   csv    the CSV reader of the run files (tests/fuzz/fuzz_csv.c)
+#   matrix the scenario-matrix reader (tests/fuzz/fuzz_matrix.c)
+#   disp   the [dispersion] reader and --disperse specs (tests/fuzz/fuzz_disp.c)
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]   (SECONDS per harness, default 60; default all)
 # Builds with clang -fsanitize=fuzzer,address,undefined into build/fuzz/. Corpora grow
 # across runs in build/fuzz/<harness>-corpus; seeds come from the source tree. Crash inputs
@@ -18,9 +20,9 @@ case "$SECONDS_MAX" in
 esac
 shift || true
 HARNESSES=("$@")
-[ ${#HARNESSES[@]} -eq 0 ] && HARNESSES=(nmea model csv)
+[ ${#HARNESSES[@]} -eq 0 ] && HARNESSES=(nmea model csv matrix disp)
 for h in "${HARNESSES[@]}"; do
-  case "$h" in nmea|model|csv) ;; *) echo "fuzz.sh: unknown harness '$h' (allowed: nmea model csv)" >&2; exit 2 ;; esac
+  case "$h" in nmea|model|csv|matrix|disp) ;; *) echo "fuzz.sh: unknown harness '$h' (allowed: nmea model csv matrix disp)" >&2; exit 2 ;; esac
 done
 CLANG=$(command -v clang || command -v clang-14 || true)
 if [ -z "$CLANG" ]; then
@@ -40,6 +42,11 @@ build() {
              -lm -o "$OUT/cs_fuzz_model" ;;
     csv)   "$CLANG" "${FLAGS[@]}" -Isrc/output tests/fuzz/fuzz_csv.c src/output/csvread.c \
              -lm -o "$OUT/cs_fuzz_csv" ;;
+    matrix) "$CLANG" "${FLAGS[@]}" -Isrc/vehicle -Isrc/model tests/fuzz/fuzz_matrix.c \
+             src/vehicle/scenario_table.c src/model/model.c src/model/strict.c -lm -o "$OUT/cs_fuzz_matrix" ;;
+    disp)  "$CLANG" "${FLAGS[@]}" -Isrc/batch -Isrc/model tests/fuzz/fuzz_disp.c \
+             src/batch/disperse.c src/model/model.c src/model/strict.c -lgsl -lgslcblas -lm \
+             -o "$OUT/cs_fuzz_disp" ;;
   esac
 }
 bin()   { case "$1" in nmea) echo "$OUT/fw_fuzz_nmea" ;; *) echo "$OUT/cs_fuzz_$1" ;; esac; }

@@ -49,6 +49,9 @@ int cs_disp_set_put(cs_disp_set *s, const cs_disp *d, char *err, size_t errsz);
  * 0 or 2 with FILE:LINE in the message. */
 int cs_disp_load_file(cs_disp_set *s, const char *path, const cs_model *base, char *err,
                       size_t errsz);
+/* cs_disp_load_file of a model text in memory (path names it in messages). */
+int cs_disp_load_text(cs_disp_set *s, const char *path, const char *text, size_t len,
+                      const cs_model *base, char *err, size_t errsz);
 /* One --disperse argument "KEY=SPEC". 0 or 2. */
 int cs_disp_add_arg(cs_disp_set *s, const char *arg, const cs_model *base, char *err,
                     size_t errsz);

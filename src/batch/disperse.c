@@ -218,6 +218,14 @@ int cs_disp_load_file(cs_disp_set *s, const char *path, const cs_model *base, ch
     size_t len;
     if (cs_text_read_file(path, "model file", CS_TEXT_MAX_BYTES, &text, &len, err, errsz))
         return 2;
+    int rc = cs_disp_load_text(s, path, text, len, base, err, errsz);
+    free(text);
+    return rc;
+}
+
+int cs_disp_load_text(cs_disp_set *s, const char *path, const char *text, size_t len,
+                      const cs_model *base, char *err, size_t errsz)
+{
     char seen[CS_BATCH_MAX_DISP][128], *line = NULL;
     size_t linecap = 0;
     int seen_line[CS_BATCH_MAX_DISP], nseen = 0, in = 0, rc = 0;
@@ -251,7 +259,7 @@ int cs_disp_load_file(cs_disp_set *s, const char *path, const cs_model *base, ch
         }
         if (!in) continue;
         char *eq = strchr(t, '=');
-        for (char *q = eq ? eq + 1 : t; *q; q++)
+        for (char *q = eq ? eq + 1 : t + strlen(t); *q; q++)
             if ((*q == ';' || *q == '#') && (q == eq + 1 || isspace((unsigned char)q[-1]))) {
                 *q = 0;
                 break;
@@ -283,7 +291,6 @@ int cs_disp_load_file(cs_disp_set *s, const char *path, const cs_model *base, ch
         }
     }
     free(line);
-    free(text);
     return rc;
 }
 

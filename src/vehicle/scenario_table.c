@@ -207,15 +207,24 @@ int cs_scen_table_load(const char *path, const cs_model *m, cs_scen_table *t, ch
                        size_t errsz)
 {
     memset(t, 0, sizeof *t);
+    char *text;
+    size_t len;
+    if (cs_text_read_file(path, "matrix file", CS_TEXT_MAX_BYTES, &text, &len, err, errsz))
+        return 2;
+    int rc = cs_scen_table_load_text(path, text, len, m, t, err, errsz);
+    free(text);
+    return rc;
+}
+
+int cs_scen_table_load_text(const char *path, const char *text, size_t len, const cs_model *m,
+                            cs_scen_table *t, char *err, size_t errsz)
+{
+    memset(t, 0, sizeof *t);
     snprintf(t->path, sizeof t->path, "%s", path);
     t->descent_max_mps = 6.0;
     t->wind_mps = 5.0;
     t->wind_limit_mps = 60.0;
     t->turb_limit = 1;
-    char *text;
-    size_t len;
-    if (cs_text_read_file(path, "matrix file", CS_TEXT_MAX_BYTES, &text, &len, err, errsz))
-        return 2;
     cs_text_lines it;
     cs_text_lines_init(&it, text, len);
     const char *ls;
@@ -330,7 +339,6 @@ int cs_scen_table_load(const char *path, const cs_model *m, cs_scen_table *t, ch
         if (!rc) t->n++;
     }
     free(buf);
-    free(text);
     for (size_t i = 0; !rc && i < t->n; i++)
         if (isnan(t->rows[i].wind_mps)) t->rows[i].wind_mps = t->wind_mps;
     if (!rc && t->n == 0) rc = fail(err, errsz, "%s: no rows (a [rows] section is needed)", path);

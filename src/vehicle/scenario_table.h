@@ -79,6 +79,9 @@ typedef struct {
  * "FILE:LINE: ..." in err; *t is then empty. Free with cs_scen_table_free. */
 int cs_scen_table_load(const char *path, const cs_model *m, cs_scen_table *t, char *err,
                        size_t errsz);
+/* cs_scen_table_load of a text in memory (len bytes; path names it in messages). */
+int cs_scen_table_load_text(const char *path, const char *text, size_t len, const cs_model *m,
+                            cs_scen_table *t, char *err, size_t errsz);
 void cs_scen_table_free(cs_scen_table *t);
 
 /* The model of a row's run: base with the row's state, failure, time or waypoint, mass,

@@ -1,4 +1,5 @@
-# libFuzzer harnesses of the model reader and the CSV reader (clang -fsanitize=fuzzer,
+# libFuzzer harnesses of the model reader, the CSV reader, the scenario-matrix reader and
+# the dispersion specs (clang -fsanitize=fuzzer,
 # address,undefined), built like tests/firmware's NMEA harness; a short bounded run of each
 # is in the suite (model_fuzz_short, csv_fuzz_short). scripts/fuzz.sh runs them longer.
 set(CS_FUZZ_OK OFF)
@@ -17,20 +18,34 @@ set(_src ${PROJECT_SOURCE_DIR}/src)
 set(CS_FUZZ_FLAGS -std=c11 -D_DEFAULT_SOURCE -g -O1 -Wall -Wextra -Werror -Wmissing-prototypes
   -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 # name, harness, sources, include dir
-foreach(h model csv)
+foreach(h model csv matrix disp)
+  set(_libs -lm)
   if(h STREQUAL model)
     set(_srcs ${_src}/model/model.c ${_src}/model/strict.c)
     set(_inc ${_src}/model)
     set(_deps ${_src}/model/model.h ${_src}/model/params.def)
+  elseif(h STREQUAL matrix)
+    set(_srcs ${_src}/vehicle/scenario_table.c ${_src}/model/model.c ${_src}/model/strict.c)
+    set(_inc ${_src}/vehicle ${_src}/model)
+    set(_deps ${_src}/vehicle/scenario_table.h ${_src}/model/model.h ${_src}/model/params.def)
+  elseif(h STREQUAL disp)
+    set(_srcs ${_src}/batch/disperse.c ${_src}/model/model.c ${_src}/model/strict.c)
+    set(_inc ${_src}/batch ${_src}/model)
+    set(_deps ${_src}/batch/batch.h ${_src}/model/model.h ${_src}/model/params.def)
+    set(_libs -lgsl -lgslcblas -lm)
   else()
     set(_srcs ${_src}/output/csvread.c)
     set(_inc ${_src}/output)
     set(_deps ${_src}/output/csvread.h)
   endif()
+  set(_incs)
+  foreach(_d ${_inc})
+    list(APPEND _incs -I${_d})
+  endforeach()
   set(_bin ${CMAKE_CURRENT_BINARY_DIR}/cs_fuzz_${h})
   if(CS_FUZZ_OK)
     add_custom_command(OUTPUT ${_bin}
-      COMMAND ${CS_CLANG} ${CS_FUZZ_FLAGS} -I${_inc} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${h}.c ${_srcs} -lm -o ${_bin}
+      COMMAND ${CS_CLANG} ${CS_FUZZ_FLAGS} ${_incs} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${h}.c ${_srcs} ${_libs} -o ${_bin}
       DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${h}.c ${_srcs} ${_deps}
       COMMENT "clang libFuzzer: cs_fuzz_${h}"
       VERBATIM)
