@@ -287,4 +287,18 @@ kill -INT -- -$p; wait $p; rc=$?
 [ $rc -eq 130 ] && grep -q "interrupted by signal 2 while ffmpeg made the video" "$T/err" && ok || bad "interrupted --video: rc=$rc; $(head -c 300 "$T/err")"
 [ "$(ls "$T/rv/frames" | wc -l)" -eq "$n0" ] && [ "$(cat "$T/rv/descent.mp4")" = old-video ] && ok || bad "interrupted --video changed the frames or the video"
 ls "$T/rv" | grep -qE "frames\.(tmp|old)-|\.tmp\.mp4" && bad "interrupted --video left $(ls "$T/rv")" || ok
+
+# ---- item 21 (a documented bound, not a fix): at uav.battery_cells = 24 SIL and PIL decide
+# the geofence at most one GPS fix apart (docs/CONTRACT.md "Known SIL/PIL bound")
+if [ -f "$ELF" ]; then
+  for fw in sil pil; do
+    "$CS" run --firmware $fw --set uav.battery_cells=24 --out "$T/b24$fw" >/dev/null 2>&1
+  done
+  python3 - "$T/b24sil/summary.json" "$T/b24pil/summary.json" <<'PY' && ok || bad "SIL/PIL at battery_cells=24 beyond one GPS fix"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["deploy_trigger"] == b["deploy_trigger"], (a["deploy_trigger"], b["deploy_trigger"])
+assert abs(a["deploy_time_s"] - b["deploy_time_s"]) <= 0.2 + 0.021, (a["deploy_time_s"], b["deploy_time_s"])
+PY
+fi
 finish test_hostile
