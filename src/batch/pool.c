@@ -74,7 +74,12 @@ static int write_full(int fd, const void *buf, size_t n)
 /* A stop signal to a worker (the whole process group: Ctrl-C, Slurm's scancel; or the
  * worker alone) goes to the parent, which decides: it keeps the finished samples and ends
  * with 128 + signal. The worker itself carries on until its command pipe closes. */
-static void worker_forward(int sig) { kill(getppid(), sig); }
+static pid_t g_pool_parent; /* the parent of this worker, set before fork */
+static void worker_forward(int sig)
+{
+    /* never to a new parent (init, after the parent died): only to the pool's own */
+    if (g_pool_parent > 1 && getppid() == g_pool_parent) kill(g_pool_parent, sig);
+}
 
 static void worker(const cs_batch_job *j, int cmd, int res)
 {
@@ -131,6 +136,7 @@ int64_t cs_pool_run(const cs_batch_job *j, int64_t n, int jobs, cs_batch_sink si
     wk w[MAX_JOBS];
     for (int k = 0; k < jobs; k++) w[k] = (wk){0, -1, -1, 0};
     fflush(NULL);
+    g_pool_parent = getpid();
     for (int k = 0; k < jobs; k++) {
         int c[2], r[2];
         if (pipe(c) || pipe(r)) {

@@ -40,6 +40,9 @@ PY
 # is the one signalled: Open MPI's status, documented)
 mpi_stop() { # name signal target(mpirun|group|rank1|rank0) want-rc
   local name=$1 sig=$2 tgt=$3 want=$4
+  # mpirun SIGKILLs the ranks odls_base_sigkill_timeout (1 s) after its SIGTERM; rank 0
+  # commits in ~0.3 s on an idle machine, but the suite runs beside others: 10 s here
+  OMPI_MCA_odls_base_sigkill_timeout=10 \
   setsid "$MPIEXEC" --oversubscribe -np 2 "$MPI_CS" montecarlo --samples 100000 --firmware none \
     --out "$T/$name" > "$T/$name.out" 2> "$T/$name.err" &
   local p=$!
