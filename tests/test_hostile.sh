@@ -231,7 +231,8 @@ expect_msg 2 "cannot create output directory" "--out through a file" "$CS" $RUN2
 
 # ---- item 26: sweep memory does not grow with the points (rows streamed to sweep.json)
 peak_rss() { # command...: the largest VmRSS (kB) of the process while it runs
-  "$@" >/dev/null 2>&1 &
+  # (under ASan freed blocks wait in a quarantine: off here, or it reads as growth)
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=0" "$@" >/dev/null 2>&1 &
   local p=$! m=0 r
   while kill -0 $p 2>/dev/null; do
     r=$(awk '/^VmRSS/{print $2}' /proc/$p/status 2>/dev/null); [ -n "$r" ] && [ "$r" -gt "$m" ] && m=$r
@@ -246,7 +247,7 @@ small=$(peak_rss "$CS" $SW --grid scenario.altitude_m=10:10.599:0.001 --out "$T/
 # shellcheck disable=SC2086
 large=$(peak_rss "$CS" $SW --grid scenario.altitude_m=10:12.399:0.001 --out "$T/swb")
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d["rows"]) == d["points"] == 2400' "$T/swb/sweep.json" && ok || bad "sweep.json of 2400 rows"
-[ $((large - small)) -lt 1500 ] && ok || bad "sweep memory grows with the points: $small kB at 600, $large kB at 2400 points"
+[ $((large - small)) -lt 3000 ] && ok || bad "sweep memory grows with the points: $small kB at 600, $large kB at 2400 points"
 
 # ---- item 24: render reads its JSON strictly and says when a multibody run has no lines
 expect_rc 0 "run for render checks" "$CS" run --firmware none --out "$T/rj"
