@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "batch.h"
@@ -22,6 +23,8 @@ void cs_batch_run_one(const cs_batch_job *j, int64_t i, cs_batch_result *r)
 {
     memset(r, 0, sizeof *r);
     r->index = i;
+    struct timespec c0, c1;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     static cs_model m; /* static: the model is large for a worker's stack */
     char err[1024];
     int rc = j->make(j, i, &m, r, err, sizeof err);
@@ -39,6 +42,8 @@ void cs_batch_run_one(const cs_batch_job *j, int64_t i, cs_batch_result *r)
         r->o.peak_riser_N = r->o.peak_line_N = r->o.load_fraction = nan;
         r->o.time_to_ground_s = r->o.sim_time_s = nan;
     }
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+    r->cpu_s = (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
 }
 
 static int read_full(int fd, void *buf, size_t n)
@@ -67,10 +72,25 @@ static int write_full(int fd, const void *buf, size_t n)
     return 0;
 }
 
+/* A stop signal to a worker (the whole process group: Ctrl-C, Slurm's scancel; or the
+ * worker alone) goes to the parent, which decides: it keeps the finished samples and ends
+ * with 128 + signal. The worker itself carries on until its command pipe closes. */
+static pid_t g_pool_parent; /* the parent of this worker, set before fork */
+static void worker_forward(int sig)
+{
+    /* never to a new parent (init, after the parent died): only to the pool's own */
+    if (g_pool_parent > 1 && getppid() == g_pool_parent) kill(g_pool_parent, sig);
+}
+
 static void worker(const cs_batch_job *j, int cmd, int res)
 {
-    signal(SIGINT, SIG_IGN); /* the parent decides what an interrupt means */
-    signal(SIGTERM, SIG_DFL);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = worker_forward;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     int64_t i;
     static cs_batch_result r;
     while (read_full(cmd, &i, sizeof i) == 0 && i >= 0) {
@@ -91,7 +111,7 @@ static void stop_workers(wk *w, int n)
     for (int k = 0; k < n; k++) {
         if (w[k].cmd >= 0) close(w[k].cmd);
         if (w[k].res >= 0) close(w[k].res);
-        if (w[k].pid > 0) kill(w[k].pid, SIGTERM);
+        if (w[k].pid > 0) kill(w[k].pid, SIGKILL); /* SIGTERM would be forwarded back */
     }
     for (int k = 0; k < n; k++)
         if (w[k].pid > 0) waitpid(w[k].pid, NULL, 0);
@@ -117,6 +137,7 @@ int64_t cs_pool_run(const cs_batch_job *j, int64_t n, int jobs, cs_batch_sink si
     wk w[MAX_JOBS];
     for (int k = 0; k < jobs; k++) w[k] = (wk){0, -1, -1, 0};
     fflush(NULL);
+    g_pool_parent = getpid();
     for (int k = 0; k < jobs; k++) {
         int c[2], r[2];
         if (pipe(c) || pipe(r)) {
@@ -191,6 +212,9 @@ int64_t cs_pool_run(const cs_batch_job *j, int64_t n, int jobs, cs_batch_sink si
             }
         }
     }
+    /* a worker that ended during a stop (a signal it did not forward in time): the
+     * samples handed over so far are a contiguous prefix, kept like any interrupt */
+    if (failed && stop && *stop) failed = 0;
     if (failed)
         fprintf(stderr, "chutesim: a worker process ended unexpectedly after %lld samples\n",
                 (long long)next_out);
