@@ -299,7 +299,10 @@ if [ -f "$ELF" ]; then
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
 assert a["deploy_trigger"] == b["deploy_trigger"], (a["deploy_trigger"], b["deploy_trigger"])
-assert abs(a["deploy_time_s"] - b["deploy_time_s"]) <= 0.2 + 0.021, (a["deploy_time_s"], b["deploy_time_s"])
+# since issue 23 a 24-cell pack is beyond the 4:1 divider's full scale: both boards refuse to
+# arm (fault code 2) and nothing deploys; where both deploy, within one fix
+if a["deploy_time_s"] is not None or b["deploy_time_s"] is not None:
+    assert abs(a["deploy_time_s"] - b["deploy_time_s"]) <= 0.2 + 0.021, (a["deploy_time_s"], b["deploy_time_s"])
 PY
 fi
 finish test_hostile

@@ -260,19 +260,26 @@ static void test_strict_reader(void **st)
     (void)st;
     const char *row = "x loiter motor min calm 100 t=5 deploy";
     char buf[4096];
-    /* item 1: 9 overrides in a row (set[] holds 8): refused, never written past the end */
-    snprintf(buf, sizeof buf, "[rows]\n%s a.b=1 a.b=2 a.b=3 a.b=4 a.b=5 a.b=6 a.b=7 a.b=8 a.b=9\n",
-             row);
-    expect_error(buf, ":2: more than 8 section.key=value overrides in a row");
+    /* item 1: one override more than set[] holds (CS_SCEN_SET_MAX): refused, never written
+     * past the end */
+    char want[96];
+    size_t b = (size_t)snprintf(buf, sizeof buf, "[rows]\n%s", row);
+    for (int i = 0; i <= CS_SCEN_SET_MAX; i++)
+        b += (size_t)snprintf(buf + b, sizeof buf - b, " a.b=%d", i);
+    snprintf(buf + b, sizeof buf - b, "\n");
+    snprintf(want, sizeof want, ":2: more than %d section.key=value overrides in a row",
+             CS_SCEN_SET_MAX);
+    expect_error(buf, want);
     /* ... as the 32nd row too (the heap block of 32 rows) */
     char *big = malloc(200000);
     size_t k = (size_t)sprintf(big, "[rows]\n");
     for (int i = 0; i < 31; i++) k += (size_t)sprintf(big + k, "r%d loiter motor min calm 100 t=5 deploy\n", i);
     k += (size_t)sprintf(big + k, "r31 loiter motor min calm 100 t=5 deploy");
-    for (int i = 0; i < 9; i++) k += (size_t)sprintf(big + k, " wind.speed_mps=%d", i);
+    for (int i = 0; i <= CS_SCEN_SET_MAX; i++) k += (size_t)sprintf(big + k, " wind.speed_mps=%d", i);
     sprintf(big + k, "\n");
-    expect_error(big, ":33: more than 8 section.key=value overrides");
-    /* 8 overrides and an operator option are fine */
+    snprintf(want, sizeof want, ":33: more than %d section.key=value overrides", CS_SCEN_SET_MAX);
+    expect_error(big, want);
+    /* 8 overrides (of at most CS_SCEN_SET_MAX) and an operator option are fine */
     snprintf(buf, sizeof buf, "[rows]\n%s wind.speed_mps=1 wind.speed_mps=2 wind.speed_mps=3 "
              "wind.speed_mps=1 wind.speed_mps=2 wind.speed_mps=3 wind.speed_mps=1 "
              "wind.speed_mps=2 operator_after_s=3\n", row);
