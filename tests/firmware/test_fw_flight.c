@@ -835,6 +835,20 @@ static const char *cmd(rec_console *c, fw_sim *s, const char *line)
     return con_out;
 }
 
+/* cal refuses a board whose Z reads like X and Y (not flat, Z up: z == z0, mutant C7). */
+static void test_cal_flat_refused(void **u)
+{
+    fw_sim s;
+    rec_console c;
+    (void)u;
+    fw_sim_boot_acc(&s, T0, 512, 512, 512);
+    rec_console_init(&c);
+    fw_sim_run(&s, 2000);
+    assert_non_null(strstr(cmd(&c, &s, "cal"), "err: cal needs the board flat"));
+    assert_int_equal(s.p.acc_zero_z, 512);
+    assert_int_equal(s.p.acc_cpg_x10, 1707);
+}
+
 /* 3.3 V ADXL335 breakout (issue 15.5): 0 g at 1.65 V (338 counts), 330 mV/g (67.6 counts/g)
  * against the 5 V ADC reference. The defaults read ~1.57 g at rest: the self-test refuses;
  * 'cal' flat, Z up fits it; then rest reads 1 g and a free fall is caught. */
@@ -848,9 +862,12 @@ static void test_adxl335_cal(void **u)
     assert_true(s.st.faults & REC_FAULT_ACC);
     assert_true(s.st.acc_sq_mg2 > 1500UL * 1500UL);
     fw_sim_run(&s, 2000);
+    /* a '$' inside a command line does not make it NMEA (mutant C6) */
+    assert_non_null(strstr(cmd(&c, &s, "get bo$t_ms"), "err"));
     assert_non_null(strstr(cmd(&c, &s, "cal"), "ok cal"));
     assert_int_equal(s.p.acc_zero_x, 338);
     assert_int_equal(s.p.acc_cpg_x10, 680);
+    assert_int_equal(s.st.faults & REC_FAULT_ACC, 0); /* cal clears the self-test (C5) */
     fw_sim_run(&s, 100);
     assert_true(fabs(sqrt((double)s.st.acc_sq_mg2) - 1000.0) < 20.0);
     /* with the new calibration (next boot): armed, then free fall caught */
@@ -1276,6 +1293,7 @@ int main(void)
         cmocka_unit_test(test_failed_accelerometer), cmocka_unit_test(test_reset_in_flight),
         cmocka_unit_test(test_operator_unarmed),  cmocka_unit_test(test_cell_count),
         cmocka_unit_test(test_avcc_bandgap),      cmocka_unit_test(test_adxl335_cal),
+        cmocka_unit_test(test_cal_flat_refused),
         cmocka_unit_test(test_console),           cmocka_unit_test(test_eeprom_image),
         cmocka_unit_test(test_angle),            cmocka_unit_test(test_keep_blocks),
         cmocka_unit_test(test_sink_saturates),   cmocka_unit_test(test_selftest_axes_and_pack),
