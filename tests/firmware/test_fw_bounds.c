@@ -264,9 +264,11 @@ static void test_input_and_jolt(void **u)
     assert_int_equal(s.st.state, REC_ST_ARMED);
     s.in.arm_in = 0;
     fw_sim_run(&s, 100);
+    assert_int_equal(s.st.state, REC_ST_ARMED);
     s.in.arm_in = 1;
     fw_sim_run(&s, 1000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
+    assert_int_equal(count_cause(&s.st, REC_CAUSE_DISARM_INPUT), 0);
     s.acc_g[2] = 2.0; /* one loop: the 160 ms low-pass is off rest for 40 ms < arm_acc_ms */
     fw_sim_step(&s);
     s.acc_g[2] = 1.0;
