@@ -204,10 +204,10 @@ static void test_ground_settle_bounds(void **u)
     fw_sim_init(&s, T0);
     s.gps_on = 1;
     fw_sim_run(&s, 8000);
-    s.alt_m -= 6.0;
-    fw_sim_run(&s, 4000);
+    s.alt_m -= 6.0; /* more than arm_alt_cm / 2 down: the 10 s settle restarts */
+    fw_sim_run(&s, 6000);
     assert_int_equal(s.st.ground_set, 0);
-    fw_sim_run(&s, 8000);
+    fw_sim_run(&s, 6000);
     assert_int_equal(s.st.ground_set, 1);
 }
 
