@@ -367,6 +367,62 @@ static void test_wrap_delays(void **u)
     assert_in_range((uint32_t)(cause_time(&s.st, REC_CAUSE_GPS_LOST) - last), 10000, 10020);
 }
 
+/* One good fix injected straight into the core's GPS state (no NMEA), dlat_e7 north of the
+ * start point, at speed_cms, once per second of the loop clock. */
+static void inject_fix(fw_sim *s, int32_t lat_e7, int32_t lon_e7, uint16_t speed_cms)
+{
+    s->st.gps.lat_e7 = lat_e7;
+    s->st.gps.lon_e7 = lon_e7;
+    s->st.gps.alt_cm = 60000;
+    s->st.gps.speed_cms = speed_cms;
+    s->st.gps.hdop_x10 = 9;
+    s->st.gps.quality = 1;
+    s->st.gps.sats = 8;
+    s->st.gps.has_pos_alt = 1;
+    s->st.gps.utc_ms = s->in.now_ms;
+    s->st.gps.new_fix = 1;
+}
+
+/* R35: the geofence condition clears at exactly radius - hysteresis (290 m): a breach, then
+ * one fix at 290 m, then the breach again restarts the 2 s persistence. */
+static void test_geofence_hysteresis_bound(void **u)
+{
+    fw_sim s;
+    const int32_t lat0 = 481173000, lon0 = 115166667;
+    int32_t d290 = 0, d305 = 0, d;
+    uint32_t again;
+    int k;
+    (void)u;
+    for (d = 20000; d < 40000 && (!d290 || !d305); d++) {
+        uint32_t m = rec_haversine_m(lat0, lon0, lat0 + d, lon0);
+        if (m == 290 && !d290) d290 = d;
+        if (m == 305 && !d305) d305 = d;
+    }
+    assert_true(d290 && d305);
+    fw_sim_init(&s, T0);
+    for (k = 0; k < 700; k++) { /* 14 s at rest: ground reference and home settle */
+        if (k % 50 == 0) inject_fix(&s, lat0, lon0, 0);
+        fw_sim_step(&s);
+    }
+    assert_int_equal(s.st.home_set, 1);
+    s.in.arm_in = 1;
+    fw_sim_run(&s, 400);
+    s.acc_g[2] = 1.5;
+    fw_sim_run(&s, 300);
+    s.acc_g[2] = 1.0;
+    assert_int_equal(s.st.flying, 1);
+    s.p.alt_min_m = 0;
+    for (k = 0; k < 250; k++) { /* fixes at 0.2 s: 305 m for 1 s, 290 m once, 305 m again */
+        int32_t dd = k < 50 ? d305 : k < 60 ? d290 : d305;
+        if (k % 10 == 0) inject_fix(&s, lat0 + dd, lon0, 1200);
+        if (k == 60) again = s.in.now_ms;
+        fw_sim_step(&s);
+        if (s.st.state != REC_ST_ARMED) break;
+    }
+    assert_int_equal(s.st.first_cause, REC_CAUSE_GEOFENCE);
+    assert_true(cause_time(&s.st, REC_CAUSE_GEOFENCE) - again >= 1980U);
+}
+
 /* P4 P5 P6 P10: the exact combination codes at their bounds, and the EEPROM checksum covers
  * the last parameter. */
 static void test_param_bounds(void **u)
@@ -444,6 +500,7 @@ int main(void)
         cmocka_unit_test(test_sink_hits_and_stale), cmocka_unit_test(test_weak_vector_no_tumble),
         cmocka_unit_test(test_wrap_delays),         cmocka_unit_test(test_param_bounds),
         cmocka_unit_test(test_geo_bounds),          cmocka_unit_test(test_nmea_bounds),
+        cmocka_unit_test(test_geofence_hysteresis_bound),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
