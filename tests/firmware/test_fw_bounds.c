@@ -390,7 +390,7 @@ static void test_geofence_hysteresis_bound(void **u)
     fw_sim s;
     const int32_t lat0 = 481173000, lon0 = 115166667;
     int32_t d290 = 0, d305 = 0, d;
-    uint32_t again;
+    uint32_t again = 0;
     int k;
     (void)u;
     for (d = 20000; d < 40000 && (!d290 || !d305); d++) {
