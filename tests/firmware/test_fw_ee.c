@@ -139,6 +139,28 @@ static void test_seq_wrap_and_fallback(void **u)
     assert_int_equal(rec_params_checksum(&p), rec_params_checksum(&q));
 }
 
+/* A newer bank whose sequence byte and its complement disagree (a torn or stray write to
+ * them, which the bank checksum does not cover) is not used: the older set loads (mutant
+ * E3 of scripts/mutants.txt). */
+static void test_seq_pair_checked(void **u)
+{
+    rec_ee e;
+    rec_params p, q;
+    uint16_t seq_off = (uint16_t)(sizeof(rec_ee_header) + sizeof(rec_params) + 2U);
+    (void)u;
+    memset(eeprom, 0xFF, sizeof eeprom);
+    rec_ee_load(&e, &q, rd);
+    set_a(&p, 111);
+    save(&e, &p, -1, 0);
+    set_a(&p, 222);
+    save(&e, &p, -1, 0);
+    assert_int_equal(rec_ee_load(&e, &q, rd), REC_EE_OK);
+    assert_int_equal(q.boot_ms, 222);
+    eeprom[(e.bank ? REC_EE_BANK_B : REC_EE_BANK_A) + seq_off + 1U] ^= 0x01U; /* ~seq */
+    assert_int_equal(rec_ee_load(&e, &q, rd), REC_EE_OK);
+    assert_int_equal(q.boot_ms, 111);
+}
+
 /* An image of another layout version (an old firmware's) is not used. */
 static void test_other_version(void **u)
 {
@@ -162,6 +184,7 @@ int main(void)
         cmocka_unit_test(test_blank_and_first_save),
         cmocka_unit_test(test_cut_anywhere),
         cmocka_unit_test(test_seq_wrap_and_fallback),
+        cmocka_unit_test(test_seq_pair_checked),
         cmocka_unit_test(test_other_version),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
