@@ -247,7 +247,10 @@ small=$(peak_rss "$CS" $SW --grid scenario.altitude_m=10:10.599:0.001 --out "$T/
 # shellcheck disable=SC2086
 large=$(peak_rss "$CS" $SW --grid scenario.altitude_m=10:12.399:0.001 --out "$T/swb")
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d["rows"]) == d["points"] == 2400' "$T/swb/sweep.json" && ok || bad "sweep.json of 2400 rows"
-[ $((large - small)) -lt 3000 ] && ok || bad "sweep memory grows with the points: $small kB at 600, $large kB at 2400 points"
+# the old code grew 14 MB from 600 to 2400 points (1.7 kB a point kept); streamed, the peak
+# moves by 0-6 MB between runs on a loaded 2-core machine (allocator and the final plots): an
+# 8 MB margin still catches the old growth
+[ $((large - small)) -lt 8000 ] && ok || bad "sweep memory grows with the points: $small kB at 600, $large kB at 2400 points"
 
 # ---- item 24: render reads its JSON strictly and says when a multibody run has no lines
 expect_rc 0 "run for render checks" "$CS" run --firmware none --out "$T/rj"
