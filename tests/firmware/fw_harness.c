@@ -168,6 +168,37 @@ void fw_sim_gps_confirm(fw_sim *s)
     s->speed_mps = 8.0;
 }
 
+int fw_count_cause(const rec_state *st, uint8_t cause)
+{
+    rec_event e;
+    int i, n = 0;
+    for (i = 0; rec_event_get(st, (uint8_t)i, &e); i++)
+        if (e.cause == cause) n++;
+    return n;
+}
+
+uint32_t fw_cause_time(const rec_state *st, uint8_t cause)
+{
+    rec_event e;
+    uint32_t t = 0;
+    int i;
+    for (i = 0; rec_event_get(st, (uint8_t)i, &e); i++)
+        if (e.cause == cause) t = e.time_ms;
+    return t;
+}
+
+void fw_sim_alt_ramp(fw_sim *s, double alt_m, double rate_mps)
+{
+    double step = rate_mps * s->gps_period_ms / 1000.0;
+    while (fabs(s->alt_m - alt_m) > 1e-9) {
+        if (s->alt_m < alt_m)
+            s->alt_m = s->alt_m + step < alt_m ? s->alt_m + step : alt_m;
+        else
+            s->alt_m = s->alt_m - step > alt_m ? s->alt_m - step : alt_m;
+        fw_sim_run(s, s->gps_period_ms);
+    }
+}
+
 int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev)
 {
     int i, found = -1;

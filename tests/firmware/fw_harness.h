@@ -58,6 +58,13 @@ void fw_sim_gps_now(fw_sim *s);
 void fw_sim_arm_by_throw(fw_sim *s);
 /* GPS on at 8 m/s from now (confirms a launch push). */
 void fw_sim_gps_confirm(fw_sim *s);
+/* Number of stored events with this cause (non-transitions included). */
+int fw_count_cause(const rec_state *st, uint8_t cause);
+/* Time of the last stored event with this cause, or 0. */
+uint32_t fw_cause_time(const rec_state *st, uint8_t cause);
+/* The GPS altitude moved to alt_m at rate_mps, one fix period at a time (a teleport would be
+ * an altitude outlier that the board drops). */
+void fw_sim_alt_ramp(fw_sim *s, double alt_m, double rate_mps);
 /* Index of the last logged event with `to` state (or -1). */
 int fw_find_event(const rec_state *st, uint8_t to, rec_event *ev);
 

@@ -17,25 +17,6 @@
 
 #define T0 1000U
 
-static int count_cause(const rec_state *st, uint8_t cause)
-{
-    rec_event e;
-    int i, n = 0;
-    for (i = 0; i < rec_event_count(st); i++)
-        if (rec_event_get(st, (uint8_t)i, &e) && e.cause == cause) n++;
-    return n;
-}
-
-static uint32_t cause_time(const rec_state *st, uint8_t cause)
-{
-    rec_event e;
-    uint32_t t = 0;
-    int i;
-    for (i = 0; rec_event_get(st, (uint8_t)i, &e); i++)
-        if (e.cause == cause) t = e.time_ms;
-    return t;
-}
-
 /* Armed by the input and flying (a push), GPS every period_ms from the start; then climb_m
  * at 10 m/s at 12 m/s ground speed. */
 static void armed_flying_climb(fw_sim *s, uint32_t t0, uint32_t period_ms, double climb_m)
@@ -88,19 +69,19 @@ static void test_rc_bounds(void **u)
     fw_sim_init(&s, T0);
     s.rc_us = 800;
     fw_sim_run(&s, 3000);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_RC_FAILSAFE), 0);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_RC_FAILSAFE), 0);
     s.rc_us = 799;
     fw_sim_run(&s, 100);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_RC_FAILSAFE), 1);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_RC_FAILSAFE), 1);
     fw_sim_init(&s, T0);
     s.p.rc_fs_us = 900;
     fw_sim_reinit(&s);
     s.rc_us = 874;
     fw_sim_run(&s, 3000);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_RC_FAILSAFE), 0);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_RC_FAILSAFE), 0);
     s.rc_us = 875;
     fw_sim_run(&s, 100);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_RC_FAILSAFE), 1);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_RC_FAILSAFE), 1);
 }
 
 /* R39: a first fix exactly home_late_ms after power-on still gives home (home_late). */
@@ -268,7 +249,7 @@ static void test_input_and_jolt(void **u)
     s.in.arm_in = 1;
     fw_sim_run(&s, 1000);
     assert_int_equal(s.st.state, REC_ST_ARMED);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_DISARM_INPUT), 0);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_DISARM_INPUT), 0);
     s.acc_g[2] = 2.0; /* one loop: the 160 ms low-pass is off rest for 40 ms < arm_acc_ms */
     fw_sim_step(&s);
     s.acc_g[2] = 1.0;
@@ -302,7 +283,7 @@ static void test_sink_hits_and_stale(void **u)
     }
     assert_int_equal(s.st.first_cause, REC_CAUSE_SINK);
     assert_true(first != 0);
-    assert_true(cause_time(&s.st, REC_CAUSE_SINK) - first >= 1980U);
+    assert_true(fw_cause_time(&s.st, REC_CAUSE_SINK) - first >= 1980U);
     /* stale before the persistence */
     armed_flying(&s, T0, 200);
     s.p.gps_stale_ms = 500;
@@ -352,7 +333,7 @@ static void test_wrap_delays(void **u)
     while (s.in.now_ms < 0xFFFFFFFFUL - 800UL) fw_sim_step(&s);
     s.rc_us = 2000;
     fw_sim_run_until(&s, REC_ST_DEPLOY, 3000);
-    cut = cause_time(&s.st, REC_CAUSE_OPERATOR);
+    cut = fw_cause_time(&s.st, REC_CAUSE_OPERATOR);
     assert_true(cut > 0xFFFFFFFFUL - 1000UL); /* cut before the wrap, deploy after it */
     dep = s.st.state_since_ms;
     assert_true(dep < 1000U);
@@ -363,8 +344,8 @@ static void test_wrap_delays(void **u)
     s.gps_on = 0;
     last = s.st.last_fix_ms;
     fw_sim_run(&s, 15000);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_GPS_LOST), 1);
-    assert_in_range((uint32_t)(cause_time(&s.st, REC_CAUSE_GPS_LOST) - last), 10000, 10020);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_GPS_LOST), 1);
+    assert_in_range((uint32_t)(fw_cause_time(&s.st, REC_CAUSE_GPS_LOST) - last), 10000, 10020);
 }
 
 /* One good fix injected straight into the core's GPS state (no NMEA), dlat_e7 north of the
@@ -420,7 +401,7 @@ static void test_geofence_hysteresis_bound(void **u)
         if (s.st.state != REC_ST_ARMED) break;
     }
     assert_int_equal(s.st.first_cause, REC_CAUSE_GEOFENCE);
-    assert_true(cause_time(&s.st, REC_CAUSE_GEOFENCE) - again >= 1980U);
+    assert_true(fw_cause_time(&s.st, REC_CAUSE_GEOFENCE) - again >= 1980U);
 }
 
 /* P4 P5 P6 P10: the exact combination codes at their bounds, and the EEPROM checksum covers

@@ -32,14 +32,7 @@ static double noise(void) /* uniform in [-1, 1] */
  * the board drops), one fix period at a time. */
 static void alt_ramp(fw_sim *s, double alt_m)
 {
-    double step = 20.0 * s->gps_period_ms / 1000.0;
-    while (s->alt_m < alt_m - 1e-9 || s->alt_m > alt_m + 1e-9) {
-        if (s->alt_m < alt_m)
-            s->alt_m = s->alt_m + step < alt_m ? s->alt_m + step : alt_m;
-        else
-            s->alt_m = s->alt_m - step > alt_m ? s->alt_m - step : alt_m;
-        fw_sim_run(s, s->gps_period_ms);
-    }
+    fw_sim_alt_ramp(s, alt_m, 20.0);
 }
 
 /* Armed by a throw, flying at 12 m/s, GPS at 5 Hz, 100 m above the settled ground. */
@@ -314,17 +307,6 @@ static uint8_t noisy_step(fw_sim *s, alt_noise *n, double alt_m, double spd_mps)
 
 #define LAND_SEEDS 20
 
-/* Time of the last event with this cause (non-transitions included), or 0. */
-static uint32_t cause_time(const rec_state *st, uint8_t cause)
-{
-    rec_event ev;
-    uint32_t t = 0;
-    int i;
-    for (i = 0; rec_event_get(st, (uint8_t)i, &ev); i++)
-        if (ev.cause == cause) t = ev.time_ms;
-    return t;
-}
-
 /* Issue 15.1 with the simulator's default GPS altitude noise (3 m, tau 2 s): a descent at
  * 4 m/s to the ground, then at rest: all LAND_SEEDS seeds read as landed (is_flying clears,
  * event landed), each within 25 s of touchdown (the window is 10 s; a failed check restarts
@@ -352,7 +334,7 @@ static void test_landing_gps_noise(void **u)
         assert_int_equal(s.relay_seen, 0);
         if (s.st.flying) continue;
         (void)ev;
-        dt = cause_time(&s.st, REC_CAUSE_LANDED) - t0;
+        dt = fw_cause_time(&s.st, REC_CAUSE_LANDED) - t0;
         if (dt > worst) worst = dt;
         sum += dt;
         landed++;
@@ -444,7 +426,7 @@ static void test_landing_no_ground_ref(void **u)
     while (s.st.flying && s.in.now_ms - start < 11000U) fw_sim_step(&s);
     assert_int_equal(s.st.flying, 0);
     /* at the first fix after the 10 s window (fixes every 200 ms), plus the low-pass */
-    assert_in_range(cause_time(&s.st, REC_CAUSE_LANDED) - start, 10000, 10400);
+    assert_in_range(fw_cause_time(&s.st, REC_CAUSE_LANDED) - start, 10000, 10400);
     s.in.arm_in = 0; /* the autopilot disarms */
     assert_int_equal(fw_sim_run_until(&s, REC_ST_DISARMED, 400), 1);
     fw_find_event(&s.st, REC_ST_DISARMED, &ev);
@@ -678,19 +660,6 @@ static void test_operator_unarmed(void **u)
     assert_string_equal(rec_trigger_name(&s.st), "operator");
 }
 
-/* Recovery battery on A6 (issue 15, optional monitor): low at boot refuses to arm (event
- * rbat_low, fault code 6 on the LED: 6 blinks every 3 s); recovered 200 mV above the
- * threshold it arms again (rbat_ok); a dip shorter than 1 s is ignored; low in flight only
- * warns (stays ARMED, a free fall still deploys); off (rbat_enable = 0) A6 is not read. */
-static int count_cause(const rec_state *st, uint8_t cause)
-{
-    rec_event e;
-    int i, n = 0;
-    for (i = 0; i < rec_event_count(st); i++)
-        if (rec_event_get(st, (uint8_t)i, &e) && e.cause == cause) n++;
-    return n;
-}
-
 static void test_recovery_battery(void **u)
 {
     fw_sim s;
@@ -710,8 +679,8 @@ static void test_recovery_battery(void **u)
     fw_sim_arm_by_throw(&s);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
     assert_int_not_equal(s.st.faults & REC_FAULT_RBAT, 0);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_RBAT_LOW), 1);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_ARM_REFUSED), 1); /* said once */
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_RBAT_LOW), 1);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_ARM_REFUSED), 1); /* said once */
     assert_true(abs((int)s.st.rbat_mv - 6500) <= 20); /* 3:1 divider, 5 V reference */
     s.speed_mps = 0.0; /* back on the ground */
     s.in.arm_in = 0;  /* the autopilot disarmed again */
@@ -734,7 +703,7 @@ static void test_recovery_battery(void **u)
     s.rbat_v = 7.8;
     fw_sim_run(&s, 1000);
     assert_int_equal(s.st.faults & REC_FAULT_RBAT, 0);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_RBAT_OK), 1);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_RBAT_OK), 1);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
     fw_sim_arm_by_throw(&s);
     assert_int_equal(s.st.state, REC_ST_ARMED);
@@ -749,7 +718,7 @@ static void test_recovery_battery(void **u)
     s.rbat_v = 6.0;
     fw_sim_run(&s, 2000);
     assert_int_not_equal(s.st.faults & REC_FAULT_RBAT, 0);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_RBAT_LOW), 2);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_RBAT_LOW), 2);
     assert_int_equal(s.st.state, REC_ST_ARMED);
     s.acc_g[2] = 0.0;
     assert_true(fw_sim_run_until(&s, REC_ST_MOTOR_CUT, 1000));
@@ -1082,7 +1051,7 @@ static void test_selftest_axes_and_pack(void **u)
     fw_sim_thrown_on_pack(&s, T0, 0.0);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
     assert_true(s.st.faults & REC_FAULT_BATT);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_ARM_REFUSED), 1);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_ARM_REFUSED), 1);
     fw_sim_run(&s, 5000);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
     s.batt_v = 11.1; /* a 3S pack plugged in */

@@ -19,28 +19,6 @@
 #define T0 1000U
 #define DEG (3.14159265358979 / 180.0)
 
-static int count_cause(const rec_state *st, uint8_t cause)
-{
-    rec_event e;
-    int i, n = 0;
-    for (i = 0; i < rec_event_count(st); i++)
-        if (rec_event_get(st, (uint8_t)i, &e) && e.cause == cause) n++;
-    return n;
-}
-
-/* One fix period at a time towards alt_m at rate_mps. */
-static void alt_ramp(fw_sim *s, double alt_m, double rate_mps)
-{
-    double step = rate_mps * s->gps_period_ms / 1000.0;
-    while (fabs(s->alt_m - alt_m) > 1e-9) {
-        if (s->alt_m < alt_m)
-            s->alt_m = s->alt_m + step < alt_m ? s->alt_m + step : alt_m;
-        else
-            s->alt_m = s->alt_m - step > alt_m ? s->alt_m - step : alt_m;
-        fw_sim_run(s, s->gps_period_ms);
-    }
-}
-
 /* Powered on the ground, the ground reference settles (13 s), the autopilot arms, a throw,
  * climb to 100 m at 12 m/s; GPS every period_ms. */
 static double take_off(fw_sim *s, uint32_t period_ms)
@@ -56,7 +34,7 @@ static double take_off(fw_sim *s, uint32_t period_ms)
     assert_int_equal(s->st.state, REC_ST_ARMED);
     assert_int_equal(s->st.flying, 1);
     s->speed_mps = 12.0;
-    alt_ramp(s, gnd + 100.0, 5.0);
+    fw_sim_alt_ramp(s, gnd + 100.0, 5.0);
     fw_sim_run(s, 5000);
     return gnd;
 }
@@ -64,7 +42,7 @@ static double take_off(fw_sim *s, uint32_t period_ms)
 /* Descent at 3 m/s to alt_m, then touchdown: ground speed 0.2 m/s, 1 g. */
 static void land_at(fw_sim *s, double alt_m)
 {
-    alt_ramp(s, alt_m, 3.0);
+    fw_sim_alt_ramp(s, alt_m, 3.0);
     s->speed_mps = 0.2;
     s->acc_g[0] = 0.0;
     s->acc_g[1] = 0.0;
@@ -122,7 +100,7 @@ static void test_hill_landing(void **u)
             fw_sim_run(&s, 13000);
             assert_int_equal(s.st.state, REC_ST_DISARMED);
             assert_int_equal(s.st.flying, 0);
-            assert_true(count_cause(&s.st, REC_CAUSE_DISARM_INPUT) == 1);
+            assert_true(fw_count_cause(&s.st, REC_CAUSE_DISARM_INPUT) == 1);
         } else {
             fw_sim_run(&s, 2000); /* 4 s after touchdown: inside the 10 s window */
             assert_int_equal(s.st.state, REC_ST_ARMED);
@@ -177,7 +155,7 @@ static void test_thrown_at_power_on(void **u)
     fw_sim_arm_by_throw(&s);
     assert_int_equal(s.st.state, REC_ST_ARMED);
     assert_int_equal(s.st.ground_set, 0);
-    alt_ramp(&s, gnd + 60.0, 5.0);
+    fw_sim_alt_ramp(&s, gnd + 60.0, 5.0);
     fw_sim_run(&s, 60000);
     land_at(&s, gnd + 3.0);
     fw_sim_run(&s, 2000);
@@ -235,7 +213,7 @@ static void test_pack_disconnected(void **u)
     fw_sim_run(&s, 10000);
     assert_int_equal(s.relay_seen, 0);
     assert_true(s.st.faults & REC_FAULT_BATT);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_BATT_DISCONNECTED), 1);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_BATT_DISCONNECTED), 1);
 }
 
 /* Finding 1: the car in GPS-take-off mode with one +60 m altitude fix while parked: the fix
@@ -342,7 +320,7 @@ static void test_keep_sum_covers_all(void **u)
 static void cruise(fw_sim *s, uint32_t period_ms, double h_m)
 {
     take_off(s, period_ms);
-    alt_ramp(s, s->st.ground_alt_cm / 100.0 + h_m, 5.0);
+    fw_sim_alt_ramp(s, s->st.ground_alt_cm / 100.0 + h_m, 5.0);
     fw_sim_run(s, 10000);
 }
 
@@ -430,7 +408,7 @@ static void test_prearm_refusals(void **u)
     s.in.arm_in = 1;
     fw_sim_run(&s, 2000);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_ARM_REFUSED), 1);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_ARM_REFUSED), 1);
     /* a successful save clears it: armed, the servo closed again */
     rec_note_ee(&s.st, s.in.now_ms, REC_EE_OK);
     fw_sim_run(&s, 500);
@@ -450,7 +428,7 @@ static void test_prearm_refusals(void **u)
     fw_sim_run(&s, 2000);
     rec_mem_fault(&s.st, s.in.now_ms, REC_MEM_CANARY);
     assert_true(s.st.faults & REC_FAULT_MEM);
-    assert_int_equal(count_cause(&s.st, REC_CAUSE_MEM_FAULT), 1);
+    assert_int_equal(fw_count_cause(&s.st, REC_CAUSE_MEM_FAULT), 1);
     s.in.arm_in = 1;
     fw_sim_run(&s, 1000);
     assert_int_equal(s.st.state, REC_ST_DISARMED);
